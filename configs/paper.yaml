@@ -1,0 +1,34 @@
+# The paper's experiments, replicated: a robot approaches, at constant speed, (1) an opaque red
+# cylinder and (2) a bright green sphere; 210 frames (7 s at 30 fps); noisy measurements from
+# lighting changes and an uneven floor.
+name: paper
+description: >
+  "Predicting Collisions in Mobile Robot Navigation by Kalman Filter" (2018), Figs. 8-9:
+  colour segmentation, bounding-box height, Kalman filter, tau margin.
+sequences:
+  - name: red-cylinder
+    synthetic:
+      frames: 210
+      fps: 30
+      focal_px: 500
+      camera_height_m: 0.15
+      obstacle: {shape: cylinder, color: red, radius_m: 0.08, height_m: 0.30, distance_m: 2.8}
+      motion: {speed_mps: 0.35}
+      noise: {sensor_std: 4.0, light_flicker: 0.04, light_drift: -0.15, bob_m: 0.004, pitch_deg: 0.4}
+      seed: 1
+  - name: green-sphere
+    synthetic:
+      frames: 210
+      fps: 30
+      focal_px: 500
+      camera_height_m: 0.15
+      obstacle: {shape: sphere, color: green, radius_m: 0.10, distance_m: 2.8}
+      motion: {speed_mps: 0.35}
+      noise: {sensor_std: 4.0, light_flicker: 0.04, light_drift: 0.15, bob_m: 0.004, pitch_deg: 0.4}
+      seed: 2
+segmenters:
+  - color: {}
+models:
+  - scalar-kalman: {}
+output:
+  dir: results/paper

@@ -1,0 +1,40 @@
+"""Pieces shared by the Kalman size models: measurement screening and rate estimation."""
+
+from __future__ import annotations
+
+import math
+from collections import deque
+
+import numpy as np
+from ttcbench import Measurement
+
+__all__ = ["SlopeWindow", "usable_size"]
+
+
+def usable_size(z: Measurement | None, skip_border: bool) -> float | None:
+    """The measured size if it can be used: finite, > 0 and (optionally) not border-cut."""
+    if z is None or not isinstance(z.size, (int, float)):
+        return None
+    size = float(z.size)
+    if not math.isfinite(size) or size <= 0 or (skip_border and z.touches_border):
+        return None
+    return size
+
+
+class SlopeWindow:
+    """Least-squares slope (per frame) of the last ``n`` values of a series."""
+
+    def __init__(self, n: int) -> None:
+        self.values: deque[float] = deque(maxlen=n)
+
+    def push(self, value: float) -> None:
+        """Append the newest value (one per frame)."""
+        self.values.append(value)
+
+    def slope(self) -> float:
+        """Slope of the least-squares line through the window; nan with fewer than 2 values."""
+        m = len(self.values)
+        if m < 2:
+            return math.nan
+        t = np.arange(m) - (m - 1) / 2.0
+        return float(t @ np.asarray(self.values) / (t @ t))

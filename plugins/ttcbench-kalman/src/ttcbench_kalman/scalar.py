@@ -1,0 +1,111 @@
+"""The paper's scalar Kalman filter on the apparent angle (``scalar-kalman``)."""
+
+from __future__ import annotations
+
+import math
+from typing import Literal
+
+import numpy as np
+from numpy.typing import NDArray
+from pydantic import Field
+from ttcbench import Estimate, Measurement, Params, SizeModel
+from ttcbench.geometry import angle_to_size, size_to_angle, tau
+
+from .common import SlopeWindow, usable_size
+
+__all__ = ["ScalarKalman", "ScalarKalmanParams"]
+
+
+class ScalarKalmanParams(Params):
+    """Options of ``scalar-kalman``."""
+
+    sigma_px: float = Field(1.0, gt=0, description="measurement noise std of S', px")
+    process_std: float = Field(
+        0.02, ge=0, description="process noise std per frame, as a fraction of theta")
+    mu_p: float = Field(0.0, description="drift of the state model (Eq. 5), rad per frame")
+    rate_window: int = Field(10, ge=2, le=1000, description="frames in the size-rate fit")
+    border: Literal["skip", "use"] = Field(
+        "skip", description="border-cut detections: skip (predict only) or use")
+
+
+class ScalarKalman(SizeModel):
+    r"""Scalar Kalman filter on the apparent angle theta, TTC by the tau margin (the paper).
+
+    State: the apparent angle :math:`\theta = 2\arctan(S'/2f)` in radians (Eqs. 3-4) with
+    variance :math:`s^2` (rad²); S' is the measured size in px and f the focal length in px.
+
+    Predict (Eq. 5, F = 1): :math:`\theta_1 = \mu_p + \theta`, :math:`s_1^2 = s^2 + q` with the
+    process noise :math:`q = (\text{process\_std}\,\theta)^2` rad² per frame, i.e. a relative
+    random walk (scale-free: the same default fits near and far obstacles).
+
+    Update (Eqs. 6-12) with the measurement :math:`\theta_2` of variance
+    :math:`s_2^2 = (\sigma_{px}\,d\theta/dS')^2`, :math:`d\theta/dS' = 1/(f(1+(S'/2f)^2))`:
+    :math:`K = s_1^2/(s_1^2+s_2^2)`, :math:`\hat\theta = \theta_1 + K(\theta_2-\theta_1)`,
+    :math:`\hat s^2 = (1-K)s_1^2`. A missing, non-positive or non-finite measurement (and, by
+    default, a border-cut one) skips the update.
+
+    TTC (Eq. 2): the filtered size :math:`\hat S' = 2f\tan(\hat\theta/2)` px and its rate
+    :math:`d\hat S'/dt`, the least-squares slope of :math:`\hat S'` over the last
+    ``rate_window`` frames (px/frame), give :math:`\tau = \hat S'/(d\hat S'/dt)` frames (positive
+    when approaching, ``inf`` when the size does not grow). Contact is forecast at k + tau;
+    the size path forecast is the constant-closing-speed one, :math:`S'(k+j) = \hat S'/(1-j/\tau)`.
+    """
+
+    name = "scalar-kalman"
+    Params = ScalarKalmanParams
+    params: ScalarKalmanParams
+
+    def reset(self) -> None:
+        """Forget all data."""
+        self.x = math.nan  # theta, rad
+        self.P = math.nan  # variance, rad^2
+        self._sizes = SlopeWindow(self.params.rate_window)
+        self._last = Estimate(size=math.nan, size_rate=math.nan, ttc_frames=math.nan)
+
+    def _measurement_variance(self, size: float) -> float:
+        f = self.camera.focal_px
+        dtheta = 1.0 / (f * (1.0 + (size / (2.0 * f)) ** 2))
+        return (self.params.sigma_px * dtheta) ** 2
+
+    def predict(self) -> None:
+        """Eq. 5 with F = 1: theta1 = mu_p + theta, s1^2 = s^2 + q."""
+        if math.isnan(self.x):
+            return
+        self.x = min(self.x + self.params.mu_p, math.pi - 1e-9)
+        self.P = self.P + (self.params.process_std * self.x) ** 2
+
+    def update_theta(self, theta2: float, s2: float) -> None:
+        """Eqs. 6-12: fuse the prediction with a measurement of mean theta2, variance s2."""
+        if math.isnan(self.x):
+            self.x, self.P = theta2, s2
+            return
+        gain = self.P / (self.P + s2)
+        self.x = self.x + gain * (theta2 - self.x)
+        self.P = (1.0 - gain) * self.P
+
+    def update(self, z: Measurement | None) -> Estimate:
+        """Predict, fuse the measurement if usable, and compute the tau margin."""
+        self.predict()
+        size = usable_size(z, self.params.border == "skip")
+        if size is not None:
+            theta2 = float(size_to_angle(size, self.camera.focal_px))
+            self.update_theta(theta2, self._measurement_variance(size))
+        if math.isnan(self.x):
+            return self._last
+        s_hat = float(angle_to_size(self.x, self.camera.focal_px))
+        self._sizes.push(s_hat)
+        rate = self._sizes.slope()
+        ttc = tau(s_hat, rate)
+        self._last = Estimate(size=s_hat, size_rate=rate, ttc_frames=ttc, contact_in=ttc)
+        return self._last
+
+    def forecast(self, steps: int) -> NDArray[np.float64]:
+        """Constant closing speed: 1/S' falls linearly to zero at tau."""
+        j = np.arange(1, steps + 1, dtype=float)
+        est = self._last
+        if math.isnan(est.ttc_frames):
+            return np.full(steps, np.nan)
+        if math.isinf(est.ttc_frames):
+            return np.full(steps, est.size)
+        with np.errstate(divide="ignore"):
+            return est.size / (1.0 - j / est.ttc_frames)

@@ -1,0 +1,13 @@
+"""Entry point: registers this distribution's segmenters with ttcbench."""
+
+from __future__ import annotations
+
+from ttcbench import Segmenter, hookimpl
+
+from .color import ColorSegmenter
+
+
+@hookimpl
+def ttcbench_segmenters() -> list[type[Segmenter]]:
+    """Register ``color``."""
+    return [ColorSegmenter]

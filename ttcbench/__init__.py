@@ -1,0 +1,50 @@
+"""ttcbench: benchmark time-to-contact estimators for a mobile robot's single camera.
+
+Per frame, a :class:`Segmenter` finds the obstacle and measures its apparent size; a
+:class:`SizeModel` filters the size over time and forecasts in how many frames the robot will
+collide; a :class:`Source` provides the frames, camera and ground truth. All three are plugins
+registered through the ``ttcbench`` entry-point group (see :mod:`ttcbench.hookspecs`).
+"""
+
+from __future__ import annotations
+
+from importlib.metadata import PackageNotFoundError, version
+
+from ._types import Camera, Detection, Estimate, GroundTruth, Measurement, Target
+from .errors import (
+    ConfigError,
+    DataError,
+    ParamError,
+    PluginContractError,
+    PluginError,
+    TTCBenchError,
+)
+from .hookspecs import hookimpl
+from .interfaces import Segmenter, SizeModel, Source
+from .params import Params
+
+try:
+    __version__ = version("ttcbench")
+except PackageNotFoundError:  # pragma: no cover - running from a source tree
+    __version__ = "0+unknown"
+
+__all__ = [
+    "Camera",
+    "ConfigError",
+    "DataError",
+    "Detection",
+    "Estimate",
+    "GroundTruth",
+    "Measurement",
+    "ParamError",
+    "Params",
+    "PluginContractError",
+    "PluginError",
+    "Segmenter",
+    "SizeModel",
+    "Source",
+    "TTCBenchError",
+    "Target",
+    "__version__",
+    "hookimpl",
+]

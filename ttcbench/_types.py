@@ -1,0 +1,154 @@
+"""Value types exchanged between sources, segmenters, size models and the runner."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+__all__ = ["Camera", "Detection", "Estimate", "GroundTruth", "Measurement", "Target"]
+
+FloatArray = NDArray[np.float64]
+
+
+@dataclass(frozen=True, slots=True, kw_only=True)
+class Camera:
+    """Pinhole camera of a sequence.
+
+    Parameters
+    ----------
+    focal_px : float
+        Focal length f in pixels (> 0).
+    fps : float
+        Frame rate in frames per second (> 0); the TTC unit is the frame, seconds = frames / fps.
+    width, height : int
+        Image size in pixels (0 when unknown).
+    """
+
+    focal_px: float
+    fps: float
+    width: int = 0
+    height: int = 0
+
+    def __post_init__(self) -> None:
+        for key in ("focal_px", "fps"):
+            value = getattr(self, key)
+            if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
+                raise ValueError(f"'{key}' must be > 0 (got {value!r})")
+
+
+@dataclass(frozen=True, slots=True, kw_only=True)
+class Target:
+    """What the segmenter should look for, as described by the sequence.
+
+    Parameters
+    ----------
+    color : str or dict or None
+        A colour preset name (``red``, ``green``, ``blue``, ``yellow``) or
+        ``{"ranges": [[[h, s, v], [h, s, v]], ...]}`` in OpenCV HSV (H 0-179).
+    roi : tuple of int or None
+        Search region ``(x, y, w, h)`` in pixels.
+    """
+
+    color: str | dict[str, Any] | None = None
+    roi: tuple[int, int, int, int] | None = None
+
+
+@dataclass(frozen=True, slots=True, kw_only=True)
+class Detection:
+    """One frame's obstacle region as found by a segmenter.
+
+    Parameters
+    ----------
+    bbox : tuple of float
+        Bounding box ``(x, y, w, h)`` in pixels, image coordinates.
+    area : float
+        Region area in pixels.
+    size : float
+        The measured apparent size S' in pixels (the segmenter's ``dimension``).
+    touches_border : bool
+        True when the region touches the image border, so its size may be truncated.
+    """
+
+    bbox: tuple[float, float, float, float]
+    area: float
+    size: float
+    touches_border: bool = False
+
+
+@dataclass(frozen=True, slots=True, kw_only=True)
+class Measurement:
+    """What a size model receives each frame (``None`` stands for "nothing detected").
+
+    Parameters
+    ----------
+    size : float
+        Apparent size S' in pixels, > 0 for a valid measurement (models must tolerate others).
+    touches_border : bool
+        The region touched the image border: its size is probably truncated.
+    """
+
+    size: float
+    touches_border: bool = False
+
+
+@dataclass(frozen=True, slots=True, kw_only=True)
+class Estimate:
+    """A size model's output for one frame.
+
+    Parameters
+    ----------
+    size : float
+        Filtered apparent size S' in pixels (nan before the first measurement).
+    size_rate : float
+        dS'/dt in pixels per frame (positive when approaching; nan when unknown).
+    ttc_frames : float
+        Time to contact in frames: >= 0, ``inf`` when not approaching, ``nan`` before the model
+        has enough data. Never negative.
+    contact_in : float or None
+        Frames from now until contact in the model's own closed form (``inf`` = never), or
+        ``None`` to let the runner derive it from :meth:`SizeModel.forecast`.
+    """
+
+    size: float
+    size_rate: float
+    ttc_frames: float
+    contact_in: float | None = None
+
+
+@dataclass(frozen=True, slots=True, kw_only=True)
+class GroundTruth:
+    """Per-frame ground truth of a sequence (arrays of equal length, nan = not defined).
+
+    Parameters
+    ----------
+    ttc_frames : ndarray
+        True time to contact in frames; nan where the obstacle is not approaching.
+    collision_frame : ndarray
+        The absolute, fractional frame index of the true contact; nan where none happens.
+    distance_m : ndarray
+        Distance from the camera to the obstacle's nearest surface in metres, nan if unknown.
+    size_px : ndarray
+        The true apparent size in pixels, nan if unknown.
+    """
+
+    ttc_frames: FloatArray
+    collision_frame: FloatArray
+    distance_m: FloatArray = field(default_factory=lambda: np.empty(0))
+    size_px: FloatArray = field(default_factory=lambda: np.empty(0))
+
+    def __post_init__(self) -> None:
+        n = len(self.ttc_frames)
+        for key in ("distance_m", "size_px"):
+            if len(getattr(self, key)) == 0:
+                object.__setattr__(self, key, np.full(n, np.nan))
+        for key in ("collision_frame", "distance_m", "size_px"):
+            if len(getattr(self, key)) != n:
+                raise ValueError(f"ground truth '{key}' has {len(getattr(self, key))} rows, "
+                                 f"expected {n}")
+
+    def __len__(self) -> int:
+        return len(self.ttc_frames)

@@ -1,0 +1,125 @@
+"""The ``ttcbench`` command line: ``run``, ``plugins``, ``synth``.
+
+Exit status: 0 success, 2 bad input (config, data, plugin), 130 interrupted. Errors print one
+line without a traceback unless ``--debug`` is given.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import traceback
+from collections.abc import Sequence
+from pathlib import Path
+
+__all__ = ["main"]
+
+
+def _parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(
+        prog="ttcbench",
+        description="Benchmark time-to-contact estimators for a mobile robot's single camera.")
+    p.add_argument("--debug", action="store_true", help="show tracebacks on errors")
+    p.add_argument("--strict-plugins", action="store_true",
+                   help="fail if any plugin cannot be loaded (env: TTCBENCH_STRICT_PLUGINS=1)")
+    sub = p.add_subparsers(dest="command", required=True, metavar="COMMAND")
+    run = sub.add_parser("run", help="run a benchmark config")
+    run.add_argument("config", type=Path, help="YAML run configuration")
+    run.add_argument("--out", type=Path, help="output folder (default: the config's output.dir)")
+    run.add_argument("--quiet", action="store_true", help="no progress or leaderboard output")
+    sub.add_parser("plugins", help="list installed segmenters, size models and sources")
+    syn = sub.add_parser("synth", help="write a synthetic sequence as PNG frames + gt.csv")
+    syn.add_argument("scene", type=Path,
+                     help="a run config (its synthetic sequences) or a scene YAML")
+    syn.add_argument("--out", type=Path, required=True, help="output folder")
+    syn.add_argument("--sequence", help="only this sequence of a run config")
+    return p
+
+
+def _cmd_plugins(strict: bool) -> int:
+    from .host import KINDS, load_plugins
+
+    host = load_plugins(strict=strict or None)
+    titles = {"segmenter": "Segmenters", "model": "Size models", "source": "Sources"}
+    for kind in KINDS:
+        print(f"{titles[kind]}:")
+        infos = [host.plugins[kind][n] for n in host.names(kind)]
+        width = max((len(i.name) for i in infos), default=0)
+        for i in infos:
+            print(f"  {i.name:<{width}}  {i.distribution} {i.version}  {i.description}")
+        if not infos:
+            print("  (none)")
+    if host.failures:
+        print("Load failures:")
+        for f in host.failures:
+            print(f"  {f}")
+    return 0
+
+
+def _progress(done: int, total: int, label: str) -> None:
+    if sys.stderr.isatty():
+        sys.stderr.write(f"\r[{done}/{total}] {label[:60]:<60}")
+        if done == total:
+            sys.stderr.write("\n")
+        sys.stderr.flush()
+
+
+def _cmd_run(args: argparse.Namespace) -> int:
+    from .config import load_config
+    from .errors import ConfigError
+    from .host import load_plugins
+    from .leaderboard import markdown
+    from .runner import run
+
+    host = load_plugins(strict=args.strict_plugins or None)
+    config = load_config(args.config, host)
+    out = args.out or (Path(config.output.dir) if config.output.dir else None)
+    if out is None:
+        raise ConfigError("no output folder: pass --out DIR or set output.dir in the config")
+    if out.exists() and not out.is_dir():
+        raise ConfigError(f"--out '{out}' exists and is not a directory")
+    result = run(config, out, versions=host.versions(),
+                 progress=None if args.quiet else _progress)
+    if not args.quiet:
+        print(markdown(result.leaderboard), end="")
+        print(f"wrote {out}/predictions.csv, leaderboard.csv, leaderboard.md, run.json "
+              f"in {result.timings['total']:.1f} s")
+    return 0
+
+
+def _cmd_synth(args: argparse.Namespace) -> int:
+    from .synth import synth
+
+    for path in synth(args.scene, args.out, args.sequence):
+        print(f"wrote {path}")
+    return 0
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Entry point of the ``ttcbench`` command."""
+    args = _parser().parse_args(argv)
+    try:
+        if args.command == "plugins":
+            return _cmd_plugins(args.strict_plugins)
+        if args.command == "run":
+            return _cmd_run(args)
+        return _cmd_synth(args)
+    except KeyboardInterrupt:
+        print("ttcbench: interrupted", file=sys.stderr)
+        return 130
+    except Exception as exc:
+        from .errors import TTCBenchError
+
+        if args.debug:
+            traceback.print_exc()
+        if isinstance(exc, TTCBenchError):
+            print(f"ttcbench: error: {exc}", file=sys.stderr)
+            return exc.exit_code
+        if not args.debug:
+            print(f"ttcbench: internal error: {type(exc).__name__}: {exc} "
+                  "(rerun with --debug for the traceback)", file=sys.stderr)
+        return 1
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

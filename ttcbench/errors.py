@@ -1,0 +1,42 @@
+"""Exceptions raised by ttcbench.
+
+Every error that reaches the command line derives from :class:`TTCBenchError` and carries one
+message that names what is wrong and what was expected; the CLI prints it without a traceback.
+"""
+
+from __future__ import annotations
+
+__all__ = [
+    "ConfigError",
+    "DataError",
+    "ParamError",
+    "PluginContractError",
+    "PluginError",
+    "TTCBenchError",
+]
+
+
+class TTCBenchError(Exception):
+    """Base of every error ttcbench reports to a user (exit status 2 on the CLI)."""
+
+    exit_code = 2
+
+
+class ConfigError(TTCBenchError):
+    """A run configuration is malformed: bad YAML, unknown key, wrong type or range."""
+
+
+class ParamError(ConfigError):
+    """A plugin's parameters failed validation."""
+
+
+class PluginError(TTCBenchError):
+    """A plugin could not be found, loaded, or is registered twice."""
+
+
+class PluginContractError(TTCBenchError):
+    """A plugin returned something its interface forbids (wrong type, nan, negative TTC)."""
+
+
+class DataError(TTCBenchError):
+    """Input data (images, video, ground truth) is missing, empty or inconsistent."""

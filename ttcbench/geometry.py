@@ -1,0 +1,65 @@
+"""Pinhole relations between apparent size, apparent angle and time to contact.
+
+Units: S' in pixels, f in pixels, theta in radians, times in frames.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+__all__ = ["angle_to_size", "contact_from_path", "size_to_angle", "tau"]
+
+
+def size_to_angle(size_px: ArrayLike, focal_px: float) -> NDArray[np.float64]:
+    """Apparent angle theta = 2 atan(S' / 2f) (the paper's Eqs. 3-4), radians."""
+    return 2.0 * np.arctan(np.asarray(size_px, float) / (2.0 * focal_px))
+
+
+def angle_to_size(theta: ArrayLike, focal_px: float) -> NDArray[np.float64]:
+    """Apparent size S' = 2f tan(theta / 2), pixels; negative past theta = pi (contact)."""
+    return 2.0 * focal_px * np.tan(np.asarray(theta, float) / 2.0)
+
+
+def tau(size: float, rate: float) -> float:
+    """Tau margin (the paper's Eq. 2) S / (dS/dt) in frames, for an apparent size.
+
+    The paper writes tau = -S/(dS/dt) for a closing distance; for an apparent size, which grows
+    while approaching, the sign flips so that an approaching obstacle gives a positive TTC.
+    Returns ``inf`` when not approaching (rate <= 0) and ``nan`` for undefined inputs.
+    """
+    if not (math.isfinite(size) and math.isfinite(rate)) or size <= 0:
+        return math.nan
+    if rate <= 0:
+        return math.inf
+    return size / rate
+
+
+def contact_from_path(path: ArrayLike, horizon: int | None = None) -> float:
+    """Frames ahead until contact along a forecast size path (step j = j + 1 frames ahead).
+
+    Contact is where the inverse size y = 1/S' reaches 0: S' = inf gives y = 0 and a negative
+    S' (a model whose 1/S' crossed zero) gives y < 0. The crossing is interpolated linearly in y
+    between the last step before it and the first at or past it (step 0 = now, not included
+    in ``path``, is taken from the first element's backward extrapolation only when the first
+    element already crossed). Returns ``inf`` when no contact occurs within the path or within
+    ``horizon`` frames; never negative or nan for a finite path.
+    """
+    s = np.asarray(path, float)
+    if horizon is not None:
+        s = s[:horizon]
+    with np.errstate(divide="ignore"):
+        y = np.where(np.isinf(s), 0.0, 1.0 / s)
+    valid = np.isfinite(y)
+    if not valid.any():
+        return math.inf
+    crossed = np.flatnonzero(valid & (y <= 0))
+    if crossed.size == 0:
+        return math.inf
+    j = int(crossed[0])
+    if j == 0 or not valid[j - 1]:
+        return float(j + 1)
+    y0, y1 = y[j - 1], y[j]
+    return float(j + y0 / (y0 - y1))

@@ -1,0 +1,144 @@
+"""The three plugin interfaces: :class:`Segmenter`, :class:`SizeModel` and :class:`Source`.
+
+A plugin class sets ``name`` (short, lower-case, hyphenated), declares its options as a nested
+``Params`` class (see :mod:`ttcbench.params`) and implements the abstract methods. Instances are
+built from plain keyword parameters, validated on construction, and must pickle (parallel
+executors send them to worker processes).
+"""
+
+from __future__ import annotations
+
+import abc
+import re
+from collections.abc import Iterator
+from pathlib import Path
+from typing import Any, ClassVar
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ._types import Camera, Detection, Estimate, GroundTruth, Measurement, Target
+from .params import Params, validate_params
+
+__all__ = ["NAME_PATTERN", "Plugin", "Segmenter", "SizeModel", "Source"]
+
+NAME_PATTERN = re.compile(r"^[a-z][a-z0-9]*(-[a-z0-9]+)*$")
+
+
+class Plugin:
+    """Behaviour shared by every plugin class: name, typed parameters, introspection."""
+
+    name: ClassVar[str] = ""
+    Params: ClassVar[type[Params]] = Params
+    kind: ClassVar[str] = "plugin"
+
+    def __init__(self, **params: Any) -> None:
+        self.params = validate_params(self.Params, params, where=f"{self.kind} '{self.name}'")
+
+    @classmethod
+    def description(cls) -> str:
+        """Return the first line of the class docstring."""
+        doc = (cls.__doc__ or "").strip()
+        return doc.splitlines()[0].strip() if doc else ""
+
+    def get_params(self) -> dict[str, Any]:
+        """Return the validated parameters as plain values (JSON-friendly)."""
+        return self.params.model_dump(mode="json")
+
+    def __repr__(self) -> str:
+        args = ", ".join(f"{k}={v!r}" for k, v in self.get_params().items())
+        return f"{type(self).__name__}({args})"
+
+
+class Segmenter(Plugin, abc.ABC):
+    """Find the obstacle in one frame and measure its apparent size.
+
+    Built from its parameters and the sequence's :class:`~ttcbench.Target`. It may keep state
+    between frames (tracking); :meth:`reset` clears it before a new sequence.
+    """
+
+    kind: ClassVar[str] = "segmenter"
+
+    def __init__(self, target: Target | None = None, **params: Any) -> None:
+        super().__init__(**params)
+        self.target = target if target is not None else Target()
+        self.reset()
+
+    def reset(self) -> None:  # noqa: B027 - stateless segmenters need not override it
+        """Forget any state kept from earlier frames."""
+
+    @abc.abstractmethod
+    def segment(self, frame: NDArray[np.uint8]) -> Detection | None:
+        """Return the obstacle's detection in a BGR uint8 frame, or None if not found."""
+
+
+class SizeModel(Plugin, abc.ABC):
+    """Filter the apparent size over time and forecast the contact.
+
+    Built from its parameters and the :class:`~ttcbench.Camera`. Online: :meth:`update` sees one
+    frame at a time, never a future one.
+    """
+
+    kind: ClassVar[str] = "model"
+
+    def __init__(self, camera: Camera, **params: Any) -> None:
+        super().__init__(**params)
+        self.camera = camera
+        self.reset()
+
+    @abc.abstractmethod
+    def reset(self) -> None:
+        """Return to the state before the first frame."""
+
+    @abc.abstractmethod
+    def update(self, z: Measurement | None) -> Estimate:
+        """Advance one frame with measurement ``z`` (None = nothing detected: predict only)."""
+
+    @abc.abstractmethod
+    def forecast(self, steps: int) -> NDArray[np.float64]:
+        """Forecast the apparent size S' (px) for the next ``steps`` frames.
+
+        Contact is where the inverse size 1/S' reaches 0; past it a model may return ``inf`` or
+        negative sizes (its 1/S' crossing zero). Before any data the path is all nan.
+        """
+
+
+class Source(Plugin, abc.ABC):
+    """A sequence of frames with its camera, target description and optional ground truth.
+
+    Relative paths in the parameters are resolved against ``base_dir`` (the config's folder).
+    The constructor checks the input (files exist, counts match) so that errors come before
+    any work; frames are streamed by :meth:`frames`, never all held in memory.
+    """
+
+    kind: ClassVar[str] = "source"
+
+    def __init__(self, base_dir: Path | str = ".", **params: Any) -> None:
+        super().__init__(**params)
+        self.base_dir = Path(base_dir)
+
+    @property
+    @abc.abstractmethod
+    def camera(self) -> Camera:
+        """The sequence's camera (focal length in px, fps, image size)."""
+
+    @property
+    def target(self) -> Target:
+        """The target the sequence describes (the synthetic scene's colour, for instance)."""
+        return Target()
+
+    @abc.abstractmethod
+    def __len__(self) -> int:
+        """Number of frames."""
+
+    @abc.abstractmethod
+    def frames(self) -> Iterator[NDArray[np.uint8] | None]:
+        """Yield each frame as a BGR uint8 array, or None for a frame that cannot be read."""
+
+    def ground_truth(self) -> GroundTruth | None:
+        """Per-frame ground truth, or None when the sequence has none."""
+        return None
+
+    def fingerprint(self) -> dict[str, Any]:
+        """Describe the sequence's content for cache keys (parameters plus file facts)."""
+        return {"source": self.name, "params": self.get_params()}

@@ -1,0 +1,67 @@
+"""Typed, validated plugin parameters.
+
+A plugin declares its options as a subclass of :class:`Params` (a frozen pydantic model that
+forbids unknown keys); every field needs a default so that ``{}`` is always valid::
+
+    class Params(ttcbench.Params):
+        q: float = Field(1e-4, ge=0, description="process noise variance, rad^2 per frame")
+"""
+
+from __future__ import annotations
+
+from typing import Any, TypeVar
+
+import pydantic
+
+from ._suggest import did_you_mean
+from .errors import ParamError
+
+__all__ = ["Params", "format_validation_error", "validate_params"]
+
+P = TypeVar("P", bound="Params")
+
+
+class Params(pydantic.BaseModel):
+    """Base of every plugin's parameter set: keyword-only, typed, immutable, no unknown keys."""
+
+    model_config = pydantic.ConfigDict(extra="forbid", frozen=True, validate_default=True)
+
+
+_CONSTRAINTS = {
+    "greater_than": "> {gt}",
+    "greater_than_equal": ">= {ge}",
+    "less_than": "< {lt}",
+    "less_than_equal": "<= {le}",
+}
+
+
+def _describe(err: dict[str, Any], fields: list[str]) -> str:
+    loc = ".".join(str(p) for p in err["loc"]) or "value"
+    got = err.get("input")
+    kind = err["type"]
+    ctx = err.get("ctx") or {}
+    if kind == "extra_forbidden":
+        hint = did_you_mean(str(err["loc"][-1]), fields)
+        return f"unknown key '{loc}'{hint}; expected one of: {', '.join(fields) or '(none)'}"
+    if kind in _CONSTRAINTS:
+        bound = _CONSTRAINTS[kind].format(**ctx)
+        return f"'{loc}' must be {bound} (got {got!r})"
+    return f"'{loc}': {err['msg'].lower()} (got {got!r})"
+
+
+def format_validation_error(exc: pydantic.ValidationError, fields: list[str]) -> str:
+    """Turn a pydantic error into ``'fps' must be > 0 (got -3)``-style lines."""
+    return "; ".join(_describe(dict(e), fields) for e in exc.errors())
+
+
+def validate_params(cls: type[P], data: Any, *, where: str) -> P:
+    """Validate ``data`` against ``cls``, raising :class:`ParamError` prefixed with ``where``."""
+    if data is None:
+        data = {}
+    if not isinstance(data, dict):
+        raise ParamError(f"{where}: parameters must be a mapping (got {type(data).__name__})")
+    try:
+        return cls.model_validate(data)
+    except pydantic.ValidationError as exc:
+        fields = list(cls.model_fields)
+        raise ParamError(f"{where}: {format_validation_error(exc, fields)}") from None

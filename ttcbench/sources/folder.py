@@ -1,0 +1,105 @@
+"""The ``folder`` source: a folder of images in natural order."""
+
+from __future__ import annotations
+
+from collections.abc import Iterator
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import yaml
+from numpy.typing import NDArray
+from pydantic import Field
+
+from .._types import Camera, GroundTruth
+from ..errors import DataError
+from ..interfaces import Source
+from ..params import Params
+from .gtcsv import read_ground_truth
+from .imageio import natural_key, read_bgr8
+
+__all__ = ["FolderSource"]
+
+_IMAGE_SUFFIXES = {".png", ".jpg", ".jpeg", ".bmp", ".tif", ".tiff", ".pgm", ".ppm", ".webp"}
+
+
+class FolderParams(Params):
+    """Where the images are and what camera took them."""
+
+    path: str = Field(description="folder of images, relative to the config file")
+    pattern: str = Field("*", description="glob pattern of the image files")
+    fps: float | None = Field(None, gt=0, description="frames per second (a label if unknown)")
+    focal_px: float | None = Field(None, gt=0, description="focal length in pixels")
+    camera_file: str | None = Field(None, description="YAML with fx (or focal_px) and fps")
+    ground_truth: str | None = Field(None, description="ground-truth CSV")
+
+
+def _resolve(base: Path, path: str) -> Path:
+    p = Path(path).expanduser()
+    return p if p.is_absolute() else base / p
+
+
+class FolderSource(Source):
+    """A folder of images in natural order (T2 before T10), with optional ground-truth CSV."""
+
+    name = "folder"
+    Params = FolderParams
+    params: FolderParams
+
+    def __init__(self, base_dir: Any = ".", **params: Any) -> None:
+        super().__init__(base_dir, **params)
+        p = self.params
+        folder = _resolve(self.base_dir, p.path)
+        if not folder.is_dir():
+            raise DataError(f"folder source: '{folder}' is not a directory")
+        files = [f for f in folder.glob(p.pattern)
+                 if f.is_file() and (p.pattern != "*" or f.suffix.lower() in _IMAGE_SUFFIXES)]
+        if not files:
+            raise DataError(f"folder source: no images match '{p.pattern}' in '{folder}'")
+        self.files = sorted(files, key=lambda f: natural_key(f.name))
+        self._camera = self._make_camera(folder)
+        self._gt_path = _resolve(self.base_dir, p.ground_truth) if p.ground_truth else None
+        self._gt = read_ground_truth(self._gt_path, len(self.files)) if self._gt_path else None
+
+    def _make_camera(self, folder: Path) -> Camera:
+        p = self.params
+        extra: dict[str, Any] = {}
+        if p.camera_file:
+            cam_path = _resolve(self.base_dir, p.camera_file)
+            try:
+                extra = yaml.safe_load(cam_path.read_text()) or {}
+            except (OSError, yaml.YAMLError) as exc:
+                raise DataError(f"folder source: cannot read camera file '{cam_path}': "
+                                f"{exc}") from None
+        focal = p.focal_px or extra.get("focal_px") or extra.get("fx")
+        fps = p.fps or extra.get("fps")
+        for key, value in (("focal_px", focal), ("fps", fps)):
+            if value is None:
+                raise DataError(f"folder source '{folder}': '{key}' is required (set it in the "
+                                "source, in the config's camera section or in camera_file)")
+        first = read_bgr8(self.files[0])
+        h, w = first.shape[:2] if first is not None else (0, 0)
+        return Camera(focal_px=float(focal), fps=float(fps), width=w, height=h)  # type: ignore[arg-type]
+
+    @property
+    def camera(self) -> Camera:
+        """Camera from the parameters or the camera file."""
+        return self._camera
+
+    def __len__(self) -> int:
+        return len(self.files)
+
+    def frames(self) -> Iterator[NDArray[np.uint8] | None]:
+        """Read each image; an unreadable one yields None."""
+        for f in self.files:
+            yield read_bgr8(f)
+
+    def ground_truth(self) -> GroundTruth | None:
+        """The ground-truth CSV, if given."""
+        return self._gt
+
+    def fingerprint(self) -> dict[str, Any]:
+        """Parameters plus the name, size and mtime of every file read."""
+        files = [*self.files, *([self._gt_path] if self._gt_path else [])]
+        stats = [(f.name, f.stat().st_size, f.stat().st_mtime_ns) for f in files]
+        return {**super().fingerprint(), "files": stats}

@@ -1,0 +1,125 @@
+"""Ray-casting renderer of the synthetic scenes.
+
+Each pixel centre casts a ray from the camera; the nearest of floor (a grey checkerboard),
+background wall and obstacle is shaded. The obstacle is intersected exactly (see
+:mod:`ttcbench.sources.shapes`) inside its projected bounding box only, and shaded by a
+Lambertian model with one light from the upper left. Disturbances, all drawn from one seeded
+generator per frame so that any frame can be rendered alone: camera height and pitch jitter
+(an uneven floor), a global light gain (flicker and drift), Gaussian sensor noise.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numpy.typing import NDArray
+
+from .scene import COLORS_BGR, SceneParams
+
+__all__ = ["Renderer"]
+
+_LIGHT = np.array([-0.45, 0.7, -0.55]) / np.linalg.norm([-0.45, 0.7, -0.55])
+_AMBIENT, _DIFFUSE = 0.40, 0.60
+_TILE_M = 0.25
+_FLOOR_MEAN, _FLOOR_AMP = np.float32(130.0), np.float32(22.0)
+_WALL_GREY = np.float32(203.0)
+_FLOOR_TINT = np.array([0.985, 1.0, 1.02], np.float32)
+_WALL_TINT = np.array([0.965, 1.0, 1.025], np.float32)
+
+
+class Renderer:
+    """Render frame ``k`` of a :class:`~ttcbench.sources.scene.SceneParams` scene."""
+
+    def __init__(self, scene: SceneParams) -> None:
+        self.scene = scene
+        self.shape = scene.obstacle.shape_at_origin()
+        self.motion = scene.motion.build()
+        self.color = np.array(COLORS_BGR[scene.obstacle.color], float)
+        w, h, f = scene.width, scene.height, scene.focal_px
+        self._cx, self._cy = (w - 1) / 2.0, (h - 1) / 2.0
+        u = (np.arange(w) - self._cx) / f
+        v = (np.arange(h) - self._cy) / f
+        uu, vv = np.meshgrid(u, v)
+        # camera frame (x right, y down, z forward) to world axes (X right, Y up, Z forward)
+        self._dirs = np.stack([uu, -vv, np.ones_like(uu)], axis=-1).reshape(-1, 3).astype(np.float32)
+        self._wall_z = scene.obstacle.distance_m + scene.wall_distance_m
+
+    def _pose(self, k: int, rng: np.random.Generator) -> tuple[NDArray[np.float64], float]:
+        noise = self.scene.noise
+        travelled = float(self.motion.position(np.array([k / self.scene.fps]))[0])
+        height = self.scene.camera_height_m + noise.bob_m * rng.standard_normal()
+        pitch = math.radians(noise.pitch_deg * rng.standard_normal())
+        return np.array([0.0, max(height, 0.01), travelled]), pitch
+
+    def _directions(self, pitch: float) -> NDArray[np.float64]:
+        if pitch == 0.0:
+            return self._dirs
+        c, s = np.float32(math.cos(pitch)), np.float32(math.sin(pitch))  # positive: view down
+        d = self._dirs
+        return np.stack([d[:, 0], c * d[:, 1] - s * d[:, 2], s * d[:, 1] + c * d[:, 2]], axis=1)
+
+    def _background(self, o: NDArray[np.float64], d: NDArray[np.float64]) -> NDArray[np.float32]:
+        """Floor and wall, computed in grey (float32) and tinted at the end for speed."""
+        dx, dy, dz = d[:, 0], d[:, 1], d[:, 2]
+        with np.errstate(divide="ignore", invalid="ignore"):
+            t_floor = np.where(dy < 0, np.float32(-o[1]) / dy, np.float32(np.inf))
+            t_wall = np.where(dz > 0, np.float32(self._wall_z - o[2]) / dz, np.float32(np.inf))
+        floor = t_floor < t_wall
+        grey = np.empty(len(d), np.float32)
+        tf = t_floor[floor]
+        fx, fz = o[0] + tf * dx[floor], o[2] + tf * dz[floor]
+        checker = (np.floor(fx / _TILE_M) + np.floor(fz / _TILE_M)) % 2
+        # distant tiles blur to their mean grey, as through a real lens
+        grey[floor] = _FLOOR_MEAN + _FLOOR_AMP * (2 * checker - 1) * np.exp(-tf / 4.0)
+        wall = ~floor
+        tw = t_wall[wall]
+        tw = np.where(np.isfinite(tw), tw, np.float32(0.0))
+        wx, wy = o[0] + tw * dx[wall], o[1] + tw * dy[wall]
+        grey[wall] = _WALL_GREY + 8.0 * np.sin(wx * 7.0) * np.cos(wy * 11.0)
+        tint = np.where(floor[:, None], _FLOOR_TINT, _WALL_TINT)
+        return grey[:, None] * tint
+
+    def _region(self, o: NDArray[np.float64], pitch: float) -> tuple[int, int, int, int] | None:
+        """Pixel rectangle (x0, y0, x1, y1) that holds the obstacle's projection."""
+        w, h = self.scene.width, self.scene.height
+        rel = self.shape.corners() - o
+        c, s = math.cos(pitch), math.sin(pitch)
+        yc, zc = c * rel[:, 1] + s * rel[:, 2], -s * rel[:, 1] + c * rel[:, 2]
+        if np.any(zc <= 1e-3):
+            return (0, 0, w, h)
+        f = self.scene.focal_px
+        us, vs = self._cx + f * rel[:, 0] / zc, self._cy - f * yc / zc
+        x0, x1 = max(int(np.floor(us.min())) - 2, 0), min(int(np.ceil(us.max())) + 3, w)
+        y0, y1 = max(int(np.floor(vs.min())) - 2, 0), min(int(np.ceil(vs.max())) + 3, h)
+        return (x0, y0, x1, y1) if x0 < x1 and y0 < y1 else None
+
+    def _obstacle(self, img: NDArray[np.float32], o: NDArray[np.float64],
+                  d: NDArray[np.float64], pitch: float) -> None:
+        region = self._region(o, pitch)
+        if region is None:
+            return
+        x0, y0, x1, y1 = region
+        w = self.scene.width
+        idx = (np.arange(y0, y1)[:, None] * w + np.arange(x0, x1)[None, :]).ravel()
+        t, normals = self.shape.intersect(o, d[idx])
+        hit = np.isfinite(t)
+        shade = _AMBIENT + _DIFFUSE * np.clip(normals[hit] @ _LIGHT, 0.0, None)
+        img[idx[hit]] = (self.color[None, :] * shade[:, None]).astype(np.float32)
+
+    def render(self, k: int) -> NDArray[np.uint8]:
+        """Return frame ``k`` as a BGR uint8 image (deterministic in the scene's seed)."""
+        scene = self.scene
+        rng = np.random.default_rng([scene.seed, k])
+        o, pitch = self._pose(k, rng)
+        d = self._directions(pitch)
+        img = self._background(o, d)
+        self._obstacle(img, o, d, pitch)
+        noise = scene.noise
+        gain = (1.0 + noise.light_drift * k / max(scene.frames - 1, 1)) * (
+            1.0 + noise.light_flicker * rng.standard_normal())
+        img *= np.float32(max(gain, 0.05))
+        out = img.reshape(scene.height, scene.width, 3)
+        if noise.sensor_std > 0:
+            out += rng.standard_normal(out.shape, dtype=np.float32) * np.float32(noise.sensor_std)
+        return np.clip(np.rint(out), 0, 255).astype(np.uint8)

@@ -1,0 +1,127 @@
+"""Parameters of a synthetic scene and its exact ground truth.
+
+A pinhole camera (focal length ``focal_px``, principal point at the image centre) is mounted
+``camera_height_m`` above a flat floor on a robot that drives along the optical axis toward an
+obstacle whose nearest surface is ``obstacle.distance_m`` ahead at frame 0. Frame k is taken at
+t = k / fps. Ground truth per frame, under the true motion:
+
+- ``distance_m``: depth from the camera to the obstacle's nearest surface;
+- ``ttc_frames`` = distance / (closing speed x frame time), blank when the robot is not closing
+  in or the obstacle is off its swept path (``|lateral| > half width + robot_half_width_m``);
+- ``collision_frame``: the fractional frame at which the robot really reaches the surface,
+  blank if it never does (it stops, recedes, or passes beside the obstacle).
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Literal
+
+import numpy as np
+from pydantic import Field
+
+from .._types import GroundTruth
+from ..params import Params
+from .motion import Motion, Phase
+from .shapes import Box, Cylinder, Shape, Sphere
+
+__all__ = ["COLORS_BGR", "MotionParams", "NoiseParams", "ObstacleParams", "SceneParams"]
+
+#: obstacle base colours (BGR) of the synthetic scenes; each matches the segmenter preset
+COLORS_BGR: dict[str, tuple[int, int, int]] = {
+    "red": (40, 35, 200),
+    "green": (60, 215, 70),
+    "blue": (205, 90, 40),
+    "yellow": (40, 205, 220),
+}
+
+
+class ObstacleParams(Params):
+    """The obstacle: shape, colour, size (m) and placement."""
+
+    shape: Literal["cylinder", "sphere", "box"] = "cylinder"
+    color: Literal["red", "green", "blue", "yellow"] = "red"
+    distance_m: float = Field(2.8, gt=0, description="nearest surface's depth at frame 0")
+    lateral_m: float = Field(0.0, description="offset of the obstacle from the path (m)")
+    radius_m: float = Field(0.08, gt=0, description="cylinder or sphere radius")
+    height_m: float = Field(0.30, gt=0, description="cylinder or box height")
+    width_m: float = Field(0.30, gt=0, description="box width")
+    depth_m: float = Field(0.30, gt=0, description="box depth")
+    elevation_m: float | None = Field(None, gt=0, description="sphere centre height")
+
+    def shape_at_origin(self) -> Shape:
+        """The obstacle as a renderable shape in the world frame (robot starts at Z = 0)."""
+        if self.shape == "cylinder":
+            return Cylinder(self.lateral_m, self.distance_m, self.radius_m, self.height_m)
+        if self.shape == "sphere":
+            elev = math.nan if self.elevation_m is None else self.elevation_m
+            return Sphere(self.lateral_m, self.distance_m, self.radius_m, elev)
+        return Box(self.lateral_m, self.distance_m, self.width_m, self.height_m, self.depth_m)
+
+
+class PhaseParams(Params):
+    """From ``start_s`` on, accelerate at ``accel_mps2`` (negative: brake)."""
+
+    start_s: float = Field(0.0, ge=0)
+    accel_mps2: float = 0.0
+
+
+class MotionParams(Params):
+    """Closing speed profile: an initial speed and acceleration phases."""
+
+    speed_mps: float = Field(0.35, description="initial closing speed; negative recedes")
+    phases: list[PhaseParams] = Field(default_factory=list)
+
+    def build(self) -> Motion:
+        """The motion profile these parameters describe."""
+        return Motion(self.speed_mps, [Phase(p.start_s, p.accel_mps2) for p in self.phases])
+
+
+class NoiseParams(Params):
+    """Image and camera disturbances (all 0 = a noiseless scene)."""
+
+    sensor_std: float = Field(0.0, ge=0, description="Gaussian sensor noise, grey levels")
+    light_flicker: float = Field(0.0, ge=0, le=0.5, description="relative std of frame gain")
+    light_drift: float = Field(0.0, ge=-0.5, le=0.5, description="gain change over the run")
+    bob_m: float = Field(0.0, ge=0, description="std of camera height jitter (uneven floor)")
+    pitch_deg: float = Field(0.0, ge=0, le=10, description="std of camera pitch jitter")
+
+
+class SceneParams(Params):
+    """A synthetic scene: camera, obstacle, motion, disturbances and seed."""
+
+    frames: int = Field(210, ge=2, le=1_000_000)
+    fps: float = Field(30.0, gt=0)
+    focal_px: float = Field(500.0, gt=0)
+    width: int = Field(640, ge=16, le=8192)
+    height: int = Field(480, ge=16, le=8192)
+    camera_height_m: float = Field(0.15, gt=0)
+    robot_half_width_m: float = Field(0.20, ge=0)
+    wall_distance_m: float = Field(3.0, gt=0, description="background wall behind the obstacle")
+    obstacle: ObstacleParams = Field(default_factory=ObstacleParams)
+    motion: MotionParams = Field(default_factory=MotionParams)
+    noise: NoiseParams = Field(default_factory=NoiseParams)
+    seed: int = Field(0, ge=0)
+
+    def on_path(self) -> bool:
+        """Whether the obstacle lies in the robot's swept path."""
+        shape = self.obstacle.shape_at_origin()
+        return abs(self.obstacle.lateral_m) < shape.half_width + self.robot_half_width_m
+
+    def ground_truth(self) -> GroundTruth:
+        """Exact per-frame ground truth under the true motion (see the module docstring)."""
+        motion = self.motion.build()
+        t = np.arange(self.frames) / self.fps
+        travelled = motion.position(t)
+        speed = motion.speed(t)
+        dist = self.obstacle.distance_m - travelled
+        shape = self.obstacle.shape_at_origin()
+        closing = (speed > 0) & (dist > 0) & self.on_path()
+        with np.errstate(divide="ignore", invalid="ignore"):
+            ttc = np.where(closing, dist / (speed / self.fps), np.nan)
+        t_contact = motion.time_to_travel(self.obstacle.distance_m) if self.on_path() else math.inf
+        collision = t_contact * self.fps if math.isfinite(t_contact) else math.nan
+        size = np.array([shape.image_height(self.focal_px, self.camera_height_m, float(z))
+                         for z in travelled])
+        return GroundTruth(ttc_frames=ttc, collision_frame=np.full(self.frames, collision),
+                           distance_m=dist, size_px=size)

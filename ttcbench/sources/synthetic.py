@@ -1,0 +1,60 @@
+"""The ``synthetic`` source: a rendered approach with exact ground truth."""
+
+from __future__ import annotations
+
+from collections.abc import Iterator
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from .._types import Camera, GroundTruth, Target
+from ..interfaces import Source
+from .render import Renderer
+from .scene import SceneParams
+
+__all__ = ["SyntheticSource"]
+
+
+class SyntheticSource(Source):
+    """Rendered robot approach to a cylinder, sphere or box, with exact ground truth.
+
+    Parameters are those of :class:`~ttcbench.sources.scene.SceneParams`: ``frames``, ``fps``,
+    ``focal_px``, ``width``, ``height``, ``camera_height_m``, ``obstacle`` (shape, colour, size,
+    ``distance_m``, ``lateral_m``), ``motion`` (``speed_mps``, ``phases``), ``noise``
+    (``sensor_std``, ``light_flicker``, ``light_drift``, ``bob_m``, ``pitch_deg``) and ``seed``.
+    """
+
+    name = "synthetic"
+    Params = SceneParams
+    params: SceneParams
+
+    def __init__(self, base_dir: Any = ".", **params: Any) -> None:
+        super().__init__(base_dir, **params)
+        self._gt: GroundTruth | None = None
+
+    @property
+    def camera(self) -> Camera:
+        """The scene's pinhole camera."""
+        p = self.params
+        return Camera(focal_px=p.focal_px, fps=p.fps, width=p.width, height=p.height)
+
+    @property
+    def target(self) -> Target:
+        """The obstacle's colour, for colour segmenters."""
+        return Target(color=self.params.obstacle.color)
+
+    def __len__(self) -> int:
+        return self.params.frames
+
+    def frames(self) -> Iterator[NDArray[np.uint8] | None]:
+        """Render the frames one at a time."""
+        renderer = Renderer(self.params)
+        for k in range(self.params.frames):
+            yield renderer.render(k)
+
+    def ground_truth(self) -> GroundTruth:
+        """Exact ground truth under the true motion."""
+        if self._gt is None:
+            self._gt = self.params.ground_truth()
+        return self._gt

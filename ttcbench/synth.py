@@ -1,0 +1,58 @@
+"""``ttcbench synth``: write synthetic sequences as ``frame_NNN.png`` + ``gt.csv``.
+
+The output folder also gets ``camera.yaml`` (``fx``, ``fps``, image size, target colour), so a
+``folder`` source with ``camera_file: camera.yaml`` and ``ground_truth: gt.csv`` reads the
+sequence back identically.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import cv2
+import yaml
+
+from .config import _read_yaml, load_config
+from .errors import ConfigError
+from .host import load_plugins
+from .outputs import atomic_write_text
+from .params import validate_params
+from .sources.gtcsv import write_ground_truth
+from .sources.scene import SceneParams
+from .sources.synthetic import SyntheticSource
+
+__all__ = ["synth", "write_sequence"]
+
+
+def write_sequence(source: SyntheticSource, out: Path) -> Path:
+    """Write one synthetic source's frames, ground truth and camera file into ``out``."""
+    out.mkdir(parents=True, exist_ok=True)
+    n = len(source)
+    width = max(3, len(str(n - 1)))
+    files = [f"frame_{k:0{width}d}.png" for k in range(n)]
+    for name, frame in zip(files, source.frames(), strict=True):
+        if frame is None or not cv2.imwrite(str(out / name), frame):
+            raise OSError(f"cannot write {out / name}")
+    write_ground_truth(out / "gt.csv", source.ground_truth(), files)
+    cam = source.camera
+    atomic_write_text(out / "camera.yaml", yaml.safe_dump({
+        "fx": cam.focal_px, "fps": cam.fps, "width": cam.width, "height": cam.height,
+        "target_color": source.target.color, "scene": source.get_params()}, sort_keys=False))
+    return out
+
+
+def synth(path: Path, out: Path, only: str | None = None) -> list[Path]:
+    """Write the synthetic sequences of a run config, or the scene of a scene YAML."""
+    data = _read_yaml(path)
+    if isinstance(data, dict) and "sequences" in data:
+        config = load_config(path, load_plugins())
+        seqs = [s for s in config.sequences if isinstance(s.source, SyntheticSource)
+                and (only is None or s.name == only)]
+        if not seqs:
+            what = f"sequence '{only}'" if only else "synthetic sequences"
+            raise ConfigError(f"{path}: no {what} to write")
+        if len(seqs) == 1:
+            return [write_sequence(seqs[0].source, out)]  # type: ignore[arg-type]
+        return [write_sequence(s.source, out / s.name) for s in seqs]  # type: ignore[arg-type]
+    scene = validate_params(SceneParams, data, where=str(path))
+    return [write_sequence(SyntheticSource(**scene.model_dump()), out)]
