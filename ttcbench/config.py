@@ -34,7 +34,7 @@ from ._types import Target
 from .errors import ConfigError, DataError, PluginError
 from .host import PluginHost, PluginInfo
 from .interfaces import Source
-from .params import Params, format_validation_error, validate_params
+from .params import Params, validate_params
 
 __all__ = ["MetricsOptions", "OutputOptions", "PluginSpec", "RunConfig", "SequenceSpec",
            "data_dir", "load_config", "parse_config"]
@@ -148,12 +148,7 @@ def load_config(path: str | Path, host: PluginHost) -> RunConfig:
 
 
 def _options(cls: type[Params], data: Any, where: str) -> Any:
-    try:
-        return validate_params(cls, data, where=where)
-    except ConfigError:
-        raise
-    except pydantic.ValidationError as exc:  # pragma: no cover - validate_params converts
-        raise ConfigError(f"{where}: {format_validation_error(exc, list(cls.model_fields))}")
+    return validate_params(cls, data, where=where)
 
 
 def _entry(item: Any, where: str) -> tuple[str, dict[str, Any]]:
@@ -255,7 +250,7 @@ def _check_segmenters(config: RunConfig) -> None:
     for seq in config.sequences:
         for j, seg in enumerate(config.segmenters):
             try:
-                seg.info.cls(target=seq.target, **seg.params)  # type: ignore[call-arg]
+                seg.info.cls(target=seq.target, **seg.params)
             except ConfigError as exc:
                 raise ConfigError(f"segmenters[{j}] on sequence '{seq.name}': {exc}") from None
 

@@ -64,7 +64,7 @@ class Segmenter(Plugin, abc.ABC):
         self.target = target if target is not None else Target()
         self.reset()
 
-    def reset(self) -> None:  # noqa: B027 - stateless segmenters need not override it
+    def reset(self) -> None:
         """Forget any state kept from earlier frames."""
 
     @abc.abstractmethod

@@ -35,6 +35,10 @@ _CONSTRAINTS = {
 }
 
 
+def _num(value: Any) -> Any:
+    return f"{value:g}" if isinstance(value, float) else value
+
+
 def _describe(err: dict[str, Any], fields: list[str]) -> str:
     loc = ".".join(str(p) for p in err["loc"]) or "value"
     got = err.get("input")
@@ -44,9 +48,10 @@ def _describe(err: dict[str, Any], fields: list[str]) -> str:
         hint = did_you_mean(str(err["loc"][-1]), fields)
         return f"unknown key '{loc}'{hint}; expected one of: {', '.join(fields) or '(none)'}"
     if kind in _CONSTRAINTS:
-        bound = _CONSTRAINTS[kind].format(**ctx)
+        bound = _CONSTRAINTS[kind].format(**{k: _num(v) for k, v in ctx.items()})
         return f"'{loc}' must be {bound} (got {got!r})"
-    return f"'{loc}': {err['msg'].lower()} (got {got!r})"
+    msg = str(err["msg"]).removeprefix("Value error, ")
+    return f"'{loc}': {msg[:1].lower()}{msg[1:]} (got {got!r})"
 
 
 def format_validation_error(exc: pydantic.ValidationError, fields: list[str]) -> str:

@@ -92,7 +92,7 @@ def _provenance(config: RunConfig, timings: dict[str, float],
         return {"plugin": p.name, "label": p.label, "params": p.params,
                 "distribution": p.info.distribution, "version": p.info.version}
 
-    libs = {}
+    libs: dict[str, str | None] = {}
     for lib in ("numpy", "opencv-python-headless", "pluggy", "pydantic", "PyYAML"):
         try:
             libs[lib] = metadata.version(lib)

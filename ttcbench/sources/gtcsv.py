@@ -1,5 +1,8 @@
-"""Ground-truth CSV files: ``frame`` (0-based) and ``ttc_frames`` required, blank = undefined;
-``collision_frame``, ``distance_m`` and ``size_px`` optional."""
+"""Ground-truth CSV files.
+
+Columns ``frame`` (0-based) and ``ttc_frames`` are required, a blank cell means undefined;
+``collision_frame``, ``distance_m`` and ``size_px`` are optional.
+"""
 
 from __future__ import annotations
 

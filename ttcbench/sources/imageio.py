@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import re
 from pathlib import Path
+from typing import Any
 
 import cv2
 import numpy as np
@@ -17,18 +18,22 @@ def natural_key(name: str) -> list[int | str]:
     return [int(part) if part.isdigit() else part.lower() for part in re.split(r"(\d+)", name)]
 
 
-def to_bgr8(img: NDArray[np.generic]) -> NDArray[np.uint8]:
+def to_bgr8(img: NDArray[Any]) -> NDArray[np.uint8]:
     """Convert grey, 16-bit, float or BGRA images to BGR uint8."""
     if img.dtype == np.uint16:
-        img = (img >> 8).astype(np.uint8)
+        out = (img >> 8).astype(np.uint8)
     elif img.dtype != np.uint8:
-        img = np.clip(np.asarray(img, np.float64) * (255.0 if img.max() <= 1.0 else 1.0),
-                      0, 255).astype(np.uint8)
-    if img.ndim == 2:
-        return cv2.cvtColor(img, cv2.COLOR_GRAY2BGR)  # type: ignore[return-value]
-    if img.shape[2] == 4:
-        return cv2.cvtColor(img, cv2.COLOR_BGRA2BGR)  # type: ignore[return-value]
-    return img  # type: ignore[return-value]
+        scale = 255.0 if img.size and float(np.nanmax(img)) <= 1.0 else 1.0
+        out = np.clip(np.nan_to_num(np.asarray(img, np.float64)) * scale, 0, 255).astype(np.uint8)
+    else:
+        out = img
+    if out.ndim == 3 and out.shape[2] == 1:
+        out = out[:, :, 0]
+    if out.ndim == 2:
+        return np.asarray(cv2.cvtColor(out, cv2.COLOR_GRAY2BGR), np.uint8)
+    if out.shape[2] == 4:
+        return np.asarray(cv2.cvtColor(out, cv2.COLOR_BGRA2BGR), np.uint8)
+    return np.ascontiguousarray(out[:, :, :3], np.uint8)
 
 
 def read_bgr8(path: Path) -> NDArray[np.uint8] | None:

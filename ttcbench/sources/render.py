@@ -42,7 +42,8 @@ class Renderer:
         v = (np.arange(h) - self._cy) / f
         uu, vv = np.meshgrid(u, v)
         # camera frame (x right, y down, z forward) to world axes (X right, Y up, Z forward)
-        self._dirs = np.stack([uu, -vv, np.ones_like(uu)], axis=-1).reshape(-1, 3).astype(np.float32)
+        dirs = np.stack([uu, -vv, np.ones_like(uu)], axis=-1).reshape(-1, 3)
+        self._dirs = dirs.astype(np.float32)
         self._wall_z = scene.obstacle.distance_m + scene.wall_distance_m
 
     def _pose(self, k: int, rng: np.random.Generator) -> tuple[NDArray[np.float64], float]:
@@ -52,14 +53,14 @@ class Renderer:
         pitch = math.radians(noise.pitch_deg * rng.standard_normal())
         return np.array([0.0, max(height, 0.01), travelled]), pitch
 
-    def _directions(self, pitch: float) -> NDArray[np.float64]:
+    def _directions(self, pitch: float) -> NDArray[np.float32]:
         if pitch == 0.0:
             return self._dirs
         c, s = np.float32(math.cos(pitch)), np.float32(math.sin(pitch))  # positive: view down
         d = self._dirs
         return np.stack([d[:, 0], c * d[:, 1] - s * d[:, 2], s * d[:, 1] + c * d[:, 2]], axis=1)
 
-    def _background(self, o: NDArray[np.float64], d: NDArray[np.float64]) -> NDArray[np.float32]:
+    def _background(self, o: NDArray[np.float64], d: NDArray[np.float32]) -> NDArray[np.float32]:
         """Floor and wall, computed in grey (float32) and tinted at the end for speed."""
         dx, dy, dz = d[:, 0], d[:, 1], d[:, 2]
         with np.errstate(divide="ignore", invalid="ignore"):
@@ -95,7 +96,7 @@ class Renderer:
         return (x0, y0, x1, y1) if x0 < x1 and y0 < y1 else None
 
     def _obstacle(self, img: NDArray[np.float32], o: NDArray[np.float64],
-                  d: NDArray[np.float64], pitch: float) -> None:
+                  d: NDArray[np.float32], pitch: float) -> None:
         region = self._region(o, pitch)
         if region is None:
             return

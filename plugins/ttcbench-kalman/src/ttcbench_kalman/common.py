@@ -6,6 +6,7 @@ import math
 from collections import deque
 
 import numpy as np
+
 from ttcbench import Measurement
 
 __all__ = ["SlopeWindow", "usable_size"]
@@ -31,10 +32,15 @@ class SlopeWindow:
         """Append the newest value (one per frame)."""
         self.values.append(value)
 
-    def slope(self) -> float:
-        """Slope of the least-squares line through the window; nan with fewer than 2 values."""
+    def fit(self) -> tuple[float, float, float]:
+        """Least-squares line through the window: (value at its centre, slope, lag).
+
+        The line estimates value and slope at the window's centre, ``lag = (m - 1) / 2``
+        frames before the newest value; all nan with fewer than 2 values.
+        """
         m = len(self.values)
         if m < 2:
-            return math.nan
+            return math.nan, math.nan, math.nan
         t = np.arange(m) - (m - 1) / 2.0
-        return float(t @ np.asarray(self.values) / (t @ t))
+        v = np.asarray(self.values)
+        return float(v.mean()), float(t @ v / (t @ t)), (m - 1) / 2.0

@@ -8,6 +8,7 @@ from typing import Literal
 import numpy as np
 from numpy.typing import NDArray
 from pydantic import Field
+
 from ttcbench import Estimate, Measurement, Params, SizeModel
 from ttcbench.geometry import angle_to_size, size_to_angle, tau
 
@@ -42,12 +43,14 @@ class ScalarKalman(SizeModel):
     :math:`s_2^2 = (\sigma_{px}\,d\theta/dS')^2`, :math:`d\theta/dS' = 1/(f(1+(S'/2f)^2))`:
     :math:`K = s_1^2/(s_1^2+s_2^2)`, :math:`\hat\theta = \theta_1 + K(\theta_2-\theta_1)`,
     :math:`\hat s^2 = (1-K)s_1^2`. A missing, non-positive or non-finite measurement (and, by
-    default, a border-cut one) skips the update.
+    default, a border-cut one) skips the update; the TTC then counts down one frame per frame
+    (constant closing speed) instead of decaying with a stale rate.
 
-    TTC (Eq. 2): the filtered size :math:`\hat S' = 2f\tan(\hat\theta/2)` px and its rate
-    :math:`d\hat S'/dt`, the least-squares slope of :math:`\hat S'` over the last
-    ``rate_window`` frames (px/frame), give :math:`\tau = \hat S'/(d\hat S'/dt)` frames (positive
-    when approaching, ``inf`` when the size does not grow). Contact is forecast at k + tau;
+    TTC (Eq. 2): a least-squares line through the filtered sizes
+    :math:`\hat S' = 2f\tan(\hat\theta/2)` (px) of the last m = ``rate_window`` frames gives
+    the size :math:`\bar S'` and rate :math:`d\hat S'/dt` (px/frame) at the window's centre,
+    (m - 1)/2 frames ago, so :math:`\tau = \bar S'/(d\hat S'/dt) - (m-1)/2` frames (positive
+    when approaching, clipped at 0, ``inf`` when the size does not grow). Contact is at k + tau;
     the size path forecast is the constant-closing-speed one, :math:`S'(k+j) = \hat S'/(1-j/\tau)`.
     """
 
@@ -87,16 +90,32 @@ class ScalarKalman(SizeModel):
         """Predict, fuse the measurement if usable, and compute the tau margin."""
         self.predict()
         size = usable_size(z, self.params.border == "skip")
-        if size is not None:
-            theta2 = float(size_to_angle(size, self.camera.focal_px))
-            self.update_theta(theta2, self._measurement_variance(size))
-        if math.isnan(self.x):
-            return self._last
+        if size is None:
+            return self._coast()
+        theta2 = float(size_to_angle(size, self.camera.focal_px))
+        self.update_theta(theta2, self._measurement_variance(size))
         s_hat = float(angle_to_size(self.x, self.camera.focal_px))
         self._sizes.push(s_hat)
-        rate = self._sizes.slope()
-        ttc = tau(s_hat, rate)
+        centre, rate, lag = self._sizes.fit()
+        # the fit gives size and rate at the window's centre, `lag` frames ago
+        ttc = max(tau(centre, rate) - lag, 0.0) if not math.isnan(rate) else math.nan
         self._last = Estimate(size=s_hat, size_rate=rate, ttc_frames=ttc, contact_in=ttc)
+        return self._last
+
+    def _coast(self) -> Estimate:
+        """No usable measurement: move the tau estimate one frame on (constant closing speed).
+
+        The random-walk state model alone would hold the size flat and let the rate, hence the
+        TTC, decay toward "not approaching" during a dropout, which is wrong for a robot that
+        keeps driving.
+        """
+        last = self._last
+        if not math.isfinite(last.ttc_frames):
+            return last
+        ttc = max(last.ttc_frames - 1.0, 0.0)
+        size = last.size / (1.0 - 1.0 / last.ttc_frames) if last.ttc_frames > 1 else math.inf
+        self._last = Estimate(size=size, size_rate=size / ttc if ttc > 0 else math.inf,
+                              ttc_frames=ttc, contact_in=ttc)
         return self._last
 
     def forecast(self, steps: int) -> NDArray[np.float64]:

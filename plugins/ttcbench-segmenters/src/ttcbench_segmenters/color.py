@@ -8,6 +8,7 @@ import cv2
 import numpy as np
 from numpy.typing import NDArray
 from pydantic import Field, field_validator
+
 from ttcbench import Detection, ParamError, Params, Segmenter, Target
 
 from .regions import Dimension, clean_mask, crop_to_roi, largest_region
@@ -46,15 +47,22 @@ class ColorRanges(Params):
 class ColorParams(Params):
     """Options of the ``color`` segmenter."""
 
-    color: str | ColorRanges | None = Field(
+    color: str | dict[str, Any] | None = Field(
         None, description="preset name or {ranges: ...}; default: the sequence's target.color")
     dimension: Dimension = Field("height", description="measured size: height, width, sqrt_area")
     open_px: int = Field(3, ge=0, le=31, description="opening kernel (removes specks), 0 = off")
     close_px: int = Field(3, ge=0, le=31, description="closing kernel (fills holes), 0 = off")
     min_area_px: int = Field(12, ge=1, description="smaller regions count as no detection")
 
+    @field_validator("color")
+    @classmethod
+    def _known_color(cls, color: str | dict[str, Any] | None) -> str | dict[str, Any] | None:
+        if color is not None:
+            _resolve_ranges(color)
+        return color
 
-def _resolve_ranges(color: str | ColorRanges | dict[str, Any] | None) -> list[tuple[HSV, HSV]]:
+
+def _resolve_ranges(color: str | dict[str, Any] | None) -> list[tuple[HSV, HSV]]:
     if color is None:
         raise ParamError("segmenter 'color': no colour given; set its 'color' parameter or the "
                          "sequence's target.color")
@@ -63,12 +71,12 @@ def _resolve_ranges(color: str | ColorRanges | dict[str, Any] | None) -> list[tu
             raise ParamError(f"segmenter 'color': unknown colour preset '{color}'; expected one "
                              f"of {', '.join(PRESETS)} or {{ranges: [[[h,s,v],[h,s,v]], ...]}}")
         return PRESETS[color]
-    if isinstance(color, dict):
-        try:
-            color = ColorRanges.model_validate(color)
-        except ValueError as exc:
-            raise ParamError(f"target.color: {exc}") from None
-    return list(color.ranges)
+    try:
+        return list(ColorRanges.model_validate(color).ranges)
+    except ValueError as exc:
+        problems = "; ".join(str(e["msg"]).removeprefix("Value error, ")
+                             for e in getattr(exc, "errors", lambda: [])()) or str(exc)
+        raise ParamError(f"colour {color!r}: {problems}") from None
 
 
 class ColorSegmenter(Segmenter):
@@ -96,9 +104,9 @@ class ColorSegmenter(Segmenter):
         if crop.size == 0:
             return None
         hsv = cv2.cvtColor(crop, cv2.COLOR_BGR2HSV)
-        mask = cv2.inRange(hsv, *self._ranges[0])
+        mask = np.asarray(cv2.inRange(hsv, *self._ranges[0]), np.uint8)
         for lo, hi in self._ranges[1:]:
-            mask |= cv2.inRange(hsv, lo, hi)
+            np.bitwise_or(mask, np.asarray(cv2.inRange(hsv, lo, hi), np.uint8), out=mask)
         mask = clean_mask(mask, self.params.open_px, self.params.close_px)
         return largest_region(mask, self.params.min_area_px, (x0, y0), frame.shape[:2],
                               self.params.dimension)

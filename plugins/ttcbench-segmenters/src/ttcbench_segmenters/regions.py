@@ -8,6 +8,7 @@ from typing import Literal
 import cv2
 import numpy as np
 from numpy.typing import NDArray
+
 from ttcbench import Detection
 
 __all__ = ["Dimension", "clean_mask", "crop_to_roi", "largest_region", "measure"]
@@ -27,9 +28,11 @@ def measure(dimension: Dimension, w: float, h: float, area: float) -> float:
 def clean_mask(mask: NDArray[np.uint8], open_px: int, close_px: int) -> NDArray[np.uint8]:
     """Remove specks (opening) and fill pinholes (closing) with square kernels."""
     if open_px > 1:
-        mask = cv2.morphologyEx(mask, cv2.MORPH_OPEN, np.ones((open_px, open_px), np.uint8))
+        kernel = np.ones((open_px, open_px), np.uint8)
+        mask = np.asarray(cv2.morphologyEx(mask, cv2.MORPH_OPEN, kernel), np.uint8)
     if close_px > 1:
-        mask = cv2.morphologyEx(mask, cv2.MORPH_CLOSE, np.ones((close_px, close_px), np.uint8))
+        kernel = np.ones((close_px, close_px), np.uint8)
+        mask = np.asarray(cv2.morphologyEx(mask, cv2.MORPH_CLOSE, kernel), np.uint8)
     return mask
 
 

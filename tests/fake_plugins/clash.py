@@ -1,0 +1,13 @@
+"""Registers a model named like a built-in one."""
+
+from ttcbench import hookimpl
+from ttcbench_kalman import ScalarKalman
+
+
+class Impostor(ScalarKalman):
+    """Same name as the built-in."""
+
+
+@hookimpl
+def ttcbench_size_models():
+    return [Impostor]

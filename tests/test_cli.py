@@ -1,0 +1,71 @@
+import csv
+import math
+from pathlib import Path
+
+from ttcbench.outputs import PREDICTION_COLUMNS
+
+from .conftest import run_cli, short_scene, write_config
+
+REQUIRED = ("sequence", "segmenter", "model", "frame", "size", "ttc_frames_pred",
+            "collision_frame_pred", "ttc_frames_true", "collision_frame_true")
+BOARD = ("rank", "segmenter", "model", "sequences", "rte_median", "rte_p90",
+         "collision_frame_mae", "convergence_frames", "invalid_rate", "us_per_frame")
+
+
+def _read(path: Path) -> list[dict[str, str]]:
+    with path.open(newline="") as fh:
+        return list(csv.DictReader(fh))
+
+
+def test_plugins_lists_every_builtin():
+    out = run_cli("plugins")
+    assert out.returncode == 0, out.stderr
+    for name, dist in [("color", "ttcbench-segmenters"), ("scalar-kalman", "ttcbench-kalman"),
+                       ("synthetic", "ttcbench"), ("folder", "ttcbench"), ("video", "ttcbench")]:
+        assert any(line.split()[:2] == [name, dist] for line in out.stdout.splitlines()), name
+
+
+def test_end_to_end_run_on_a_noiseless_constant_speed_scene(tmp_path: Path):
+    cfg = write_config(tmp_path / "c.yaml", {
+        "name": "e2e",
+        "sequences": [{"name": "cyl", "synthetic": short_scene()},
+                      {"name": "box", "synthetic": short_scene(
+                          obstacle={"shape": "box", "color": "blue", "distance_m": 1.4})}],
+        "segmenters": ["color"], "models": ["scalar-kalman"]})
+    out = tmp_path / "out"
+    res = run_cli("run", str(cfg), "--out", str(out), "--quiet")
+    assert res.returncode == 0, res.stderr
+    preds = _read(out / "predictions.csv")
+    assert tuple(preds[0].keys()) == PREDICTION_COLUMNS
+    assert set(REQUIRED) <= set(preds[0])
+    assert len(preds) == 2 * 40
+    assert not any(r["touches_border"] == "1" for r in preds)
+    late = [r for r in preds if int(r["frame"]) >= 15]
+    errors = [abs(float(r["ttc_frames_pred"]) - float(r["ttc_frames_true"]))
+              / float(r["ttc_frames_true"]) for r in late]
+    assert all(math.isfinite(e) for e in errors)
+    assert max(errors) < 0.15
+    board = _read(out / "leaderboard.csv")
+    assert len(board) == 1 and set(BOARD) <= set(board[0])
+    assert float(board[0]["rte_median"]) < 0.1
+    assert (out / "run.json").is_file() and (out / "leaderboard.md").is_file()
+
+
+def test_bad_config_exits_2_and_writes_nothing(tmp_path: Path):
+    cfg = write_config(tmp_path / "c.yaml", {
+        "name": "bad", "sequences": [{"name": "a", "synthetic": short_scene()}],
+        "segmenters": ["color"], "models": ["no-such-model"]})
+    out = tmp_path / "out"
+    res = run_cli("run", str(cfg), "--out", str(out))
+    assert res.returncode == 2
+    assert "unknown model 'no-such-model'" in res.stderr
+    assert "Traceback" not in res.stderr
+    assert not out.exists()
+
+
+def test_synth_writes_a_folder_sequence(tmp_path: Path):
+    scene = write_config(tmp_path / "scene.yaml", short_scene(frames=5))
+    res = run_cli("synth", str(scene), "--out", str(tmp_path / "seq"))
+    assert res.returncode == 0, res.stderr
+    assert len(list((tmp_path / "seq").glob("frame_*.png"))) == 5
+    assert len(_read(tmp_path / "seq" / "gt.csv")) == 5

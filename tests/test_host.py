@@ -1,0 +1,57 @@
+from importlib import metadata
+
+import pytest
+
+from ttcbench.errors import PluginError
+from ttcbench.host import load_plugins
+
+
+def _ep(name, module):
+    return metadata.EntryPoint(name=name, value=f"tests.fake_plugins.{module}", group="ttcbench")
+
+
+def test_builtin_plugins_come_from_their_distributions(host):
+    got = {(kind, name): info.distribution
+           for kind, reg in host.plugins.items() for name, info in reg.items()}
+    assert got[("segmenter", "color")] == "ttcbench-segmenters"
+    assert got[("model", "scalar-kalman")] == "ttcbench-kalman"
+    for src in ("synthetic", "folder", "video"):
+        assert got[("source", src)] == "ttcbench"
+    assert not host.failures
+
+
+def test_broken_plugins_are_isolated():
+    eps = [*metadata.entry_points(group="ttcbench"), _ep("broken", "broken_import"),
+           _ep("bad", "bad_hooks"), _ep("good", "good")]
+    host = load_plugins(strict=False, entry_points=eps)
+    assert "constant" in host.names("model")
+    assert "scalar-kalman" in host.names("model")
+    causes = " | ".join(str(f) for f in host.failures)
+    assert "entry point 'broken'" in causes and "dependency is missing" in causes
+    assert "hook ttcbench_size_models" in causes and "registration exploded" in causes
+    assert "expected a subclass of ttcbench.Segmenter" in causes
+    assert len(host.failures) == 3
+
+
+def test_strict_mode_makes_failures_fatal(monkeypatch):
+    eps = [_ep("broken", "broken_import")]
+    with pytest.raises(PluginError, match="dependency is missing"):
+        load_plugins(strict=True, entry_points=eps)
+    monkeypatch.setenv("TTCBENCH_STRICT_PLUGINS", "1")
+    with pytest.raises(PluginError):
+        load_plugins(entry_points=eps)
+
+
+def test_duplicate_names_are_an_error_naming_both():
+    eps = [*metadata.entry_points(group="ttcbench"), _ep("clash", "clash")]
+    host = load_plugins(strict=False, entry_points=eps)
+    clash = [str(f) for f in host.failures if "'scalar-kalman'" in str(f)]
+    assert len(clash) == 1 and "ttcbench-kalman" in clash[0] and "<unknown>" in clash[0]
+    with pytest.raises(PluginError, match=r"registered by both .* and .*; uninstall one") as err:
+        host.get("model", "scalar-kalman")
+    assert f"ttcbench-kalman {metadata.version('ttcbench-kalman')}" in str(err.value)
+
+
+def test_unknown_name_lists_available_closest_first(host):
+    with pytest.raises(PluginError, match="available: scalar-kalman"):
+        host.get("model", "scalar-kalmn")

@@ -1,0 +1,92 @@
+import csv
+from pathlib import Path
+
+import cv2
+import numpy as np
+import pytest
+
+from ttcbench.errors import DataError
+from ttcbench.sources import FolderSource, SyntheticSource, VideoSource
+from ttcbench.sources.imageio import natural_key, to_bgr8
+from ttcbench.synth import write_sequence
+
+from .conftest import short_scene
+
+
+def test_folder_reads_synth_output_back_identically(tmp_path: Path):
+    src = SyntheticSource(**short_scene(frames=12, noise={"sensor_std": 3.0}))
+    write_sequence(src, tmp_path)
+    back = FolderSource(base_dir=tmp_path, path=".", pattern="frame_*.png",
+                        camera_file="camera.yaml", ground_truth="gt.csv")
+    assert len(back) == 12
+    assert back.camera == src.camera
+    for a, b in zip(src.frames(), back.frames(), strict=True):
+        assert np.array_equal(a, b)
+    ga, gb = src.ground_truth(), back.ground_truth()
+    for col in ("ttc_frames", "collision_frame", "distance_m", "size_px"):
+        assert np.array_equal(getattr(ga, col), getattr(gb, col), equal_nan=True)
+
+
+def test_natural_order():
+    names = ["T10.jpg", "T2.jpg", "T1.jpg"]
+    assert sorted(names, key=natural_key) == ["T1.jpg", "T2.jpg", "T10.jpg"]
+
+
+def _images(folder: Path, n: int) -> None:
+    folder.mkdir(exist_ok=True)
+    for k in range(n):
+        cv2.imwrite(str(folder / f"T{k + 1}.png"), np.full((10, 12, 3), k, np.uint8))
+
+
+def _gt(path: Path, frames: list[int]) -> Path:
+    with path.open("w", newline="") as fh:
+        w = csv.writer(fh)
+        w.writerow(["frame", "ttc_frames"])
+        for k in frames:
+            w.writerow([k, 10 - k])
+    return path
+
+
+def test_folder_ground_truth_must_cover_every_frame(tmp_path: Path):
+    _images(tmp_path / "i", 3)
+    common = {"base_dir": tmp_path, "path": "i", "fps": 30, "focal_px": 100}
+    ok = FolderSource(**common, ground_truth=str(_gt(tmp_path / "ok.csv", [0, 1, 2])))
+    assert list(ok.ground_truth().ttc_frames) == [10, 9, 8]
+    with pytest.raises(DataError, match="lacks 1 of 3 frames"):
+        FolderSource(**common, ground_truth=str(_gt(tmp_path / "short.csv", [0, 1])))
+    with pytest.raises(DataError, match="frame '3' is not one of"):
+        FolderSource(**common, ground_truth=str(_gt(tmp_path / "long.csv", [0, 1, 2, 3])))
+    with pytest.raises(DataError, match="no images match"):
+        FolderSource(**{**common, "pattern": "*.jpg"})
+    with pytest.raises(DataError, match="'focal_px' is required"):
+        FolderSource(base_dir=tmp_path, path="i", fps=30)
+
+
+def test_unreadable_image_yields_none(tmp_path: Path):
+    _images(tmp_path / "i", 2)
+    (tmp_path / "i" / "T3.png").write_bytes(b"\x89PNG truncated")
+    src = FolderSource(base_dir=tmp_path, path="i", fps=30, focal_px=100)
+    frames = list(src.frames())
+    assert frames[2] is None and frames[0].shape == (10, 12, 3)
+
+
+def test_to_bgr8_handles_grey_16bit_and_alpha():
+    assert to_bgr8(np.zeros((4, 5), np.uint8)).shape == (4, 5, 3)
+    assert to_bgr8(np.full((4, 5), 65535, np.uint16)).max() == 255
+    assert to_bgr8(np.zeros((4, 5, 4), np.uint8)).shape == (4, 5, 3)
+
+
+def test_video_round_trip(tmp_path: Path):
+    path = tmp_path / "v.avi"
+    writer = cv2.VideoWriter(str(path), cv2.VideoWriter_fourcc(*"MJPG"), 15, (32, 24))
+    if not writer.isOpened():
+        pytest.skip("this OpenCV build cannot write MJPG video")
+    for k in range(5):
+        writer.write(np.full((24, 32, 3), 40 * k, np.uint8))
+    writer.release()
+    src = VideoSource(base_dir=tmp_path, path="v.avi", focal_px=100)
+    assert len(src) == 5 and src.camera.fps == pytest.approx(15)
+    frames = list(src.frames())
+    assert len(frames) == 5 and frames[4].shape == (24, 32, 3)
+    with pytest.raises(DataError, match="cannot open"):
+        VideoSource(base_dir=tmp_path, path="missing.avi", focal_px=100)

@@ -1,0 +1,91 @@
+import math
+
+import numpy as np
+import pytest
+
+from ttcbench.sources.motion import Motion, Phase
+from ttcbench.sources.render import Renderer
+from ttcbench.sources.scene import SceneParams
+
+
+def _rows_and_cols(img, color_mask):
+    ys, xs = np.nonzero(color_mask(img))
+    return ys.max() - ys.min() + 1, xs.max() - xs.min() + 1
+
+
+def _red(img):
+    b, g, r = (img[..., i].astype(int) for i in range(3))
+    return (r > 2 * g) & (r > 2 * b)
+
+
+@pytest.mark.parametrize("distance", [0.6, 1.5, 3.0])
+def test_projected_cylinder_height_matches_f_h_over_z(distance):
+    scene = SceneParams(frames=2, obstacle={"shape": "cylinder", "distance_m": distance})
+    img = Renderer(scene).render(0)
+    rows, _cols = _rows_and_cols(img, _red)
+    analytic = scene.focal_px * scene.obstacle.height_m / distance
+    assert abs(rows - analytic) <= 1.0
+    assert scene.ground_truth().size_px[0] == pytest.approx(analytic)
+
+
+@pytest.mark.parametrize("distance", [0.5, 2.0])
+def test_projected_sphere_height_matches_tangent_planes(distance):
+    scene = SceneParams(frames=2, obstacle={"shape": "sphere", "color": "red",
+                                            "radius_m": 0.1, "distance_m": distance})
+    rows, _ = _rows_and_cols(Renderer(scene).render(0), _red)
+    assert abs(rows - scene.ground_truth().size_px[0]) <= 1.0
+    # far away the sphere's height tends to f * 2r / D, D the distance to the centre
+    far = scene.focal_px * 0.2 / (distance + 0.1)
+    assert scene.ground_truth().size_px[0] == pytest.approx(far, rel=0.05)
+
+
+def test_box_width_is_exact():
+    scene = SceneParams(frames=2, obstacle={"shape": "box", "color": "red", "width_m": 0.4,
+                                            "distance_m": 2.0})
+    _, cols = _rows_and_cols(Renderer(scene).render(0), _red)
+    assert abs(cols - scene.focal_px * 0.4 / 2.0) <= 1.0
+
+
+def test_constant_speed_ground_truth():
+    scene = SceneParams(frames=210, obstacle={"distance_m": 2.8}, motion={"speed_mps": 0.35})
+    gt = scene.ground_truth()
+    # 2.8 m at 0.35 m/s = 8 s = 240 frames at 30 fps
+    assert gt.collision_frame[0] == pytest.approx(240.0)
+    assert np.allclose(gt.ttc_frames, 240.0 - np.arange(210))
+    assert np.allclose(gt.distance_m, 2.8 - 0.35 * np.arange(210) / 30)
+
+
+def test_braking_to_a_stop_has_no_collision_and_no_ttc_after_stopping():
+    scene = SceneParams(frames=150, obstacle={"distance_m": 2.0},
+                        motion={"speed_mps": 0.5, "phases": [{"start_s": 1.0,
+                                                              "accel_mps2": -0.25}]})
+    gt = scene.ground_truth()
+    assert np.all(np.isnan(gt.collision_frame))
+    # stops at t = 1 + 2 = 3 s (frame 90) after 0.5 + 0.5 = 1.0 m
+    assert gt.distance_m[100] == pytest.approx(1.0)
+    assert np.all(np.isnan(gt.ttc_frames[91:]))
+    assert np.all(np.isfinite(gt.ttc_frames[:89]))
+
+
+def test_off_path_obstacle_never_collides():
+    scene = SceneParams(frames=50, obstacle={"lateral_m": 0.6})
+    gt = scene.ground_truth()
+    assert np.all(np.isnan(gt.ttc_frames)) and np.all(np.isnan(gt.collision_frame))
+
+
+def test_motion_accelerating_contact_time():
+    m = Motion(0.2, [Phase(1.0, 0.5)])
+    # 0.2 m in the first second, then 0.2 t + 0.25 t^2 = 1.0 - 0.2 -> t = 1.45 s
+    t = m.time_to_travel(1.0)
+    tau = t - 1.0
+    assert 0.2 + 0.2 * tau + 0.25 * tau * tau == pytest.approx(1.0)
+    assert m.time_to_travel(1e9) < math.inf
+    assert Motion(-0.1).time_to_travel(1.0) == math.inf
+
+
+def test_rendering_is_deterministic_per_frame():
+    scene = SceneParams(frames=5, width=160, height=120, focal_px=120,
+                        noise={"sensor_std": 5, "light_flicker": 0.1, "bob_m": 0.01})
+    a, b = Renderer(scene), Renderer(scene)
+    assert np.array_equal(a.render(3), b.render(3))
+    assert not np.array_equal(a.render(3), a.render(2))
