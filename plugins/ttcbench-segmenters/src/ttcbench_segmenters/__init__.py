@@ -1,7 +1,8 @@
-"""Segmenters for ttcbench: ``color`` (HSV thresholds, the paper's Sec. 3.1)."""
+"""Segmenters for ttcbench: ``color`` (HSV thresholds, the paper's Sec. 3.1) and ``contour``."""
 
 from __future__ import annotations
 
 from .color import ColorSegmenter
+from .contour import ContourSegmenter
 
-__all__ = ["ColorSegmenter"]
+__all__ = ["ColorSegmenter", "ContourSegmenter"]

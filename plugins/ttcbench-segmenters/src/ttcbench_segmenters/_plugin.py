@@ -5,9 +5,10 @@ from __future__ import annotations
 from ttcbench import Segmenter, hookimpl
 
 from .color import ColorSegmenter
+from .contour import ContourSegmenter
 
 
 @hookimpl
 def ttcbench_segmenters() -> list[type[Segmenter]]:
-    """Register ``color``."""
-    return [ColorSegmenter]
+    """Register ``color`` and ``contour``."""
+    return [ColorSegmenter, ContourSegmenter]

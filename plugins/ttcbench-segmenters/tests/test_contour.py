@@ -1,0 +1,75 @@
+import csv
+import math
+
+import cv2
+import numpy as np
+import pytest
+from ttcbench import Target
+from ttcbench.config import data_dir
+from ttcbench.sources import SyntheticSource
+from ttcbench.sources.render import Renderer
+
+from ttcbench_segmenters import ContourSegmenter
+
+CAN = data_dir() / "real" / "byu_can"
+
+
+@pytest.mark.skipif(not (CAN / "gt.csv").is_file(),
+                    reason=f"real spray-can sequence not found under {CAN} (set TTCBENCH_DATA)")
+def test_spray_can_widths_within_3px_of_reference():
+    with (CAN / "gt.csv").open(newline="") as fh:
+        rows = list(csv.DictReader(fh))
+    seg = ContourSegmenter(dimension="width")
+    widths = []
+    for row in rows:
+        det = seg.segment(cv2.imread(str(CAN / "images" / row["file"])))
+        assert det is not None, row["file"]
+        assert abs(det.size - float(row["width_px"])) <= 3.0, (row["file"], det.size)
+        widths.append(det.size)
+    # the model-free check of the README: 1/width is linear in the frame, crossing 0 near 43.2
+    k = np.arange(len(widths))
+    slope, icpt = np.polyfit(k, 1.0 / np.asarray(widths), 1)
+    assert -icpt / slope == pytest.approx(43.2, abs=1.5)
+
+
+def test_height_of_a_rendered_obstacle_within_one_pixel():
+    src = SyntheticSource(frames=40, obstacle={"shape": "box", "color": "blue",
+                                               "distance_m": 1.5})
+    seg = ContourSegmenter(src.target)
+    gt = src.ground_truth()
+    renderer = Renderer(src.params)
+    for k in (0, 20, 39):
+        det = seg.segment(renderer.render(k))
+        assert det is not None
+        assert abs(det.size - gt.size_px[k]) <= 1.0, (k, det.size, gt.size_px[k])
+
+
+def _two_blobs():
+    frame = np.full((200, 300, 3), 210, np.uint8)
+    frame[80:120, 20:60] = 30  # left blob, 40 x 40
+    frame[60:140, 200:260] = 30  # right blob, 60 x 80
+    return frame
+
+
+def test_roi_and_tracking_choose_the_region():
+    frame = _two_blobs()
+    assert ContourSegmenter(Target(roi=(0, 50, 100, 100))).segment(frame).bbox[0] == 20
+    seg = ContourSegmenter()
+    first = seg.segment(frame)
+    assert first.bbox[0] == 200  # the largest, near the centre
+    shifted = np.roll(_two_blobs(), 3, axis=1)
+    shifted[60:140, 200:263] = 210  # the tracked blob vanishes: falls back to the other
+    assert seg.segment(shifted).bbox[0] == 23
+
+
+def test_sub_pixel_width_and_light_polarity():
+    frame = np.full((100, 100, 3), 40, np.uint8)
+    frame[20:80, 30:61] = 220
+    det = ContourSegmenter(polarity="light", dimension="width").segment(frame)
+    assert det.size == pytest.approx(31.0)
+    assert math.sqrt(det.area) == pytest.approx(ContourSegmenter(
+        polarity="light", dimension="sqrt_area").segment(frame).size)
+
+
+def test_blank_frame_gives_none():
+    assert ContourSegmenter().segment(np.full((50, 50, 3), 128, np.uint8)) is None
