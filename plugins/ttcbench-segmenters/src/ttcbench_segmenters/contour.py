@@ -9,6 +9,7 @@ import cv2
 import numpy as np
 from numpy.typing import NDArray
 from pydantic import Field
+
 from ttcbench import Detection, Params, Segmenter, Target
 
 from .regions import Dimension, clean_mask, crop_to_roi
@@ -37,7 +38,7 @@ class ContourParams(Params):
 
 
 def _odd(n: float) -> int:
-    k = max(int(round(n)), 3)
+    k = max(round(n), 3)
     return k if k % 2 else k + 1
 
 
@@ -110,10 +111,10 @@ class ContourSegmenter(Segmenter):
             mask = cv2.adaptiveThreshold(grey, 255, cv2.ADAPTIVE_THRESH_MEAN_C, inv, block, c)
         return clean_mask(np.asarray(mask, np.uint8), p.open_px, 0)
 
-    def _choose(self, contours: list[NDArray[np.int32]], shape: tuple[int, int],
+    def _choose(self, contours: list[NDArray[Any]], shape: tuple[int, int],
                 offset: tuple[int, int]) -> int | None:
         h, w = shape
-        boxes = [cv2.boundingRect(c) for c in contours]
+        boxes: list[Box] = [tuple(cv2.boundingRect(c)) for c in contours]  # type: ignore[misc]
         areas = [cv2.contourArea(c) for c in contours]
         if self._prev is not None:
             px, py, pw, ph = self._prev
