@@ -30,5 +30,8 @@ segmenters:
   - color: {}
 models:
   - scalar-kalman: {}
+  - cv-kalman: {}
+  - inverse-kalman: {}
+  - inverse-kalman: {motion: ca}
 output:
   dir: results/paper

@@ -4,10 +4,12 @@ from __future__ import annotations
 
 from ttcbench import SizeModel, hookimpl
 
+from .cv import CVKalman
+from .inverse import InverseKalman
 from .scalar import ScalarKalman
 
 
 @hookimpl
 def ttcbench_size_models() -> list[type[SizeModel]]:
-    """Register ``scalar-kalman``."""
-    return [ScalarKalman]
+    """Register ``scalar-kalman``, ``cv-kalman`` and ``inverse-kalman``."""
+    return [ScalarKalman, CVKalman, InverseKalman]

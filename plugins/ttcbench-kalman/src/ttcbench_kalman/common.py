@@ -9,7 +9,10 @@ import numpy as np
 
 from ttcbench import Measurement
 
-__all__ = ["SlopeWindow", "usable_size"]
+__all__ = ["MAX_SIZE_PX", "MIN_SIZE_PX", "SlopeWindow", "usable_size"]
+
+#: sizes outside this range are not measurements of anything a camera sees (overflow guard)
+MIN_SIZE_PX, MAX_SIZE_PX = 1e-3, 1e6
 
 
 def usable_size(z: Measurement | None, skip_border: bool) -> float | None:
@@ -17,7 +20,7 @@ def usable_size(z: Measurement | None, skip_border: bool) -> float | None:
     if z is None or not isinstance(z.size, (int, float)):
         return None
     size = float(z.size)
-    if not math.isfinite(size) or size <= 0 or (skip_border and z.touches_border):
+    if not (MIN_SIZE_PX <= size <= MAX_SIZE_PX) or (skip_border and z.touches_border):
         return None
     return size
 

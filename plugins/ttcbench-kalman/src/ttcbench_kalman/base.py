@@ -1,0 +1,90 @@
+"""Shared frame loop of the filterpy-based models: initialise, predict, update, estimate."""
+
+from __future__ import annotations
+
+import abc
+import math
+
+import numpy as np
+from filterpy.kalman import KalmanFilter
+from numpy.typing import NDArray
+
+from ttcbench import Estimate, Measurement, SizeModel
+
+from .common import usable_size
+
+__all__ = ["LinearKalmanModel", "make_filter"]
+
+
+def make_filter(F: NDArray[np.float64], x0: NDArray[np.float64],
+                P0: NDArray[np.float64]) -> KalmanFilter:
+    """A filterpy filter observing the first state component."""
+    n = len(x0)
+    kf = KalmanFilter(dim_x=n, dim_z=1)
+    kf.F = F
+    kf.H = np.eye(1, n)
+    kf.x = x0.reshape(n, 1).astype(float)
+    kf.P = P0.astype(float)
+    return kf
+
+
+class LinearKalmanModel(SizeModel, abc.ABC):
+    """A linear Kalman filter on a transform of the size, observed directly each frame.
+
+    Subclasses define the transform (:meth:`observe`), its measurement variance, the filter's
+    initial state, the process noise of each step and how the state maps back to an estimate.
+    A missing, invalid or (by default) border-cut measurement means predict only.
+    """
+
+    kf: KalmanFilter | None
+
+    def reset(self) -> None:
+        """Forget all data."""
+        self.kf = None
+        self._last = Estimate(size=math.nan, size_rate=math.nan, ttc_frames=math.nan)
+
+    @abc.abstractmethod
+    def observe(self, size: float) -> tuple[float, float]:
+        """The transformed measurement and its variance for a size S' in px."""
+
+    @abc.abstractmethod
+    def initial(self, z: float, r: float) -> KalmanFilter:
+        """A filter started from the first transformed measurement ``z``."""
+
+    @abc.abstractmethod
+    def process_noise(self, x: NDArray[np.float64]) -> NDArray[np.float64]:
+        """The process noise covariance Q of the step from state ``x``."""
+
+    @abc.abstractmethod
+    def estimate(self, x: NDArray[np.float64]) -> Estimate:
+        """Size, rate, TTC and contact of state ``x``."""
+
+    def _skip_border(self) -> bool:
+        return bool(getattr(self.params, "border", "skip") == "skip")
+
+    def update(self, z: Measurement | None) -> Estimate:
+        """One frame: predict, update if the measurement is usable, estimate."""
+        size = usable_size(z, self._skip_border())
+        if self.kf is None:
+            if size is None:
+                return self._last
+            self.kf = self.initial(*self.observe(size))
+        else:
+            self.kf.Q = self.process_noise(self.kf.x[:, 0])
+            self.kf.predict()
+            if size is not None:
+                zt, r = self.observe(size)
+                self.kf.update(np.array([[zt]]), R=np.array([[r]]))
+        self._last = self.estimate(self.kf.x[:, 0].copy())
+        return self._last
+
+    def state_path(self, steps: int) -> NDArray[np.float64]:
+        """Noise-free extrapolation of the state, shape (steps, n)."""
+        if self.kf is None:
+            return np.full((steps, 1), np.nan)
+        out = np.empty((steps, self.kf.F.shape[0]))
+        x = self.kf.x[:, 0].copy()
+        for j in range(steps):
+            x = self.kf.F @ x
+            out[j] = x
+        return out

@@ -1,0 +1,88 @@
+"""Constant-velocity Kalman filter on the apparent angle (``cv-kalman``)."""
+
+from __future__ import annotations
+
+import math
+from typing import Literal
+
+import numpy as np
+from filterpy.common import Q_discrete_white_noise
+from filterpy.kalman import KalmanFilter
+from numpy.typing import NDArray
+from pydantic import Field
+
+from ttcbench import Estimate, Params
+from ttcbench.geometry import angle_to_size, size_to_angle
+
+from .base import LinearKalmanModel, make_filter
+
+__all__ = ["CVKalman", "CVKalmanParams"]
+
+
+class CVKalmanParams(Params):
+    """Options of ``cv-kalman``."""
+
+    sigma_px: float = Field(1.0, gt=0, description="measurement noise std of S', px")
+    accel_floor: float = Field(
+        1e-4, ge=0, description="least acceleration std, fraction of theta per frame^2")
+    accel_scale: float = Field(
+        3.0, gt=0, description="acceleration std in units of the constant-speed acceleration")
+    border: Literal["skip", "use"] = Field("skip", description="border-cut detections")
+
+
+class CVKalman(LinearKalmanModel):
+    r"""Constant-velocity Kalman filter on the apparent angle; TTC = theta / theta_rate.
+
+    State :math:`x = [\theta, \dot\theta]` (rad, rad/frame), transition
+    :math:`F = [[1, 1], [0, 1]]`, measurement :math:`\theta = 2\arctan(S'/2f)` with variance
+    :math:`(\sigma_{px}\, d\theta/dS')^2`, :math:`d\theta/dS' = 1/(f(1 + (S'/2f)^2))`.
+
+    Process noise: discrete white acceleration of std
+    :math:`\sigma_a = c \cdot 2\dot\theta^2/\theta` rad/frame², c = ``accel_scale``:
+    :math:`2\dot\theta^2/\theta` is the angle's own acceleration under a constant closing
+    speed (small-angle form), which a constant-velocity model leaves unmodelled; a persistent
+    acceleration treated as white noise needs a std a few times its size (c = 3) or the rate
+    lags. At least ``accel_floor`` x theta per frame².
+
+    TTC: :math:`\tau = \theta/\dot\theta` frames (inf when :math:`\dot\theta \le 0`); contact is
+    forecast at k + tau (the tau margin). :meth:`forecast` extrapolates the state literally,
+    :math:`\theta + j\dot\theta`, whose contact (theta = pi) comes much later than tau.
+    """
+
+    name = "cv-kalman"
+    Params = CVKalmanParams
+    params: CVKalmanParams
+
+    def observe(self, size: float) -> tuple[float, float]:
+        """Angle and its variance."""
+        f = self.camera.focal_px
+        dtheta = 1.0 / (f * (1.0 + (size / (2.0 * f)) ** 2))
+        return float(size_to_angle(size, f)), (self.params.sigma_px * dtheta) ** 2
+
+    def initial(self, z: float, r: float) -> KalmanFilter:
+        """Start at the measured angle with an unknown rate (TTC of ~10 frames, 1 sigma)."""
+        return make_filter(np.array([[1.0, 1.0], [0.0, 1.0]]), np.array([z, 0.0]),
+                           np.diag([r, (z / 10.0) ** 2]))
+
+    def process_noise(self, x: NDArray[np.float64]) -> NDArray[np.float64]:
+        """White acceleration of the size of the angle's constant-speed acceleration."""
+        theta, rate = max(float(x[0]), 1e-9), float(x[1])
+        p = self.params
+        sigma = max(p.accel_scale * 2.0 * rate * rate / theta, p.accel_floor * theta)
+        return np.asarray(Q_discrete_white_noise(2, dt=1.0, var=sigma * sigma), float)
+
+    def estimate(self, x: NDArray[np.float64]) -> Estimate:
+        """Size S' = 2f tan(theta/2), its rate, and tau = theta / theta_rate."""
+        theta, rate = float(x[0]), float(x[1])
+        f = self.camera.focal_px
+        size = float(angle_to_size(theta, f))
+        size_rate = f * (1.0 + math.tan(theta / 2.0) ** 2) * rate
+        if not (math.isfinite(theta) and math.isfinite(rate)) or theta <= 0:
+            return Estimate(size=size, size_rate=size_rate, ttc_frames=math.nan)
+        ttc = theta / rate if rate > 0 else math.inf
+        return Estimate(size=size, size_rate=size_rate, ttc_frames=ttc, contact_in=ttc)
+
+    def forecast(self, steps: int) -> NDArray[np.float64]:
+        """S' along the constant-rate angle path (negative past theta = pi)."""
+        path = self.state_path(steps)
+        return np.asarray(angle_to_size(path[:, 0], self.camera.focal_px), float)

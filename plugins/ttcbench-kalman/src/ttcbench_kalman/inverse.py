@@ -1,0 +1,114 @@
+"""Kalman filter on the inverse apparent size (``inverse-kalman``)."""
+
+from __future__ import annotations
+
+import math
+from typing import Literal
+
+import numpy as np
+from filterpy.common import Q_discrete_white_noise
+from filterpy.kalman import KalmanFilter
+from numpy.typing import NDArray
+from pydantic import Field
+
+from ttcbench import Estimate, Params
+
+from .base import LinearKalmanModel, make_filter
+
+__all__ = ["InverseKalman", "InverseKalmanParams"]
+
+_F = {
+    "cv": np.array([[1.0, 1.0], [0.0, 1.0]]),
+    "ca": np.array([[1.0, 1.0, 0.5], [0.0, 1.0, 1.0], [0.0, 0.0, 1.0]]),
+}
+
+
+class InverseKalmanParams(Params):
+    """Options of ``inverse-kalman``."""
+
+    motion: Literal["cv", "ca"] = Field(
+        "cv", description="constant closing speed (cv) or constant acceleration (ca)")
+    sigma_px: float = Field(1.0, gt=0, description="measurement noise std of S', px")
+    speed_change: float = Field(
+        0.02, ge=0, description="cv: std of the closing-speed change per frame, fraction")
+    jerk: float = Field(
+        0.002, ge=0, description="ca: std of the acceleration change per frame, fraction of speed")
+    floor: float = Field(1e-4, ge=0, description="least process std, fraction of y per frame")
+    border: Literal["skip", "use"] = Field("skip", description="border-cut detections")
+
+
+def _first_root(y: float, v: float, a: float) -> float:
+    """Smallest t > 0 with y + v t + a t^2 / 2 = 0 (inf if none)."""
+    if abs(a) < 1e-15:
+        return -y / v if v < 0 else math.inf
+    disc = v * v - 2.0 * a * y
+    if disc < 0:
+        return math.inf
+    sq = math.sqrt(disc)
+    roots = [t for t in ((-v - sq) / a, (-v + sq) / a) if t > 0]
+    return min(roots) if roots else math.inf
+
+
+class InverseKalman(LinearKalmanModel):
+    r"""Kalman filter on the inverse size y = f/S', exactly linear at constant closing speed.
+
+    For a surface of extent H at depth Z, S' = f H / Z, so :math:`y = f/S' = Z/H`: a constant
+    closing speed makes y fall linearly to 0 at contact, whatever the size. State
+    :math:`x = [y, \dot y]` (``motion: cv``, :math:`F = [[1, 1], [0, 1]]`) or
+    :math:`[y, \dot y, \ddot y]` (``motion: ca``, braking or accelerating robots), in units of H
+    and frames. The measurement noise is heteroscedastic: a size error of ``sigma_px`` gives
+    :math:`R = (\sigma_{px} f / S'^2)^2` each frame, so large (near) sizes weigh more.
+
+    Process noise: cv, discrete white acceleration of std ``speed_change`` x
+    :math:`|\dot y|` (a fractional change of the closing speed per frame); ca, white jerk of
+    std ``jerk`` x :math:`|\dot y|`; both at least ``floor`` x y.
+
+    TTC: :math:`\tau = -y/\dot y` frames (inf when :math:`\dot y \ge 0`), exact for a plane at
+    constant speed, with no small-angle bias. Contact: at k + tau (cv) or at the first root of
+    :math:`y + \dot y t + \ddot y t^2/2 = 0` (ca; inf when the robot stops before contact).
+    """
+
+    name = "inverse-kalman"
+    Params = InverseKalmanParams
+    params: InverseKalmanParams
+
+    def observe(self, size: float) -> tuple[float, float]:
+        """Y = f/S' and its variance."""
+        f = self.camera.focal_px
+        return f / size, (self.params.sigma_px * f / (size * size)) ** 2
+
+    def initial(self, z: float, r: float) -> KalmanFilter:
+        """Start at the measured y, speed unknown (TTC of ~10 frames at 1 sigma)."""
+        n = 2 if self.params.motion == "cv" else 3
+        p0 = np.diag([r, (z / 10.0) ** 2, (z / 100.0) ** 2][:n])
+        return make_filter(_F[self.params.motion], np.zeros(n) + np.eye(1, n)[0] * z, p0)
+
+    def process_noise(self, x: NDArray[np.float64]) -> NDArray[np.float64]:
+        """White acceleration (cv) or jerk (ca) scaled by the closing speed."""
+        p = self.params
+        y, v = abs(float(x[0])), abs(float(x[1]))
+        if p.motion == "cv":
+            sigma = max(p.speed_change * v, p.floor * y)
+            return np.asarray(Q_discrete_white_noise(2, dt=1.0, var=sigma * sigma), float)
+        sigma = max(p.jerk * v, p.floor * y * 0.1)
+        return np.asarray(Q_discrete_white_noise(3, dt=1.0, var=sigma * sigma), float)
+
+    def estimate(self, x: NDArray[np.float64]) -> Estimate:
+        """Size f/y, its rate, tau = -y/y_rate and the contact of the motion model."""
+        f = self.camera.focal_px
+        y, v = float(x[0]), float(x[1])
+        a = float(x[2]) if len(x) > 2 else 0.0
+        if not all(math.isfinite(t) for t in (y, v, a)):
+            return Estimate(size=math.nan, size_rate=math.nan, ttc_frames=math.nan)
+        if y <= 0:  # the filter believes contact has happened
+            return Estimate(size=math.inf, size_rate=math.inf, ttc_frames=0.0, contact_in=0.0)
+        ttc = -y / v if v < 0 else math.inf
+        contact = ttc if self.params.motion == "cv" else _first_root(y, v, a)
+        return Estimate(size=f / y, size_rate=-f * v / (y * y), ttc_frames=ttc,
+                        contact_in=contact)
+
+    def forecast(self, steps: int) -> NDArray[np.float64]:
+        """S' = f / y along the model's noise-free path (negative past contact)."""
+        y = self.state_path(steps)[:, 0]
+        with np.errstate(divide="ignore"):
+            return np.where(y == 0, np.inf, self.camera.focal_px / y)
