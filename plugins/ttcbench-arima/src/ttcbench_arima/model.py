@@ -1,0 +1,164 @@
+"""The ``arima`` size model: incremental ARIMA on a transform of the apparent size."""
+
+from __future__ import annotations
+
+import math
+import warnings
+from typing import Any, Literal
+
+import numpy as np
+from numpy.typing import NDArray
+from pydantic import Field, field_validator
+
+from ttcbench import Estimate, Measurement, Params, SizeModel
+
+from .transforms import Transform, from_size, to_size
+
+__all__ = ["ArimaModel", "ArimaParams"]
+
+_MIN_SIZE_PX, _MAX_SIZE_PX = 1e-3, 1e6
+
+
+class ArimaParams(Params):
+    """Options of ``arima``."""
+
+    order: tuple[int, int, int] = Field((0, 2, 1), description="ARIMA (p, d, q)")
+    transform: Transform = Field("inverse", description="fit on f/S' (inverse), S', or theta")
+    min_frames: int = Field(15, ge=5, description="valid frames before the first fit")
+    refit_every: int = Field(30, ge=1, description="frames between refits (1 = naive)")
+    fit_window: int = Field(150, ge=10, description="most recent frames used by a refit")
+    warm_start: bool = Field(True, description="start each refit from the last parameters")
+    border: Literal["skip", "use"] = Field("skip", description="border-cut detections")
+
+    @field_validator("order")
+    @classmethod
+    def _small_order(cls, order: tuple[int, int, int]) -> tuple[int, int, int]:
+        if any(v < 0 or v > 5 for v in order):
+            raise ValueError(f"p, d, q must each be in 0..5 (got {list(order)})")
+        return order
+
+
+class ArimaModel(SizeModel):
+    r"""ARIMA(p, d, q) on a transform y of the apparent size, updated online (statsmodels).
+
+    Default: y = f/S' (the inverse size, = Z/H: linear in time at constant closing speed) and
+    order (0, 2, 1). Two differences make a linear trend the model's forecast: with d = 1 and
+    no drift the forecast is a flat line that never reaches contact, and a drift term would be
+    fixed at fitting time; the MA(1) term smooths the measurement noise (an MA coefficient near
+    -1 is a deterministic trend plus white noise). Missing frames enter as nan (the state-space
+    Kalman filter skips them).
+
+    Cost: the model is fitted once ``min_frames`` valid frames exist, refitted every
+    ``refit_every`` frames on the last ``fit_window`` frames starting from the previous
+    parameters, and between refits extended by one observation (``results.extend``), which
+    runs one Kalman step instead of a fit.
+
+    TTC: from the one-step-ahead forecast, :math:`\dot y = \hat y_{k+1} - \hat y_{k}` and
+    :math:`\tau = -y/\dot y` frames for the inverse transform, :math:`S'/\dot S'` for the
+    others (inf when not approaching). Contact: the first step at which the forecast path of
+    1/S' reaches 0, searched by the runner up to its horizon.
+    """
+
+    name = "arima"
+    Params = ArimaParams
+    params: ArimaParams
+
+    def reset(self) -> None:
+        """Forget all data."""
+        self._history: list[float] = []
+        self._results: Any = None
+        self._params: NDArray[np.float64] | None = None
+        self._since_fit = 0
+        self._last = Estimate(size=math.nan, size_rate=math.nan, ttc_frames=math.nan)
+
+    def _observe(self, z: Measurement | None) -> float:
+        if z is None or not isinstance(z.size, (int, float)):
+            return math.nan
+        size = float(z.size)
+        if not (_MIN_SIZE_PX <= size <= _MAX_SIZE_PX):
+            return math.nan
+        if self.params.border == "skip" and z.touches_border:
+            return math.nan
+        return float(from_size(np.array([size]), self.params.transform, self.camera.focal_px)[0])
+
+    def _fit(self) -> None:
+        from statsmodels.tsa.arima.model import ARIMA
+
+        data = np.asarray(self._history[-self.params.fit_window:])
+        start = self._params if self.params.warm_start else None
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            try:
+                self._results = ARIMA(data, order=self.params.order).fit(start_params=start)
+            except (ValueError, np.linalg.LinAlgError):
+                return  # keep the previous results; a later refit may succeed
+        self._params = np.asarray(self._results.params)
+        self._since_fit = 0
+
+    def _advance(self, y: float) -> None:
+        n_valid = int(np.isfinite(self._history).sum())
+        if n_valid < self.params.min_frames:
+            return
+        due = self._results is None or self._since_fit + 1 >= self.params.refit_every
+        if due and math.isfinite(y):
+            self._fit()
+            return
+        if self._results is not None:
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore")
+                self._results = self._results.extend(np.array([y]))
+            self._since_fit += 1
+
+    def update(self, z: Measurement | None) -> Estimate:
+        """Append the frame's value, refit or extend, and estimate from the forecast."""
+        y = self._observe(z)
+        self._history.append(y)
+        self._advance(y)
+        if self._results is None:
+            return self._last
+        self._last = self._estimate()
+        return self._last
+
+    def _path(self, steps: int) -> NDArray[np.float64]:
+        """Forecast of y for the next ``steps`` frames from the fitted state-space form.
+
+        Iterates x <- T x + c from the one-step-ahead predicted state, y = Z x + d: the same
+        numbers as ``results.forecast`` without building a new model on every call.
+        """
+        fr = self._results.filter_results
+        x = np.asarray(fr.predicted_state[:, -1], float)
+        t_mat, c = fr.transition[:, :, -1], fr.state_intercept[:, -1]
+        z_row, d = fr.design[0, :, -1], float(fr.obs_intercept[0, -1])
+        out = np.empty(steps)
+        for j in range(steps):
+            out[j] = z_row @ x + d
+            x = t_mat @ x + c
+        return out
+
+    def _estimate(self) -> Estimate:
+        f = self.camera.focal_px
+        kind = self.params.transform
+        ahead = self._path(2)
+        # the filtered level now, by one step back along the forecast's linear trend
+        rate = float(ahead[1] - ahead[0])
+        y_now = float(ahead[0]) - rate
+        size = float(to_size(np.array([y_now]), kind, f)[0])
+        if not (math.isfinite(y_now) and math.isfinite(rate)):
+            return Estimate(size=math.nan, size_rate=math.nan, ttc_frames=math.nan)
+        if kind == "inverse":
+            if y_now <= 0:
+                return Estimate(size=math.inf, size_rate=math.inf, ttc_frames=0.0)
+            ttc = -y_now / rate if rate < 0 else math.inf
+            size_rate = -f * rate / (y_now * y_now)
+        else:
+            s_next = float(to_size(np.array([y_now + rate]), kind, f)[0])
+            size_rate = s_next - size
+            ttc = size / size_rate if size > 0 and size_rate > 0 else math.inf
+        return Estimate(size=size, size_rate=size_rate, ttc_frames=ttc)
+
+    def forecast(self, steps: int) -> NDArray[np.float64]:
+        """S' along the ARIMA forecast of y (negative or inf past contact)."""
+        if self._results is None:
+            return np.full(steps, np.nan)
+        return np.asarray(to_size(self._path(steps), self.params.transform,
+                                  self.camera.focal_px), float)

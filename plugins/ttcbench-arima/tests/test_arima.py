@@ -1,0 +1,54 @@
+import math
+
+import numpy as np
+import pytest
+
+from ttcbench import Camera, Measurement
+from ttcbench.geometry import contact_from_path
+from ttcbench_arima import ArimaModel
+
+CAM = Camera(focal_px=500.0, fps=30.0)
+
+
+def _run(model, frames=150, noise=1.0, seed=0, missing=()):
+    rng = np.random.default_rng(seed)
+    est = None
+    for k in range(frames):
+        size = 150.0 / (2.8 - 0.35 * k / 30)  # contact at frame 240
+        z = None if k in missing else Measurement(size=round(size + noise * rng.standard_normal()))
+        est = model.update(z)
+    return est
+
+
+def test_noisy_constant_speed_ttc_and_contact():
+    m = ArimaModel(CAM)
+    est = _run(m)
+    assert est.ttc_frames == pytest.approx(240 - 149, rel=0.08)
+    assert 149 + contact_from_path(m.forecast(300)) == pytest.approx(240, rel=0.05)
+
+
+def test_no_estimate_before_min_frames_and_gaps_are_tolerated():
+    m = ArimaModel(CAM, min_frames=15)
+    assert math.isnan(_run(m, frames=10).ttc_frames)
+    gappy = _run(ArimaModel(CAM), frames=150, missing=set(range(120, 135)))
+    assert gappy.ttc_frames == pytest.approx(240 - 149, rel=0.1)
+
+
+def test_incremental_matches_refitting_closely():
+    inc = _run(ArimaModel(CAM), frames=90)
+    naive = _run(ArimaModel(CAM, refit_every=1, warm_start=False), frames=90)
+    assert inc.ttc_frames == pytest.approx(naive.ttc_frames, rel=0.05)
+
+
+def test_drift_free_first_difference_never_forecasts_contact():
+    m = ArimaModel(CAM, order=(0, 1, 1))
+    est = _run(m, frames=60)
+    assert contact_from_path(m.forecast(300)) == math.inf
+    assert est.ttc_frames == math.inf
+
+
+def test_order_is_validated():
+    from ttcbench.errors import ParamError
+
+    with pytest.raises(ParamError, match=r"must each be in 0\.\.5"):
+        ArimaModel(CAM, order=(9, 2, 1))

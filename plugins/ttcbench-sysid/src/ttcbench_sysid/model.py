@@ -1,0 +1,123 @@
+"""The ``sysid`` size model: sliding-window ERA on the inverse apparent size."""
+
+from __future__ import annotations
+
+import math
+from collections import deque
+from typing import Literal
+
+import numpy as np
+from numpy.typing import NDArray
+from pydantic import Field
+
+from ttcbench import Estimate, Measurement, Params, SizeModel
+
+from .era import StabilisedModel, identify
+
+__all__ = ["SysIdModel", "SysIdParams"]
+
+_MIN_SIZE_PX, _MAX_SIZE_PX = 1e-3, 1e6
+
+
+class SysIdParams(Params):
+    """Options of ``sysid``."""
+
+    window: int = Field(30, ge=8, le=2000, description="frames in the identification window")
+    min_frames: int = Field(10, ge=6, description="valid frames before the first model")
+    max_order: int = Field(3, ge=2, le=10, description="largest model order")
+    sv_factor: float = Field(5.0, gt=1, description="Hankel singular values above this x "
+                             "their median count toward the order")
+    snap: float = Field(0.1, gt=0, lt=1, description="poles within this of 1 are set to 1")
+    border: Literal["skip", "use"] = Field("skip", description="border-cut detections")
+
+
+class SysIdModel(SizeModel):
+    r"""System identification (ERA, python-control) of the inverse size over a sliding window.
+
+    Signal: y = f/S' (= Z/H, linear in time at constant closing speed). Each frame, the last
+    ``window`` frames of y (gaps filled by linear interpolation) are treated as the free
+    response of a discrete linear system and identified with the Eigensystem Realization
+    Algorithm (``control.eigensys_realization``), the order chosen from the Hankel singular
+    values. Noise makes ERA degenerate (the double pole at z = 1 drifts inside the unit circle
+    and the forecast never reaches contact), so the poles are stabilised toward the
+    constant-velocity structure (see :mod:`ttcbench_sysid.era`): poles near 1 are set to 1,
+    at least two of them, and the output map is refitted by least squares.
+
+    State: the identified model's state at the newest frame; its first component is y and its
+    second :math:`\dot y` (the Jordan chain at z = 1). TTC: :math:`\tau = -y/\dot y` frames
+    (inf when not approaching). Contact: the identified ``StateSpace`` is simulated forward
+    (``control.initial_response``) and the runner finds where 1/S' reaches 0.
+    """
+
+    name = "sysid"
+    Params = SysIdParams
+    params: SysIdParams
+
+    def reset(self) -> None:
+        """Forget all data."""
+        self._window: deque[float] = deque(maxlen=self.params.window)
+        self._model: StabilisedModel | None = None
+        self._last = Estimate(size=math.nan, size_rate=math.nan, ttc_frames=math.nan)
+
+    def _observe(self, z: Measurement | None) -> float:
+        if z is None or not isinstance(z.size, (int, float)):
+            return math.nan
+        size = float(z.size)
+        if not (_MIN_SIZE_PX <= size <= _MAX_SIZE_PX):
+            return math.nan
+        if self.params.border == "skip" and z.touches_border:
+            return math.nan
+        return self.camera.focal_px / size
+
+    def _filled(self) -> NDArray[np.float64] | None:
+        y = np.asarray(self._window, float)
+        ok = np.isfinite(y)
+        if ok.sum() < self.params.min_frames or ok.sum() < 0.5 * len(y):
+            return None
+        idx = np.arange(len(y))
+        first = int(np.flatnonzero(ok)[0])
+        y, ok, idx = y[first:], ok[first:], idx[first:]
+        return np.asarray(np.interp(idx, idx[ok], y[ok]), float)
+
+    def update(self, z: Measurement | None) -> Estimate:
+        """Slide the window, re-identify, and estimate from the model's state."""
+        y = self._observe(z)
+        self._window.append(y)
+        if math.isnan(y) and self._model is not None:
+            self._model = StabilisedModel(self._model.A, self._model.C,
+                                          self._model.A @ self._model.x_last,
+                                          self._model.order, self._model.era_poles)
+        else:
+            data = self._filled()
+            if data is not None and len(data) >= 8:
+                p = self.params
+                self._model = identify(data, max_order=p.max_order, sv_factor=p.sv_factor,
+                                       snap=p.snap)
+        if self._model is not None:
+            self._last = self._estimate(self._model)
+        return self._last
+
+    def _estimate(self, model: StabilisedModel) -> Estimate:
+        f = self.camera.focal_px
+        y_now = float(model.C @ model.x_last)
+        rate = float(model.C @ (model.A @ model.x_last)) - y_now
+        if not (math.isfinite(y_now) and math.isfinite(rate)):
+            return Estimate(size=math.nan, size_rate=math.nan, ttc_frames=math.nan)
+        if y_now <= 0:
+            return Estimate(size=math.inf, size_rate=math.inf, ttc_frames=0.0)
+        ttc = -y_now / rate if rate < 0 else math.inf
+        return Estimate(size=f / y_now, size_rate=-f * rate / (y_now * y_now), ttc_frames=ttc)
+
+    def forecast(self, steps: int) -> NDArray[np.float64]:
+        """Simulate the identified ``StateSpace`` forward; S' = f / y (negative past contact)."""
+        if self._model is None:
+            return np.full(steps, np.nan)
+        import control
+
+        m = self._model
+        n = m.A.shape[0]
+        sys = control.ss(m.A, np.zeros((n, 1)), m.C.reshape(1, n), 0.0, dt=True)
+        resp = control.initial_response(sys, T=np.arange(steps + 1), X0=m.x_last)
+        y = np.asarray(resp.outputs, float).reshape(-1)[1:]
+        with np.errstate(divide="ignore"):
+            return np.where(y == 0, np.inf, self.camera.focal_px / y)
