@@ -28,10 +28,13 @@ sequences:
       seed: 2
 segmenters:
   - color: {}
+  - contour: {}
 models:
   - scalar-kalman: {}
   - cv-kalman: {}
   - inverse-kalman: {}
   - inverse-kalman: {motion: ca}
+  - arima: {}
+  - sysid: {}
 output:
   dir: results/paper

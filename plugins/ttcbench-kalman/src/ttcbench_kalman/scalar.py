@@ -126,5 +126,7 @@ class ScalarKalman(SizeModel):
             return np.full(steps, np.nan)
         if math.isinf(est.ttc_frames):
             return np.full(steps, est.size)
+        if est.ttc_frames <= 0:
+            return np.full(steps, np.inf)
         with np.errstate(divide="ignore"):
             return est.size / (1.0 - j / est.ttc_frames)

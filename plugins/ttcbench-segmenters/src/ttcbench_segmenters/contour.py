@@ -70,7 +70,8 @@ def _robust_extent(mask: NDArray[np.uint8], axis: int) -> float:
     last = lines.shape[1] - 1 - lines[:, ::-1].argmax(axis=1)
     extents = (last - first + 1).astype(float)
     med = float(np.median(extents))
-    return float(extents[np.abs(extents - med) <= 1.5].mean())
+    near = extents[np.abs(extents - med) <= 1.5]
+    return float(near.mean()) if near.size else med
 
 
 class ContourSegmenter(Segmenter):

@@ -1,0 +1,10 @@
+from ttcbench.testing import model_conformance
+from ttcbench_kalman import CVKalman, InverseKalman, ScalarKalman
+
+test_scalar_kalman = model_conformance(ScalarKalman, params={"rate_window": 15},
+                                       noiseless_params={"sigma_px": 0.01})
+test_cv_kalman = model_conformance(CVKalman, params={"accel_scale": 1.0},
+                                   noiseless_params={"sigma_px": 0.01})
+test_inverse_kalman = model_conformance(InverseKalman, params={"motion": "ca"})
+test_inverse_kalman_ca = model_conformance(InverseKalman, params={"motion": "ca"},
+                                           noiseless_params={"motion": "ca"})
