@@ -1,55 +1,106 @@
+"""Every metric recomputed on tiny hand-made prediction tables with known answers."""
+
 import math
 
 import numpy as np
 import pytest
 
-from ttcbench.metrics import aggregate, cell_frame_errors, convergence, rank
+from ttcbench.metrics import (
+    METRIC_NAMES,
+    aggregate,
+    cell_frame_errors,
+    convergence,
+    rank,
+    tie_breaker,
+    warning_events,
+)
 
 nan, inf = math.nan, math.inf
 
 
-def _cell(pred, true, detected=None, cf_pred=None, cf_true=None):
+def _cell(pred, true, fps=1.0, cf_pred=None, cf_true=None, detected=None):
     n = len(pred)
     return {
-        "frame": np.arange(n, dtype=float),
+        "frame": np.arange(n, dtype=float), "fps": np.full(n, fps),
         "detected": np.ones(n) if detected is None else np.asarray(detected, float),
-        "ttc_frames_pred": np.asarray(pred, float),
-        "ttc_frames_true": np.asarray(true, float),
+        "ttc_frames_pred": np.asarray(pred, float), "ttc_frames_true": np.asarray(true, float),
         "collision_frame_pred": np.full(n, nan) if cf_pred is None else np.asarray(cf_pred, float),
-        "collision_frame_true": np.full(n, nan) if cf_true is None else np.asarray(cf_true, float),
+        "collision_frame_true": np.full(n, nan) if cf_true is None else np.full(n, cf_true),
         "seg_us": np.full(n, 10.0), "model_us": np.full(n, 5.0),
     }
 
 
-def test_rte_counts_missing_and_invalid_as_one_and_ignores_non_approaching():
-    cell = _cell(pred=[11, nan, -1, inf, 5, 5], true=[10, 10, 10, 10, 10, nan])
-    rte = cell_frame_errors(cell)
-    assert rte[:5].tolist() == [pytest.approx(0.1), 1.0, 1.0, 1.0, 0.5]
-    assert math.isnan(rte[5])
+# A: contact at frame 6 (fps 1, so seconds = frames); RTE per frame 1.0 (missing), 0.1, 0,
+# 0.1, 0, 0.5; collision forecasts miss frame 0 and 3
+CELL_A = _cell(pred=[nan, 5.5, 4, 3.3, 2, 0.5], true=[6, 5, 4, 3, 2, 1],
+               cf_pred=[nan, 7, 6, nan, 6.5, 6], cf_true=6.0)
+# B: no contact, 120 frames at 2 fps = 1 minute, two warning onsets (TTC 5 frames = 2.5 s)
+_b = np.full(120, inf)
+_b[10:13] = 5.0
+_b[50] = 5.0
+CELL_B = _cell(pred=_b, true=np.full(120, nan), fps=2.0)
+# C: contact at frame 4, the model never warns: a required warning missed
+CELL_C = _cell(pred=[100, 100, 100, 100], true=[4, 3, 2, 1], cf_true=4.0)
+
+
+def test_rte_per_frame():
+    rte = cell_frame_errors(CELL_A)
+    assert rte == pytest.approx([1.0, 0.1, 0.0, 0.1, 0.0, 0.5])
+    assert np.isnan(cell_frame_errors(CELL_B)).all()
+
+
+def test_rte_bins_and_collision_errors():
+    m = aggregate([CELL_A], warn_ttc_s=5.2)
+    assert m["rte_median"] == pytest.approx(0.1)
+    assert m["rte_median_1_3s"] == pytest.approx(0.25)  # frames 4, 5: 0, 0.5
+    assert m["rte_median_3_6s"] == pytest.approx(0.1)  # frames 1-3: 0.1, 0, 0.1
+    assert m["rte_median_6_20s"] == pytest.approx(1.0)  # frame 0: missing
+    assert math.isnan(m["rte_median_0_1s"])
+    assert m["cf_err_median_1s"] == pytest.approx(0.0)  # frame 5
+    assert m["cf_err_median_2s"] == pytest.approx(0.25)  # frames 4, 5: 0.5, 0
+    # frames 2-5: 0, 3 (no forecast: the remaining 3 frames), 0.5, 0
+    assert m["cf_err_median_4s"] == pytest.approx(0.25)
+    assert m["cf_err_p90_4s"] == pytest.approx(np.percentile([0, 3, 0.5, 0], 90))
+    assert m["collision_frame_mae"] == pytest.approx(0.375)  # 1, 0, 0.5, 0
+
+
+def test_warning_events():
+    a = warning_events(CELL_A, threshold_s=5.2, min_lead_s=1.0)
+    # predicted TTC < 5.2 first at frame 2, true TTC < 5.2 first at frame 1
+    assert a == {"required": 1.0, "missed": 0.0, "time_error_s": 1.0, "false_alarms": 0.0,
+                 "minutes": 0.0}
+    b = warning_events(CELL_B, threshold_s=5.2, min_lead_s=1.0)
+    assert b["false_alarms"] == 2.0 and b["minutes"] == pytest.approx(1.0)
+    c = warning_events(CELL_C, threshold_s=5.2, min_lead_s=1.0)
+    assert c["required"] == 1.0 and c["missed"] == 1.0 and math.isnan(c["time_error_s"])
+
+
+def test_aggregate_over_sequences():
+    m = aggregate([CELL_A, CELL_B, CELL_C], warn_ttc_s=5.2, warmup_frames=1)
+    assert set(METRIC_NAMES) == set(m)
+    # pooled RTE: A's six and C's four (24, 32.3, 49, 99)
+    assert m["rte_median"] == pytest.approx(0.75)
+    assert m["missed_warnings"] == 1 and m["warnings_required"] == 2
+    assert m["false_alarms_per_min"] == pytest.approx(2.0)
+    assert m["warn_time_error_s"] == pytest.approx(1.0)
+    # after one warm-up frame: A has 5 approaching frames (all valid), C has 3 (valid)
+    assert m["invalid_rate"] == 0.0
+    assert m["us_per_frame"] == pytest.approx(15.0)
+    assert m["seg_us_per_frame"] == pytest.approx(10.0)
+    assert m["unconverged"] == 2.0  # A ends on RTE 0.5, C never below 10 %
+
+
+def test_invalid_rate_counts_nan_inf_negative_after_warmup():
+    cell = _cell(pred=[nan, nan, inf, -1, 5, 4], true=[6, 5, 4, 3, 2, 1])
+    assert aggregate([cell], warmup_frames=2)["invalid_rate"] == pytest.approx(2 / 4)
 
 
 def test_convergence():
     true = [20, 19, 18, 17, 16, 15]
-    # RTE: 0.5, 0.05, 0.5, 0.05, 0.0, 0.0 -> last bad at frame 2 -> converged at frame 3
+    # RTE: 0.5, 0.05, 0.5, 0.05, 0.0, 0.0 -> last bad at frame 2 -> settled from frame 3
     cell = _cell(pred=[30, 19.95, 27, 17.85, 16, 15], true=true, detected=[0, 1, 1, 1, 1, 1])
     assert convergence(cell, 0.1) == 2.0  # from the first detection (frame 1) to frame 3
-    never = _cell(pred=[20, 19, 18, 17, 16, 30], true=true)
-    assert convergence(never, 0.1) == inf
-
-
-def test_aggregate_on_a_hand_made_table():
-    a = _cell(pred=[11, 9, 10, nan], true=[10, 10, 10, 10],
-              cf_pred=[12, 14, nan, nan], cf_true=[13, 13, 13, 13])
-    b = _cell(pred=[20, 30], true=[20, 20])
-    stats = aggregate([a, b], warmup_frames=1)
-    # RTE values: 0.1, 0.1, 0, 1.0 (missing), 0, 0.5 -> median 0.1
-    assert stats["rte_median"] == pytest.approx(0.1)
-    assert stats["rte_p90"] == pytest.approx(np.percentile([0.1, 0.1, 0, 1.0, 0, 0.5], 90))
-    assert stats["collision_frame_mae"] == pytest.approx(1.0)
-    # after warm-up of one frame: a has 3 approaching frames (1 invalid), b has 1 (valid)
-    assert stats["invalid_rate"] == pytest.approx(1 / 4)
-    assert stats["us_per_frame"] == pytest.approx(15.0)
-    assert stats["unconverged"] == 2.0  # both end on a bad frame (missing; RTE 0.5)
+    assert convergence(_cell(pred=[20, 19, 18, 17, 16, 30], true=true), 0.1) == inf
 
 
 def test_rank_puts_nan_last_and_breaks_ties_by_p90():
@@ -57,5 +108,9 @@ def test_rank_puts_nan_last_and_breaks_ties_by_p90():
             {"m": "b", "rte_median": nan, "rte_p90": 0.1},
             {"m": "c", "rte_median": 0.2, "rte_p90": 0.3},
             {"m": "d", "rte_median": 0.1, "rte_p90": 0.9}]
-    assert [r["m"] for r in rank(rows, "rte_median")] == ["d", "c", "a", "b"]
-    assert [r["rank"] for r in rank(rows, "rte_median")] == [1, 2, 3, 4]
+    ranked = rank(rows, "rte_median")
+    assert [r["m"] for r in ranked] == ["d", "c", "a", "b"]
+    assert [r["rank"] for r in ranked] == [1, 2, 3, 4]
+    assert tie_breaker("rte_median_1_3s") == "rte_p90_1_3s"
+    assert tie_breaker("cf_err_median_2s") == "cf_err_p90_2s"
+    assert tie_breaker("invalid_rate") == "rte_p90"

@@ -1,4 +1,4 @@
-"""The ``ttcbench`` command line: ``run``, ``plugins``, ``synth``.
+"""The ``ttcbench`` command line: ``run``, ``report``, ``plugins``, ``synth``.
 
 Exit status: 0 success, 2 bad input (config, data, plugin), 130 interrupted. Errors print one
 line without a traceback unless ``--debug`` is given.
@@ -27,6 +27,12 @@ def _parser() -> argparse.ArgumentParser:
     run.add_argument("config", type=Path, help="YAML run configuration")
     run.add_argument("--out", type=Path, help="output folder (default: the config's output.dir)")
     run.add_argument("--quiet", action="store_true", help="no progress or leaderboard output")
+    run.add_argument("--workers", type=int, default=None,
+                     help="worker processes (default: the number of cores; 1 = serial)")
+    run.add_argument("--no-plots", action="store_true", help="do not write plots")
+    rep = sub.add_parser("report", help="rebuild leaderboard and plots from predictions.csv")
+    rep.add_argument("dir", type=Path, help="a run's output folder")
+    rep.add_argument("--no-plots", action="store_true", help="do not write plots")
     sub.add_parser("plugins", help="list installed segmenters, size models and sources")
     syn = sub.add_parser("synth", help="write a synthetic sequence as PNG frames + gt.csv")
     syn.add_argument("scene", type=Path,
@@ -56,19 +62,13 @@ def _cmd_plugins(strict: bool) -> int:
     return 0
 
 
-def _progress(done: int, total: int, label: str) -> None:
-    if sys.stderr.isatty():
-        sys.stderr.write(f"\r[{done}/{total}] {label[:60]:<60}")
-        if done == total:
-            sys.stderr.write("\n")
-        sys.stderr.flush()
-
-
 def _cmd_run(args: argparse.Namespace) -> int:
     from .config import load_config
     from .errors import ConfigError
+    from .executors import default_workers
     from .host import load_plugins
     from .leaderboard import markdown
+    from .progress import Progress
     from .runner import run
 
     host = load_plugins(strict=args.strict_plugins or None)
@@ -78,12 +78,31 @@ def _cmd_run(args: argparse.Namespace) -> int:
         raise ConfigError("no output folder: pass --out DIR or set output.dir in the config")
     if out.exists() and not out.is_dir():
         raise ConfigError(f"--out '{out}' exists and is not a directory")
-    result = run(config, out, versions=host.versions(),
-                 progress=None if args.quiet else _progress)
+    workers = args.workers if args.workers is not None else default_workers()
+    if workers < 1:
+        raise ConfigError(f"'--workers' must be >= 1 (got {workers})")
+    total = len(config.sequences) * len(config.segmenters) * len(config.models)
+    bar = Progress(total) if not args.quiet else None
+    result = run(config, out, versions=host.versions(), workers=workers,
+                 plots=not args.no_plots, progress=bar.advance if bar else None)
     if not args.quiet:
         print(markdown(result.leaderboard), end="")
-        print(f"wrote {out}/predictions.csv, leaderboard.csv, leaderboard.md, run.json "
-              f"in {result.timings['total']:.1f} s")
+        print(f"wrote {out}/ (predictions, leaderboard, per-sequence, timings, run.json"
+              f"{', plots' if not args.no_plots else ''}) in {result.timings['total']:.1f} s")
+    if result.failures:
+        names = ", ".join("/".join(f.key) for f in result.failures[:10])
+        more = f" and {len(result.failures) - 10} more" if len(result.failures) > 10 else ""
+        print(f"ttcbench: {len(result.failures)} cell(s) failed: {names}{more}; "
+              f"tracebacks in {out / 'errors.log'}", file=sys.stderr)
+        return 1
+    return 0
+
+
+def _cmd_report(args: argparse.Namespace) -> int:
+    from .leaderboard import markdown
+    from .report import rebuild
+
+    print(markdown(rebuild(args.dir, plots=not args.no_plots)), end="")
     return 0
 
 
@@ -103,6 +122,8 @@ def main(argv: Sequence[str] | None = None) -> int:
             return _cmd_plugins(args.strict_plugins)
         if args.command == "run":
             return _cmd_run(args)
+        if args.command == "report":
+            return _cmd_report(args)
         return _cmd_synth(args)
     except KeyboardInterrupt:
         print("ttcbench: interrupted", file=sys.stderr)

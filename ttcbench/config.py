@@ -8,13 +8,16 @@ Layout of a config file::
       - name: red-cylinder
         synthetic: {frames: 210, obstacle: {shape: cylinder, color: red}}
         target: {color: red, roi: [0, 0, 640, 480]}   # optional, overrides the source's
+        seeds: [1, 2, 3]                    # optional: one sequence per seed, named <name>-s<seed>
     segmenters: [{color: {}}]
     models: [scalar-kalman, {scalar-kalman: {process_std: 0.05}}]
     metrics: {horizon_frames: 300}
     output: {dir: results/paper}
 
 Every error is a :class:`~ttcbench.errors.ConfigError` naming the key path at fault. Strings
-may use ``${TTCBENCH_DATA}``, the shared data folder (default ``../shared/data``).
+may use ``${TTCBENCH_DATA}``, the shared data folder (default ``../shared/data``). Top-level
+keys starting with ``x-`` are ignored, so they can hold YAML anchors (``&scene``, then
+``<<: *scene``).
 """
 
 from __future__ import annotations
@@ -27,13 +30,14 @@ from typing import Any
 
 import pydantic
 import yaml
-from pydantic import Field
+from pydantic import Field, field_validator
 
 from ._suggest import did_you_mean
 from ._types import Target
 from .errors import ConfigError, DataError, PluginError
 from .host import PluginHost, PluginInfo
 from .interfaces import Source
+from .metrics import METRIC_NAMES
 from .params import Params, validate_params
 
 __all__ = ["MetricsOptions", "OutputOptions", "PluginSpec", "RunConfig", "SequenceSpec",
@@ -63,7 +67,17 @@ class MetricsOptions(Params):
                                 description="longest forecast searched for a contact")
     convergence_rte: float = Field(0.10, gt=0, lt=1, description="RTE that counts as converged")
     warmup_frames: int = Field(10, ge=0, description="frames ignored by the invalid-output rate")
-    rank_by: str = Field("rte_median", description="leaderboard metric to rank by")
+    warn_ttc_s: float = Field(2.0, gt=0, description="warn when the predicted TTC is below")
+    warn_min_lead_s: float = Field(1.0, ge=0, description="a warning must come this early")
+    rank_by: str = Field("rte_median_1_3s", description="leaderboard metric to rank by")
+
+    @field_validator("rank_by")
+    @classmethod
+    def _known_metric(cls, name: str) -> str:
+        if name not in METRIC_NAMES:
+            raise ValueError(f"unknown metric '{name}'{did_you_mean(name, METRIC_NAMES)}; "
+                             f"expected one of: {', '.join(METRIC_NAMES)}")
+        return name
 
 
 class OutputOptions(Params):
@@ -245,6 +259,24 @@ def _sequence(item: Any, i: int, host: PluginHost, camera: CameraDefaults,
     return SequenceSpec(label, source, eff, spec)  # type: ignore[arg-type]
 
 
+def _with_seeds(item: Any, i: int) -> list[Any]:
+    """Expand ``seeds: [1, 2]`` into one sequence per seed, named ``<name>-s<seed>``."""
+    if not isinstance(item, dict) or "seeds" not in item:
+        return [item]
+    item = dict(item)
+    seeds = item.pop("seeds")
+    where = f"sequences[{i}].seeds"
+    if not (isinstance(seeds, list) and seeds and all(isinstance(x, int) and x >= 0
+                                                      for x in seeds)):
+        raise ConfigError(f"{where}: expected a non-empty list of integers >= 0 (got {seeds!r})")
+    keys = [k for k in item if k not in ("name", "target")]
+    if len(keys) != 1 or not isinstance(item[keys[0]], dict):
+        raise ConfigError(f"{where}: needs exactly one source mapping beside it")
+    name = item.get("name", f"{keys[0]}-{i}")
+    return [{**item, "name": f"{name}-s{seed}", keys[0]: {**item[keys[0]], "seed": seed}}
+            for seed in seeds]
+
+
 def _check_segmenters(config: RunConfig) -> None:
     """Build every segmenter against every sequence's target, so errors come before work."""
     for seq in config.sequences:
@@ -260,7 +292,8 @@ def parse_config(data: Any, host: PluginHost, base_dir: Path = Path(".")) -> Run
     if not isinstance(data, dict):
         raise ConfigError(f"a config must be a mapping with keys {', '.join(_TOP_KEYS)} "
                           f"(got {type(data).__name__})")
-    data = _expand(data)
+    # keys starting with "x-" hold YAML anchors for reuse (as in docker-compose files)
+    data = _expand({k: v for k, v in data.items() if not str(k).startswith("x-")})
     for key in data:
         if key not in _TOP_KEYS:
             raise ConfigError(f"unknown key '{key}'{did_you_mean(str(key), _TOP_KEYS)}; "
@@ -276,7 +309,8 @@ def parse_config(data: Any, host: PluginHost, base_dir: Path = Path(".")) -> Run
     seqs = data["sequences"]
     if not isinstance(seqs, list) or not seqs:
         raise ConfigError(f"'sequences' must be a non-empty list (got {seqs!r})")
-    sequences = [_sequence(item, i, host, camera, base_dir) for i, item in enumerate(seqs)]
+    sequences = [_sequence(entry, i, host, camera, base_dir)
+                 for i, item in enumerate(seqs) for entry in _with_seeds(item, i)]
     names = [s.name for s in sequences]
     dup = sorted({n for n in names if names.count(n) > 1})
     if dup:

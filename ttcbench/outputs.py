@@ -20,17 +20,21 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-__all__ = ["PREDICTION_COLUMNS", "atomic_write_text", "fmt", "read_predictions",
-           "write_csv", "write_json"]
+__all__ = ["PREDICTION_COLUMNS", "TIMING_COLUMNS", "atomic_write_text", "fmt",
+           "prediction_rows", "read_predictions", "read_timings", "timing_rows", "write_csv",
+           "write_json"]
 
-#: columns of predictions.csv, in order
+#: columns of predictions.csv, in order (deterministic: no timings, see timings.csv)
 PREDICTION_COLUMNS = (
-    "sequence", "segmenter", "model", "frame", "time_s", "detected", "touches_border",
+    "sequence", "segmenter", "model", "frame", "time_s", "fps", "detected", "touches_border",
     "size_meas", "size", "size_rate", "ttc_frames_pred", "collision_frame_pred",
     "ttc_frames_true", "collision_frame_true", "distance_m_true", "size_px_true",
-    "seg_us", "model_us",
 )
+#: columns of timings.csv: mean cost per cell, microseconds per frame
+TIMING_COLUMNS = ("sequence", "segmenter", "model", "frames_timed", "seg_us_mean",
+                  "model_us_mean")
 _TEXT_COLUMNS = ("sequence", "segmenter", "model")
+_INT_COLUMNS = ("frame", "detected", "touches_border")
 
 
 def atomic_write_text(path: Path, text: str) -> None:
@@ -94,3 +98,37 @@ def read_predictions(path: Path) -> dict[tuple[str, str, str], dict[str, NDArray
                 text = row.get(col, "")
                 values.append(float(text) if text not in ("", None) else math.nan)
     return {k: {c: np.asarray(v) for c, v in cols.items()} for k, cols in cells.items()}
+
+
+Cells = Mapping[tuple[str, str, str], Mapping[str, NDArray[np.float64]]]
+
+
+def prediction_rows(cells: Cells) -> Iterable[list[Any]]:
+    """Rows of predictions.csv, cell by cell, frame by frame."""
+    numeric = PREDICTION_COLUMNS[3:]
+    for (seq, seg, model), cols in cells.items():
+        arrays = [cols[c] for c in numeric]
+        for k in range(len(cols["frame"])):
+            yield [seq, seg, model, *(int(a[k]) if c in _INT_COLUMNS else a[k]
+                                      for c, a in zip(numeric, arrays, strict=True))]
+
+
+def timing_rows(cells: Cells) -> Iterable[list[Any]]:
+    """Rows of timings.csv: the mean per-frame cost of each cell."""
+    for (seq, seg, model), cols in cells.items():
+        seg_us, model_us = cols["seg_us"], cols["model_us"]
+        ok = np.isfinite(seg_us) & np.isfinite(model_us)
+        yield [seq, seg, model, int(ok.sum()),
+               float(seg_us[ok].mean()) if ok.any() else math.nan,
+               float(model_us[ok].mean()) if ok.any() else math.nan]
+
+
+def read_timings(path: Path) -> dict[tuple[str, str, str], tuple[int, float, float]]:
+    """Read timings.csv: cell -> (frames timed, segmentation us, model us)."""
+    out: dict[tuple[str, str, str], tuple[int, float, float]] = {}
+    with path.open(newline="") as fh:
+        for row in csv.DictReader(fh):
+            out[(row["sequence"], row["segmenter"], row["model"])] = (
+                int(row["frames_timed"] or 0), float(row["seg_us_mean"] or "nan"),
+                float(row["model_us_mean"] or "nan"))
+    return out

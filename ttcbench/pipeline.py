@@ -1,7 +1,7 @@
-"""The per-frame pipeline: segment a sequence once, then run one size model over it.
+"""The per-frame pipeline: segment a sequence once, then run each size model over it.
 
-These functions are the unit of work of the runner (one per sequence x segmenter, then one
-per model); they take plain, picklable inputs so that executors can ship them to workers.
+A sequence's frames are read once and given to every segmenter; each segmenter's measurement
+series is then reused by every model.
 """
 
 from __future__ import annotations
@@ -13,12 +13,13 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from ._types import Camera, Detection, Estimate, GroundTruth, Measurement, Target
+from ._types import Detection, Estimate, GroundTruth, Measurement
 from .errors import PluginContractError
 from .geometry import contact_from_path
 from .interfaces import Segmenter, SizeModel, Source
 
-__all__ = ["CellResult", "MeasurementSeries", "run_model", "segment_sequence"]
+__all__ = ["CellResult", "MeasurementSeries", "SegmenterError", "run_model", "segment_sequence",
+           "truth_columns"]
 
 
 @dataclass
@@ -61,26 +62,40 @@ def _check_detection(det: object, name: str) -> Detection | None:
     return det
 
 
-def segment_sequence(source: Source, segmenter: Segmenter) -> MeasurementSeries:
-    """Run ``segmenter`` over every frame of ``source`` (streamed)."""
+class SegmenterError(Exception):
+    """A segmenter raised (or broke its contract) on a frame; names it and keeps the cause."""
+
+    def __init__(self, index: int, frame: int, cause: BaseException) -> None:
+        super().__init__(f"segmenter #{index} failed on frame {frame}: {cause}")
+        self.index, self.frame, self.cause = index, frame, cause
+
+
+def segment_sequence(source: Source, segmenters: list[Segmenter]) -> list[MeasurementSeries]:
+    """Run every segmenter over each frame of ``source``, reading the frames once (streamed)."""
     n = len(source)
-    size = np.full(n, np.nan)
-    border = np.zeros(n, bool)
-    seg_us = np.full(n, np.nan)
+    sizes = [np.full(n, np.nan) for _ in segmenters]
+    borders = [np.zeros(n, bool) for _ in segmenters]
+    costs = [np.full(n, np.nan) for _ in segmenters]
     unreadable = 0
-    segmenter.reset()
+    for seg in segmenters:
+        seg.reset()
     for k, frame in enumerate(source.frames()):
         if k >= n:
             break
         if frame is None:
             unreadable += 1
             continue
-        t0 = time.perf_counter_ns()
-        det = _check_detection(segmenter.segment(frame), segmenter.name)
-        seg_us[k] = (time.perf_counter_ns() - t0) / 1e3
-        if det is not None and math.isfinite(det.size) and det.size > 0:
-            size[k], border[k] = det.size, det.touches_border
-    return MeasurementSeries(size, border, seg_us, unreadable)
+        for i, seg in enumerate(segmenters):
+            t0 = time.perf_counter_ns()
+            try:
+                det = _check_detection(seg.segment(frame), seg.name)
+            except Exception as exc:  # a third-party plugin may raise anything
+                raise SegmenterError(i, k, exc) from exc
+            costs[i][k] = (time.perf_counter_ns() - t0) / 1e3
+            if det is not None and math.isfinite(det.size) and det.size > 0:
+                sizes[i][k], borders[i][k] = det.size, det.touches_border
+    return [MeasurementSeries(sizes[i], borders[i], costs[i], unreadable)
+            for i in range(len(segmenters))]
 
 
 def _check_estimate(est: object, name: str) -> Estimate:
@@ -117,16 +132,6 @@ def run_model(series: MeasurementSeries, model: SizeModel, horizon: int) -> Cell
         out["size"][k], out["rate"][k], out["ttc"][k] = est.size, est.size_rate, est.ttc_frames
         out["coll"][k] = k + contact if math.isfinite(contact) else math.nan
     return CellResult(out["size"], out["rate"], out["ttc"], out["coll"], out["us"])
-
-
-def build_segmenter(cls: type[Segmenter], target: Target, params: dict[str, object]) -> Segmenter:
-    """Instantiate a segmenter for one sequence."""
-    return cls(target=target, **params)
-
-
-def build_model(cls: type[SizeModel], camera: Camera, params: dict[str, object]) -> SizeModel:
-    """Instantiate a size model for one sequence's camera."""
-    return cls(camera, **params)
 
 
 def truth_columns(gt: GroundTruth | None, n: int) -> dict[str, NDArray[np.float64]]:

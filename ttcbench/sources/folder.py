@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from collections.abc import Iterator
+from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
@@ -32,6 +33,8 @@ class FolderParams(Params):
     focal_px: float | None = Field(None, gt=0, description="focal length in pixels")
     camera_file: str | None = Field(None, description="YAML with fx (or focal_px) and fps")
     ground_truth: str | None = Field(None, description="ground-truth CSV")
+    collision_frame: float | None = Field(
+        None, ge=0, description="true contact frame (0-based), when the CSV has no such column")
 
 
 def _resolve(base: Path, path: str) -> Path:
@@ -60,6 +63,11 @@ class FolderSource(Source):
         self._camera = self._make_camera(folder)
         self._gt_path = _resolve(self.base_dir, p.ground_truth) if p.ground_truth else None
         self._gt = read_ground_truth(self._gt_path, len(self.files)) if self._gt_path else None
+        if p.collision_frame is not None:
+            if self._gt is None:
+                raise DataError("folder source: 'collision_frame' needs a 'ground_truth' CSV")
+            self._gt = replace(self._gt, collision_frame=np.full(len(self.files),
+                                                                 p.collision_frame))
 
     def _make_camera(self, folder: Path) -> Camera:
         p = self.params

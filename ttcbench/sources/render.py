@@ -1,7 +1,8 @@
 """Ray-casting renderer of the synthetic scenes.
 
 Each pixel centre casts a ray from the camera; the nearest of floor (a grey checkerboard),
-background wall and obstacle is shaded. The obstacle is intersected exactly (see
+background wall, obstacle and optional distractor is shaded. An optional occluder (a near
+object passing by) is drawn in front of everything. The obstacle is intersected exactly (see
 :mod:`ttcbench.sources.shapes`) inside its projected bounding box only, and shaded by a
 Lambertian model with one light from the upper left. Disturbances, all drawn from one seeded
 generator per frame so that any frame can be rendered alone: camera height and pitch jitter
@@ -16,6 +17,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from .scene import COLORS_BGR, SceneParams
+from .shapes import Shape
 
 __all__ = ["Renderer"]
 
@@ -33,9 +35,13 @@ class Renderer:
 
     def __init__(self, scene: SceneParams) -> None:
         self.scene = scene
-        self.shape = scene.obstacle.shape_at_origin()
         self.motion = scene.motion.build()
-        self.color = np.array(COLORS_BGR[scene.obstacle.color], float)
+        self._shapes = [(scene.obstacle.shape_at_origin(),
+                         np.array(COLORS_BGR[scene.obstacle.color], float))]
+        if scene.distractor is not None:
+            dis = scene.distractor
+            self._shapes.append((dis.shape_at_origin(),
+                                 dis.shade * np.array(COLORS_BGR[dis.color], float)))
         w, h, f = scene.width, scene.height, scene.focal_px
         self._cx, self._cy = (w - 1) / 2.0, (h - 1) / 2.0
         u = (np.arange(w) - self._cx) / f
@@ -81,10 +87,11 @@ class Renderer:
         tint = np.where(floor[:, None], _FLOOR_TINT, _WALL_TINT)
         return grey[:, None] * tint
 
-    def _region(self, o: NDArray[np.float64], pitch: float) -> tuple[int, int, int, int] | None:
-        """Pixel rectangle (x0, y0, x1, y1) that holds the obstacle's projection."""
+    def _region(self, shape: Shape, o: NDArray[np.float64],
+                pitch: float) -> tuple[int, int, int, int] | None:
+        """Pixel rectangle (x0, y0, x1, y1) that holds a shape's projection."""
         w, h = self.scene.width, self.scene.height
-        rel = self.shape.corners() - o
+        rel = shape.corners() - o
         c, s = math.cos(pitch), math.sin(pitch)
         yc, zc = c * rel[:, 1] + s * rel[:, 2], -s * rel[:, 1] + c * rel[:, 2]
         if np.any(zc <= 1e-3):
@@ -95,18 +102,39 @@ class Renderer:
         y0, y1 = max(int(np.floor(vs.min())) - 2, 0), min(int(np.ceil(vs.max())) + 3, h)
         return (x0, y0, x1, y1) if x0 < x1 and y0 < y1 else None
 
-    def _obstacle(self, img: NDArray[np.float32], o: NDArray[np.float64],
-                  d: NDArray[np.float32], pitch: float) -> None:
-        region = self._region(o, pitch)
-        if region is None:
-            return
-        x0, y0, x1, y1 = region
+    def _obstacles(self, img: NDArray[np.float32], o: NDArray[np.float64],
+                   d: NDArray[np.float32], pitch: float) -> None:
+        """Shade the obstacle and any distractor, the nearer surface winning."""
+        depth = np.full(len(img), np.inf)
         w = self.scene.width
-        idx = (np.arange(y0, y1)[:, None] * w + np.arange(x0, x1)[None, :]).ravel()
-        t, normals = self.shape.intersect(o, d[idx])
-        hit = np.isfinite(t)
-        shade = _AMBIENT + _DIFFUSE * np.clip(normals[hit] @ _LIGHT, 0.0, None)
-        img[idx[hit]] = (self.color[None, :] * shade[:, None]).astype(np.float32)
+        for shape, color in self._shapes:
+            region = self._region(shape, o, pitch)
+            if region is None:
+                continue
+            x0, y0, x1, y1 = region
+            idx = (np.arange(y0, y1)[:, None] * w + np.arange(x0, x1)[None, :]).ravel()
+            t, normals = shape.intersect(o, d[idx])
+            hit = t < depth[idx]
+            depth[idx[hit]] = t[hit]
+            shade = _AMBIENT + _DIFFUSE * np.clip(normals[hit] @ _LIGHT, 0.0, None)
+            img[idx[hit]] = (color[None, :] * shade[:, None]).astype(np.float32)
+
+    def _occluder(self, img: NDArray[np.float32], k: int) -> None:
+        """A near, grey, full-height band sweeping from left to right across the view."""
+        occ = self.scene.occluder
+        if occ is None:
+            return
+        t = k / self.scene.fps
+        phase = (t - occ.start_s) / occ.duration_s
+        if not 0.0 <= phase <= 1.0:
+            return
+        w = self.scene.width
+        band = occ.width_frac * w
+        centre = -band / 2 + phase * (w + band)
+        x0, x1 = max(int(centre - band / 2), 0), min(int(centre + band / 2), w)
+        if x0 < x1:
+            view = img.reshape(self.scene.height, w, 3)
+            view[:, x0:x1] = np.float32(occ.grey)
 
     def render(self, k: int) -> NDArray[np.uint8]:
         """Return frame ``k`` as a BGR uint8 image (deterministic in the scene's seed)."""
@@ -115,7 +143,8 @@ class Renderer:
         o, pitch = self._pose(k, rng)
         d = self._directions(pitch)
         img = self._background(o, d)
-        self._obstacle(img, o, d, pitch)
+        self._obstacles(img, o, d, pitch)
+        self._occluder(img, k)
         noise = scene.noise
         gain = (1.0 + noise.light_drift * k / max(scene.frames - 1, 1)) * (
             1.0 + noise.light_flicker * rng.standard_normal())

@@ -25,7 +25,8 @@ from ..params import Params
 from .motion import Motion, Phase
 from .shapes import Box, Cylinder, Shape, Sphere
 
-__all__ = ["COLORS_BGR", "MotionParams", "NoiseParams", "ObstacleParams", "SceneParams"]
+__all__ = ["COLORS_BGR", "DistractorParams", "MotionParams", "NoiseParams", "ObstacleParams",
+           "OccluderParams", "SceneParams"]
 
 #: obstacle base colours (BGR) of the synthetic scenes; each matches the segmenter preset
 COLORS_BGR: dict[str, tuple[int, int, int]] = {
@@ -59,6 +60,22 @@ class ObstacleParams(Params):
         return Box(self.lateral_m, self.distance_m, self.width_m, self.height_m, self.depth_m)
 
 
+class DistractorParams(ObstacleParams):
+    """A second, static object of a similar colour, beside the path by default."""
+
+    lateral_m: float = Field(0.8, description="offset of the distractor from the path (m)")
+    shade: float = Field(0.85, gt=0, le=1.2, description="brightness relative to the colour")
+
+
+class OccluderParams(Params):
+    """A near object that sweeps across the view from left to right (a passer-by)."""
+
+    start_s: float = Field(2.0, ge=0, description="when it enters the view")
+    duration_s: float = Field(1.0, gt=0, description="time to cross the view")
+    width_frac: float = Field(0.25, gt=0, le=1, description="its width, fraction of the image")
+    grey: int = Field(70, ge=0, le=255, description="its grey level")
+
+
 class PhaseParams(Params):
     """From ``start_s`` on, accelerate at ``accel_mps2`` (negative: brake)."""
 
@@ -85,6 +102,7 @@ class NoiseParams(Params):
     light_drift: float = Field(0.0, ge=-0.5, le=0.5, description="gain change over the run")
     bob_m: float = Field(0.0, ge=0, description="std of camera height jitter (uneven floor)")
     pitch_deg: float = Field(0.0, ge=0, le=10, description="std of camera pitch jitter")
+    drop_rate: float = Field(0.0, ge=0, le=1, description="share of frames lost (None)")
 
 
 class SceneParams(Params):
@@ -101,6 +119,8 @@ class SceneParams(Params):
     obstacle: ObstacleParams = Field(default_factory=ObstacleParams)
     motion: MotionParams = Field(default_factory=MotionParams)
     noise: NoiseParams = Field(default_factory=NoiseParams)
+    distractor: DistractorParams | None = None
+    occluder: OccluderParams | None = None
     seed: int = Field(0, ge=0)
 
     def on_path(self) -> bool:

@@ -22,7 +22,9 @@ class SyntheticSource(Source):
     Parameters are those of :class:`~ttcbench.sources.scene.SceneParams`: ``frames``, ``fps``,
     ``focal_px``, ``width``, ``height``, ``camera_height_m``, ``obstacle`` (shape, colour, size,
     ``distance_m``, ``lateral_m``), ``motion`` (``speed_mps``, ``phases``), ``noise``
-    (``sensor_std``, ``light_flicker``, ``light_drift``, ``bob_m``, ``pitch_deg``) and ``seed``.
+    (``sensor_std``, ``light_flicker``, ``light_drift``, ``bob_m``, ``pitch_deg``,
+    ``drop_rate``), ``distractor`` (a second object of similar colour), ``occluder`` (a near
+    object sweeping across the view) and ``seed``.
     """
 
     name = "synthetic"
@@ -50,8 +52,10 @@ class SyntheticSource(Source):
     def frames(self) -> Iterator[NDArray[np.uint8] | None]:
         """Render the frames one at a time."""
         renderer = Renderer(self.params)
+        drop = self.params.noise.drop_rate
         for k in range(self.params.frames):
-            yield renderer.render(k)
+            lost = drop > 0 and np.random.default_rng([self.params.seed, k, 1]).random() < drop
+            yield None if lost else renderer.render(k)
 
     def ground_truth(self) -> GroundTruth:
         """Exact ground truth under the true motion."""

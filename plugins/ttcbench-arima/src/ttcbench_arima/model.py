@@ -64,7 +64,9 @@ class ArimaModel(SizeModel):
     params: ArimaParams
 
     def reset(self) -> None:
-        """Forget all data."""
+        """Forget all data (and import statsmodels now, not inside a timed frame)."""
+        from statsmodels.tsa.arima.model import ARIMA  # noqa: F401 - warms the import
+
         self._history: list[float] = []
         self._results: Any = None
         self._params: NDArray[np.float64] | None = None

@@ -85,11 +85,18 @@ def identify(y: NDArray[np.float64], *, max_order: int, sv_factor: float,
     m = (w - 1) // 2
     n = w - 1 - m
     r_max = min(max_order, m, n)
-    sys, sv = control.eigensys_realization(y, r=r_max, m=m, n=n)
-    r = _order(np.asarray(sv, float), sv_factor, r_max)
-    if r < r_max:
-        sys, _ = control.eigensys_realization(y, r=r, m=m, n=n)
-    poles = np.linalg.eigvals(np.asarray(sys.A, float))
+    with np.errstate(divide="ignore", invalid="ignore"):
+        sys, sv = control.eigensys_realization(y, r=r_max, m=m, n=n)
+        sv = np.asarray(sv, float)
+        rank = int(np.sum(sv > 1e-12 * sv[0])) if sv.size and sv[0] > 0 else 0
+        r = min(_order(sv, sv_factor, r_max), rank)
+        if 0 < r < r_max:
+            sys, _ = control.eigensys_realization(y, r=r, m=m, n=n)
+    a_era = np.asarray(sys.A, float)[:r, :r]
+    # a window without enough structure for ERA (constant data) falls back to the
+    # constant-velocity structure, which the least-squares refit below handles
+    poles = (np.linalg.eigvals(a_era) if r > 0 and np.all(np.isfinite(a_era))
+             else np.array([1.0, 1.0], complex))
     n_chain, others = _structure(poles, snap)
     a, c = _system(n_chain, others)
     t = np.arange(w, dtype=float)

@@ -54,7 +54,9 @@ class SysIdModel(SizeModel):
     params: SysIdParams
 
     def reset(self) -> None:
-        """Forget all data."""
+        """Forget all data (and import python-control now, not inside a timed frame)."""
+        import control  # noqa: F401 - warms the import
+
         self._window: deque[float] = deque(maxlen=self.params.window)
         self._model: StabilisedModel | None = None
         self._last = Estimate(size=math.nan, size_rate=math.nan, ttc_frames=math.nan)

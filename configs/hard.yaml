@@ -1,0 +1,111 @@
+# Hard cases for a robot that must stop in time. Every scene is the paper's setup (640x480,
+# f = 500 px, 30 fps, camera 0.15 m above the floor, red cylinder of radius 0.08 m and height
+# 0.30 m) with moderate noise, 150 frames (5 s), three seeds each; ground truth is exact under
+# the stated motion (distance to the nearest surface, TTC = distance / closing speed, the true
+# contact frame or none).
+name: hard
+description: braking, accelerating, stopping, receding, static, flicker, bob, occlusion and
+  dropouts, growth out of the image, a distractor, an obstacle beside the path.
+
+x-scene: &scene
+  frames: 150
+  fps: 30
+  focal_px: 500
+  camera_height_m: 0.15
+  obstacle: &cylinder {shape: cylinder, color: red, radius_m: 0.08, height_m: 0.30, distance_m: 2.5}
+  noise: &noise {sensor_std: 3.0, light_flicker: 0.02, bob_m: 0.002, pitch_deg: 0.2}
+
+sequences:
+  # 0.5 m/s, braking at 0.05 m/s^2 from 1.5 s: still closing (0.33 m/s) at the end, contact
+  # at about frame 180
+  - name: braking
+    seeds: [1, 2, 3]
+    synthetic:
+      <<: *scene
+      motion: {speed_mps: 0.5, phases: [{start_s: 1.5, accel_mps2: -0.05}]}
+  # 0.2 m/s, accelerating at 0.08 m/s^2 from 1 s, from 2.0 m: contact about 0.6 s after the end
+  - name: accelerating
+    seeds: [1, 2, 3]
+    synthetic:
+      <<: *scene
+      obstacle: {<<: *cylinder, distance_m: 2.0}
+      motion: {speed_mps: 0.2, phases: [{start_s: 1.0, accel_mps2: 0.08}]}
+  # 0.5 m/s, braking at 0.25 m/s^2 from 2 s: stops at 4 s, 0.5 m short (no contact)
+  - name: stop-short
+    seeds: [1, 2, 3]
+    synthetic:
+      <<: *scene
+      obstacle: {<<: *cylinder, distance_m: 2.0}
+      motion: {speed_mps: 0.5, phases: [{start_s: 2.0, accel_mps2: -0.25}]}
+  # the obstacle recedes at 0.3 m/s from 1.0 m (no contact)
+  - name: receding
+    seeds: [1, 2, 3]
+    synthetic:
+      <<: *scene
+      obstacle: {<<: *cylinder, distance_m: 1.0}
+      motion: {speed_mps: -0.3}
+  # the robot stands still 1.5 m away (no contact)
+  - name: static
+    seeds: [1, 2, 3]
+    synthetic:
+      <<: *scene
+      obstacle: {<<: *cylinder, distance_m: 1.5}
+      motion: {speed_mps: 0.0}
+  # 0.4 m/s with strong light flicker (15 % per frame) and a 30 % darkening over the run
+  - name: flicker
+    seeds: [1, 2, 3]
+    synthetic:
+      <<: *scene
+      motion: {speed_mps: 0.4}
+      noise: {<<: *noise, light_flicker: 0.15, light_drift: -0.3}
+  # 0.4 m/s over an uneven floor: camera height jitter 1 cm, pitch jitter 1.5 degrees
+  - name: bob
+    seeds: [1, 2, 3]
+    synthetic:
+      <<: *scene
+      motion: {speed_mps: 0.4}
+      noise: {<<: *noise, bob_m: 0.01, pitch_deg: 1.5}
+  # 0.4 m/s; a passer-by crosses the view from 2.0 to 3.2 s (partial, then full occlusion)
+  # and 5 % of the frames are lost
+  - name: occlusion
+    seeds: [1, 2, 3]
+    synthetic:
+      <<: *scene
+      motion: {speed_mps: 0.4}
+      noise: {<<: *noise, drop_rate: 0.05}
+      occluder: {start_s: 2.0, duration_s: 1.2, width_frac: 0.25, grey: 70}
+  # a 0.6 m tall cylinder from 1.6 m at 0.3 m/s: it fills the image height after 3.2 s and is
+  # cut by the border from then on; contact at about frame 160
+  - name: out-of-frame
+    seeds: [1, 2, 3]
+    synthetic:
+      <<: *scene
+      obstacle: {<<: *cylinder, height_m: 0.6, distance_m: 1.6}
+      motion: {speed_mps: 0.3}
+  # 0.4 m/s with a red box of similar size 0.5 m beside the path, nearer than the obstacle
+  - name: distractor
+    seeds: [1, 2, 3]
+    synthetic:
+      <<: *scene
+      motion: {speed_mps: 0.4}
+      distractor: {shape: box, color: red, width_m: 0.16, height_m: 0.3, depth_m: 0.16,
+                   distance_m: 1.4, lateral_m: 0.5, shade: 0.9}
+  # 0.4 m/s toward an obstacle 0.5 m to the side: it grows, but the robot passes it
+  - name: beside-path
+    seeds: [1, 2, 3]
+    synthetic:
+      <<: *scene
+      obstacle: {<<: *cylinder, lateral_m: 0.5}
+      motion: {speed_mps: 0.4}
+
+segmenters:
+  - color: {}
+models:
+  - scalar-kalman: {}
+  - cv-kalman: {}
+  - inverse-kalman: {}
+  - inverse-kalman: {motion: ca}
+  - arima: {}
+  - sysid: {}
+output:
+  dir: results/hard

@@ -1,0 +1,78 @@
+"""Executors that run sequence jobs: in this process, or in a pool of worker processes.
+
+Each job is deterministic and independent, so every executor gives identical cells; results
+are returned in job order whatever order they finish in. Workers use one thread each for
+OpenCV and BLAS, so that N workers use N cores.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import multiprocessing
+import os
+from collections.abc import Callable, Iterator, Sequence
+from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
+
+from .jobs import JobResult, SequenceJob, run_job
+
+__all__ = ["default_workers", "execute"]
+
+_THREAD_VARS = ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS",
+                "NUMEXPR_NUM_THREADS")
+
+
+def default_workers() -> int:
+    """The number of cores this process may use."""
+    try:
+        return len(os.sched_getaffinity(0))
+    except AttributeError:  # pragma: no cover - not on Linux
+        return os.cpu_count() or 1
+
+
+def _init_worker() -> None:
+    import cv2
+
+    cv2.setNumThreads(1)
+
+
+@contextlib.contextmanager
+def _single_threaded_children() -> Iterator[None]:
+    """Spawned children inherit the environment, so BLAS starts single-threaded there."""
+    saved = {k: os.environ.get(k) for k in _THREAD_VARS}
+    os.environ.update({k: "1" for k in _THREAD_VARS})
+    try:
+        yield
+    finally:
+        for k, v in saved.items():
+            if v is None:
+                os.environ.pop(k, None)
+            else:
+                os.environ[k] = v
+
+
+def execute(jobs: Sequence[SequenceJob], workers: int,
+            on_done: Callable[[JobResult], None] | None = None) -> list[JobResult]:
+    """Run ``jobs`` with ``workers`` processes (1 = in this process)."""
+    if workers <= 1 or len(jobs) <= 1:
+        results = []
+        for job in jobs:
+            res = run_job(job)
+            if on_done is not None:
+                on_done(res)
+            results.append(res)
+        return results
+    ctx = multiprocessing.get_context("spawn")
+    done: dict[int, JobResult] = {}
+    with _single_threaded_children(), ProcessPoolExecutor(
+            max_workers=min(workers, len(jobs)), mp_context=ctx,
+            initializer=_init_worker) as pool:
+        pending: dict[Future[JobResult], int] = {pool.submit(run_job, j): i
+                                                 for i, j in enumerate(jobs)}
+        while pending:
+            finished, _ = wait(pending, return_when=FIRST_COMPLETED)
+            for fut in finished:
+                i = pending.pop(fut)
+                done[i] = fut.result()
+                if on_done is not None:
+                    on_done(done[i])
+    return [done[i] for i in range(len(jobs))]

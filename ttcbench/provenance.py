@@ -1,0 +1,61 @@
+"""``run.json``: what produced a run (config, versions, revision, seeds, timings)."""
+
+from __future__ import annotations
+
+import platform
+import subprocess
+import sys
+from importlib import metadata
+from typing import Any
+
+from . import __version__
+from .config import PluginSpec, RunConfig
+from .executors import default_workers
+
+__all__ = ["provenance"]
+
+_LIBRARIES = ("numpy", "opencv-python-headless", "pluggy", "pydantic", "PyYAML", "matplotlib")
+
+
+def _git_revision() -> str | None:
+    try:
+        out = subprocess.run(["git", "rev-parse", "HEAD"], capture_output=True, text=True,
+                             timeout=5, check=False)
+    except (OSError, subprocess.SubprocessError):
+        return None
+    return out.stdout.strip() or None
+
+
+def _spec(p: PluginSpec) -> dict[str, Any]:
+    return {"plugin": p.name, "label": p.label, "params": p.params,
+            "distribution": p.info.distribution, "version": p.info.version}
+
+
+def _version(lib: str) -> str | None:
+    try:
+        return metadata.version(lib)
+    except metadata.PackageNotFoundError:
+        return None
+
+
+def provenance(config: RunConfig, timings: dict[str, float], versions: dict[str, str],
+               workers: int) -> dict[str, Any]:
+    """The provenance record of a run of ``config``."""
+    return {
+        "name": config.name,
+        "config": config.raw,
+        "sequences": [{"name": s.name, **_spec(s.source_spec),
+                       "target": {"color": s.target.color, "roi": s.target.roi}}
+                      for s in config.sequences],
+        "segmenters": [_spec(s) for s in config.segmenters],
+        "models": [_spec(m) for m in config.models],
+        "metrics": config.metrics.model_dump(mode="json"),
+        "seeds": {s.name: s.source_spec.params["seed"] for s in config.sequences
+                  if "seed" in s.source_spec.params},
+        "versions": {"ttcbench": __version__, "python": sys.version.split()[0],
+                     **{lib: _version(lib) for lib in _LIBRARIES}, **versions},
+        "git_revision": _git_revision(),
+        "machine": {"platform": platform.platform(), "cpu": platform.machine(),
+                    "cores": default_workers(), "workers": workers},
+        "timings_s": timings,
+    }

@@ -1,0 +1,112 @@
+"""Writing a run's tables and plots, and ``ttcbench report DIR``, which rebuilds them.
+
+The leaderboard, per-sequence table and plots are derived from the per-frame cells alone, so
+they can be rebuilt from ``predictions.csv`` (plus ``timings.csv`` for costs and ``run.json``
+for the metric options and the order of segmenters and models).
+"""
+
+from __future__ import annotations
+
+import json
+from collections.abc import Mapping, Sequence
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from .config import MetricsOptions
+from .errors import DataError
+from .leaderboard import build_leaderboard, build_per_sequence, write_tables
+from .outputs import (
+    PREDICTION_COLUMNS,
+    TIMING_COLUMNS,
+    atomic_write_text,
+    fmt,
+    prediction_rows,
+    read_predictions,
+    read_timings,
+    timing_rows,
+    write_csv,
+)
+
+__all__ = ["SHORT_SEQUENCE_FRAMES", "forecasts_markdown", "rebuild", "write_results"]
+
+Cells = Mapping[tuple[str, str, str], Mapping[str, NDArray[np.float64]]]
+
+
+def write_results(out_dir: Path, cells: Cells, options: MetricsOptions,
+                  segmenters: Sequence[str], models: Sequence[str], *, plots: bool = True,
+                  failed: Mapping[tuple[str, str], str] | None = None) -> list[dict[str, Any]]:
+    """Write predictions, timings, leaderboard, per-sequence table and plots."""
+    write_csv(out_dir / "predictions.csv", PREDICTION_COLUMNS, prediction_rows(cells))
+    if all("seg_us" in c for c in cells.values()):
+        write_csv(out_dir / "timings.csv", TIMING_COLUMNS, timing_rows(cells))
+    board = build_leaderboard(cells, options, segmenters, models, failed)
+    write_tables(out_dir, board, build_per_sequence(cells, options))
+    short = forecasts_markdown(cells)
+    if short:
+        atomic_write_text(out_dir / "forecasts.md", short)
+    if plots:
+        from .plots import plot_run
+
+        plot_run(out_dir, cells, board, options.rank_by)
+    return board
+
+
+#: sequences up to this length get a frame-by-frame table of collision forecasts
+SHORT_SEQUENCE_FRAMES = 60
+
+
+def forecasts_markdown(cells: Cells) -> str:
+    """Frame-by-frame collision-frame forecasts of every model on the short sequences."""
+    parts = []
+    for seq, seg in dict.fromkeys((s, g) for s, g, _ in cells):
+        mine = {m: c for (s, g, m), c in cells.items() if s == seq and g == seg}
+        first = next(iter(mine.values()))
+        if len(first["frame"]) > SHORT_SEQUENCE_FRAMES:
+            continue
+        truth = first["collision_frame_true"]
+        known = truth[np.isfinite(truth)]
+        head = f"### {seq} / {seg}: forecast collision frame"
+        if known.size:
+            head += f" (true: {fmt(float(known[0]))})"
+        lines = [head, "", "| frame | " + " | ".join(mine) + " |",
+                 "|---|" + "---|" * len(mine)]
+        for k, frame in enumerate(first["frame"]):
+            vals = [fmt(round(float(c["collision_frame_pred"][k]), 2)) or "-"
+                    for c in mine.values()]
+            lines.append(f"| {int(frame)} | " + " | ".join(vals) + " |")
+        parts.append("\n".join(lines) + "\n")
+    return "\n".join(parts)
+
+
+def _with_costs(cells: dict[tuple[str, str, str], dict[str, NDArray[np.float64]]],
+                timings: Path) -> None:
+    if not timings.is_file():
+        return
+    for key, (n, seg_us, model_us) in read_timings(timings).items():
+        if key in cells:
+            cells[key]["seg_us"] = np.full(n, seg_us)
+            cells[key]["model_us"] = np.full(n, model_us)
+
+
+def rebuild(out_dir: Path, *, plots: bool = True) -> list[dict[str, Any]]:
+    """Rebuild the tables and plots of ``out_dir`` from its predictions."""
+    preds = out_dir / "predictions.csv"
+    if not preds.is_file():
+        raise DataError(f"no predictions.csv in '{out_dir}'")
+    cells = read_predictions(preds)
+    if not cells:
+        raise DataError(f"'{preds}' holds no predictions")
+    _with_costs(cells, out_dir / "timings.csv")
+    options, segs, models = MetricsOptions(), [], []
+    run_json = out_dir / "run.json"
+    if run_json.is_file():
+        record = json.loads(run_json.read_text())
+        options = MetricsOptions.model_validate(record.get("metrics", {}))
+        segs = [s["label"] for s in record.get("segmenters", [])]
+        models = [m["label"] for m in record.get("models", [])]
+    segs = segs or list(dict.fromkeys(g for _, g, _ in cells))
+    models = models or list(dict.fromkeys(m for _, _, m in cells))
+    return write_results(out_dir, cells, options, segs, models, plots=plots)
