@@ -19,8 +19,14 @@ $(STAMP): $(BIN)/python pyproject.toml $(PLUGINS)
 
 install: $(STAMP)
 
+DATA ?= $(if $(TTCBENCH_DATA),$(TTCBENCH_DATA),../shared/data)
+
 demo: install
 	$(BIN)/ttcbench run configs/paper.yaml --out results/paper
+	$(BIN)/ttcbench run configs/hard.yaml --out results/hard --quiet
+	@if [ -f "$(DATA)/real/byu_can/gt.csv" ]; then \
+		$(BIN)/ttcbench run configs/real.yaml --out results/real; \
+	else echo "skipping configs/real.yaml: no real data under $(DATA) (set TTCBENCH_DATA)"; fi
 
 lint: install
 	$(BIN)/ruff check ttcbench plugins tests

@@ -109,3 +109,4 @@ models:
   - sysid: {}
 output:
   dir: results/hard
+  plots: summary   # 33 sequences: the summary charts only (`ttcbench report DIR --plots all` for all)

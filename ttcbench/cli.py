@@ -32,7 +32,8 @@ def _parser() -> argparse.ArgumentParser:
     run.add_argument("--no-plots", action="store_true", help="do not write plots")
     rep = sub.add_parser("report", help="rebuild leaderboard and plots from predictions.csv")
     rep.add_argument("dir", type=Path, help="a run's output folder")
-    rep.add_argument("--no-plots", action="store_true", help="do not write plots")
+    rep.add_argument("--plots", choices=("all", "summary", "none"),
+                     help="which plots (default: the run's output.plots)")
     sub.add_parser("plugins", help="list installed segmenters, size models and sources")
     syn = sub.add_parser("synth", help="write a synthetic sequence as PNG frames + gt.csv")
     syn.add_argument("scene", type=Path,
@@ -102,7 +103,7 @@ def _cmd_report(args: argparse.Namespace) -> int:
     from .leaderboard import markdown
     from .report import rebuild
 
-    print(markdown(rebuild(args.dir, plots=not args.no_plots)), end="")
+    print(markdown(rebuild(args.dir, plots=args.plots)), end="")
     return 0
 
 

@@ -26,7 +26,7 @@ import os
 import re
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import Any, Literal
 
 import pydantic
 import yaml
@@ -84,6 +84,8 @@ class OutputOptions(Params):
     """Where results go."""
 
     dir: str | None = Field(None, description="output folder; --out overrides it")
+    plots: Literal["all", "summary", "none"] = Field(
+        "all", description="all plots, only the summary charts, or none (--no-plots)")
 
 
 class TargetSpec(Params):

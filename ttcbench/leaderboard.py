@@ -27,7 +27,7 @@ MARKDOWN_COLUMNS = ("rank", "segmenter", "model", "rte_median_1_3s", "rte_median
                     "false_alarms_per_min", "us_per_frame")
 _UNITS = {m.name: m.unit for m in LEADERBOARD_METRICS}
 _COUNTS = {"rank", "sequences", "unconverged", "missed_warnings", "warnings_required",
-           "frames_scored"}
+           "false_alarms", "frames_scored"}
 
 
 def _stats(cells: Sequence[Mapping[str, NDArray[np.float64]]],

@@ -71,6 +71,7 @@ LEADERBOARD_METRICS: tuple[Metric, ...] = (
     Metric("warn_time_error_s", "s", "median over sequences with a contact and a warning"),
     Metric("missed_warnings", "sequences", "count of required warnings not given in time"),
     Metric("warnings_required", "sequences", "count", higher_is_better=True),
+    Metric("false_alarms", "onsets", "warning onsets on sequences without contact"),
     Metric("false_alarms_per_min", "1/min", "warning onsets per minute without contact"),
     Metric("seg_us_per_frame", "us", "mean over frames"),
     Metric("model_us_per_frame", "us", "mean over frames"),
@@ -232,6 +233,7 @@ def _warning_metrics(cells: Sequence[Columns], threshold_s: float,
         "warn_time_error_s": _stat(errors, 50),
         "missed_warnings": sum(e["missed"] for e in events),
         "warnings_required": sum(e["required"] for e in events),
+        "false_alarms": sum(e["false_alarms"] for e in events),
         "false_alarms_per_min": (sum(e["false_alarms"] for e in events) / minutes
                                  if minutes > 0 else math.nan),
     }

@@ -53,8 +53,12 @@ def atomic_write_text(path: Path, text: str) -> None:
         raise
 
 
-def fmt(value: Any, digits: int = 6) -> str:
-    """CSV cell text: blank for nan/inf/None, integers without a point, floats rounded."""
+def fmt(value: Any, digits: int | None = 6) -> str:
+    """CSV cell text: blank for nan/inf/None, integers without a point, floats rounded.
+
+    Floats keep ``digits`` significant digits; ``None`` gives the shortest text that reads
+    back exactly.
+    """
     if value is None:
         return ""
     if isinstance(value, (bool, np.bool_)):
@@ -67,17 +71,18 @@ def fmt(value: Any, digits: int = 6) -> str:
             return ""
         if v == int(v) and abs(v) < 1e15:
             return str(int(v))
-        return f"{v:.{digits}g}"
+        return repr(v) if digits is None else f"{v:.{digits}g}"
     return str(value)
 
 
-def write_csv(path: Path, columns: Sequence[str], rows: Iterable[Sequence[Any]]) -> None:
-    """Write a CSV atomically."""
+def write_csv(path: Path, columns: Sequence[str], rows: Iterable[Sequence[Any]],
+              digits: int | None = 6) -> None:
+    """Write a CSV atomically (``digits=None``: lossless floats)."""
     buf = io.StringIO()
     w = csv.writer(buf, lineterminator="\n")
     w.writerow(columns)
     for row in rows:
-        w.writerow([fmt(v) for v in row])
+        w.writerow([fmt(v, digits) for v in row])
     atomic_write_text(path, buf.getvalue())
 
 

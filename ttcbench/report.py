@@ -8,6 +8,7 @@ for the metric options and the order of segmenters and models).
 from __future__ import annotations
 
 import json
+import re
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
@@ -30,27 +31,34 @@ from .outputs import (
     write_csv,
 )
 
-__all__ = ["SHORT_SEQUENCE_FRAMES", "forecasts_markdown", "rebuild", "write_results"]
+__all__ = ["SHORT_SEQUENCE_FRAMES", "forecasts_markdown", "rebuild", "scenarios_markdown",
+           "write_results"]
 
 Cells = Mapping[tuple[str, str, str], Mapping[str, NDArray[np.float64]]]
 
 
 def write_results(out_dir: Path, cells: Cells, options: MetricsOptions,
-                  segmenters: Sequence[str], models: Sequence[str], *, plots: bool = True,
+                  segmenters: Sequence[str], models: Sequence[str], *, plots: str = "all",
                   failed: Mapping[tuple[str, str], str] | None = None) -> list[dict[str, Any]]:
     """Write predictions, timings, leaderboard, per-sequence table and plots."""
-    write_csv(out_dir / "predictions.csv", PREDICTION_COLUMNS, prediction_rows(cells))
+    # lossless, so that `ttcbench report` recomputes exactly the same tables
+    write_csv(out_dir / "predictions.csv", PREDICTION_COLUMNS, prediction_rows(cells),
+              digits=None)
     if all("seg_us" in c for c in cells.values()):
-        write_csv(out_dir / "timings.csv", TIMING_COLUMNS, timing_rows(cells))
+        write_csv(out_dir / "timings.csv", TIMING_COLUMNS, timing_rows(cells), digits=None)
     board = build_leaderboard(cells, options, segmenters, models, failed)
-    write_tables(out_dir, board, build_per_sequence(cells, options))
+    per_sequence = build_per_sequence(cells, options)
+    write_tables(out_dir, board, per_sequence)
+    scenarios = scenarios_markdown(per_sequence)
+    if scenarios:
+        atomic_write_text(out_dir / "scenarios.md", scenarios)
     short = forecasts_markdown(cells)
     if short:
         atomic_write_text(out_dir / "forecasts.md", short)
-    if plots:
+    if plots != "none":
         from .plots import plot_run
 
-        plot_run(out_dir, cells, board, options.rank_by)
+        plot_run(out_dir, cells, board, options.rank_by, per_sequence=plots == "all")
     return board
 
 
@@ -81,6 +89,39 @@ def forecasts_markdown(cells: Cells) -> str:
     return "\n".join(parts)
 
 
+_SEED_SUFFIX = re.compile(r"-s\d+$")
+
+
+def scenarios_markdown(per_sequence: Sequence[Mapping[str, Any]]) -> str:
+    """A table per scenario: sequences that differ only by their ``-s<seed>`` suffix.
+
+    For every segmenter x model: the median RTE over the seeds, and the false alarms and missed
+    warnings summed over them.
+    """
+    if not any(_SEED_SUFFIX.search(str(r["sequence"])) for r in per_sequence):
+        return ""
+    pairs = list(dict.fromkeys((r["segmenter"], r["model"]) for r in per_sequence))
+    groups: dict[str, dict[tuple[str, str], list[Mapping[str, Any]]]] = {}
+    for r in per_sequence:
+        scen = _SEED_SUFFIX.sub("", str(r["sequence"]))
+        groups.setdefault(scen, {}).setdefault((r["segmenter"], r["model"]), []).append(r)
+    head = "| scenario | seeds | " + " | ".join(f"{g} / {m}" for g, m in pairs) + " |"
+    lines = ["Median RTE over the seeds; [false alarms, missed warnings] when not zero.", "",
+             head, "|---|---|" + "---|" * len(pairs)]
+    for scen, by_pair in groups.items():
+        cells = []
+        for pair in pairs:
+            rows = by_pair.get(pair, [])
+            rte = np.array([float(r["rte_median"]) for r in rows], float)
+            text = fmt(round(float(np.nanmedian(rte)), 3)) if np.isfinite(rte).any() else "-"
+            fa = sum(int(r["false_alarms"]) for r in rows)
+            missed = sum(int(r["missed_warnings"]) for r in rows)
+            cells.append(text + (f" [{fa}, {missed}]" if fa or missed else ""))
+        n = max(len(v) for v in by_pair.values())
+        lines.append(f"| {scen} | {n} | " + " | ".join(cells) + " |")
+    return "\n".join(lines) + "\n"
+
+
 def _with_costs(cells: dict[tuple[str, str, str], dict[str, NDArray[np.float64]]],
                 timings: Path) -> None:
     if not timings.is_file():
@@ -91,8 +132,11 @@ def _with_costs(cells: dict[tuple[str, str, str], dict[str, NDArray[np.float64]]
             cells[key]["model_us"] = np.full(n, model_us)
 
 
-def rebuild(out_dir: Path, *, plots: bool = True) -> list[dict[str, Any]]:
-    """Rebuild the tables and plots of ``out_dir`` from its predictions."""
+def rebuild(out_dir: Path, *, plots: str | None = None) -> list[dict[str, Any]]:
+    """Rebuild the tables and plots of ``out_dir`` from its predictions.
+
+    ``plots`` is ``all``, ``summary`` or ``none``; by default the run's own setting.
+    """
     preds = out_dir / "predictions.csv"
     if not preds.is_file():
         raise DataError(f"no predictions.csv in '{out_dir}'")
@@ -105,8 +149,10 @@ def rebuild(out_dir: Path, *, plots: bool = True) -> list[dict[str, Any]]:
     if run_json.is_file():
         record = json.loads(run_json.read_text())
         options = MetricsOptions.model_validate(record.get("metrics", {}))
+        if plots is None:
+            plots = record.get("config", {}).get("output", {}).get("plots", "all")
         segs = [s["label"] for s in record.get("segmenters", [])]
         models = [m["label"] for m in record.get("models", [])]
     segs = segs or list(dict.fromkeys(g for _, g, _ in cells))
     models = models or list(dict.fromkeys(m for _, _, m in cells))
-    return write_results(out_dir, cells, options, segs, models, plots=plots)
+    return write_results(out_dir, cells, options, segs, models, plots=plots or "all")

@@ -72,7 +72,8 @@ def run(config: RunConfig, out_dir: Path, *, versions: dict[str, str] | None = N
     out_dir.mkdir(parents=True, exist_ok=True)
     _write_errors(out_dir / "errors.log", failures)
     board = write_results(out_dir, cells, config.metrics, [s.label for s in config.segmenters],
-                          [m.label for m in config.models], plots=plots,
+                          [m.label for m in config.models],
+                          plots=config.output.plots if plots else "none",
                           failed=_failed_status(failures, len(config.sequences)))
     timings = {
         "segmentation": round(sum(r.seconds.get("segmentation", 0.0) for r in results), 3),

@@ -4,21 +4,36 @@ from __future__ import annotations
 
 import abc
 import math
+from typing import TYPE_CHECKING
 
 import numpy as np
-from filterpy.kalman import KalmanFilter
 from numpy.typing import NDArray
 
 from ttcbench import Estimate, Measurement, SizeModel
 
 from .common import usable_size
 
-__all__ = ["LinearKalmanModel", "make_filter"]
+if TYPE_CHECKING:  # filterpy (and scipy) load only when a model runs
+    from filterpy.kalman import KalmanFilter
+
+__all__ = ["LinearKalmanModel", "make_filter", "white_noise_q"]
+
+
+def white_noise_q(dim: int, var: float) -> NDArray[np.float64]:
+    """Process noise of a piecewise-constant white highest derivative, one-frame steps.
+
+    dim 2 (acceleration): var [[1/4, 1/2], [1/2, 1]]; dim 3 (jerk):
+    var [[1/4, 1/2, 1/2], [1/2, 1, 1], [1/2, 1, 1]], as filterpy's Q_discrete_white_noise.
+    """
+    g = np.array([0.5, 1.0]) if dim == 2 else np.array([0.5, 1.0, 1.0])
+    return var * np.outer(g, g)
 
 
 def make_filter(F: NDArray[np.float64], x0: NDArray[np.float64],
                 P0: NDArray[np.float64]) -> KalmanFilter:
     """A filterpy filter observing the first state component."""
+    from filterpy.kalman import KalmanFilter
+
     n = len(x0)
     kf = KalmanFilter(dim_x=n, dim_z=1)
     kf.F = F
@@ -39,7 +54,9 @@ class LinearKalmanModel(SizeModel, abc.ABC):
     kf: KalmanFilter | None
 
     def reset(self) -> None:
-        """Forget all data."""
+        """Forget all data (and import filterpy now, not inside a timed frame)."""
+        import filterpy.kalman  # noqa: F401 - warms the import
+
         self.kf = None
         self._last = Estimate(size=math.nan, size_rate=math.nan, ttc_frames=math.nan)
 

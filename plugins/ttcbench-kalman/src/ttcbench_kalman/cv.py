@@ -3,18 +3,19 @@
 from __future__ import annotations
 
 import math
-from typing import Literal
+from typing import TYPE_CHECKING, Literal
 
 import numpy as np
-from filterpy.common import Q_discrete_white_noise
-from filterpy.kalman import KalmanFilter
 from numpy.typing import NDArray
 from pydantic import Field
 
 from ttcbench import Estimate, Params
 from ttcbench.geometry import angle_to_size, size_to_angle
 
-from .base import LinearKalmanModel, make_filter
+from .base import LinearKalmanModel, make_filter, white_noise_q
+
+if TYPE_CHECKING:
+    from filterpy.kalman import KalmanFilter
 
 __all__ = ["CVKalman", "CVKalmanParams"]
 
@@ -69,7 +70,7 @@ class CVKalman(LinearKalmanModel):
         theta, rate = max(float(x[0]), 1e-9), float(x[1])
         p = self.params
         sigma = max(p.accel_scale * 2.0 * rate * rate / theta, p.accel_floor * theta)
-        return np.asarray(Q_discrete_white_noise(2, dt=1.0, var=sigma * sigma), float)
+        return white_noise_q(2, sigma * sigma)
 
     def estimate(self, x: NDArray[np.float64]) -> Estimate:
         """Size S' = 2f tan(theta/2), its rate, and tau = theta / theta_rate."""

@@ -3,17 +3,18 @@
 from __future__ import annotations
 
 import math
-from typing import Literal
+from typing import TYPE_CHECKING, Literal
 
 import numpy as np
-from filterpy.common import Q_discrete_white_noise
-from filterpy.kalman import KalmanFilter
 from numpy.typing import NDArray
 from pydantic import Field
 
 from ttcbench import Estimate, Params
 
-from .base import LinearKalmanModel, make_filter
+from .base import LinearKalmanModel, make_filter, white_noise_q
+
+if TYPE_CHECKING:
+    from filterpy.kalman import KalmanFilter
 
 __all__ = ["InverseKalman", "InverseKalmanParams"]
 
@@ -89,9 +90,9 @@ class InverseKalman(LinearKalmanModel):
         y, v = abs(float(x[0])), abs(float(x[1]))
         if p.motion == "cv":
             sigma = max(p.speed_change * v, p.floor * y)
-            return np.asarray(Q_discrete_white_noise(2, dt=1.0, var=sigma * sigma), float)
+            return white_noise_q(2, sigma * sigma)
         sigma = max(p.jerk * v, p.floor * y * 0.1)
-        return np.asarray(Q_discrete_white_noise(3, dt=1.0, var=sigma * sigma), float)
+        return white_noise_q(3, sigma * sigma)
 
     def estimate(self, x: NDArray[np.float64]) -> Estimate:
         """Size f/y, its rate, tau = -y/y_rate and the contact of the motion model."""

@@ -1,0 +1,73 @@
+import csv
+from importlib import metadata
+from pathlib import Path
+
+import pytest
+
+from ttcbench.config import parse_config
+from ttcbench.host import load_plugins
+from ttcbench.report import rebuild
+from ttcbench.runner import run
+
+from .conftest import short_scene
+
+
+def _config(host, models, n_seq=2, **over):
+    data = {"name": "t", "segmenters": ["color"], "models": models,
+            "sequences": [{"name": f"s{i}", "synthetic": short_scene(seed=i, frames=30)}
+                          for i in range(n_seq)]}
+    data.update(over)
+    return parse_config(data, host)
+
+
+@pytest.fixture(scope="module")
+def faulty_host():
+    ep = metadata.EntryPoint(name="faulty", value="tests.fake_plugins.faulty", group="ttcbench")
+    return load_plugins(strict=True, entry_points=[*metadata.entry_points(group="ttcbench"), ep])
+
+
+def test_a_failing_plugin_fails_only_its_cells(faulty_host, tmp_path: Path):
+    cfg = _config(faulty_host, ["scalar-kalman", "crashes", "negative"])
+    res = run(cfg, tmp_path, plots=False)
+    failed = {f.key for f in res.failures}
+    assert failed == {(s, "color", m) for s in ("s0", "s1") for m in ("crashes", "negative")}
+    assert {k for k in res.cells} == {("s0", "color", "scalar-kalman"),
+                                      ("s1", "color", "scalar-kalman")}
+    with (tmp_path / "leaderboard.csv").open() as fh:
+        board = {r["model"]: r for r in csv.DictReader(fh)}
+    assert board["scalar-kalman"]["status"] == "ok" and board["scalar-kalman"]["rank"] == "1"
+    assert "boom on frame 15" in board["crashes"]["status"]
+    assert "negative TTC" in board["negative"]["status"]
+    log = (tmp_path / "errors.log").read_text()
+    assert "RuntimeError: boom on frame 15" in log and "Traceback" in log
+
+
+def test_report_rebuilds_the_same_tables(host, tmp_path: Path):
+    run(_config(host, ["scalar-kalman", "inverse-kalman"]), tmp_path, plots=False)
+    before = {n: (tmp_path / n).read_text() for n in ("leaderboard.csv", "per_sequence.csv",
+                                                      "leaderboard.md")}
+    for name in before:
+        (tmp_path / name).unlink()
+    rebuild(tmp_path)
+    for name, text in before.items():
+        assert (tmp_path / name).read_text() == text, name
+    plots = {p.name for p in (tmp_path / "plots").glob("*.png")}
+    assert {"s0__color.png", "s1__color.png", "rte_vs_lead.png", "leaderboard.png"} <= plots
+
+
+def test_serial_and_process_pool_write_identical_predictions(host, tmp_path: Path):
+    cfg = _config(host, ["scalar-kalman", "inverse-kalman"], n_seq=3)
+    run(cfg, tmp_path / "serial", plots=False, workers=1)
+    run(cfg, tmp_path / "pool", plots=False, workers=2)
+    a = (tmp_path / "serial" / "predictions.csv").read_bytes()
+    assert a == (tmp_path / "pool" / "predictions.csv").read_bytes()
+    assert (tmp_path / "serial" / "leaderboard.csv").read_text().splitlines()[0] == \
+        (tmp_path / "pool" / "leaderboard.csv").read_text().splitlines()[0]
+
+
+def test_seeds_expand_into_sequences(host):
+    cfg = parse_config({"name": "t", "segmenters": ["color"], "models": ["scalar-kalman"],
+                        "sequences": [{"name": "a", "seeds": [3, 4],
+                                       "synthetic": short_scene()}]}, host)
+    assert [s.name for s in cfg.sequences] == ["a-s3", "a-s4"]
+    assert [s.source.params.seed for s in cfg.sequences] == [3, 4]
