@@ -20,9 +20,9 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-__all__ = ["PREDICTION_COLUMNS", "TIMING_COLUMNS", "atomic_write_text", "fmt",
-           "prediction_rows", "read_predictions", "read_timings", "timing_rows", "write_csv",
-           "write_json"]
+__all__ = ["PREDICTION_COLUMNS", "TIMING_COLUMNS", "Timing", "atomic_write_text", "fmt",
+           "prediction_rows", "read_predictions", "read_timings", "timing_rows", "timings_of",
+           "write_csv", "write_json"]
 
 #: columns of predictions.csv, in order (deterministic: no timings, see timings.csv)
 PREDICTION_COLUMNS = (
@@ -31,8 +31,8 @@ PREDICTION_COLUMNS = (
     "ttc_frames_true", "collision_frame_true", "distance_m_true", "size_px_true",
 )
 #: columns of timings.csv: mean cost per cell, microseconds per frame
-TIMING_COLUMNS = ("sequence", "segmenter", "model", "frames_timed", "seg_us_mean",
-                  "model_us_mean")
+TIMING_COLUMNS = ("sequence", "segmenter", "model", "seg_frames", "seg_us_mean",
+                  "model_frames", "model_us_mean")
 _TEXT_COLUMNS = ("sequence", "segmenter", "model")
 _INT_COLUMNS = ("frame", "detected", "touches_border")
 
@@ -118,22 +118,32 @@ def prediction_rows(cells: Cells) -> Iterable[list[Any]]:
                                       for c, a in zip(numeric, arrays, strict=True))]
 
 
-def timing_rows(cells: Cells) -> Iterable[list[Any]]:
-    """Rows of timings.csv: the mean per-frame cost of each cell."""
-    for (seq, seg, model), cols in cells.items():
-        seg_us, model_us = cols["seg_us"], cols["model_us"]
-        ok = np.isfinite(seg_us) & np.isfinite(model_us)
-        yield [seq, seg, model, int(ok.sum()),
-               float(seg_us[ok].mean()) if ok.any() else math.nan,
-               float(model_us[ok].mean()) if ok.any() else math.nan]
+Timing = tuple[int, float, int, float]
 
 
-def read_timings(path: Path) -> dict[tuple[str, str, str], tuple[int, float, float]]:
-    """Read timings.csv: cell -> (frames timed, segmentation us, model us)."""
-    out: dict[tuple[str, str, str], tuple[int, float, float]] = {}
+def _mean(values: NDArray[np.float64]) -> tuple[int, float]:
+    ok = values[np.isfinite(values)]
+    return int(ok.size), float(ok.mean()) if ok.size else math.nan
+
+
+def timings_of(cells: Cells) -> dict[tuple[str, str, str], Timing]:
+    """Per cell: (segmented frames, mean segmentation us, model frames, mean model us)."""
+    return {key: (*_mean(cols["seg_us"]), *_mean(cols["model_us"]))
+            for key, cols in cells.items()}
+
+
+def timing_rows(timings: Mapping[tuple[str, str, str], Timing]) -> Iterable[list[Any]]:
+    """Rows of timings.csv."""
+    for (seq, seg, model), t in timings.items():
+        yield [seq, seg, model, *t]
+
+
+def read_timings(path: Path) -> dict[tuple[str, str, str], Timing]:
+    """Read timings.csv back (lossless)."""
+    out: dict[tuple[str, str, str], Timing] = {}
     with path.open(newline="") as fh:
         for row in csv.DictReader(fh):
             out[(row["sequence"], row["segmenter"], row["model"])] = (
-                int(row["frames_timed"] or 0), float(row["seg_us_mean"] or "nan"),
-                float(row["model_us_mean"] or "nan"))
+                int(row["seg_frames"] or 0), float(row["seg_us_mean"] or "nan"),
+                int(row["model_frames"] or 0), float(row["model_us_mean"] or "nan"))
     return out

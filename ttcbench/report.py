@@ -22,12 +22,14 @@ from .leaderboard import build_leaderboard, build_per_sequence, write_tables
 from .outputs import (
     PREDICTION_COLUMNS,
     TIMING_COLUMNS,
+    Timing,
     atomic_write_text,
     fmt,
     prediction_rows,
     read_predictions,
     read_timings,
     timing_rows,
+    timings_of,
     write_csv,
 )
 
@@ -44,8 +46,11 @@ def write_results(out_dir: Path, cells: Cells, options: MetricsOptions,
     # lossless, so that `ttcbench report` recomputes exactly the same tables
     write_csv(out_dir / "predictions.csv", PREDICTION_COLUMNS, prediction_rows(cells),
               digits=None)
-    if all("seg_us" in c for c in cells.values()):
-        write_csv(out_dir / "timings.csv", TIMING_COLUMNS, timing_rows(cells), digits=None)
+    if cells and all("seg_us" in c for c in cells.values()):
+        timings = timings_of(cells)
+        write_csv(out_dir / "timings.csv", TIMING_COLUMNS, timing_rows(timings), digits=None)
+        # score the costs from the per-cell means, exactly as `ttcbench report` reads them
+        cells = _with_costs({k: dict(v) for k, v in cells.items()}, timings)
     board = build_leaderboard(cells, options, segmenters, models, failed)
     per_sequence = build_per_sequence(cells, options)
     write_tables(out_dir, board, per_sequence)
@@ -123,13 +128,12 @@ def scenarios_markdown(per_sequence: Sequence[Mapping[str, Any]]) -> str:
 
 
 def _with_costs(cells: dict[tuple[str, str, str], dict[str, NDArray[np.float64]]],
-                timings: Path) -> None:
-    if not timings.is_file():
-        return
-    for key, (n, seg_us, model_us) in read_timings(timings).items():
+                timings: Mapping[tuple[str, str, str], Timing]) -> Cells:
+    for key, (n_seg, seg_us, n_model, model_us) in timings.items():
         if key in cells:
-            cells[key]["seg_us"] = np.full(n, seg_us)
-            cells[key]["model_us"] = np.full(n, model_us)
+            cells[key]["seg_us"] = np.full(n_seg, seg_us)
+            cells[key]["model_us"] = np.full(n_model, model_us)
+    return cells
 
 
 def rebuild(out_dir: Path, *, plots: str | None = None) -> list[dict[str, Any]]:
@@ -143,7 +147,9 @@ def rebuild(out_dir: Path, *, plots: str | None = None) -> list[dict[str, Any]]:
     cells = read_predictions(preds)
     if not cells:
         raise DataError(f"'{preds}' holds no predictions")
-    _with_costs(cells, out_dir / "timings.csv")
+    timings = out_dir / "timings.csv"
+    if timings.is_file():
+        _with_costs(cells, read_timings(timings))
     options, segs, models = MetricsOptions(), [], []
     run_json = out_dir / "run.json"
     if run_json.is_file():
