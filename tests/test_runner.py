@@ -55,16 +55,6 @@ def test_report_rebuilds_the_same_tables(host, tmp_path: Path):
     assert {"s0__color.png", "s1__color.png", "rte_vs_lead.png", "leaderboard.png"} <= plots
 
 
-def test_serial_and_process_pool_write_identical_predictions(host, tmp_path: Path):
-    cfg = _config(host, ["scalar-kalman", "inverse-kalman"], n_seq=3)
-    run(cfg, tmp_path / "serial", plots=False, workers=1)
-    run(cfg, tmp_path / "pool", plots=False, workers=2)
-    a = (tmp_path / "serial" / "predictions.csv").read_bytes()
-    assert a == (tmp_path / "pool" / "predictions.csv").read_bytes()
-    assert (tmp_path / "serial" / "leaderboard.csv").read_text().splitlines()[0] == \
-        (tmp_path / "pool" / "leaderboard.csv").read_text().splitlines()[0]
-
-
 def test_seeds_expand_into_sequences(host):
     cfg = parse_config({"name": "t", "segmenters": ["color"], "models": ["scalar-kalman"],
                         "sequences": [{"name": "a", "seeds": [3, 4],

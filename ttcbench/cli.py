@@ -30,6 +30,15 @@ def _parser() -> argparse.ArgumentParser:
     run.add_argument("--workers", type=int, default=None,
                      help="worker processes (default: the number of cores; 1 = serial)")
     run.add_argument("--no-plots", action="store_true", help="do not write plots")
+    run.add_argument("--resume", action="store_true",
+                     help="reuse the finished cells of an earlier, interrupted run in --out")
+    run.add_argument("--cache-dir", type=Path,
+                     help="measurement cache shared between runs (default: OUT/cache)")
+    run.add_argument("--no-cache", action="store_true", help="segment again, cache nothing")
+    run.add_argument("--executor", choices=("process", "dask"), default="process",
+                     help="process pool (default) or a Dask cluster")
+    run.add_argument("--dask-address", metavar="tcp://HOST:PORT",
+                     help="Dask scheduler (default: a local cluster of --workers workers)")
     rep = sub.add_parser("report", help="rebuild leaderboard and plots from predictions.csv")
     rep.add_argument("dir", type=Path, help="a run's output folder")
     rep.add_argument("--plots", choices=("all", "summary", "none"),
@@ -84,8 +93,15 @@ def _cmd_run(args: argparse.Namespace) -> int:
         raise ConfigError(f"'--workers' must be >= 1 (got {workers})")
     total = len(config.sequences) * len(config.segmenters) * len(config.models)
     bar = Progress(total) if not args.quiet else None
-    result = run(config, out, versions=host.versions(), workers=workers,
-                 plots=not args.no_plots, progress=bar.advance if bar else None)
+    try:
+        result = run(config, out, versions=host.versions(), workers=workers,
+                     plots=not args.no_plots, progress=bar.advance if bar else None,
+                     resume=args.resume, cache_dir=args.cache_dir, use_cache=not args.no_cache,
+                     executor=args.executor, dask_address=args.dask_address)
+    except KeyboardInterrupt:
+        print(f"\nttcbench: interrupted; finished cells are kept in {out / 'cells'}. Resume "
+              f"with: ttcbench run {args.config} --out {out} --resume", file=sys.stderr)
+        return 130
     if not args.quiet:
         print(markdown(result.leaderboard), end="")
         print(f"wrote {out}/ (predictions, leaderboard, per-sequence, timings, run.json"

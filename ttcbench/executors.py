@@ -1,4 +1,4 @@
-"""Executors that run sequence jobs: in this process, or in a pool of worker processes.
+"""Executors that run sequence jobs: in this process, a pool of processes, or on Dask.
 
 Each job is deterministic and independent, so every executor gives identical cells; results
 are returned in job order whatever order they finish in. Workers use one thread each for
@@ -51,8 +51,16 @@ def _single_threaded_children() -> Iterator[None]:
 
 
 def execute(jobs: Sequence[SequenceJob], workers: int,
-            on_done: Callable[[JobResult], None] | None = None) -> list[JobResult]:
-    """Run ``jobs`` with ``workers`` processes (1 = in this process)."""
+            on_done: Callable[[JobResult], None] | None = None, *,
+            executor: str = "process", address: str | None = None) -> list[JobResult]:
+    """Run ``jobs`` and return their results in job order.
+
+    ``executor="process"``: ``workers`` processes (1 = in this process); ``"dask"``: on the
+    Dask cluster at ``address``, or on a local cluster of ``workers`` single-threaded
+    worker processes when none is given.
+    """
+    if executor == "dask":
+        return _execute_dask(jobs, workers, on_done, address)
     if workers <= 1 or len(jobs) <= 1:
         results = []
         for job in jobs:
@@ -63,9 +71,10 @@ def execute(jobs: Sequence[SequenceJob], workers: int,
         return results
     ctx = multiprocessing.get_context("spawn")
     done: dict[int, JobResult] = {}
-    with _single_threaded_children(), ProcessPoolExecutor(
-            max_workers=min(workers, len(jobs)), mp_context=ctx,
-            initializer=_init_worker) as pool:
+    with _single_threaded_children():
+        pool = ProcessPoolExecutor(max_workers=min(workers, len(jobs)), mp_context=ctx,
+                                   initializer=_init_worker)
+    try:
         pending: dict[Future[JobResult], int] = {pool.submit(run_job, j): i
                                                  for i, j in enumerate(jobs)}
         while pending:
@@ -75,4 +84,43 @@ def execute(jobs: Sequence[SequenceJob], workers: int,
                 done[i] = fut.result()
                 if on_done is not None:
                     on_done(done[i])
+    except BaseException:
+        # interrupted: drop queued jobs; finished cells are already stored for --resume
+        pool.shutdown(wait=False, cancel_futures=True)
+        raise
+    pool.shutdown(wait=True)
+    return [done[i] for i in range(len(jobs))]
+
+
+def _execute_dask(jobs: Sequence[SequenceJob], workers: int,
+                  on_done: Callable[[JobResult], None] | None,
+                  address: str | None) -> list[JobResult]:
+    try:
+        from dask.distributed import Client, LocalCluster, as_completed
+    except ImportError:
+        from .errors import ConfigError
+
+        raise ConfigError("--executor dask needs dask.distributed: pip install "
+                          "'ttcbench[dask]'") from None
+    with contextlib.ExitStack() as stack:
+        if address is None:
+            with _single_threaded_children():
+                cluster = stack.enter_context(LocalCluster(
+                    n_workers=max(workers, 1), threads_per_worker=1, processes=True,
+                    dashboard_address=None, silence_logs=40))
+            client = stack.enter_context(Client(cluster))
+        else:
+            client = stack.enter_context(Client(address))
+        client.run(_init_worker)
+        futures = {client.submit(run_job, job, pure=False): i for i, job in enumerate(jobs)}
+        done: dict[int, JobResult] = {}
+        try:
+            for fut in as_completed(futures):
+                i = futures[fut]
+                done[i] = fut.result()
+                if on_done is not None:
+                    on_done(done[i])
+        except BaseException:
+            client.cancel(list(futures))
+            raise
     return [done[i] for i in range(len(jobs))]

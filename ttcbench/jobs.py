@@ -9,6 +9,7 @@ from __future__ import annotations
 import time
 import traceback
 from dataclasses import dataclass, field
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -16,7 +17,7 @@ from numpy.typing import NDArray
 
 from ._types import Target
 from .config import RunConfig
-from .interfaces import Segmenter, SizeModel, Source
+from .interfaces import Segmenter, Source
 from .pipeline import (
     CellResult,
     MeasurementSeries,
@@ -25,23 +26,43 @@ from .pipeline import (
     segment_sequence,
     truth_columns,
 )
+from .store import cell_key, load_cell, load_series, save_cell, save_series, segmentation_key
 
-__all__ = ["Cell", "CellFailure", "CellKey", "JobResult", "SequenceJob", "jobs_of", "run_job"]
+__all__ = ["Cell", "CellFailure", "CellKey", "JobResult", "PluginRun", "SequenceJob", "jobs_of",
+           "run_job"]
 
 Cell = dict[str, NDArray[np.float64]]
 CellKey = tuple[str, str, str]
 
 
 @dataclass(frozen=True)
+class PluginRun:
+    """A configured plugin as a job needs it: label, class, parameters, version."""
+
+    label: str
+    cls: type[Any]
+    params: dict[str, Any]
+    version: str
+
+
+@dataclass(frozen=True)
 class SequenceJob:
-    """One sequence and the plugins to run on it."""
+    """One sequence, the plugins to run on it, and where results are stored.
+
+    ``cache_dir`` holds measurement series (segment once, reused by later runs);
+    ``cells_dir`` receives every finished cell as it completes; with ``resume`` the cells
+    already there are loaded instead of computed.
+    """
 
     sequence: str
     source: Source
     target: Target
-    segmenters: tuple[tuple[str, type[Segmenter], dict[str, Any]], ...]
-    models: tuple[tuple[str, type[SizeModel], dict[str, Any]], ...]
+    segmenters: tuple[PluginRun, ...]
+    models: tuple[PluginRun, ...]
     horizon: int
+    cache_dir: Path | None = None
+    cells_dir: Path | None = None
+    resume: bool = False
 
 
 @dataclass(frozen=True)
@@ -64,12 +85,16 @@ class JobResult:
     seconds: dict[str, float] = field(default_factory=dict)
 
 
-def jobs_of(config: RunConfig) -> list[SequenceJob]:
+def jobs_of(config: RunConfig, *, cache_dir: Path | None = None, cells_dir: Path | None = None,
+            resume: bool = False) -> list[SequenceJob]:
     """One job per sequence of ``config``."""
-    segs = tuple((s.label, s.info.cls, s.params) for s in config.segmenters)
-    models = tuple((m.label, m.info.cls, m.params) for m in config.models)
-    return [SequenceJob(seq.name, seq.source, seq.target, segs, models,  # type: ignore[arg-type]
-                        config.metrics.horizon_frames) for seq in config.sequences]
+    segs = tuple(PluginRun(s.label, s.info.cls, s.params, s.info.version)
+                 for s in config.segmenters)
+    models = tuple(PluginRun(m.label, m.info.cls, m.params, m.info.version)
+                   for m in config.models)
+    return [SequenceJob(seq.name, seq.source, seq.target, segs, models,
+                        config.metrics.horizon_frames, cache_dir, cells_dir, resume)
+            for seq in config.sequences]
 
 
 def _columns(series: MeasurementSeries, res: CellResult, truth: Cell, fps: float) -> Cell:
@@ -90,49 +115,89 @@ def _failure(key: CellKey, plugin: str, exc: BaseException) -> CellFailure:
                        "".join(traceback.format_exception(exc)))
 
 
-def _segment(job: SequenceJob, out: JobResult) -> list[tuple[str, MeasurementSeries]]:
-    """Measure the sequence with every segmenter that can be built and runs."""
-    built: list[tuple[str, Segmenter]] = []
-    for label, cls, params in job.segmenters:
+def _measure(job: SequenceJob, wanted: list[PluginRun], keys: dict[str, str],
+             out: JobResult) -> dict[str, MeasurementSeries]:
+    """Measurement series of the ``wanted`` segmenters.
+
+    From the cache where present, else by segmenting the sequence once with all the missing
+    ones; a segmenter that raises fails its cells.
+    """
+    series: dict[str, MeasurementSeries] = {}
+    if job.cache_dir is not None:
+        for seg in wanted:
+            cached = load_series(job.cache_dir, keys[seg.label])
+            if cached is not None:
+                series[seg.label] = cached
+    built: list[tuple[PluginRun, Segmenter]] = []
+    for seg in (s for s in wanted if s.label not in series):
         try:
-            built.append((label, cls(target=job.target, **params)))
+            built.append((seg, seg.cls(target=job.target, **seg.params)))
         except Exception as exc:  # a third-party plugin may raise anything
-            out.failures += [_failure((job.sequence, label, m), f"segmenter '{label}'", exc)
-                             for m, _, _ in job.models]
+            _fail_segmenter(job, seg.label, exc, out)
     while built:
         try:
-            series = segment_sequence(job.source, [s for _, s in built])
+            measured = segment_sequence(job.source, [s for _, s in built])
         except SegmenterError as exc:
-            label = built.pop(exc.index)[0]
-            out.failures += [_failure((job.sequence, label, m), f"segmenter '{label}'",
-                                      exc.cause) for m, _, _ in job.models]
+            _fail_segmenter(job, built.pop(exc.index)[0].label, exc.cause, out)
             continue  # measure again with the segmenters that still work
-        return [(label, ser) for (label, _), ser in zip(built, series, strict=True)]
-    return []
+        for (seg, _), ser in zip(built, measured, strict=True):
+            series[seg.label] = ser
+            if job.cache_dir is not None:
+                save_series(job.cache_dir, keys[seg.label], ser)
+        break
+    return series
+
+
+def _fail_segmenter(job: SequenceJob, label: str, exc: BaseException, out: JobResult) -> None:
+    out.failures += [_failure((job.sequence, label, m.label), f"segmenter '{label}'", exc)
+                     for m in job.models]
 
 
 def run_job(job: SequenceJob) -> JobResult:
     """Segment the sequence once per segmenter, then run every model on each series.
 
-    A plugin that raises fails only its own cells: they are recorded in ``failures`` with the
-    traceback, and every other cell still runs.
+    Finished cells are stored as they complete (``cells_dir``), and with ``resume`` loaded
+    instead of computed; measurements come from the cache when they are there. A plugin that
+    raises fails only its own cells: they are recorded in ``failures`` with the traceback.
     """
     out = JobResult(job.sequence)
-    source = job.source
-    camera = source.camera
-    truth = truth_columns(source.ground_truth(), len(source))
+    seg_keys = {s.label: segmentation_key(job.source, job.target, s.cls.name, s.params,
+                                          s.version) for s in job.segmenters}
+    store_keys = {(s.label, m.label): cell_key(seg_keys[s.label], m.cls.name, m.params,
+                                              m.version, job.horizon)
+                 for s in job.segmenters for m in job.models}
+    done: dict[tuple[str, str], Cell] = {}
+    if job.resume and job.cells_dir is not None:
+        for pair, skey in store_keys.items():
+            cell = load_cell(job.cells_dir, skey)
+            if cell is not None:
+                done[pair] = cell
+    wanted = [s for s in job.segmenters
+              if any((s.label, m.label) not in done for m in job.models)]
     t0 = time.perf_counter()
-    measured = _segment(job, out)
+    series = _measure(job, wanted, seg_keys, out) if wanted else {}
     out.seconds["segmentation"] = time.perf_counter() - t0
     t1 = time.perf_counter()
-    for seg_label, series in measured:
-        for model_label, cls, params in job.models:
-            key = (job.sequence, seg_label, model_label)
-            try:
-                res = run_model(series, cls(camera, **params), job.horizon)
-            except Exception as exc:  # a third-party plugin may raise anything
-                out.failures.append(_failure(key, f"model '{model_label}'", exc))
+    camera = job.source.camera
+    truth = truth_columns(job.source.ground_truth(), len(job.source)) if wanted else {}
+    for seg in job.segmenters:
+        for model in job.models:
+            pair = (seg.label, model.label)
+            key: CellKey = (job.sequence, seg.label, model.label)
+            if pair in done:
+                out.cells[key] = done[pair]
                 continue
-            out.cells[key] = _columns(series, res, truth, camera.fps)
+            if seg.label not in series:
+                continue  # its segmenter failed
+            try:
+                res = run_model(series[seg.label], model.cls(camera, **model.params),
+                                job.horizon)
+            except Exception as exc:  # a third-party plugin may raise anything
+                out.failures.append(_failure(key, f"model '{model.label}'", exc))
+                continue
+            cell = _columns(series[seg.label], res, truth, camera.fps)
+            if job.cells_dir is not None:
+                save_cell(job.cells_dir, store_keys[pair], cell)
+            out.cells[key] = cell
     out.seconds["models"] = time.perf_counter() - t1
     return out

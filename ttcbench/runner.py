@@ -20,6 +20,7 @@ from .jobs import Cell, CellFailure, CellKey, JobResult, jobs_of
 from .outputs import atomic_write_text, write_json
 from .provenance import provenance
 from .report import write_results
+from .store import clean_partial_files
 
 __all__ = ["RunResult", "run"]
 
@@ -37,7 +38,9 @@ class RunResult:
 
 def run(config: RunConfig, out_dir: Path, *, versions: dict[str, str] | None = None,
         workers: int = 1, plots: bool = True,
-        progress: Callable[[int, str], None] | None = None) -> RunResult:
+        progress: Callable[[int, str], None] | None = None, resume: bool = False,
+        cache_dir: Path | None = None, use_cache: bool = True, executor: str = "process",
+        dask_address: str | None = None) -> RunResult:
     """Run every cell of ``config`` and write the outputs into ``out_dir``.
 
     Parameters
@@ -54,6 +57,15 @@ def run(config: RunConfig, out_dir: Path, *, versions: dict[str, str] | None = N
         Write the plots under ``out_dir/plots``.
     progress : callable, optional
         Called as ``progress(cells_done, label)`` when a sequence finishes.
+    resume : bool
+        Reuse the finished cells stored in ``out_dir/cells`` (see :mod:`ttcbench.store`).
+    cache_dir : Path, optional
+        Measurement cache (default ``out_dir/cache``).
+    use_cache : bool
+        Read and write the measurement cache.
+    executor, dask_address : str
+        ``process`` (a pool of ``workers`` processes, 1 = serial) or ``dask`` (the cluster at
+        ``dask_address``, else a local one with ``workers`` workers).
     """
     t_start = time.perf_counter()
     per_seq = len(config.segmenters) * len(config.models)
@@ -62,14 +74,17 @@ def run(config: RunConfig, out_dir: Path, *, versions: dict[str, str] | None = N
         if progress is not None:
             progress(per_seq, res.sequence)
 
-    results = execute(jobs_of(config), workers, done)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    clean_partial_files(out_dir)  # left by a run that was killed
+    jobs = jobs_of(config, cache_dir=(cache_dir or out_dir / "cache") if use_cache else None,
+                   cells_dir=out_dir / "cells", resume=resume)
+    results = execute(jobs, workers, done, executor=executor, address=dask_address)
     cells: dict[CellKey, Cell] = {}
     failures: list[CellFailure] = []
     for res in results:
         cells.update(res.cells)
         failures += res.failures
     t_cells = time.perf_counter()
-    out_dir.mkdir(parents=True, exist_ok=True)
     _write_errors(out_dir / "errors.log", failures)
     board = write_results(out_dir, cells, config.metrics, [s.label for s in config.segmenters],
                           [m.label for m in config.models],
@@ -81,7 +96,10 @@ def run(config: RunConfig, out_dir: Path, *, versions: dict[str, str] | None = N
         "cells_wall": round(t_cells - t_start, 3),
         "total": round(time.perf_counter() - t_start, 3),
     }
-    write_json(out_dir / "run.json", provenance(config, timings, versions or {}, workers))
+    record = provenance(config, timings, versions or {}, workers)
+    record["executor"] = {"kind": executor, "workers": workers, "resume": resume,
+                          "cached_measurements": use_cache}
+    write_json(out_dir / "run.json", record)
     return RunResult(out_dir, cells, board, timings, failures)
 
 

@@ -1,0 +1,37 @@
+"""Serial, process-pool and Dask runs write byte-identical predictions."""
+
+from pathlib import Path
+
+import pytest
+
+from ttcbench.config import parse_config
+from ttcbench.runner import run
+
+from .conftest import short_scene
+
+
+@pytest.fixture(scope="module")
+def config(host):
+    return parse_config({
+        "name": "t", "segmenters": ["color"],
+        "models": ["scalar-kalman", "inverse-kalman", "arima", "sysid"],
+        "sequences": [{"name": "a", "seeds": [1, 2, 3],
+                       "synthetic": short_scene(frames=30, noise={"sensor_std": 3.0})}]}, host)
+
+
+@pytest.fixture(scope="module")
+def serial(config, tmp_path_factory) -> bytes:
+    out = tmp_path_factory.mktemp("serial")
+    run(config, out, plots=False, use_cache=False, workers=1)
+    return (out / "predictions.csv").read_bytes()
+
+
+def test_process_pool_matches_serial(config, serial, tmp_path: Path):
+    run(config, tmp_path, plots=False, use_cache=False, workers=2)
+    assert (tmp_path / "predictions.csv").read_bytes() == serial
+
+
+def test_dask_local_cluster_matches_serial(config, serial, tmp_path: Path):
+    pytest.importorskip("dask.distributed")
+    run(config, tmp_path, plots=False, use_cache=False, workers=2, executor="dask")
+    assert (tmp_path / "predictions.csv").read_bytes() == serial

@@ -1,0 +1,68 @@
+"""Segment-once cache, stored cells and --resume."""
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from ttcbench.config import parse_config
+from ttcbench.runner import run
+from ttcbench.sources.render import Renderer
+from ttcbench.store import load_arrays, save_arrays
+
+from .conftest import short_scene
+
+
+def _config(host, models=("scalar-kalman", "inverse-kalman"), **scene):
+    return parse_config({
+        "name": "t", "segmenters": ["color"], "models": list(models),
+        "sequences": [{"name": f"s{i}", "synthetic": short_scene(seed=i, frames=25, **scene)}
+                      for i in range(2)]}, host)
+
+
+def _no_rendering(monkeypatch):
+    def fail(self, k):
+        raise AssertionError("a cached rerun rendered a frame")
+
+    monkeypatch.setattr(Renderer, "render", fail)
+
+
+def test_rerun_reads_measurements_from_the_cache(host, tmp_path: Path, monkeypatch):
+    run(_config(host), tmp_path / "a", plots=False)
+    first = (tmp_path / "a" / "predictions.csv").read_bytes()
+    _no_rendering(monkeypatch)
+    run(_config(host), tmp_path / "a", plots=False)
+    assert (tmp_path / "a" / "predictions.csv").read_bytes() == first
+    # another output folder sharing the cache also does no image work
+    run(_config(host), tmp_path / "b", plots=False, cache_dir=tmp_path / "a" / "cache")
+    assert (tmp_path / "b" / "predictions.csv").read_bytes() == first
+
+
+def test_changed_inputs_miss_the_cache(host, tmp_path: Path, monkeypatch):
+    run(_config(host), tmp_path, plots=False)
+    _no_rendering(monkeypatch)
+    with pytest.raises(AssertionError, match="rendered a frame"):
+        run(_config(host, noise={"sensor_std": 1.0}), tmp_path, plots=False)
+
+
+def test_resume_reuses_finished_cells(host, tmp_path: Path, monkeypatch):
+    run(_config(host), tmp_path, plots=False)
+    board = (tmp_path / "leaderboard.csv").read_text()
+    preds = (tmp_path / "predictions.csv").read_bytes()
+    import ttcbench_kalman.inverse as inverse
+
+    def fail(self, z):
+        raise AssertionError("a resumed run recomputed a finished cell")
+
+    monkeypatch.setattr(inverse.InverseKalman, "update", fail)
+    run(_config(host), tmp_path, plots=False, resume=True)
+    assert (tmp_path / "leaderboard.csv").read_text() == board
+    assert (tmp_path / "predictions.csv").read_bytes() == preds
+
+
+def test_arrays_round_trip_and_damaged_files_read_as_missing(tmp_path: Path):
+    save_arrays(tmp_path / "x.npz", {"a": np.arange(3.0)})
+    assert load_arrays(tmp_path / "x.npz")["a"].tolist() == [0.0, 1.0, 2.0]
+    (tmp_path / "y.npz").write_bytes(b"PK\x03\x04 truncated")
+    assert load_arrays(tmp_path / "y.npz") is None
+    assert not list(tmp_path.glob(".*"))  # no temporary file left behind

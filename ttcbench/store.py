@@ -1,0 +1,123 @@
+"""On-disk stores: the segment-once measurement cache and the finished-cell store.
+
+Both are content-addressed. A measurement series is keyed by a hash of the source's
+fingerprint (parameters plus file names, sizes and times), the target, the segmenter's name,
+parameters and distribution version and the core's version, so a rerun with unchanged inputs
+reads it instead of segmenting again. A finished cell is keyed by its measurement key plus the
+model's name, parameters, version and the forecast horizon; ``--resume`` reuses it. Files are
+written to a temporary name and renamed, so a killed run leaves each file absent or complete.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import hashlib
+import json
+import os
+import tempfile
+import zipfile
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from . import __version__
+from ._types import Target
+from .interfaces import Source
+from .pipeline import MeasurementSeries
+
+__all__ = ["FORMAT", "cell_key", "clean_partial_files", "load_arrays", "load_cell",
+           "load_series", "save_arrays", "save_cell", "save_series", "segmentation_key"]
+
+#: bump when the stored layout or the meaning of a measurement changes
+FORMAT = 1
+_TMP_SUFFIX = ".partial"
+
+
+def _digest(payload: dict[str, Any]) -> str:
+    text = json.dumps(payload, sort_keys=True, default=str)
+    return hashlib.sha256(text.encode()).hexdigest()[:32]
+
+
+def segmentation_key(source: Source, target: Target, segmenter: str, params: dict[str, Any],
+                     version: str) -> str:
+    """Content key of one segmenter's measurements of one sequence."""
+    return _digest({"format": FORMAT, "ttcbench": __version__, "source": source.fingerprint(),
+                    "target": {"color": target.color, "roi": target.roi},
+                    "segmenter": segmenter, "params": params, "version": version})
+
+
+def cell_key(seg_key: str, model: str, params: dict[str, Any], version: str,
+             horizon: int) -> str:
+    """Content key of one finished cell."""
+    return _digest({"measurements": seg_key, "model": model, "params": params,
+                    "version": version, "horizon": horizon})
+
+
+def save_arrays(path: Path, arrays: dict[str, NDArray[Any]]) -> None:
+    """Write arrays as ``.npz`` atomically (temporary file, fsync, rename)."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=_TMP_SUFFIX, dir=path.parent)
+    try:
+        with os.fdopen(fd, "wb") as fh:
+            np.savez(fh, **arrays)  # type: ignore[arg-type]
+            fh.flush()
+            os.fsync(fh.fileno())
+        os.replace(tmp, path)
+    except BaseException:
+        with contextlib.suppress(OSError):
+            os.unlink(tmp)
+        raise
+
+
+def load_arrays(path: Path) -> dict[str, NDArray[Any]] | None:
+    """Read an ``.npz`` written by :func:`save_arrays`; None if absent or unreadable."""
+    if not path.is_file():
+        return None
+    try:
+        with np.load(path, allow_pickle=False) as data:
+            return {k: data[k] for k in data.files}
+    except (OSError, ValueError, zipfile.BadZipFile, EOFError):
+        return None
+
+
+def save_series(root: Path, key: str, series: MeasurementSeries) -> None:
+    """Store a measurement series under ``root``."""
+    save_arrays(root / f"seg-{key}.npz", {
+        "size": series.size, "touches_border": series.touches_border,
+        "seg_us": series.seg_us, "unreadable": np.array([series.unreadable])})
+
+
+def load_series(root: Path, key: str) -> MeasurementSeries | None:
+    """A cached measurement series, or None."""
+    data = load_arrays(root / f"seg-{key}.npz")
+    if data is None:
+        return None
+    return MeasurementSeries(data["size"], data["touches_border"], data["seg_us"],
+                             int(data["unreadable"][0]))
+
+
+def save_cell(root: Path, key: str, cell: dict[str, NDArray[np.float64]]) -> None:
+    """Store a finished cell's columns under ``root``."""
+    save_arrays(root / f"cell-{key}.npz", dict(cell))
+
+
+def load_cell(root: Path, key: str) -> dict[str, NDArray[np.float64]] | None:
+    """A finished cell's columns, or None."""
+    return load_arrays(root / f"cell-{key}.npz")
+
+
+def clean_partial_files(root: Path) -> int:
+    """Remove temporary files a killed run left in ``root`` (recursively); return the count."""
+    n = 0
+    if root.is_dir():
+        for path in root.rglob(f".*{_TMP_SUFFIX}"):
+            with contextlib.suppress(OSError):
+                path.unlink()
+                n += 1
+        for path in root.rglob(".*.tmp*"):
+            with contextlib.suppress(OSError):
+                path.unlink()
+                n += 1
+    return n
