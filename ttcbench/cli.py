@@ -1,4 +1,4 @@
-"""The ``ttcbench`` command line: ``run``, ``report``, ``plugins``, ``synth``.
+"""The ``ttcbench`` command line: ``run``, ``report``, ``plugins``, ``synth``, ``bench``.
 
 Exit status: 0 success, 2 bad input (config, data, plugin), 130 interrupted. Errors print one
 line without a traceback unless ``--debug`` is given.
@@ -44,6 +44,10 @@ def _parser() -> argparse.ArgumentParser:
     rep.add_argument("--plots", choices=("all", "summary", "none"),
                      help="which plots (default: the run's output.plots)")
     sub.add_parser("plugins", help="list installed segmenters, size models and sources")
+    ben = sub.add_parser("bench", help="measure speed ratios on this machine, write bench.csv")
+    ben.add_argument("--out", type=Path, default=Path("."), help="folder for bench.csv")
+    ben.add_argument("--frames", type=int, default=210, help="frames per sequence (210)")
+    ben.add_argument("--workers", type=int, default=2, help="workers of the pool test (2)")
     syn = sub.add_parser("synth", help="write a synthetic sequence as PNG frames + gt.csv")
     syn.add_argument("scene", type=Path,
                      help="a run config (its synthetic sequences) or a scene YAML")
@@ -131,6 +135,25 @@ def _cmd_synth(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_bench(args: argparse.Namespace) -> int:
+    from .bench import format_row, run_bench
+    from .errors import ConfigError
+    from .executors import default_workers
+    from .host import load_plugins
+
+    if args.frames < 40 or args.workers < 1:
+        raise ConfigError(f"'--frames' must be >= 40 and '--workers' >= 1 "
+                          f"(got {args.frames}, {args.workers})")
+    print(f"ttcbench bench: {default_workers()} cores, {args.frames} frames of 640x480, "
+          f"ratios from one run")
+    rows = run_bench(load_plugins(), args.out, frames=args.frames, workers=args.workers,
+                     report=lambda r: print(format_row(r), flush=True))
+    missed = [r for r in rows if r.ok is False]
+    print(f"wrote {args.out / 'bench.csv'}; {len(missed)} of "
+          f"{sum(r.ok is not None for r in rows)} targets missed")
+    return 0
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the ``ttcbench`` command."""
     args = _parser().parse_args(argv)
@@ -141,6 +164,8 @@ def main(argv: Sequence[str] | None = None) -> int:
             return _cmd_run(args)
         if args.command == "report":
             return _cmd_report(args)
+        if args.command == "bench":
+            return _cmd_bench(args)
         return _cmd_synth(args)
     except KeyboardInterrupt:
         print("ttcbench: interrupted", file=sys.stderr)

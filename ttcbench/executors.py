@@ -69,6 +69,8 @@ def execute(jobs: Sequence[SequenceJob], workers: int,
                 on_done(res)
             results.append(res)
         return results
+    # spawn, not fork: a forked child inherits the locks of OpenCV's and BLAS's threads and
+    # can deadlock on them
     ctx = multiprocessing.get_context("spawn")
     done: dict[int, JobResult] = {}
     with _single_threaded_children():

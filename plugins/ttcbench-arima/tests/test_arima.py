@@ -52,3 +52,23 @@ def test_order_is_validated():
 
     with pytest.raises(ParamError, match=r"must each be in 0\.\.5"):
         ArimaModel(CAM, order=(9, 2, 1))
+
+
+def test_own_kalman_step_matches_statsmodels_extend():
+    import warnings
+
+    from statsmodels.tsa.arima.model import ARIMA
+
+    from ttcbench_arima.statespace import StateSpaceFilter
+
+    rng = np.random.default_rng(1)
+    y = np.linspace(10, 5, 60) + rng.normal(0, 0.02, 60)
+    y[45] = np.nan
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        res = ARIMA(y[:40], order=(0, 2, 1)).fit()
+        filt = StateSpaceFilter.from_results(res)
+        for value in y[40:]:
+            res = res.extend(np.array([value]))
+            filt.step(value)
+        assert filt.forecast(20) == pytest.approx(res.forecast(20), rel=1e-9)

@@ -59,3 +59,11 @@ def test_missing_frames_are_bridged():
         _feed(m, k, 0.0, rng)
     est = m.update(None)
     assert est.ttc_frames == pytest.approx(240 - 40, rel=0.02)
+
+
+def test_closed_form_contact_matches_the_simulated_statespace():
+    rng = np.random.default_rng(5)
+    m = SysIdModel(CAM)
+    for k in range(120):
+        est = _feed(m, k, 1.0, rng)
+    assert est.contact_in == pytest.approx(contact_from_path(m.forecast(400)), rel=1e-6)

@@ -4,19 +4,23 @@ from __future__ import annotations
 
 import math
 import warnings
-from typing import Any, Literal
+from typing import Literal
 
 import numpy as np
 from numpy.typing import NDArray
 from pydantic import Field, field_validator
 
 from ttcbench import Estimate, Measurement, Params, SizeModel
+from ttcbench.geometry import contact_from_path
 
+from .statespace import StateSpaceFilter
 from .transforms import Transform, from_size, to_size
 
 __all__ = ["ArimaModel", "ArimaParams"]
 
 _MIN_SIZE_PX, _MAX_SIZE_PX = 1e-3, 1e6
+#: how far ahead the model looks for the contact it reports (the runner caps it at its horizon)
+_CONTACT_STEPS = 1024
 
 
 class ArimaParams(Params):
@@ -50,13 +54,14 @@ class ArimaModel(SizeModel):
 
     Cost: the model is fitted once ``min_frames`` valid frames exist, refitted every
     ``refit_every`` frames on the last ``fit_window`` frames starting from the previous
-    parameters, and between refits extended by one observation (``results.extend``), which
-    runs one Kalman step instead of a fit.
+    parameters, and between refits extended by one observation: one step of the Kalman filter
+    of the fitted state-space form (what ``results.extend`` computes, without building a new
+    results object per frame).
 
     TTC: from the one-step-ahead forecast, :math:`\dot y = \hat y_{k+1} - \hat y_{k}` and
     :math:`\tau = -y/\dot y` frames for the inverse transform, :math:`S'/\dot S'` for the
     others (inf when not approaching). Contact: the first step at which the forecast path of
-    1/S' reaches 0, searched by the runner up to its horizon.
+    1/S' reaches 0 (inverse transform: computed here; others: searched by the runner).
     """
 
     name = "arima"
@@ -68,7 +73,7 @@ class ArimaModel(SizeModel):
         from statsmodels.tsa.arima.model import ARIMA  # noqa: F401 - warms the import
 
         self._history: list[float] = []
-        self._results: Any = None
+        self._filter: StateSpaceFilter | None = None
         self._params: NDArray[np.float64] | None = None
         self._since_fit = 0
         self._last = Estimate(size=math.nan, size_rate=math.nan, ttc_frames=math.nan)
@@ -91,24 +96,23 @@ class ArimaModel(SizeModel):
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")
             try:
-                self._results = ARIMA(data, order=self.params.order).fit(start_params=start)
+                results = ARIMA(data, order=self.params.order).fit(start_params=start)
             except (ValueError, np.linalg.LinAlgError):
-                return  # keep the previous results; a later refit may succeed
-        self._params = np.asarray(self._results.params)
+                return  # keep the previous model; a later refit may succeed
+        self._params = np.asarray(results.params)
+        self._filter = StateSpaceFilter.from_results(results)
         self._since_fit = 0
 
     def _advance(self, y: float) -> None:
         n_valid = int(np.isfinite(self._history).sum())
         if n_valid < self.params.min_frames:
             return
-        due = self._results is None or self._since_fit + 1 >= self.params.refit_every
+        due = self._filter is None or self._since_fit + 1 >= self.params.refit_every
         if due and math.isfinite(y):
             self._fit()
             return
-        if self._results is not None:
-            with warnings.catch_warnings():
-                warnings.simplefilter("ignore")
-                self._results = self._results.extend(np.array([y]))
+        if self._filter is not None:
+            self._filter.step(y)
             self._since_fit += 1
 
     def update(self, z: Measurement | None) -> Estimate:
@@ -116,26 +120,15 @@ class ArimaModel(SizeModel):
         y = self._observe(z)
         self._history.append(y)
         self._advance(y)
-        if self._results is None:
+        if self._filter is None:
             return self._last
         self._last = self._estimate()
         return self._last
 
     def _path(self, steps: int) -> NDArray[np.float64]:
-        """Forecast of y for the next ``steps`` frames from the fitted state-space form.
-
-        Iterates x <- T x + c from the one-step-ahead predicted state, y = Z x + d: the same
-        numbers as ``results.forecast`` without building a new model on every call.
-        """
-        fr = self._results.filter_results
-        x = np.asarray(fr.predicted_state[:, -1], float)
-        t_mat, c = fr.transition[:, :, -1], fr.state_intercept[:, -1]
-        z_row, d = fr.design[0, :, -1], float(fr.obs_intercept[0, -1])
-        out = np.empty(steps)
-        for j in range(steps):
-            out[j] = z_row @ x + d
-            x = t_mat @ x + c
-        return out
+        """Forecast of y for the next ``steps`` frames (see :class:`StateSpaceFilter`)."""
+        assert self._filter is not None
+        return self._filter.forecast(steps)
 
     def _estimate(self) -> Estimate:
         f = self.camera.focal_px
@@ -156,11 +149,13 @@ class ArimaModel(SizeModel):
             s_next = float(to_size(np.array([y_now + rate]), kind, f)[0])
             size_rate = s_next - size
             ttc = size / size_rate if size > 0 and size_rate > 0 else math.inf
-        return Estimate(size=size, size_rate=size_rate, ttc_frames=ttc)
+        contact = (contact_from_path(to_size(self._path(_CONTACT_STEPS), kind, f))
+                   if kind == "inverse" and math.isfinite(ttc) else None)
+        return Estimate(size=size, size_rate=size_rate, ttc_frames=ttc, contact_in=contact)
 
     def forecast(self, steps: int) -> NDArray[np.float64]:
         """S' along the ARIMA forecast of y (negative or inf past contact)."""
-        if self._results is None:
+        if self._filter is None:
             return np.full(steps, np.nan)
         return np.asarray(to_size(self._path(steps), self.params.transform,
                                   self.camera.focal_px), float)

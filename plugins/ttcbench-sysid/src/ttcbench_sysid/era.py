@@ -18,7 +18,7 @@ stabilisation here keeps ERA's identification but constrains its poles:
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 from numpy.typing import NDArray
@@ -35,6 +35,17 @@ class StabilisedModel:
     x_last: NDArray[np.float64]
     order: int
     era_poles: NDArray[np.complex128]
+    n_chain: int = 2
+    others: tuple[float, ...] = ()
+
+    def advanced(self) -> StabilisedModel:
+        """The same model one frame later (no new data)."""
+        return replace(self, x_last=self.A @ self.x_last)
+
+    def path(self, steps: int) -> NDArray[np.float64]:
+        """Y for the next ``steps`` frames, C A^j x_last for j = 1..steps (closed form)."""
+        t = np.arange(1, steps + 1, dtype=float)
+        return np.asarray(_basis(t, self.n_chain, list(self.others)) @ self.x_last, float)
 
 
 def _order(sv: NDArray[np.float64], factor: float, max_order: int) -> int:
@@ -103,4 +114,4 @@ def identify(y: NDArray[np.float64], *, max_order: int, sv_factor: float,
     basis = _basis(t, n_chain, others)
     x0, *_ = np.linalg.lstsq(basis, y, rcond=None)
     x_last = np.linalg.matrix_power(a, w - 1) @ x0
-    return StabilisedModel(a, c, x_last, r, poles)
+    return StabilisedModel(a, c, x_last, r, poles, n_chain, tuple(others))

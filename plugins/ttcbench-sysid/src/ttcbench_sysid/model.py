@@ -11,12 +11,15 @@ from numpy.typing import NDArray
 from pydantic import Field
 
 from ttcbench import Estimate, Measurement, Params, SizeModel
+from ttcbench.geometry import contact_from_path
 
 from .era import StabilisedModel, identify
 
 __all__ = ["SysIdModel", "SysIdParams"]
 
 _MIN_SIZE_PX, _MAX_SIZE_PX = 1e-3, 1e6
+#: how far ahead the model looks for the contact it reports (the runner caps it at its horizon)
+_CONTACT_STEPS = 1024
 
 
 class SysIdParams(Params):
@@ -45,8 +48,10 @@ class SysIdModel(SizeModel):
 
     State: the identified model's state at the newest frame; its first component is y and its
     second :math:`\dot y` (the Jordan chain at z = 1). TTC: :math:`\tau = -y/\dot y` frames
-    (inf when not approaching). Contact: the identified ``StateSpace`` is simulated forward
-    (``control.initial_response``) and the runner finds where 1/S' reaches 0.
+    (inf when not approaching). Contact: where 1/S' of the model's free response reaches 0;
+    :meth:`forecast` simulates the identified ``StateSpace`` forward with
+    ``control.initial_response``, and the contact is computed from the same response in closed
+    form (C A^j x), so that no simulation is needed per frame.
     """
 
     name = "sysid"
@@ -86,9 +91,7 @@ class SysIdModel(SizeModel):
         y = self._observe(z)
         self._window.append(y)
         if math.isnan(y) and self._model is not None:
-            self._model = StabilisedModel(self._model.A, self._model.C,
-                                          self._model.A @ self._model.x_last,
-                                          self._model.order, self._model.era_poles)
+            self._model = self._model.advanced()
         else:
             data = self._filled()
             if data is not None and len(data) >= 8:
@@ -108,7 +111,12 @@ class SysIdModel(SizeModel):
         if y_now <= 0:
             return Estimate(size=math.inf, size_rate=math.inf, ttc_frames=0.0)
         ttc = -y_now / rate if rate < 0 else math.inf
-        return Estimate(size=f / y_now, size_rate=-f * rate / (y_now * y_now), ttc_frames=ttc)
+        contact = math.inf
+        if math.isfinite(ttc):
+            with np.errstate(divide="ignore"):
+                contact = contact_from_path(f / model.path(_CONTACT_STEPS))
+        return Estimate(size=f / y_now, size_rate=-f * rate / (y_now * y_now), ttc_frames=ttc,
+                        contact_in=contact)
 
     def forecast(self, steps: int) -> NDArray[np.float64]:
         """Simulate the identified ``StateSpace`` forward; S' = f / y (negative past contact)."""
