@@ -110,6 +110,8 @@ def _cmd_run(args: argparse.Namespace) -> int:
         print(markdown(result.leaderboard), end="")
         print(f"wrote {out}/ (predictions, leaderboard, per-sequence, timings, run.json"
               f"{', plots' if not args.no_plots else ''}) in {result.timings['total']:.1f} s")
+    for note in result.notes:
+        print(f"ttcbench: note: {note}", file=sys.stderr)
     if result.failures:
         names = ", ".join("/".join(f.key) for f in result.failures[:10])
         more = f" and {len(result.failures) - 10} more" if len(result.failures) > 10 else ""

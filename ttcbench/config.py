@@ -46,6 +46,8 @@ __all__ = ["MetricsOptions", "OutputOptions", "PluginSpec", "RunConfig", "Sequen
 _TOP_KEYS = ("name", "description", "camera", "sequences", "segmenters", "models", "metrics",
              "output")
 _ENV = re.compile(r"\$\{(TTCBENCH_DATA)\}")
+#: names of runs and sequences: they become file names, so no separators or leading dots
+_NAME = re.compile(r"^[A-Za-z0-9][\w.-]*$")
 
 
 def data_dir() -> Path:
@@ -257,6 +259,9 @@ def _sequence(item: Any, i: int, host: PluginHost, camera: CameraDefaults,
     eff = Target(color=target.color if target.color is not None else src_target.color,
                  roi=target.roi if target.roi is not None else src_target.roi)
     label = str(name) if name is not None else f"{src_name}-{i}"
+    if not _NAME.match(label):
+        raise ConfigError(f"{where}.name: must be letters, digits, '.', '-', '_' and start "
+                          f"with a letter or digit (got {label!r})")
     spec = PluginSpec("source", src_name, label, validated, info)
     return SequenceSpec(label, source, eff, spec)  # type: ignore[arg-type]
 
@@ -304,7 +309,7 @@ def parse_config(data: Any, host: PluginHost, base_dir: Path = Path(".")) -> Run
         if key not in data:
             raise ConfigError(f"missing required key '{key}'")
     name = data.get("name", "run")
-    if not isinstance(name, str) or not re.match(r"^[\w.-]+$", name):
+    if not isinstance(name, str) or not _NAME.match(name):
         raise ConfigError(f"'name' must be a word of letters, digits, '.', '-', '_' "
                           f"(got {name!r})")
     camera = _options(CameraDefaults, data.get("camera"), "camera")

@@ -83,6 +83,7 @@ class JobResult:
     cells: dict[CellKey, Cell] = field(default_factory=dict)
     failures: list[CellFailure] = field(default_factory=list)
     seconds: dict[str, float] = field(default_factory=dict)
+    notes: list[str] = field(default_factory=list)
 
 
 def jobs_of(config: RunConfig, *, cache_dir: Path | None = None, cells_dir: Path | None = None,
@@ -176,6 +177,10 @@ def run_job(job: SequenceJob) -> JobResult:
               if any((s.label, m.label) not in done for m in job.models)]
     t0 = time.perf_counter()
     series = _measure(job, wanted, seg_keys, out) if wanted else {}
+    lost = max((ser.unreadable for ser in series.values()), default=0)
+    if lost:
+        out.notes.append(f"sequence '{job.sequence}': {lost} of {len(job.source)} frames "
+                         "unreadable or of another size (treated as missing measurements)")
     out.seconds["segmentation"] = time.perf_counter() - t0
     t1 = time.perf_counter()
     camera = job.source.camera

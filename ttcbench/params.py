@@ -9,6 +9,7 @@ forbids unknown keys); every field needs a default so that ``{}`` is always vali
 
 from __future__ import annotations
 
+import typing
 from typing import Any, TypeVar
 
 import pydantic
@@ -39,12 +40,39 @@ def _num(value: Any) -> Any:
     return f"{value:g}" if isinstance(value, float) else value
 
 
-def _describe(err: dict[str, Any], fields: list[str]) -> str:
+def _model_at(cls: type[pydantic.BaseModel], path: tuple[Any, ...]) -> type | None:
+    """The nested model class that a validation location points into."""
+    current: Any = cls
+    for part in path:
+        if isinstance(part, int):
+            continue  # a list index: the element type was unwrapped already
+        field = getattr(current, "model_fields", {}).get(part)
+        if field is None:
+            return None
+        current = _unwrap(field.annotation)
+    return current if isinstance(current, type) else None
+
+
+def _unwrap(annotation: Any) -> Any:
+    for arg in (typing.get_args(annotation) or (annotation,)):
+        if isinstance(arg, type) and issubclass(arg, pydantic.BaseModel):
+            return arg
+        inner = typing.get_args(arg)
+        if inner:
+            found = _unwrap(arg)
+            if isinstance(found, type):
+                return found
+    return annotation
+
+
+def _describe(err: dict[str, Any], cls: type[pydantic.BaseModel]) -> str:
     loc = ".".join(str(p) for p in err["loc"]) or "value"
     got = err.get("input")
     kind = err["type"]
     ctx = err.get("ctx") or {}
     if kind == "extra_forbidden":
+        owner = _model_at(cls, tuple(err["loc"][:-1]))
+        fields = list(getattr(owner, "model_fields", {}))
         hint = did_you_mean(str(err["loc"][-1]), fields)
         return f"unknown key '{loc}'{hint}; expected one of: {', '.join(fields) or '(none)'}"
     if kind in _CONSTRAINTS:
@@ -54,9 +82,10 @@ def _describe(err: dict[str, Any], fields: list[str]) -> str:
     return f"'{loc}': {msg[:1].lower()}{msg[1:]} (got {got!r})"
 
 
-def format_validation_error(exc: pydantic.ValidationError, fields: list[str]) -> str:
+def format_validation_error(exc: pydantic.ValidationError,
+                            cls: type[pydantic.BaseModel]) -> str:
     """Turn a pydantic error into ``'fps' must be > 0 (got -3)``-style lines."""
-    return "; ".join(_describe(dict(e), fields) for e in exc.errors())
+    return "; ".join(_describe(dict(e), cls) for e in exc.errors())
 
 
 def validate_params(cls: type[P], data: Any, *, where: str) -> P:
@@ -68,5 +97,4 @@ def validate_params(cls: type[P], data: Any, *, where: str) -> P:
     try:
         return cls.model_validate(data)
     except pydantic.ValidationError as exc:
-        fields = list(cls.model_fields)
-        raise ParamError(f"{where}: {format_validation_error(exc, fields)}") from None
+        raise ParamError(f"{where}: {format_validation_error(exc, cls)}") from None

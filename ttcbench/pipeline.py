@@ -54,11 +54,19 @@ class CellResult:
 
 
 def _check_detection(det: object, name: str) -> Detection | None:
+    """Reject what the segmenter contract forbids, naming the plugin."""
     if det is None:
         return None
     if not isinstance(det, Detection):
         raise PluginContractError(f"segmenter '{name}' returned {type(det).__name__}, "
                                   "expected ttcbench.Detection or None")
+    values = (det.size, det.area, *det.bbox)
+    if not all(isinstance(v, (int, float, np.number)) and math.isfinite(v) for v in values):
+        raise PluginContractError(f"segmenter '{name}' returned a detection with a non-finite "
+                                  f"or non-numeric field: {det}")
+    if det.size <= 0 or det.area < 0:
+        raise PluginContractError(f"segmenter '{name}' returned size {det.size} and area "
+                                  f"{det.area}; expected size > 0 and area >= 0, or None")
     return det
 
 
@@ -77,13 +85,15 @@ def segment_sequence(source: Source, segmenters: list[Segmenter]) -> list[Measur
     borders = [np.zeros(n, bool) for _ in segmenters]
     costs = [np.full(n, np.nan) for _ in segmenters]
     unreadable = 0
+    shape: tuple[int, ...] | None = None
     for seg in segmenters:
         seg.reset()
     for k, frame in enumerate(source.frames()):
         if k >= n:
             break
-        if frame is None:
-            unreadable += 1
+        shape = shape or (frame.shape if frame is not None else None)
+        if frame is None or frame.shape != shape:
+            unreadable += 1  # a lost frame or one of another size: a missing measurement
             continue
         for i, seg in enumerate(segmenters):
             t0 = time.perf_counter_ns()
@@ -92,19 +102,30 @@ def segment_sequence(source: Source, segmenters: list[Segmenter]) -> list[Measur
             except Exception as exc:  # a third-party plugin may raise anything
                 raise SegmenterError(i, k, exc) from exc
             costs[i][k] = (time.perf_counter_ns() - t0) / 1e3
-            if det is not None and math.isfinite(det.size) and det.size > 0:
-                sizes[i][k], borders[i][k] = det.size, det.touches_border
+            if det is not None:
+                sizes[i][k], borders[i][k] = det.size, bool(det.touches_border)
     return [MeasurementSeries(sizes[i], borders[i], costs[i], unreadable)
             for i in range(len(segmenters))]
 
 
 def _check_estimate(est: object, name: str) -> Estimate:
+    """Reject what the size-model contract forbids, naming the plugin."""
     if not isinstance(est, Estimate):
         raise PluginContractError(f"model '{name}' returned {type(est).__name__}, "
                                   "expected ttcbench.Estimate")
+    fields = {"size": est.size, "size_rate": est.size_rate, "ttc_frames": est.ttc_frames}
+    if est.contact_in is not None:
+        fields["contact_in"] = est.contact_in
+    for key, value in fields.items():
+        if not isinstance(value, (int, float, np.number)) or isinstance(value, bool):
+            raise PluginContractError(f"model '{name}' returned {key}={value!r}; "
+                                      "expected a number")
     if est.ttc_frames < 0:
         raise PluginContractError(f"model '{name}' returned a negative TTC "
                                   f"({est.ttc_frames}); use inf for 'not approaching'")
+    if est.contact_in is not None and est.contact_in < 0:
+        raise PluginContractError(f"model '{name}' returned a negative contact_in "
+                                  f"({est.contact_in}); use inf for 'no contact'")
     return est
 
 

@@ -34,6 +34,7 @@ class RunResult:
     leaderboard: list[dict[str, Any]]
     timings: dict[str, float] = field(default_factory=dict)
     failures: list[CellFailure] = field(default_factory=list)
+    notes: list[str] = field(default_factory=list)
 
 
 def run(config: RunConfig, out_dir: Path, *, versions: dict[str, str] | None = None,
@@ -81,9 +82,11 @@ def run(config: RunConfig, out_dir: Path, *, versions: dict[str, str] | None = N
     results = execute(jobs, workers, done, executor=executor, address=dask_address)
     cells: dict[CellKey, Cell] = {}
     failures: list[CellFailure] = []
+    notes: list[str] = []
     for res in results:
         cells.update(res.cells)
         failures += res.failures
+        notes += res.notes
     t_cells = time.perf_counter()
     _write_errors(out_dir / "errors.log", failures)
     board = write_results(out_dir, cells, config.metrics, [s.label for s in config.segmenters],
@@ -99,8 +102,9 @@ def run(config: RunConfig, out_dir: Path, *, versions: dict[str, str] | None = N
     record = provenance(config, timings, versions or {}, workers)
     record["executor"] = {"kind": executor, "workers": workers, "resume": resume,
                           "cached_measurements": use_cache}
+    record["notes"] = notes
     write_json(out_dir / "run.json", record)
-    return RunResult(out_dir, cells, board, timings, failures)
+    return RunResult(out_dir, cells, board, timings, failures, notes)
 
 
 def _failed_status(failures: list[CellFailure], n_sequences: int) -> dict[tuple[str, str], str]:

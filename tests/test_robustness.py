@@ -1,0 +1,239 @@
+"""Bad input gets one clear error and exit 2; failing plugins fail only their cells."""
+
+import csv
+import os
+import subprocess
+import sys
+import tracemalloc
+from pathlib import Path
+
+import numpy as np
+import pytest
+import yaml
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+from ttcbench.cli import main
+from ttcbench.config import load_config, parse_config
+from ttcbench.errors import ConfigError
+from ttcbench.pipeline import segment_sequence
+from ttcbench.sources import SyntheticSource
+from ttcbench_segmenters import ColorSegmenter
+
+from .conftest import short_scene, write_config
+
+FAULTS = Path(__file__).parent / "fault_plugins"
+
+
+def _good(**over):
+    data = {"name": "t", "sequences": [{"name": "a", "synthetic": short_scene(frames=30)}],
+            "segmenters": ["color"], "models": ["scalar-kalman"]}
+    data.update(over)
+    return data
+
+
+def _seq(**source):
+    return [{"name": "a", "synthetic": {**short_scene(frames=30), **source}}]
+
+
+BAD_CONFIGS = [
+    ("name: x\nsequences: [\n  - a: 1\n", "c.yaml:3:3: YAML syntax error"),
+    ("name: x\nsequences: {a: 1\n", "YAML syntax error"),
+    ("- just\n- a list\n", "a config must be a mapping"),
+    ("", "a config must be a mapping"),
+    (_good(sequnces=[]), "unknown key 'sequnces' (did you mean 'sequences'?)"),
+    (_good(modles=[]), "did you mean 'models'?"),
+    (_good(sequences=[]), "'sequences' must be a non-empty list"),
+    (_good(segmenters=[]), "'segmenters' must be a non-empty list"),
+    (_good(models=[]), "'models' must be a non-empty list"),
+    (_good(sequences=_seq(fps=0)), "sequences[0].synthetic: 'fps' must be > 0 (got 0)"),
+    (_good(sequences=_seq(fps=-3)), "'fps' must be > 0 (got -3)"),
+    (_good(sequences=_seq(focal_px=-1)), "'focal_px' must be > 0 (got -1)"),
+    (_good(sequences=_seq(frames="many")), "'frames'"),
+    (_good(sequences=_seq(obstacle={"shape": "cone"})), "'obstacle.shape'"),
+    (_good(sequences=_seq(noise={"sensr_std": 1})), "did you mean 'sensor_std'?"),
+    (_good(sequences=[{"name": "a", "folder": {"path": "nowhere", "fps": 30,
+                                               "focal_px": 500}}]), "is not a directory"),
+    (_good(sequences=[{"name": "a", "video": {"path": "missing.mp4", "focal_px": 500}}]),
+     "cannot open"),
+    (_good(sequences=[{"name": "../evil", "synthetic": short_scene()}]), "sequences[0].name"),
+    (_good(segmenters=[{"color": {"color": {"ranges": [[[0, 0, 0], [180, 255, 255]]]}}}]),
+     "H must be in 0..179 (got 180)"),
+    (_good(segmenters=[{"color": {"color": {"ranges": [[[0, 0, 0], [10, 300, 255]]]}}}]),
+     "S must be in 0..255 (got 300)"),
+    (_good(segmenters=[{"color": {"color": "purple"}}]), "unknown colour preset 'purple'"),
+    (_good(segmenters=["colour"]), "unknown segmenter 'colour'; available: color"),
+    (_good(models=["inverse-kalmann"]), "unknown model 'inverse-kalmann'; available: "
+                                        "inverse-kalman"),
+    (_good(models=[{"inverse-kalman": {"motion": "jerk"}}]), "'motion'"),
+    (_good(models=[{"arima": {"order": [1, 2]}}]), "'order"),
+    (_good(models=[{"scalar-kalman": "fast"}]), "parameters must be a mapping"),
+    (_good(metrics={"rank_by": "rte_medain"}), "did you mean 'rte_median'?"),
+    (_good(metrics={"horizon_frames": -1}), "'horizon_frames' must be >= 1 (got -1)"),
+    (_good(sequences=[{"name": "a", "seeds": [], "synthetic": short_scene()}]),
+     "seeds: expected a non-empty list"),
+    (_good(name="a/b"), "'name' must be"),
+]
+
+
+@pytest.mark.parametrize(("config", "message"), BAD_CONFIGS,
+                         ids=[str(i) for i in range(len(BAD_CONFIGS))])
+def test_bad_config_exits_2_with_one_clear_message(tmp_path: Path, capsys, config, message):
+    path = tmp_path / "c.yaml"
+    if isinstance(config, str):
+        path.write_text(config)
+    else:
+        write_config(path, config)
+    out = tmp_path / "out"
+    code = main(["run", str(path), "--out", str(out), "--quiet"])
+    err = capsys.readouterr().err
+    assert code == 2
+    assert message in err, err
+    assert "Traceback" not in err and err.count("\n") == 1
+    assert not out.exists()
+
+
+def test_bad_config_with_debug_shows_the_traceback(tmp_path: Path, capsys):
+    path = write_config(tmp_path / "c.yaml", _good(models=["nope"]))
+    assert main(["--debug", "run", str(path), "--out", str(tmp_path / "o")]) == 2
+    assert "Traceback" in capsys.readouterr().err
+
+
+yaml_values = st.recursive(
+    st.none() | st.booleans() | st.integers(-5, 300) | st.floats(allow_nan=True)
+    | st.text(max_size=12),
+    lambda inner: st.lists(inner, max_size=4) | st.dictionaries(
+        st.sampled_from(["name", "sequences", "segmenters", "models", "synthetic", "folder",
+                         "color", "scalar-kalman", "frames", "fps", "metrics", "x", "target"]),
+        inner, max_size=4),
+    max_leaves=20)
+
+
+@settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(yaml_values)
+def test_fuzzed_config_documents_raise_only_config_errors(host, doc):
+    try:
+        parse_config(doc, host)
+    except ConfigError:
+        pass
+
+
+@settings(max_examples=100, deadline=None,
+          suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(st.text(max_size=200))
+def test_fuzzed_config_text_raises_only_config_errors(host, tmp_path: Path, text):
+    path = tmp_path / "fuzz.yaml"
+    path.write_text(text)
+    try:
+        load_config(path, host)
+    except ConfigError:
+        pass
+
+
+def test_memory_stays_flat_with_sequence_length():
+    def peak(frames: int) -> int:
+        src = SyntheticSource(frames=frames, width=64, height=48, focal_px=50,
+                              motion={"speed_mps": 0.0})
+        tracemalloc.start()
+        segment_sequence(src, [ColorSegmenter(src.target)])
+        _, top = tracemalloc.get_traced_memory()
+        tracemalloc.stop()
+        return top
+
+    short, long = peak(200), peak(4000)
+    # frames are streamed: only the per-frame result arrays (~40 bytes a frame) grow
+    assert long - short < 3800 * 200
+
+
+@pytest.fixture(scope="module")
+def fault_env(tmp_path_factory):
+    """The broken plugin distributions, installed with pip into their own site folder."""
+    site = tmp_path_factory.mktemp("site")
+    subprocess.run([sys.executable, "-m", "pip", "install", "--quiet", "--no-deps",
+                    "--no-build-isolation", "--target", str(site),
+                    *(str(p) for p in sorted(FAULTS.iterdir()) if p.is_dir())],
+                   check=True, capture_output=True, timeout=300)
+    env = dict(os.environ)
+    env["PYTHONPATH"] = os.pathsep.join([str(site), env.get("PYTHONPATH", "")])
+    return env
+
+
+def _cli(env, *args, cwd=None):
+    return subprocess.run([sys.executable, "-m", "ttcbench", *args], capture_output=True,
+                          text=True, env=env, cwd=cwd, timeout=300, check=False)
+
+
+def test_import_failure_is_reported_and_isolated(fault_env):
+    res = _cli(fault_env, "plugins")
+    assert res.returncode == 0
+    assert "ttcbench-fault-import (entry point 'fault-import')" in res.stdout
+    assert "ModuleNotFoundError" in res.stdout
+    assert "raises-midway" in res.stdout and "scalar-kalman" in res.stdout
+    strict = _cli(fault_env, "--strict-plugins", "plugins")
+    assert strict.returncode == 2 and "strict mode" in strict.stderr
+
+
+def test_failing_plugins_leave_a_complete_leaderboard_for_the_rest(fault_env, tmp_path: Path):
+    cfg = write_config(tmp_path / "c.yaml", {
+        "name": "faults",
+        "sequences": [{"name": "a", "seeds": [1, 2], "synthetic": short_scene(frames=30)}],
+        "segmenters": ["color", "segmenter-raises", "nan-size"],
+        "models": ["scalar-kalman", "inverse-kalman", "raises-midway", "negative-ttc",
+                   "wrong-type", "string-ttc"]})
+    out = tmp_path / "out"
+    res = _cli(fault_env, "run", str(cfg), "--out", str(out), "--workers", "1", "--no-plots",
+               "--quiet")
+    assert res.returncode == 1, res.stderr
+    assert "failed" in res.stderr and "errors.log" in res.stderr
+    with (out / "leaderboard.csv").open() as fh:
+        board = {(r["segmenter"], r["model"]): r for r in csv.DictReader(fh)}
+    for model in ("scalar-kalman", "inverse-kalman"):
+        row = board[("color", model)]
+        assert row["status"] == "ok" and row["sequences"] == "2" and row["rte_median"]
+    assert "divided by zero on frame 20" in board[("color", "raises-midway")]["status"]
+    assert "model 'negative-ttc'" in board[("color", "negative-ttc")]["status"]
+    assert "negative TTC" in board[("color", "negative-ttc")]["status"]
+    assert "returned tuple" in board[("color", "wrong-type")]["status"]
+    assert "ttc_frames='soon'" in board[("color", "string-ttc")]["status"]
+    assert "out of memory on frame 10" in board[("segmenter-raises", "scalar-kalman")]["status"]
+    assert "non-finite" in board[("nan-size", "scalar-kalman")]["status"]
+    ok_ranks = sorted(int(r["rank"]) for r in board.values() if r["status"] == "ok")
+    assert ok_ranks == [1, 2]
+    log = (out / "errors.log").read_text()
+    assert log.count("Traceback") == 2 * (4 + 6 + 6)  # per sequence: 4 models, 2 x 6 cells
+    with (out / "predictions.csv").open() as fh:
+        models = {r["model"] for r in csv.DictReader(fh)}
+    assert models == {"scalar-kalman", "inverse-kalman"}
+
+
+def test_unreadable_and_odd_sized_frames_are_missing_not_fatal(tmp_path: Path, capsys):
+    import cv2
+
+    imgs = tmp_path / "imgs"
+    imgs.mkdir()
+    src = SyntheticSource(**short_scene(frames=12))
+    for k, frame in enumerate(src.frames()):
+        cv2.imwrite(str(imgs / f"f{k:02d}.png"), frame)
+    (imgs / "f03.png").write_bytes(b"\x89PNG\r\n broken")
+    cv2.imwrite(str(imgs / "f05.png"), np.zeros((10, 10, 3), np.uint8))
+    cv2.imwrite(str(imgs / "f07.png"), np.zeros((240, 320), np.uint16))  # grey 16-bit
+    cfg = write_config(tmp_path / "c.yaml", {
+        "name": "t", "sequences": [{"name": "f", "folder": {
+            "path": "imgs", "fps": 30, "focal_px": 250}, "target": {"color": "red"}}],
+        "segmenters": ["color"], "models": ["scalar-kalman"]})
+    code = main(["run", str(cfg), "--out", str(tmp_path / "out"), "--workers", "1",
+                 "--no-plots", "--quiet"])
+    assert code == 0
+    assert "2 of 12 frames unreadable or of another size" in capsys.readouterr().err
+    with (tmp_path / "out" / "predictions.csv").open() as fh:
+        detected = [r["detected"] for r in csv.DictReader(fh)]
+    assert detected[3] == "0" and detected[5] == "0" and detected[7] == "0"
+    assert detected.count("1") == 9
+
+
+def test_yaml_is_loaded_safely(tmp_path: Path, host):
+    path = tmp_path / "c.yaml"
+    path.write_text("name: !!python/object/apply:os.system ['echo pwned']\n")
+    with pytest.raises(ConfigError, match="YAML"):
+        load_config(path, host)
+    assert yaml.safe_load("a: 1") == {"a": 1}
