@@ -1,5 +1,6 @@
 """Bad input gets one clear error and exit 2; failing plugins fail only their cells."""
 
+import contextlib
 import csv
 import os
 import subprocess
@@ -112,10 +113,8 @@ yaml_values = st.recursive(
 @settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(yaml_values)
 def test_fuzzed_config_documents_raise_only_config_errors(host, doc):
-    try:
+    with contextlib.suppress(ConfigError):
         parse_config(doc, host)
-    except ConfigError:
-        pass
 
 
 @settings(max_examples=100, deadline=None,
@@ -124,10 +123,8 @@ def test_fuzzed_config_documents_raise_only_config_errors(host, doc):
 def test_fuzzed_config_text_raises_only_config_errors(host, tmp_path: Path, text):
     path = tmp_path / "fuzz.yaml"
     path.write_text(text)
-    try:
+    with contextlib.suppress(ConfigError):
         load_config(path, host)
-    except ConfigError:
-        pass
 
 
 def test_memory_stays_flat_with_sequence_length():
