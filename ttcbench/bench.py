@@ -195,12 +195,6 @@ def _runs(config: RunConfig, root: Path, workers: int) -> list[BenchRow]:
     rows = [BenchRow(f"5 process pool {workers} workers vs 1",
                      f"speed-up ({one:.1f} s / {two:.1f} s)", one / two, "x", ">= 1.7",
                      one / two >= 1.7)]
-    try:
-        dask = timed("dask", workers=workers, use_cache=False, executor="dask")
-        rows.append(BenchRow("5 Dask local cluster vs process pool",
-                             f"time ({dask:.1f} s / {two:.1f} s)", dask / two, "x"))
-    except ImportError:  # pragma: no cover - dask is an optional extra
-        pass
     cold = timed("cache", workers=workers)
     cached = timed("cache", workers=workers)
     resumed = timed("cache", workers=workers, resume=True)
@@ -208,6 +202,13 @@ def _runs(config: RunConfig, root: Path, workers: int) -> list[BenchRow]:
                       f"time ({cached:.1f} s / {cold:.1f} s)", cached / cold, "x"),
              BenchRow("6 --resume rerun vs cold", f"time ({resumed:.1f} s / {cold:.1f} s)",
                       resumed / cold, "x", "<= 0.1", resumed / cold <= 0.1)]
+    # last: a local Dask cluster keeps the machine busy for a while after it closes
+    try:
+        dask = timed("dask", workers=workers, use_cache=False, executor="dask")
+        rows.insert(1, BenchRow("5 Dask local cluster vs process pool",
+                                f"time ({dask:.1f} s / {two:.1f} s)", dask / two, "x"))
+    except ImportError:  # pragma: no cover - dask is an optional extra
+        pass
     return rows
 
 
