@@ -3,6 +3,7 @@
 import contextlib
 import csv
 import os
+import shutil
 import subprocess
 import sys
 import tracemalloc
@@ -145,10 +146,10 @@ def test_memory_stays_flat_with_sequence_length():
 @pytest.fixture(scope="module")
 def fault_env(tmp_path_factory):
     """The broken plugin distributions, installed with pip into their own site folder."""
-    site = tmp_path_factory.mktemp("site")
+    site, src = tmp_path_factory.mktemp("site"), tmp_path_factory.mktemp("src")
+    dists = [shutil.copytree(p, src / p.name) for p in sorted(FAULTS.iterdir()) if p.is_dir()]
     subprocess.run([sys.executable, "-m", "pip", "install", "--quiet", "--no-deps",
-                    "--no-build-isolation", "--target", str(site),
-                    *(str(p) for p in sorted(FAULTS.iterdir()) if p.is_dir())],
+                    "--no-build-isolation", "--target", str(site), *map(str, dists)],
                    check=True, capture_output=True, timeout=300)
     env = dict(os.environ)
     env["PYTHONPATH"] = os.pathsep.join([str(site), env.get("PYTHONPATH", "")])

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 from importlib.metadata import PackageNotFoundError, version
 
-from ._types import Camera, Detection, Estimate, GroundTruth, Measurement, Target
+from ._types import Camera, Detection, Estimate, GroundTruth, Measurement, Target, usable_size
 from .errors import (
     ConfigError,
     DataError,
@@ -47,4 +47,5 @@ __all__ = [
     "Target",
     "__version__",
     "hookimpl",
+    "usable_size",
 ]

@@ -9,7 +9,11 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-__all__ = ["Camera", "Detection", "Estimate", "GroundTruth", "Measurement", "Target"]
+__all__ = ["MAX_SIZE_PX", "MIN_SIZE_PX", "Camera", "Detection", "Estimate", "GroundTruth",
+           "Measurement", "Target", "usable_size"]
+
+#: sizes outside this range are not measurements of anything a camera sees (overflow guard)
+MIN_SIZE_PX, MAX_SIZE_PX = 1e-3, 1e6
 
 FloatArray = NDArray[np.float64]
 
@@ -152,3 +156,18 @@ class GroundTruth:
 
     def __len__(self) -> int:
         return len(self.ttc_frames)
+
+
+def usable_size(z: Measurement | None, skip_border: bool = True) -> float | None:
+    """The measured size S' (px) if a model can use it, else None.
+
+    None for a missing measurement, a size that is not a finite number in
+    [``MIN_SIZE_PX``, ``MAX_SIZE_PX``], and (with ``skip_border``) a border-cut region, whose
+    size is probably truncated. Size models call this so that any input is safe.
+    """
+    if z is None or not isinstance(z.size, (int, float)) or isinstance(z.size, bool):
+        return None
+    size = float(z.size)
+    if not (MIN_SIZE_PX <= size <= MAX_SIZE_PX) or (skip_border and z.touches_border):
+        return None
+    return size

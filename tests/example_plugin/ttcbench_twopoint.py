@@ -5,7 +5,7 @@ import math
 import numpy as np
 from pydantic import Field
 
-from ttcbench import Estimate, Params, SizeModel, hookimpl
+from ttcbench import Estimate, Params, SizeModel, hookimpl, usable_size
 
 
 class TwoPoint(SizeModel):
@@ -21,8 +21,8 @@ class TwoPoint(SizeModel):
         self.est = Estimate(size=math.nan, size_rate=math.nan, ttc_frames=math.nan)
 
     def update(self, z):
-        ok = z is not None and 1e-3 < z.size < 1e6  # the contract: tolerate any input
-        self.y.append(1.0 / z.size if ok else math.nan)
+        size = usable_size(z)  # None for a missing, invalid or border-cut measurement
+        self.y.append(math.nan if size is None else 1.0 / size)
         g = self.params.gap
         if len(self.y) > g and math.isfinite(self.y[-1]) and math.isfinite(self.y[-1 - g]):
             y, dy = self.y[-1], (self.y[-1] - self.y[-1 - g]) / g

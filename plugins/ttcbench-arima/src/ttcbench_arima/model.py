@@ -10,7 +10,7 @@ import numpy as np
 from numpy.typing import NDArray
 from pydantic import Field, field_validator
 
-from ttcbench import Estimate, Measurement, Params, SizeModel
+from ttcbench import Estimate, Measurement, Params, SizeModel, usable_size
 from ttcbench.geometry import contact_from_path
 
 from .statespace import StateSpaceFilter
@@ -18,7 +18,6 @@ from .transforms import Transform, from_size, to_size
 
 __all__ = ["ArimaModel", "ArimaParams"]
 
-_MIN_SIZE_PX, _MAX_SIZE_PX = 1e-3, 1e6
 #: how far ahead the model looks for the contact it reports (the runner caps it at its horizon)
 _CONTACT_STEPS = 1024
 
@@ -79,12 +78,8 @@ class ArimaModel(SizeModel):
         self._last = Estimate(size=math.nan, size_rate=math.nan, ttc_frames=math.nan)
 
     def _observe(self, z: Measurement | None) -> float:
-        if z is None or not isinstance(z.size, (int, float)):
-            return math.nan
-        size = float(z.size)
-        if not (_MIN_SIZE_PX <= size <= _MAX_SIZE_PX):
-            return math.nan
-        if self.params.border == "skip" and z.touches_border:
+        size = usable_size(z, skip_border=self.params.border == "skip")
+        if size is None:
             return math.nan
         return float(from_size(np.array([size]), self.params.transform, self.camera.focal_px)[0])
 

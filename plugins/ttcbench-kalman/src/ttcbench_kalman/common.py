@@ -1,4 +1,4 @@
-"""Pieces shared by the Kalman size models: measurement screening and rate estimation."""
+"""Pieces shared by the Kalman size models: rate estimation (and the core's ``usable_size``)."""
 
 from __future__ import annotations
 
@@ -7,22 +7,9 @@ from collections import deque
 
 import numpy as np
 
-from ttcbench import Measurement
+from ttcbench import usable_size
 
-__all__ = ["MAX_SIZE_PX", "MIN_SIZE_PX", "SlopeWindow", "usable_size"]
-
-#: sizes outside this range are not measurements of anything a camera sees (overflow guard)
-MIN_SIZE_PX, MAX_SIZE_PX = 1e-3, 1e6
-
-
-def usable_size(z: Measurement | None, skip_border: bool) -> float | None:
-    """The measured size if it can be used: finite, > 0 and (optionally) not border-cut."""
-    if z is None or not isinstance(z.size, (int, float)):
-        return None
-    size = float(z.size)
-    if not (MIN_SIZE_PX <= size <= MAX_SIZE_PX) or (skip_border and z.touches_border):
-        return None
-    return size
+__all__ = ["SlopeWindow", "usable_size"]
 
 
 class SlopeWindow:

@@ -10,14 +10,13 @@ import numpy as np
 from numpy.typing import NDArray
 from pydantic import Field
 
-from ttcbench import Estimate, Measurement, Params, SizeModel
+from ttcbench import Estimate, Measurement, Params, SizeModel, usable_size
 from ttcbench.geometry import contact_from_path
 
 from .era import StabilisedModel, identify
 
 __all__ = ["SysIdModel", "SysIdParams"]
 
-_MIN_SIZE_PX, _MAX_SIZE_PX = 1e-3, 1e6
 #: how far ahead the model looks for the contact it reports (the runner caps it at its horizon)
 _CONTACT_STEPS = 1024
 
@@ -67,12 +66,8 @@ class SysIdModel(SizeModel):
         self._last = Estimate(size=math.nan, size_rate=math.nan, ttc_frames=math.nan)
 
     def _observe(self, z: Measurement | None) -> float:
-        if z is None or not isinstance(z.size, (int, float)):
-            return math.nan
-        size = float(z.size)
-        if not (_MIN_SIZE_PX <= size <= _MAX_SIZE_PX):
-            return math.nan
-        if self.params.border == "skip" and z.touches_border:
+        size = usable_size(z, skip_border=self.params.border == "skip")
+        if size is None:
             return math.nan
         return self.camera.focal_px / size
 
