@@ -1,0 +1,27 @@
+"""The real spray-can suite: the best model forecasts the contact within 1.5 frames."""
+
+import csv
+from pathlib import Path
+
+import pytest
+
+from ttcbench.config import data_dir, load_config
+from ttcbench.runner import run
+
+ROOT = Path(__file__).parents[1]
+CAN = data_dir() / "real" / "byu_can"
+
+
+@pytest.mark.skipif(not (CAN / "gt.csv").is_file(),
+                    reason=f"real spray-can sequence not found under {CAN} (set TTCBENCH_DATA)")
+def test_best_model_forecasts_contact_within_1_5_frames_from_frame_8(host, tmp_path: Path):
+    config = load_config(ROOT / "configs" / "real.yaml", host)
+    result = run(config, tmp_path, plots=False, workers=1)
+    best = result.leaderboard[0]
+    cell = result.cells[("byu-can", best["segmenter"], best["model"])]
+    forecasts = cell["collision_frame_pred"][8:]
+    assert all(abs(f - 43.4) <= 1.5 for f in forecasts), (best["model"], forecasts)
+    with (tmp_path / "forecasts.md").open() as fh:
+        assert "(true: 43.4)" in fh.read()
+    with (tmp_path / "leaderboard.csv").open() as fh:
+        assert len(list(csv.DictReader(fh))) == len(config.models)
