@@ -78,7 +78,7 @@ def test_ctrl_c_exits_130_and_says_how_to_resume(reference, tmp_path: Path):
     cfg, predictions, board = reference
     out = tmp_path / "out"
     proc = _start(cfg, out)
-    _wait_for_cells(proc, out, 4)
+    _wait_for_cells(proc, out, 2)
     proc.send_signal(signal.SIGINT)
     assert proc.wait(timeout=60) == 130
     err = proc.stderr.read() if proc.stderr else ""
