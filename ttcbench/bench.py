@@ -12,11 +12,16 @@ same run (or a rate next to its target):
    (target < 5 % relative);
 5. process pool with 2 workers vs 1 (target >= 1.7x on 2 cores), Dask local cluster vs pool;
 6. rerun with cached measurements and ``--resume`` vs a cold run (target <= 0.1x).
+
+Items 5 and 6 time whole ``ttcbench run`` processes of the paper grid, as a user starts them.
 """
 
 from __future__ import annotations
 
+import importlib.util
 import math
+import subprocess
+import sys
 import tempfile
 import time
 from collections.abc import Callable, Iterator, Sequence
@@ -26,17 +31,17 @@ from typing import Any
 
 import cv2
 import numpy as np
+import yaml
 from numpy.typing import NDArray
 
 from ._types import Camera, Measurement
-from .config import RunConfig, parse_config
+from .config import parse_config
 from .host import PluginHost
 from .interfaces import Source
 from .jobs import jobs_of, run_job
 from .metrics import cell_frame_errors
 from .outputs import write_csv
 from .pipeline import run_model, segment_sequence
-from .runner import run
 from .sources import FolderSource, SyntheticSource
 
 __all__ = ["BenchRow", "format_row", "run_bench"]
@@ -184,42 +189,45 @@ def _arima(host: PluginHost, src: SyntheticSource) -> list[BenchRow]:
                      "< 0.05", diff < 0.05)]
 
 
-def _runs(config: RunConfig, root: Path, workers: int) -> list[BenchRow]:
-    def timed(out: str, **kw: Any) -> float:
+def _runs(config_path: Path, root: Path, workers: int) -> list[BenchRow]:
+    """Whole runs as a user starts them: one fresh ``ttcbench run`` process each."""
+    def timed(out: str, *args: str) -> float:
+        cmd = [sys.executable, "-m", "ttcbench", "run", str(config_path), "--out",
+               str(root / out), "--no-plots", "--quiet", *args]
         t0 = time.perf_counter()
-        run(config, root / out, plots=False, **kw)
+        subprocess.run(cmd, check=True, capture_output=True, timeout=3600)
         return time.perf_counter() - t0
 
-    one = timed("w1", workers=1, use_cache=False)
-    two = timed("w2", workers=workers, use_cache=False)
+    one = timed("w1", "--workers", "1", "--no-cache")
+    two = timed("w2", "--workers", str(workers), "--no-cache")
     rows = [BenchRow(f"5 process pool {workers} workers vs 1",
                      f"speed-up ({one:.1f} s / {two:.1f} s)", one / two, "x", ">= 1.7",
                      one / two >= 1.7)]
-    cold = timed("cache", workers=workers)
-    cached = timed("cache", workers=workers)
-    resumed = timed("cache", workers=workers, resume=True)
+    cold = timed("cache", "--workers", str(workers))
+    cached = timed("cache", "--workers", str(workers))
+    resumed = timed("cache", "--workers", str(workers), "--resume")
     rows += [BenchRow("6 cached-measurement rerun vs cold",
                       f"time ({cached:.1f} s / {cold:.1f} s)", cached / cold, "x"),
              BenchRow("6 --resume rerun vs cold", f"time ({resumed:.1f} s / {cold:.1f} s)",
                       resumed / cold, "x", "<= 0.1", resumed / cold <= 0.1)]
     # last: a local Dask cluster keeps the machine busy for a while after it closes
-    try:
-        dask = timed("dask", workers=workers, use_cache=False, executor="dask")
-        rows.insert(1, BenchRow("5 Dask local cluster vs process pool",
-                                f"time ({dask:.1f} s / {two:.1f} s)", dask / two, "x"))
-    except ImportError:  # pragma: no cover - dask is an optional extra
-        pass
+    if importlib.util.find_spec("distributed") is None:  # pragma: no cover - optional extra
+        return rows
+    on_dask = timed("dask", "--workers", str(workers), "--no-cache", "--executor", "dask")
+    rows.insert(1, BenchRow("5 Dask local cluster vs process pool",
+                            f"time ({on_dask:.1f} s / {two:.1f} s)", on_dask / two, "x"))
     return rows
 
 
-def _paper_config(host: PluginHost, frames: int) -> RunConfig:
+def _paper_config(frames: int) -> dict[str, Any]:
     sphere = {**_SCENE, "obstacle": {"shape": "sphere", "color": "green", "radius_m": 0.10,
                                      "distance_m": 2.8}}
-    return parse_config({
+    return {
         "name": "bench",
         "sequences": [{"name": "cylinder", "synthetic": {**_SCENE, "frames": frames, "seed": 1}},
                       {"name": "sphere", "synthetic": {**sphere, "frames": frames, "seed": 2}}],
-        "segmenters": host.names("segmenter"), "models": host.names("model")}, host)
+        "segmenters": ["color", "contour"],
+        "models": ["scalar-kalman", "cv-kalman", "inverse-kalman", "arima", "sysid"]}
 
 
 def run_bench(host: PluginHost, out: Path, *, frames: int = 210, workers: int = 2,
@@ -245,7 +253,11 @@ def run_bench(host: PluginHost, out: Path, *, frames: int = 210, workers: int = 
         add(_grid(host, src))
         if "arima" in host.names("model"):
             add(_arima(host, src))
-        add(_runs(_paper_config(host, frames), Path(tmp) / "runs", workers))
+        config_path = Path(tmp) / "bench.yaml"
+        config = _paper_config(frames)
+        config["models"] = [m for m in config["models"] if m in host.names("model")]
+        config_path.write_text(yaml.safe_dump(config, sort_keys=False))
+        add(_runs(config_path, Path(tmp) / "runs", workers))
     write_csv(out / "bench.csv", ("item", "case", "value", "unit", "target", "ok"),
               ([r.item, r.case, r.value, r.unit, r.target,
                 "" if r.ok is None else ("yes" if r.ok else "no")] for r in rows))
