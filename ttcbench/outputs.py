@@ -13,14 +13,15 @@ import json
 import math
 import os
 import tempfile
-from collections.abc import Iterable, Mapping, Sequence
+from collections.abc import Callable, Iterable, Mapping, Sequence
 from pathlib import Path
-from typing import Any
+from typing import Any, BinaryIO
 
 import numpy as np
 from numpy.typing import NDArray
 
-__all__ = ["PREDICTION_COLUMNS", "TIMING_COLUMNS", "Timing", "atomic_write_text", "fmt",
+__all__ = ["PREDICTION_COLUMNS", "TIMING_COLUMNS", "TMP_SUFFIX", "Timing", "atomic_write",
+           "atomic_write_text", "fmt",
            "prediction_rows", "read_predictions", "read_timings", "timing_rows", "timings_of",
            "write_csv", "write_json"]
 
@@ -37,13 +38,21 @@ _TEXT_COLUMNS = ("sequence", "segmenter", "model")
 _INT_COLUMNS = ("frame", "detected", "touches_border")
 
 
-def atomic_write_text(path: Path, text: str) -> None:
-    """Write ``text`` to ``path`` via a temporary file and a rename."""
+#: suffix of the temporary files that atomic writes rename into place
+TMP_SUFFIX = ".partial"
+
+
+def atomic_write(path: Path, write: Callable[[BinaryIO], object]) -> None:
+    """Call ``write`` on a temporary file beside ``path``, fsync it, rename it to ``path``.
+
+    A reader (or a run killed at any moment) sees ``path`` either absent, as before, or
+    complete; a failed write leaves no temporary file behind.
+    """
     path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=TMP_SUFFIX, dir=path.parent)
     try:
-        with os.fdopen(fd, "w", newline="") as fh:
-            fh.write(text)
+        with os.fdopen(fd, "wb") as fh:
+            write(fh)
             fh.flush()
             os.fsync(fh.fileno())
         os.replace(tmp, path)
@@ -51,6 +60,11 @@ def atomic_write_text(path: Path, text: str) -> None:
         with contextlib.suppress(OSError):
             os.unlink(tmp)
         raise
+
+
+def atomic_write_text(path: Path, text: str) -> None:
+    """Write ``text`` (UTF-8) to ``path`` atomically (see :func:`atomic_write`)."""
+    atomic_write(path, lambda fh: fh.write(text.encode()))
 
 
 def fmt(value: Any, digits: int | None = 6) -> str:

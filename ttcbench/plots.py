@@ -19,6 +19,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from .metrics import cell_frame_errors
+from .outputs import atomic_write
 
 __all__ = ["plot_run"]
 
@@ -40,9 +41,7 @@ def _safe(name: str) -> str:
 
 
 def _save(fig: Any, path: Path) -> None:
-    tmp = path.with_name(f".{path.name}.tmp.png")
-    fig.savefig(tmp, dpi=90)
-    tmp.replace(path)
+    atomic_write(path, lambda fh: fig.savefig(fh, dpi=90, format="png"))
 
 
 def _size_panel(ax: Any, cols: Mapping[str, NDArray[np.float64]], title: str) -> None:

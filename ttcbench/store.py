@@ -13,8 +13,6 @@ from __future__ import annotations
 import contextlib
 import hashlib
 import json
-import os
-import tempfile
 import zipfile
 from pathlib import Path
 from typing import Any
@@ -25,6 +23,7 @@ from numpy.typing import NDArray
 from . import __version__
 from ._types import Target
 from .interfaces import Source
+from .outputs import TMP_SUFFIX, atomic_write
 from .pipeline import MeasurementSeries
 
 __all__ = ["FORMAT", "cell_key", "clean_partial_files", "load_arrays", "load_cell",
@@ -32,7 +31,6 @@ __all__ = ["FORMAT", "cell_key", "clean_partial_files", "load_arrays", "load_cel
 
 #: bump when the stored layout or the meaning of a measurement changes
 FORMAT = 1
-_TMP_SUFFIX = ".partial"
 
 
 def _digest(payload: dict[str, Any]) -> str:
@@ -57,18 +55,7 @@ def cell_key(seg_key: str, model: str, params: dict[str, Any], version: str,
 
 def save_arrays(path: Path, arrays: dict[str, NDArray[Any]]) -> None:
     """Write arrays as ``.npz`` atomically (temporary file, fsync, rename)."""
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=_TMP_SUFFIX, dir=path.parent)
-    try:
-        with os.fdopen(fd, "wb") as fh:
-            np.savez(fh, **arrays)  # type: ignore[arg-type]
-            fh.flush()
-            os.fsync(fh.fileno())
-        os.replace(tmp, path)
-    except BaseException:
-        with contextlib.suppress(OSError):
-            os.unlink(tmp)
-        raise
+    atomic_write(path, lambda fh: np.savez(fh, **arrays))  # type: ignore[arg-type]
 
 
 def load_arrays(path: Path) -> dict[str, NDArray[Any]] | None:
@@ -112,11 +99,7 @@ def clean_partial_files(root: Path) -> int:
     """Remove temporary files a killed run left in ``root`` (recursively); return the count."""
     n = 0
     if root.is_dir():
-        for path in root.rglob(f".*{_TMP_SUFFIX}"):
-            with contextlib.suppress(OSError):
-                path.unlink()
-                n += 1
-        for path in root.rglob(".*.tmp*"):
+        for path in root.rglob(f".*{TMP_SUFFIX}"):
             with contextlib.suppress(OSError):
                 path.unlink()
                 n += 1

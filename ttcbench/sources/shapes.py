@@ -6,6 +6,7 @@ Rays are ``o + t d`` with ``o`` one point (the camera) and ``d`` an (N, 3) array
 
 from __future__ import annotations
 
+import abc
 import math
 from dataclasses import dataclass
 
@@ -18,28 +19,28 @@ Arr = NDArray[np.float64]
 
 
 @dataclass(frozen=True)
-class Shape:
+class Shape(abc.ABC):
     """Base of obstacle shapes. ``x`` is the lateral offset, ``z_front`` the nearest depth."""
 
     x: float
     z_front: float
 
+    @abc.abstractmethod
     def intersect(self, o: Arr, d: Arr) -> tuple[Arr, Arr]:
         """Return the hit distance ``t`` (inf on a miss) and unit normals for each ray."""
-        raise NotImplementedError  # pragma: no cover - abstract
 
+    @abc.abstractmethod
     def corners(self) -> Arr:
         """Corners of the world-space bounding box, shape (8, 3)."""
-        raise NotImplementedError  # pragma: no cover - abstract
 
     @property
+    @abc.abstractmethod
     def half_width(self) -> float:
         """Half the lateral extent (m), for the robot's swept-path test."""
-        raise NotImplementedError  # pragma: no cover - abstract
 
+    @abc.abstractmethod
     def image_height(self, f: float, cam_y: float, cam_z: float) -> float:
         """True bounding-box height (px) of the silhouette for a level camera."""
-        raise NotImplementedError  # pragma: no cover - abstract
 
 
 def _box_corners(x0: float, x1: float, y0: float, y1: float, z0: float, z1: float) -> Arr:
