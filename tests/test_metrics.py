@@ -114,3 +114,17 @@ def test_rank_puts_nan_last_and_breaks_ties_by_p90():
     assert tie_breaker("rte_median_1_3s") == "rte_p90_1_3s"
     assert tie_breaker("cf_err_median_2s") == "cf_err_p90_2s"
     assert tie_breaker("invalid_rate") == "rte_p90"
+
+
+def test_warning_on_the_forecast_contact():
+    # a braking robot: TTC falls below 2 s, but the model forecasts no contact (blank)
+    cell = _cell(pred=[5, 3, 1.5, 1.2, 2.5], true=[nan] * 5, fps=1.0,
+                 cf_pred=[nan, nan, nan, nan, nan])
+    assert warning_events(cell, 2.0, 1.0, warn_on="ttc")["false_alarms"] == 1.0
+    assert warning_events(cell, 2.0, 1.0, warn_on="contact")["false_alarms"] == 0.0
+    # contact at frame 3; the forecast contact is 4, 2.5 and 1.5 s ahead: a warning at frame 2,
+    # just in time for the 1 s deadline (frame 2), while the TTC (5 s) would never warn
+    near = _cell(pred=[5, 5, 5], true=[3, 2, 1], fps=1.0, cf_pred=[4.0, 3.5, 3.5], cf_true=3.0)
+    ev = warning_events(near, 2.0, 1.0, warn_on="contact")
+    assert ev["required"] == 1.0 and ev["missed"] == 0.0 and ev["time_error_s"] == 0.0
+    assert warning_events(near, 2.0, 1.0, warn_on="ttc")["missed"] == 1.0

@@ -71,6 +71,8 @@ class MetricsOptions(Params):
     warmup_frames: int = Field(10, ge=0, description="frames ignored by the invalid-output rate")
     warn_ttc_s: float = Field(2.0, gt=0, description="warn when the predicted TTC is below")
     warn_min_lead_s: float = Field(1.0, ge=0, description="a warning must come this early")
+    warn_on: Literal["ttc", "contact"] = Field(
+        "ttc", description="warn on the predicted TTC or on the time to the forecast contact")
     rank_by: str = Field("rte_median_1_3s", description="leaderboard metric to rank by")
 
     @field_validator("rank_by")

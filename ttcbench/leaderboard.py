@@ -34,7 +34,7 @@ def _stats(cells: Sequence[Mapping[str, NDArray[np.float64]]],
            options: MetricsOptions) -> dict[str, float]:
     return aggregate(cells, convergence_rte=options.convergence_rte,
                      warmup_frames=options.warmup_frames, warn_ttc_s=options.warn_ttc_s,
-                     warn_min_lead_s=options.warn_min_lead_s)
+                     warn_min_lead_s=options.warn_min_lead_s, warn_on=options.warn_on)
 
 
 def build_leaderboard(cells: Cells, options: MetricsOptions, segmenters: Sequence[str],

@@ -21,6 +21,8 @@ file. TTC is in frames in the columns and in seconds (frames / fps) where a name
   ``warn_min_lead_s`` (1 s) before the contact, and missed if none came by then; the warning
   time error is |first warning - first frame the true TTC is below the threshold| in seconds.
   On a sequence without contact, every onset of a warning is a false alarm (per minute).
+  With ``warn_on: contact`` the warning uses the time to the forecast contact instead of the
+  TTC, so that a model that expects the robot to stop short does not warn.
 - **Cost** = mean microseconds per frame of segmentation and of the model update.
 """
 
@@ -146,10 +148,19 @@ def _collision_errors(cols: Columns, lead_s: float) -> NDArray[np.float64]:
     return np.asarray(err[mask], float)
 
 
-def warning_events(cols: Columns, threshold_s: float, min_lead_s: float) -> dict[str, float]:
-    """Warning outcome of one cell: required, missed, time error (s), false alarms, minutes."""
+def warning_events(cols: Columns, threshold_s: float, min_lead_s: float,
+                   warn_on: str = "ttc") -> dict[str, float]:
+    """Warning outcome of one cell: required, missed, time error (s), false alarms, minutes.
+
+    ``warn_on="ttc"`` warns on the predicted TTC (the tau margin); ``"contact"`` on the time
+    until the model's forecast contact (collision_frame_pred - frame), which a model of the
+    robot's acceleration can keep high while the robot brakes to a stop.
+    """
     fps = _fps(cols)
-    pred = cols["ttc_frames_pred"]
+    if warn_on == "contact":
+        pred = cols["collision_frame_pred"] - cols["frame"]
+    else:
+        pred = cols["ttc_frames_pred"]
     warn = np.isfinite(pred) & (pred >= 0) & (pred / fps < threshold_s)
     contact = cols["collision_frame_true"]
     has_contact = bool(np.isfinite(contact).any())
@@ -224,9 +235,9 @@ def _collision_metrics(cells: Sequence[Columns]) -> dict[str, float]:
     return out
 
 
-def _warning_metrics(cells: Sequence[Columns], threshold_s: float,
-                     min_lead_s: float) -> dict[str, float]:
-    events = [warning_events(c, threshold_s, min_lead_s) for c in cells]
+def _warning_metrics(cells: Sequence[Columns], threshold_s: float, min_lead_s: float,
+                     warn_on: str) -> dict[str, float]:
+    events = [warning_events(c, threshold_s, min_lead_s, warn_on) for c in cells]
     errors = np.array([e["time_error_s"] for e in events])
     minutes = sum(e["minutes"] for e in events)
     return {
@@ -241,7 +252,7 @@ def _warning_metrics(cells: Sequence[Columns], threshold_s: float,
 
 def aggregate(cells: Sequence[Columns], *, convergence_rte: float = 0.1,
               warmup_frames: int = 10, warn_ttc_s: float = 2.0,
-              warn_min_lead_s: float = 1.0) -> dict[str, float]:
+              warn_min_lead_s: float = 1.0, warn_on: str = "ttc") -> dict[str, float]:
     """Every leaderboard metric of one segmenter x model over its cells (one per sequence)."""
     if not cells:
         return {name: math.nan for name in METRIC_NAMES}
@@ -251,7 +262,7 @@ def aggregate(cells: Sequence[Columns], *, convergence_rte: float = 0.1,
     seg, model = _mean_cost(cells, "seg_us"), _mean_cost(cells, "model_us")
     return {
         **_rte_metrics(cells), **_collision_metrics(cells),
-        **_warning_metrics(cells, warn_ttc_s, warn_min_lead_s),
+        **_warning_metrics(cells, warn_ttc_s, warn_min_lead_s, warn_on),
         "convergence_frames": _median_inf(conv),
         "unconverged": float(sum(math.isinf(x) for x in conv)),
         "invalid_rate": bad / total if total else math.nan,
