@@ -9,7 +9,7 @@ from importlib import metadata
 from typing import Any
 
 from . import __version__
-from .config import PluginSpec, RunConfig
+from .config import PluginSpec, RunConfig, data_dir
 from .executors import default_workers
 
 __all__ = ["provenance"]
@@ -38,9 +38,27 @@ def _version(lib: str) -> str | None:
         return None
 
 
+def _portable(value: Any, data: str) -> Any:
+    """Write the shared data folder as ``${TTCBENCH_DATA}``, so records name no machine path."""
+    if isinstance(value, str):
+        return value.replace(data, "${TTCBENCH_DATA}")
+    if isinstance(value, dict):
+        return {k: _portable(v, data) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_portable(v, data) for v in value]
+    return value
+
+
 def provenance(config: RunConfig, timings: dict[str, float], versions: dict[str, str],
                workers: int) -> dict[str, Any]:
     """The provenance record of a run of ``config``."""
+    record: dict[str, Any] = _portable(_record(config, timings, versions, workers),
+                                       str(data_dir()))
+    return record
+
+
+def _record(config: RunConfig, timings: dict[str, float], versions: dict[str, str],
+            workers: int) -> dict[str, Any]:
     return {
         "name": config.name,
         "config": config.raw,
