@@ -97,11 +97,7 @@ def size_model_checks(cls: type[SizeModel], *, params: dict[str, Any] | None = N
     """
     params = params or {}
 
-    def builds_from_params() -> None:
-        for p in ({}, params):
-            m = cls(_CAM, **p)
-            if cls(_CAM, **m.get_params()).get_params() != m.get_params():
-                raise _fail(cls, "builds_from_params", "get_params() does not round-trip")
+    builds_from_params = _round_trip_check(cls, lambda **p: cls(_CAM, **p), params)
 
     def interface_types() -> None:
         m = cls(_CAM)
@@ -194,6 +190,17 @@ def _guarded(cls: type, checks: list[Check]) -> list[Check]:
     return [wrap(c) for c in checks]
 
 
+def _round_trip_check(cls: type, build: Callable[..., Any], params: dict[str, Any]) -> Check:
+    """Builds from ``{}`` and from ``params``, and ``get_params()`` rebuilds the same."""
+    def builds_from_params() -> None:
+        for p in ({}, params):
+            obj = build(**p)
+            if build(**obj.get_params()).get_params() != obj.get_params():
+                raise _fail(cls, "builds_from_params", "get_params() does not round-trip")
+
+    return builds_from_params
+
+
 def _registered_check(cls: type, kind: str) -> Check:
     def registered() -> None:
         from .host import load_plugins
@@ -227,11 +234,7 @@ def segmenter_checks(cls: type[Segmenter], *, params: dict[str, Any] | None = No
     params = params or {}
     target = Target(color=color)
 
-    def builds_from_params() -> None:
-        for p in ({}, params):
-            s = cls(target, **p)
-            if cls(target, **s.get_params()).get_params() != s.get_params():
-                raise _fail(cls, "builds_from_params", "get_params() does not round-trip")
+    builds_from_params = _round_trip_check(cls, lambda **p: cls(target, **p), params)
 
     def size_on_rendered_frame() -> None:
         frame, truth = _scene_frame(color, shape)
