@@ -61,3 +61,26 @@ def test_seeds_expand_into_sequences(host):
                                        "synthetic": short_scene()}]}, host)
     assert [s.name for s in cfg.sequences] == ["a-s3", "a-s4"]
     assert [s.source.params.seed for s in cfg.sequences] == [3, 4]
+
+
+def test_report_never_rewrites_costs(host, tmp_path: Path):
+    """Costs are read from timings.csv as they are, so repeated reports cannot drift.
+
+    0.1 us is a mean that re-averaging changes in its last digits (np.full(30, 0.1).mean()
+    != 0.1), which made the leaderboard of a rebuilt run differ from the original.
+    """
+    run(_config(host, ["scalar-kalman"]), tmp_path, plots=False)
+    timings = tmp_path / "timings.csv"
+    lines = timings.read_text().splitlines()
+    head = lines[0].split(",")
+    rows = [dict(zip(head, line.split(","), strict=True)) for line in lines[1:]]
+    for r in rows:
+        r["seg_us_mean"] = r["model_us_mean"] = "0.1"
+    timings.write_text("\n".join([",".join(head), *(",".join(r[c] for c in head)
+                                                    for r in rows)]) + "\n")
+    text = timings.read_text()
+    rebuild(tmp_path, plots="none")
+    first = (tmp_path / "leaderboard.csv").read_text()
+    rebuild(tmp_path, plots="none")
+    assert timings.read_text() == text
+    assert (tmp_path / "leaderboard.csv").read_text() == first

@@ -41,14 +41,22 @@ Cells = Mapping[tuple[str, str, str], Mapping[str, NDArray[np.float64]]]
 
 def write_results(out_dir: Path, cells: Cells, options: MetricsOptions,
                   segmenters: Sequence[str], models: Sequence[str], *, plots: str = "all",
-                  failed: Mapping[tuple[str, str], str] | None = None) -> list[dict[str, Any]]:
-    """Write predictions, timings, leaderboard, per-sequence table and plots."""
+                  failed: Mapping[tuple[str, str], str] | None = None,
+                  timings: Mapping[tuple[str, str, str], Timing] | None = None,
+                  ) -> list[dict[str, Any]]:
+    """Write predictions, timings, leaderboard, per-sequence table and plots.
+
+    Without ``timings`` they are computed from the cells' per-frame costs and written to
+    ``timings.csv``; given (``ttcbench report``), they are used as read and never rewritten,
+    so costs do not drift by re-averaging averages.
+    """
     # lossless, so that `ttcbench report` recomputes exactly the same tables
     write_csv(out_dir / "predictions.csv", PREDICTION_COLUMNS, prediction_rows(cells),
               digits=None)
-    if cells and all("seg_us" in c for c in cells.values()):
+    if timings is None and cells and all("seg_us" in c for c in cells.values()):
         timings = timings_of(cells)
         write_csv(out_dir / "timings.csv", TIMING_COLUMNS, timing_rows(timings), digits=None)
+    if timings is not None:
         # score the costs from the per-cell means, exactly as `ttcbench report` reads them
         cells = _with_costs({k: dict(v) for k, v in cells.items()}, timings)
     board = build_leaderboard(cells, options, segmenters, models, failed)
@@ -147,9 +155,8 @@ def rebuild(out_dir: Path, *, plots: str | None = None) -> list[dict[str, Any]]:
     cells = read_predictions(preds)
     if not cells:
         raise DataError(f"'{preds}' holds no predictions")
-    timings = out_dir / "timings.csv"
-    if timings.is_file():
-        _with_costs(cells, read_timings(timings))
+    timings_csv = out_dir / "timings.csv"
+    timings = read_timings(timings_csv) if timings_csv.is_file() else None
     options, segs, models = MetricsOptions(), [], []
     run_json = out_dir / "run.json"
     if run_json.is_file():
@@ -161,4 +168,5 @@ def rebuild(out_dir: Path, *, plots: str | None = None) -> list[dict[str, Any]]:
         models = [m["label"] for m in record.get("models", [])]
     segs = segs or list(dict.fromkeys(g for _, g, _ in cells))
     models = models or list(dict.fromkeys(m for _, _, m in cells))
-    return write_results(out_dir, cells, options, segs, models, plots=plots or "all")
+    return write_results(out_dir, cells, options, segs, models, plots=plots or "all",
+                         timings=timings)
