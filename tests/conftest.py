@@ -7,7 +7,7 @@ from pathlib import Path
 import pytest
 import yaml
 
-from ttcbench.host import load_plugins
+from ttcbench._api.host import load_plugins
 
 
 @pytest.fixture(scope="session")

@@ -2,7 +2,7 @@ import csv
 import math
 from pathlib import Path
 
-from ttcbench.outputs import PREDICTION_COLUMNS
+from ttcbench._files import PREDICTION_COLUMNS
 
 from .conftest import run_cli, short_scene, write_config
 

@@ -6,7 +6,7 @@ from pathlib import Path
 
 import pytest
 
-from ttcbench.host import load_plugins
+from ttcbench._api.host import load_plugins
 from ttcbench.testing import size_model_checks
 
 EXAMPLE = Path(__file__).parent / "example_plugin"

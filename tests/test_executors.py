@@ -4,8 +4,8 @@ from pathlib import Path
 
 import pytest
 
-from ttcbench.config import parse_config
-from ttcbench.runner import run
+from ttcbench._run.config import parse_config
+from ttcbench._run.runner import run
 
 from .conftest import short_scene
 

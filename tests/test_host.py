@@ -2,8 +2,8 @@ from importlib import metadata
 
 import pytest
 
+from ttcbench._api.host import load_plugins
 from ttcbench.errors import PluginError
-from ttcbench.host import load_plugins
 
 
 def _ep(name, module):

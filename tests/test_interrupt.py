@@ -9,7 +9,7 @@ from pathlib import Path
 
 import pytest
 
-from ttcbench.store import load_arrays
+from ttcbench._run.store import load_arrays
 
 from .conftest import short_scene, write_config
 

@@ -5,7 +5,7 @@ import math
 import numpy as np
 import pytest
 
-from ttcbench.metrics import (
+from ttcbench._score.metrics import (
     METRIC_NAMES,
     aggregate,
     cell_frame_errors,

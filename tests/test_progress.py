@@ -1,6 +1,6 @@
 import io
 
-from ttcbench.progress import Progress
+from ttcbench._run.progress import Progress
 
 
 class _Tty(io.StringIO):

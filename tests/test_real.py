@@ -5,8 +5,8 @@ from pathlib import Path
 
 import pytest
 
-from ttcbench.config import data_dir, load_config
-from ttcbench.runner import run
+from ttcbench._run.config import data_dir, load_config
+from ttcbench._run.runner import run
 
 ROOT = Path(__file__).parents[1]
 CAN = data_dir() / "real" / "byu_can"

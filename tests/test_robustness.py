@@ -15,11 +15,11 @@ import yaml
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from ttcbench.cli import main
-from ttcbench.config import load_config, parse_config
+from ttcbench._cli import main
+from ttcbench._run.config import load_config, parse_config
+from ttcbench._run.pipeline import segment_sequence
+from ttcbench._sources import SyntheticSource
 from ttcbench.errors import ConfigError
-from ttcbench.pipeline import segment_sequence
-from ttcbench.sources import SyntheticSource
 from ttcbench_segmenters import ColorSegmenter
 
 from .conftest import short_scene, write_config

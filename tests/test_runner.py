@@ -4,10 +4,10 @@ from pathlib import Path
 
 import pytest
 
-from ttcbench.config import parse_config
-from ttcbench.host import load_plugins
-from ttcbench.report import rebuild
-from ttcbench.runner import run
+from ttcbench._api.host import load_plugins
+from ttcbench._run.config import parse_config
+from ttcbench._run.runner import run
+from ttcbench._score.report import rebuild
 
 from .conftest import short_scene
 

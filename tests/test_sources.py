@@ -5,10 +5,10 @@ import cv2
 import numpy as np
 import pytest
 
+from ttcbench._sources import FolderSource, SyntheticSource, VideoSource
+from ttcbench._sources.imageio import natural_key, to_bgr8
+from ttcbench._synth import write_sequence
 from ttcbench.errors import DataError
-from ttcbench.sources import FolderSource, SyntheticSource, VideoSource
-from ttcbench.sources.imageio import natural_key, to_bgr8
-from ttcbench.synth import write_sequence
 
 from .conftest import short_scene
 

@@ -5,10 +5,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from ttcbench.config import parse_config
-from ttcbench.runner import run
-from ttcbench.sources.render import Renderer
-from ttcbench.store import load_arrays, save_arrays
+from ttcbench._run.config import parse_config
+from ttcbench._run.runner import run
+from ttcbench._run.store import load_arrays, save_arrays
+from ttcbench._sources.render import Renderer
 
 from .conftest import short_scene
 

@@ -3,9 +3,9 @@ import math
 import numpy as np
 import pytest
 
-from ttcbench.sources.motion import Motion, Phase
-from ttcbench.sources.render import Renderer
-from ttcbench.sources.scene import SceneParams
+from ttcbench._sources.motion import Motion, Phase
+from ttcbench._sources.render import Renderer
+from ttcbench._sources.scene import SceneParams
 
 
 def _rows_and_cols(img, color_mask):

@@ -3,15 +3,26 @@
 Per frame, a :class:`Segmenter` finds the obstacle and measures its apparent size; a
 :class:`SizeModel` filters the size over time and forecasts in how many frames the robot will
 collide; a :class:`Source` provides the frames, camera and ground truth. All three are plugins
-registered through the ``ttcbench`` entry-point group (see :mod:`ttcbench.hookspecs`).
+registered through the ``ttcbench`` entry-point group (see :mod:`ttcbench._api.hookspecs`).
 """
 
 from __future__ import annotations
 
 from importlib.metadata import PackageNotFoundError, version
 
-from ._types import Camera, Detection, Estimate, GroundTruth, Measurement, Target, usable_size
-from .errors import (
+from ttcbench._api.hookspecs import hookimpl
+from ttcbench._api.interfaces import Segmenter, SizeModel, Source
+from ttcbench._api.params import Params
+from ttcbench._api.values import (
+    Camera,
+    Detection,
+    Estimate,
+    GroundTruth,
+    Measurement,
+    Target,
+    usable_size,
+)
+from ttcbench.errors import (
     ConfigError,
     DataError,
     ParamError,
@@ -19,9 +30,6 @@ from .errors import (
     PluginError,
     TTCBenchError,
 )
-from .hookspecs import hookimpl
-from .interfaces import Segmenter, SizeModel, Source
-from .params import Params
 
 try:
     __version__ = version("ttcbench")

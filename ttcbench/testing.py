@@ -22,8 +22,8 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from ._types import Camera, Detection, Estimate, Measurement, Target
-from .interfaces import Segmenter, SizeModel
+from ttcbench._api.interfaces import Segmenter, SizeModel
+from ttcbench._api.values import Camera, Detection, Estimate, Measurement, Target
 
 __all__ = [
     "check_segmenter",
@@ -203,7 +203,7 @@ def _round_trip_check(cls: type, build: Callable[..., Any], params: dict[str, An
 
 def _registered_check(cls: type, kind: str) -> Check:
     def registered() -> None:
-        from .host import load_plugins
+        from ttcbench._api.host import load_plugins
 
         info = load_plugins(strict=False).get(kind, cls.name)  # type: ignore[attr-defined]
         if info.cls is not cls:
@@ -213,8 +213,8 @@ def _registered_check(cls: type, kind: str) -> Check:
 
 
 def _scene_frame(target_color: str, shape: str) -> tuple[NDArray[np.uint8], float]:
-    from .sources.render import Renderer
-    from .sources.scene import SceneParams
+    from ttcbench._sources.render import Renderer
+    from ttcbench._sources.scene import SceneParams
 
     scene = SceneParams(frames=2, obstacle={"shape": shape, "color": target_color,
                                             "distance_m": 1.5},

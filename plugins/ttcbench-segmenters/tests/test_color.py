@@ -4,9 +4,9 @@ import numpy as np
 import pytest
 
 from ttcbench import Target
+from ttcbench._sources import SyntheticSource
+from ttcbench._sources.render import Renderer
 from ttcbench.errors import ParamError
-from ttcbench.sources import SyntheticSource
-from ttcbench.sources.render import Renderer
 from ttcbench_segmenters import ColorSegmenter
 
 

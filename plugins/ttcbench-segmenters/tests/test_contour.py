@@ -6,9 +6,9 @@ import numpy as np
 import pytest
 
 from ttcbench import Target
-from ttcbench.config import data_dir
-from ttcbench.sources import SyntheticSource
-from ttcbench.sources.render import Renderer
+from ttcbench._run.config import data_dir
+from ttcbench._sources import SyntheticSource
+from ttcbench._sources.render import Renderer
 from ttcbench_segmenters import ContourSegmenter
 
 CAN = data_dir() / "real" / "byu_can"

@@ -2,11 +2,11 @@
 
 from __future__ import annotations
 
-from ..hookspecs import hookimpl
-from ..interfaces import Source
-from .folder import FolderSource
-from .synthetic import SyntheticSource
-from .video import VideoSource
+from ttcbench._api.hookspecs import hookimpl
+from ttcbench._api.interfaces import Source
+from ttcbench._sources.folder import FolderSource
+from ttcbench._sources.synthetic import SyntheticSource
+from ttcbench._sources.video import VideoSource
 
 
 @hookimpl

@@ -20,10 +20,10 @@ from typing import Literal
 import numpy as np
 from pydantic import Field
 
-from .._types import GroundTruth
-from ..params import Params
-from .motion import Motion, Phase
-from .shapes import Box, Cylinder, Shape, Sphere
+from ttcbench._api.params import Params
+from ttcbench._api.values import GroundTruth
+from ttcbench._sources.motion import Motion, Phase
+from ttcbench._sources.shapes import Box, Cylinder, Shape, Sphere
 
 __all__ = ["COLORS_BGR", "DistractorParams", "MotionParams", "NoiseParams", "ObstacleParams",
            "OccluderParams", "SceneParams"]

@@ -12,8 +12,8 @@ from pathlib import Path
 
 import numpy as np
 
-from .._types import GroundTruth
-from ..errors import DataError
+from ttcbench._api.values import GroundTruth
+from ttcbench.errors import DataError
 
 __all__ = ["read_ground_truth", "write_ground_truth"]
 

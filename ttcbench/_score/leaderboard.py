@@ -10,9 +10,9 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from .config import MetricsOptions
-from .metrics import LEADERBOARD_METRICS, METRIC_NAMES, aggregate, rank
-from .outputs import atomic_write_text, fmt, write_csv
+from ttcbench._files import atomic_write_text, fmt, write_csv
+from ttcbench._run.config import MetricsOptions
+from ttcbench._score.metrics import LEADERBOARD_METRICS, METRIC_NAMES, aggregate, rank
 
 __all__ = ["LEADERBOARD_COLUMNS", "MARKDOWN_COLUMNS", "PER_SEQUENCE_COLUMNS",
            "build_leaderboard", "build_per_sequence", "markdown", "write_tables"]

@@ -1,7 +1,7 @@
 """The three plugin interfaces: :class:`Segmenter`, :class:`SizeModel` and :class:`Source`.
 
 A plugin class sets ``name`` (short, lower-case, hyphenated), declares its options as a nested
-``Params`` class (see :mod:`ttcbench.params`) and implements the abstract methods. Instances are
+``Params`` class (see :class:`ttcbench.Params`) and implements the abstract methods. Instances are
 built from plain keyword parameters, validated on construction, and must pickle (parallel
 executors send them to worker processes).
 """
@@ -17,8 +17,8 @@ from typing import Any, ClassVar
 import numpy as np
 from numpy.typing import NDArray
 
-from ._types import Camera, Detection, Estimate, GroundTruth, Measurement, Target
-from .params import Params, validate_params
+from ttcbench._api.params import Params, validate_params
+from ttcbench._api.values import Camera, Detection, Estimate, GroundTruth, Measurement, Target
 
 __all__ = ["NAME_PATTERN", "Plugin", "Segmenter", "SizeModel", "Source"]
 

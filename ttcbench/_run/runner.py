@@ -2,7 +2,7 @@
 
 Each sequence is one job: its frames are read once, every segmenter measures them, and each
 measurement series is reused by every model. Jobs run in this process or in worker processes
-(:mod:`ttcbench.executors`); the results are merged in config order, so every executor writes
+(:mod:`ttcbench._run.executors`); the results are merged in config order, so every executor writes
 the same predictions.
 """
 
@@ -14,13 +14,13 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from .config import RunConfig
-from .executors import execute
-from .jobs import Cell, CellFailure, CellKey, JobResult, jobs_of
-from .outputs import atomic_write_text, write_json
-from .provenance import provenance
-from .report import write_results
-from .store import clean_partial_files
+from ttcbench._files import atomic_write_text, write_json
+from ttcbench._run.config import RunConfig
+from ttcbench._run.executors import execute
+from ttcbench._run.jobs import Cell, CellFailure, CellKey, JobResult, jobs_of
+from ttcbench._run.provenance import provenance
+from ttcbench._run.store import clean_partial_files
+from ttcbench._score.report import write_results
 
 __all__ = ["RunResult", "run"]
 
@@ -47,7 +47,7 @@ def run(config: RunConfig, out_dir: Path, *, versions: dict[str, str] | None = N
     Parameters
     ----------
     config : RunConfig
-        A validated configuration (see :func:`ttcbench.config.load_config`).
+        A validated configuration (see :func:`ttcbench._run.config.load_config`).
     out_dir : Path
         Output folder, created if needed.
     versions : dict, optional
@@ -59,7 +59,7 @@ def run(config: RunConfig, out_dir: Path, *, versions: dict[str, str] | None = N
     progress : callable, optional
         Called as ``progress(cells_done, label)`` when a sequence finishes.
     resume : bool
-        Reuse the finished cells stored in ``out_dir/cells`` (see :mod:`ttcbench.store`).
+        Reuse the finished cells stored in ``out_dir/cells`` (see :mod:`ttcbench._run.store`).
     cache_dir : Path, optional
         Measurement cache (default ``out_dir/cache``).
     use_cache : bool

@@ -57,7 +57,7 @@ def _parser() -> argparse.ArgumentParser:
 
 
 def _cmd_plugins(strict: bool) -> int:
-    from .host import KINDS, load_plugins
+    from ttcbench._api.host import KINDS, load_plugins
 
     host = load_plugins(strict=strict or None)
     titles = {"segmenter": "Segmenters", "model": "Size models", "source": "Sources"}
@@ -77,13 +77,13 @@ def _cmd_plugins(strict: bool) -> int:
 
 
 def _cmd_run(args: argparse.Namespace) -> int:
-    from .config import load_config
-    from .errors import ConfigError
-    from .executors import default_workers
-    from .host import load_plugins
-    from .leaderboard import markdown
-    from .progress import Progress
-    from .runner import run
+    from ttcbench._api.host import load_plugins
+    from ttcbench._run.config import load_config
+    from ttcbench._run.executors import default_workers
+    from ttcbench._run.progress import Progress
+    from ttcbench._run.runner import run
+    from ttcbench._score.leaderboard import markdown
+    from ttcbench.errors import ConfigError
 
     host = load_plugins(strict=args.strict_plugins or None)
     config = load_config(args.config, host)
@@ -122,15 +122,15 @@ def _cmd_run(args: argparse.Namespace) -> int:
 
 
 def _cmd_report(args: argparse.Namespace) -> int:
-    from .leaderboard import markdown
-    from .report import rebuild
+    from ttcbench._score.leaderboard import markdown
+    from ttcbench._score.report import rebuild
 
     print(markdown(rebuild(args.dir, plots=args.plots)), end="")
     return 0
 
 
 def _cmd_synth(args: argparse.Namespace) -> int:
-    from .synth import synth
+    from ttcbench._synth import synth
 
     for path in synth(args.scene, args.out, args.sequence):
         print(f"wrote {path}")
@@ -138,10 +138,10 @@ def _cmd_synth(args: argparse.Namespace) -> int:
 
 
 def _cmd_bench(args: argparse.Namespace) -> int:
-    from .bench import format_row, run_bench
-    from .errors import ConfigError
-    from .executors import default_workers
-    from .host import load_plugins
+    from ttcbench._api.host import load_plugins
+    from ttcbench._bench import format_row, run_bench
+    from ttcbench._run.executors import default_workers
+    from ttcbench.errors import ConfigError
 
     if args.frames < 40 or args.workers < 1:
         raise ConfigError(f"'--frames' must be >= 40 and '--workers' >= 1 "
@@ -173,7 +173,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         print("ttcbench: interrupted", file=sys.stderr)
         return 130
     except Exception as exc:
-        from .errors import TTCBenchError
+        from ttcbench.errors import TTCBenchError
 
         if args.debug:
             traceback.print_exc()

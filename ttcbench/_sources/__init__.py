@@ -2,8 +2,8 @@
 
 from __future__ import annotations
 
-from .folder import FolderSource
-from .synthetic import SyntheticSource
-from .video import VideoSource
+from ttcbench._sources.folder import FolderSource
+from ttcbench._sources.synthetic import SyntheticSource
+from ttcbench._sources.video import VideoSource
 
 __all__ = ["FolderSource", "SyntheticSource", "VideoSource"]

@@ -34,15 +34,15 @@ import numpy as np
 import yaml
 from numpy.typing import NDArray
 
-from ._types import Camera, Measurement
-from .config import parse_config
-from .host import PluginHost
-from .interfaces import Source
-from .jobs import jobs_of, run_job
-from .metrics import cell_frame_errors
-from .outputs import write_csv
-from .pipeline import run_model, segment_sequence
-from .sources import FolderSource, SyntheticSource
+from ttcbench._api.host import PluginHost
+from ttcbench._api.interfaces import Source
+from ttcbench._api.values import Camera, Measurement
+from ttcbench._files import write_csv
+from ttcbench._run.config import parse_config
+from ttcbench._run.jobs import jobs_of, run_job
+from ttcbench._run.pipeline import run_model, segment_sequence
+from ttcbench._score.metrics import cell_frame_errors
+from ttcbench._sources import FolderSource, SyntheticSource
 
 __all__ = ["BenchRow", "format_row", "run_bench"]
 

@@ -3,7 +3,7 @@
 Each pixel centre casts a ray from the camera; the nearest of floor (a grey checkerboard),
 background wall, obstacle and optional distractor is shaded. An optional occluder (a near
 object passing by) is drawn in front of everything. The obstacle is intersected exactly (see
-:mod:`ttcbench.sources.shapes`) inside its projected bounding box only, and shaded by a
+:mod:`ttcbench._sources.shapes`) inside its projected bounding box only, and shaded by a
 Lambertian model with one light from the upper left. Disturbances, all drawn from one seeded
 generator per frame so that any frame can be rendered alone: camera height and pitch jitter
 (an uneven floor), a global light gain (flicker and drift), Gaussian sensor noise.
@@ -16,8 +16,8 @@ import math
 import numpy as np
 from numpy.typing import NDArray
 
-from .scene import COLORS_BGR, SceneParams
-from .shapes import Shape
+from ttcbench._sources.scene import COLORS_BGR, SceneParams
+from ttcbench._sources.shapes import Shape
 
 __all__ = ["Renderer"]
 
@@ -31,7 +31,7 @@ _WALL_TINT = np.array([0.965, 1.0, 1.025], np.float32)
 
 
 class Renderer:
-    """Render frame ``k`` of a :class:`~ttcbench.sources.scene.SceneParams` scene."""
+    """Render frame ``k`` of a :class:`~ttcbench._sources.scene.SceneParams` scene."""
 
     def __init__(self, scene: SceneParams) -> None:
         self.scene = scene

@@ -18,8 +18,8 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from .metrics import cell_frame_errors
-from .outputs import atomic_write
+from ttcbench._files import atomic_write
+from ttcbench._score.metrics import cell_frame_errors
 
 __all__ = ["plot_run"]
 

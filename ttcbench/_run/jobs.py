@@ -15,10 +15,10 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from ._types import Target
-from .config import RunConfig
-from .interfaces import Segmenter, Source
-from .pipeline import (
+from ttcbench._api.interfaces import Segmenter, Source
+from ttcbench._api.values import Target
+from ttcbench._run.config import RunConfig
+from ttcbench._run.pipeline import (
     CellResult,
     MeasurementSeries,
     SegmenterError,
@@ -26,7 +26,14 @@ from .pipeline import (
     segment_sequence,
     truth_columns,
 )
-from .store import cell_key, load_cell, load_series, save_cell, save_series, segmentation_key
+from ttcbench._run.store import (
+    cell_key,
+    load_cell,
+    load_series,
+    save_cell,
+    save_series,
+    segmentation_key,
+)
 
 __all__ = ["Cell", "CellFailure", "CellKey", "JobResult", "PluginRun", "SequenceJob", "jobs_of",
            "run_job"]

@@ -14,8 +14,8 @@ from typing import Any, TypeVar
 
 import pydantic
 
-from ._suggest import did_you_mean
-from .errors import ParamError
+from ttcbench._api.suggest import did_you_mean
+from ttcbench.errors import ParamError
 
 __all__ = ["Params", "format_validation_error", "validate_params"]
 

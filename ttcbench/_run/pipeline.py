@@ -13,10 +13,10 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from ._types import Detection, Estimate, GroundTruth, Measurement
-from .errors import PluginContractError
-from .geometry import contact_from_path
-from .interfaces import Segmenter, SizeModel, Source
+from ttcbench._api.interfaces import Segmenter, SizeModel, Source
+from ttcbench._api.values import Detection, Estimate, GroundTruth, Measurement
+from ttcbench.errors import PluginContractError
+from ttcbench.geometry import contact_from_path
 
 __all__ = ["CellResult", "MeasurementSeries", "SegmenterError", "run_model", "segment_sequence",
            "truth_columns"]

@@ -12,12 +12,12 @@ import yaml
 from numpy.typing import NDArray
 from pydantic import Field
 
-from .._types import Camera, GroundTruth
-from ..errors import DataError
-from ..interfaces import Source
-from ..params import Params
-from .gtcsv import read_ground_truth
-from .imageio import natural_key, read_bgr8
+from ttcbench._api.interfaces import Source
+from ttcbench._api.params import Params
+from ttcbench._api.values import Camera, GroundTruth
+from ttcbench._sources.gtcsv import read_ground_truth
+from ttcbench._sources.imageio import natural_key, read_bgr8
+from ttcbench.errors import DataError
 
 __all__ = ["FolderSource"]
 

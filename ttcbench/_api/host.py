@@ -17,10 +17,10 @@ from typing import Any
 
 import pluggy
 
-from . import hookspecs
-from ._suggest import closest_first
-from .errors import PluginError
-from .interfaces import NAME_PATTERN, Plugin, Segmenter, SizeModel, Source
+from ttcbench._api import hookspecs
+from ttcbench._api.interfaces import NAME_PATTERN, Plugin, Segmenter, SizeModel, Source
+from ttcbench._api.suggest import closest_first
+from ttcbench.errors import PluginError
 
 __all__ = ["KINDS", "LoadFailure", "PluginHost", "PluginInfo", "load_plugins"]
 

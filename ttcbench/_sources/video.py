@@ -10,13 +10,13 @@ import numpy as np
 from numpy.typing import NDArray
 from pydantic import Field
 
-from .._types import Camera, GroundTruth
-from ..errors import DataError
-from ..interfaces import Source
-from ..params import Params
-from .folder import _resolve
-from .gtcsv import read_ground_truth
-from .imageio import to_bgr8
+from ttcbench._api.interfaces import Source
+from ttcbench._api.params import Params
+from ttcbench._api.values import Camera, GroundTruth
+from ttcbench._sources.folder import _resolve
+from ttcbench._sources.gtcsv import read_ground_truth
+from ttcbench._sources.imageio import to_bgr8
+from ttcbench.errors import DataError
 
 __all__ = ["VideoSource"]
 

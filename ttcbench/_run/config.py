@@ -32,13 +32,13 @@ import pydantic
 import yaml
 from pydantic import Field, field_validator
 
-from ._suggest import did_you_mean
-from ._types import Target
-from .errors import ConfigError, DataError, PluginError
-from .host import PluginHost, PluginInfo
-from .interfaces import Source
-from .metrics import METRIC_NAMES
-from .params import Params, validate_params
+from ttcbench._api.host import PluginHost, PluginInfo
+from ttcbench._api.interfaces import Source
+from ttcbench._api.params import Params, validate_params
+from ttcbench._api.suggest import did_you_mean
+from ttcbench._api.values import Target
+from ttcbench._score.metrics import METRIC_NAMES
+from ttcbench.errors import ConfigError, DataError, PluginError
 
 __all__ = ["MetricsOptions", "OutputOptions", "PluginSpec", "RunConfig", "SequenceSpec",
            "data_dir", "load_config", "parse_config"]

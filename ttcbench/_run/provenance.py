@@ -8,9 +8,9 @@ import sys
 from importlib import metadata
 from typing import Any
 
-from . import __version__
-from .config import PluginSpec, RunConfig, data_dir
-from .executors import default_workers
+from ttcbench import __version__
+from ttcbench._run.config import PluginSpec, RunConfig, data_dir
+from ttcbench._run.executors import default_workers
 
 __all__ = ["provenance"]
 

@@ -16,10 +16,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from .config import MetricsOptions
-from .errors import DataError
-from .leaderboard import build_leaderboard, build_per_sequence, write_tables
-from .outputs import (
+from ttcbench._files import (
     PREDICTION_COLUMNS,
     TIMING_COLUMNS,
     Timing,
@@ -32,6 +29,9 @@ from .outputs import (
     timings_of,
     write_csv,
 )
+from ttcbench._run.config import MetricsOptions
+from ttcbench._score.leaderboard import build_leaderboard, build_per_sequence, write_tables
+from ttcbench.errors import DataError
 
 __all__ = ["SHORT_SEQUENCE_FRAMES", "forecasts_markdown", "rebuild", "scenarios_markdown",
            "write_results"]
@@ -69,7 +69,7 @@ def write_results(out_dir: Path, cells: Cells, options: MetricsOptions,
     if short:
         atomic_write_text(out_dir / "forecasts.md", short)
     if plots != "none":
-        from .plots import plot_run
+        from ttcbench._score.plots import plot_run
 
         plot_run(out_dir, cells, board, options.rank_by, per_sequence=plots == "all")
     return board

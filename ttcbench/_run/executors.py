@@ -13,7 +13,7 @@ import os
 from collections.abc import Callable, Iterator, Sequence
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
 
-from .jobs import JobResult, SequenceJob, run_job
+from ttcbench._run.jobs import JobResult, SequenceJob, run_job
 
 __all__ = ["default_workers", "execute"]
 
@@ -100,7 +100,7 @@ def _execute_dask(jobs: Sequence[SequenceJob], workers: int,
     try:
         from dask.distributed import Client, LocalCluster, as_completed
     except ImportError:
-        from .errors import ConfigError
+        from ttcbench.errors import ConfigError
 
         raise ConfigError("--executor dask needs dask.distributed: pip install "
                           "'ttcbench[dask]'") from None

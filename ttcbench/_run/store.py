@@ -20,11 +20,11 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from . import __version__
-from ._types import Target
-from .interfaces import Source
-from .outputs import TMP_SUFFIX, atomic_write
-from .pipeline import MeasurementSeries
+from ttcbench import __version__
+from ttcbench._api.interfaces import Source
+from ttcbench._api.values import Target
+from ttcbench._files import TMP_SUFFIX, atomic_write
+from ttcbench._run.pipeline import MeasurementSeries
 
 __all__ = ["FORMAT", "cell_key", "clean_partial_files", "load_arrays", "load_cell",
            "load_series", "save_arrays", "save_cell", "save_series", "segmentation_key"]

@@ -13,7 +13,7 @@ from __future__ import annotations
 
 import pluggy
 
-from .interfaces import Segmenter, SizeModel, Source
+from ttcbench._api.interfaces import Segmenter, SizeModel, Source
 
 __all__ = ["PROJECT", "hookimpl", "hookspec"]
 

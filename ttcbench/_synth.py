@@ -12,14 +12,14 @@ from pathlib import Path
 import cv2
 import yaml
 
-from .config import _read_yaml, load_config
-from .errors import ConfigError
-from .host import load_plugins
-from .outputs import atomic_write_text
-from .params import validate_params
-from .sources.gtcsv import write_ground_truth
-from .sources.scene import SceneParams
-from .sources.synthetic import SyntheticSource
+from ttcbench._api.host import load_plugins
+from ttcbench._api.params import validate_params
+from ttcbench._files import atomic_write_text
+from ttcbench._run.config import _read_yaml, load_config
+from ttcbench._sources.gtcsv import write_ground_truth
+from ttcbench._sources.scene import SceneParams
+from ttcbench._sources.synthetic import SyntheticSource
+from ttcbench.errors import ConfigError
 
 __all__ = ["synth", "write_sequence"]
 

@@ -8,10 +8,10 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from .._types import Camera, GroundTruth, Target
-from ..interfaces import Source
-from .render import Renderer
-from .scene import SceneParams
+from ttcbench._api.interfaces import Source
+from ttcbench._api.values import Camera, GroundTruth, Target
+from ttcbench._sources.render import Renderer
+from ttcbench._sources.scene import SceneParams
 
 __all__ = ["SyntheticSource"]
 
@@ -19,7 +19,7 @@ __all__ = ["SyntheticSource"]
 class SyntheticSource(Source):
     """Rendered robot approach to a cylinder, sphere or box, with exact ground truth.
 
-    Parameters are those of :class:`~ttcbench.sources.scene.SceneParams`: ``frames``, ``fps``,
+    Parameters are those of :class:`~ttcbench._sources.scene.SceneParams`: ``frames``, ``fps``,
     ``focal_px``, ``width``, ``height``, ``camera_height_m``, ``obstacle`` (shape, colour, size,
     ``distance_m``, ``lateral_m``), ``motion`` (``speed_mps``, ``phases``), ``noise``
     (``sensor_std``, ``light_flicker``, ``light_drift``, ``bob_m``, ``pitch_deg``,

@@ -1,0 +1,1 @@
+"""The plugin API: value types, interfaces, parameters, hooks, discovery, contract."""

@@ -1,0 +1,1 @@
+"""Running: configuration, jobs, the per-frame pipeline, executors, stores."""

@@ -1,0 +1,1 @@
+"""Scoring: metrics, leaderboard tables, reports and plots."""
