@@ -2,7 +2,7 @@ from pathlib import Path
 
 import pytest
 
-from ttcbench._run.config import load_config, parse_config
+from ttcbench._run.resolve import load_config, parse_config
 from ttcbench.errors import ConfigError
 
 from .conftest import short_scene, write_config

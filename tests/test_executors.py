@@ -4,7 +4,7 @@ from pathlib import Path
 
 import pytest
 
-from ttcbench._run.config import parse_config
+from ttcbench._run.resolve import parse_config
 from ttcbench._run.runner import run
 
 from .conftest import short_scene

@@ -5,13 +5,27 @@ import math
 import numpy as np
 import pytest
 
+from ttcbench._cell import (
+    COLLISION_FRAME_PRED,
+    COLLISION_FRAME_TRUE,
+    COLUMNS,
+    DETECTED,
+    FRAME,
+    TTC_PRED,
+    TTC_TRUE,
+    Cell,
+    CellKey,
+    CellMeta,
+    Costs,
+)
+from ttcbench._score.leaderboard import rank, tie_breaker
 from ttcbench._score.metrics import (
     METRIC_NAMES,
+    METRICS,
+    MetricsOptions,
     aggregate,
     cell_frame_errors,
     convergence,
-    rank,
-    tie_breaker,
     warning_events,
 )
 
@@ -20,14 +34,21 @@ nan, inf = math.nan, math.inf
 
 def _cell(pred, true, fps=1.0, cf_pred=None, cf_true=None, detected=None):
     n = len(pred)
-    return {
-        "frame": np.arange(n, dtype=float), "fps": np.full(n, fps),
-        "detected": np.ones(n) if detected is None else np.asarray(detected, float),
-        "ttc_frames_pred": np.asarray(pred, float), "ttc_frames_true": np.asarray(true, float),
-        "collision_frame_pred": np.full(n, nan) if cf_pred is None else np.asarray(cf_pred, float),
-        "collision_frame_true": np.full(n, nan) if cf_true is None else np.full(n, cf_true),
-        "seg_us": np.full(n, 10.0), "model_us": np.full(n, 5.0),
-    }
+    data = {c.name: np.full(n, nan) for c in COLUMNS}
+    data.update({
+        FRAME.name: np.arange(n, dtype=float),
+        DETECTED.name: np.ones(n) if detected is None else np.asarray(detected, float),
+        TTC_PRED.name: np.asarray(pred, float), TTC_TRUE.name: np.asarray(true, float),
+        COLLISION_FRAME_PRED.name: (np.full(n, nan) if cf_pred is None
+                                    else np.asarray(cf_pred, float)),
+        COLLISION_FRAME_TRUE.name: np.full(n, nan) if cf_true is None else np.full(n, cf_true),
+    })
+    return Cell(CellKey("s", "g", "m"), CellMeta(fps=fps, scenario="s"), data,
+                Costs(n, 10.0, n, 5.0))
+
+
+def _opts(**kw):
+    return MetricsOptions(**kw)
 
 
 # A: contact at frame 6 (fps 1, so seconds = frames); RTE per frame 1.0 (missing), 0.1, 0,
@@ -50,7 +71,7 @@ def test_rte_per_frame():
 
 
 def test_rte_bins_and_collision_errors():
-    m = aggregate([CELL_A], warn_ttc_s=5.2)
+    m = aggregate([CELL_A], _opts(warn_ttc_s=5.2))
     assert m["rte_median"] == pytest.approx(0.1)
     assert m["rte_median_1_3s"] == pytest.approx(0.25)  # frames 4, 5: 0, 0.5
     assert m["rte_median_3_6s"] == pytest.approx(0.1)  # frames 1-3: 0.1, 0, 0.1
@@ -76,7 +97,7 @@ def test_warning_events():
 
 
 def test_aggregate_over_sequences():
-    m = aggregate([CELL_A, CELL_B, CELL_C], warn_ttc_s=5.2, warmup_frames=1)
+    m = aggregate([CELL_A, CELL_B, CELL_C], _opts(warn_ttc_s=5.2, warmup_frames=1))
     assert set(METRIC_NAMES) == set(m)
     # pooled RTE: A's six and C's four (24, 32.3, 49, 99)
     assert m["rte_median"] == pytest.approx(0.75)
@@ -92,7 +113,7 @@ def test_aggregate_over_sequences():
 
 def test_invalid_rate_counts_nan_inf_negative_after_warmup():
     cell = _cell(pred=[nan, nan, inf, -1, 5, 4], true=[6, 5, 4, 3, 2, 1])
-    assert aggregate([cell], warmup_frames=2)["invalid_rate"] == pytest.approx(2 / 4)
+    assert aggregate([cell], _opts(warmup_frames=2))["invalid_rate"] == pytest.approx(2 / 4)
 
 
 def test_convergence():
@@ -128,3 +149,16 @@ def test_warning_on_the_forecast_contact():
     ev = warning_events(near, 2.0, 1.0, warn_on="contact")
     assert ev["required"] == 1.0 and ev["missed"] == 0.0 and ev["time_error_s"] == 0.0
     assert warning_events(near, 2.0, 1.0, warn_on="ttc")["missed"] == 1.0
+
+
+def test_every_metric_declares_unit_and_direction():
+    assert len(set(METRIC_NAMES)) == len(METRICS)
+    for m in METRICS:
+        assert m.unit and m.description and callable(m.compute)
+    assert {m.name for m in METRICS if m.count} >= {"missed_warnings", "false_alarms"}
+
+
+def test_costs_are_weighted_by_timed_frames():
+    a, b = _cell([1.0], [2.0]), _cell([1.0] * 3, [2.0] * 3)
+    a.costs, b.costs = Costs(1, 10.0, 1, 1.0), Costs(3, 30.0, 3, 1.0)
+    assert aggregate([a, b])["seg_us_per_frame"] == pytest.approx(25.0)

@@ -5,8 +5,10 @@ from pathlib import Path
 
 import pytest
 
-from ttcbench._run.config import data_dir, load_config
+from ttcbench._cell import COLLISION_FRAME_PRED, CellKey
+from ttcbench._run.resolve import load_config
 from ttcbench._run.runner import run
+from ttcbench._run.schema import data_dir
 
 ROOT = Path(__file__).parents[1]
 CAN = data_dir() / "real" / "byu_can"
@@ -18,8 +20,8 @@ def test_best_model_forecasts_contact_within_1_5_frames_from_frame_8(host, tmp_p
     config = load_config(ROOT / "configs" / "real.yaml", host)
     result = run(config, tmp_path, plots=False, workers=1)
     best = result.leaderboard[0]
-    cell = result.cells[("byu-can", best["segmenter"], best["model"])]
-    forecasts = cell["collision_frame_pred"][8:]
+    cell = result.cells[CellKey("byu-can", best["segmenter"], best["model"])]
+    forecasts = cell[COLLISION_FRAME_PRED][8:]
     assert all(abs(f - 43.4) <= 1.5 for f in forecasts), (best["model"], forecasts)
     with (tmp_path / "forecasts.md").open() as fh:
         assert "(true: 43.4)" in fh.read()

@@ -16,8 +16,8 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from ttcbench._cli import main
-from ttcbench._run.config import load_config, parse_config
 from ttcbench._run.pipeline import segment_sequence
+from ttcbench._run.resolve import load_config, parse_config
 from ttcbench._sources import SyntheticSource
 from ttcbench.errors import ConfigError
 from ttcbench_segmenters import ColorSegmenter

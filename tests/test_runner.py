@@ -5,7 +5,7 @@ from pathlib import Path
 import pytest
 
 from ttcbench._api.host import load_plugins
-from ttcbench._run.config import parse_config
+from ttcbench._run.resolve import parse_config
 from ttcbench._run.runner import run
 from ttcbench._score.report import rebuild
 

@@ -5,7 +5,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from ttcbench._run.config import parse_config
+from ttcbench._run.resolve import parse_config
 from ttcbench._run.runner import run
 from ttcbench._run.store import load_arrays, save_arrays
 from ttcbench._sources.render import Renderer

@@ -3,7 +3,12 @@
 Per frame, a :class:`Segmenter` finds the obstacle and measures its apparent size; a
 :class:`SizeModel` filters the size over time and forecasts in how many frames the robot will
 collide; a :class:`Source` provides the frames, camera and ground truth. All three are plugins
-registered through the ``ttcbench`` entry-point group (see :mod:`ttcbench._api.hookspecs`).
+registered through the ``ttcbench`` entry-point group, one hook per kind
+(``ttcbench_segmenters``, ``ttcbench_size_models``, ``ttcbench_sources``).
+
+This module is the whole stable API for plugin authors, together with :mod:`ttcbench.geometry`
+(pinhole relations and the inverse-size estimate) and :mod:`ttcbench.testing` (the conformance
+kit). Everything in a module or package whose name starts with ``_`` is internal.
 """
 
 from __future__ import annotations
@@ -11,7 +16,7 @@ from __future__ import annotations
 from importlib.metadata import PackageNotFoundError, version
 
 from ttcbench._api.hookspecs import hookimpl
-from ttcbench._api.interfaces import Segmenter, SizeModel, Source
+from ttcbench._api.interfaces import Segmenter, SizeModel, SizeModelParams, Source
 from ttcbench._api.params import Params
 from ttcbench._api.values import (
     Camera,
@@ -50,6 +55,7 @@ __all__ = [
     "PluginError",
     "Segmenter",
     "SizeModel",
+    "SizeModelParams",
     "Source",
     "TTCBenchError",
     "Target",

@@ -46,6 +46,8 @@ def _parser() -> argparse.ArgumentParser:
     sub.add_parser("plugins", help="list installed segmenters, size models and sources")
     ben = sub.add_parser("bench", help="measure speed ratios on this machine, write bench.csv")
     ben.add_argument("--out", type=Path, default=Path("."), help="folder for bench.csv")
+    ben.add_argument("--config", type=Path, default=Path("configs/paper.yaml"),
+                     help="run config whose grid is measured (configs/paper.yaml)")
     ben.add_argument("--frames", type=int, default=210, help="frames per sequence (210)")
     ben.add_argument("--workers", type=int, default=2, help="workers of the pool test (2)")
     syn = sub.add_parser("synth", help="write a synthetic sequence as PNG frames + gt.csv")
@@ -60,9 +62,8 @@ def _cmd_plugins(strict: bool) -> int:
     from ttcbench._api.host import KINDS, load_plugins
 
     host = load_plugins(strict=strict or None)
-    titles = {"segmenter": "Segmenters", "model": "Size models", "source": "Sources"}
-    for kind in KINDS:
-        print(f"{titles[kind]}:")
+    for kind, base in KINDS.items():
+        print(f"{base.kind_title}:")
         infos = [host.plugins[kind][n] for n in host.names(kind)]
         width = max((len(i.name) for i in infos), default=0)
         for i in infos:
@@ -78,9 +79,9 @@ def _cmd_plugins(strict: bool) -> int:
 
 def _cmd_run(args: argparse.Namespace) -> int:
     from ttcbench._api.host import load_plugins
-    from ttcbench._run.config import load_config
     from ttcbench._run.executors import default_workers
     from ttcbench._run.progress import Progress
+    from ttcbench._run.resolve import load_config
     from ttcbench._run.runner import run
     from ttcbench._score.leaderboard import markdown
     from ttcbench.errors import ConfigError
@@ -148,7 +149,8 @@ def _cmd_bench(args: argparse.Namespace) -> int:
                           f"(got {args.frames}, {args.workers})")
     print(f"ttcbench bench: {default_workers()} cores, {args.frames} frames of 640x480, "
           f"ratios from one run")
-    rows = run_bench(load_plugins(), args.out, frames=args.frames, workers=args.workers,
+    rows = run_bench(load_plugins(), args.out, config=args.config, frames=args.frames,
+                     workers=args.workers,
                      report=lambda r: print(format_row(r), flush=True))
     missed = [r for r in rows if r.ok is False]
     print(f"wrote {args.out / 'bench.csv'}; {len(missed)} of "

@@ -15,7 +15,7 @@ import yaml
 from ttcbench._api.host import load_plugins
 from ttcbench._api.params import validate_params
 from ttcbench._files import atomic_write_text
-from ttcbench._run.config import _read_yaml, load_config
+from ttcbench._run.resolve import load_config, read_yaml
 from ttcbench._sources.gtcsv import write_ground_truth
 from ttcbench._sources.scene import SceneParams
 from ttcbench._sources.synthetic import SyntheticSource
@@ -43,7 +43,7 @@ def write_sequence(source: SyntheticSource, out: Path) -> Path:
 
 def synth(path: Path, out: Path, only: str | None = None) -> list[Path]:
     """Write the synthetic sequences of a run config, or the scene of a scene YAML."""
-    data = _read_yaml(path)
+    data = read_yaml(path)
     if isinstance(data, dict) and "sequences" in data:
         config = load_config(path, load_plugins())
         seqs = [s for s in config.sequences if isinstance(s.source, SyntheticSource)

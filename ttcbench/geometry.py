@@ -6,11 +6,14 @@ Units: S' in pixels, f in pixels, theta in radians, times in frames.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-__all__ = ["angle_to_size", "contact_from_path", "size_to_angle", "tau"]
+from ttcbench._api.values import Estimate
+
+__all__ = ["angle_to_size", "contact_from_path", "inverse_size_estimate", "size_to_angle", "tau"]
 
 
 def size_to_angle(size_px: ArrayLike, focal_px: float) -> NDArray[np.float64]:
@@ -63,3 +66,29 @@ def contact_from_path(path: ArrayLike, horizon: int | None = None) -> float:
         return float(j + 1)
     y0, y1 = y[j - 1], y[j]
     return float(j + y0 / (y0 - y1))
+
+
+def inverse_size_estimate(y: float, y_rate: float, focal_px: float,
+                          contact_in: Callable[[], float] | None = None) -> Estimate:
+    r"""The estimate of a model whose state is the inverse size y = f/S' and its rate.
+
+    y = f/S' = Z/H (distance in obstacle sizes) falls linearly to 0 at constant closing
+    speed. Size :math:`S' = f/y` px, rate :math:`\dot S' = -f \dot y / y^2` px/frame, TTC
+    :math:`\tau = -y/\dot y` frames (inf when :math:`\dot y \ge 0`). ``contact_in`` computes
+    the frames until contact of the model's own motion (for instance the first root of a
+    constant-acceleration path); it is called only for an approaching obstacle, and without
+    it contact comes at tau (constant rate).
+
+    At contact (:math:`y \le 0`: the model believes the obstacle is reached) every model gives
+    size inf, rate inf, TTC 0 and contact 0; non-finite inputs give an all-nan estimate.
+    """
+    if not (math.isfinite(y) and math.isfinite(y_rate)):
+        return Estimate(size=math.nan, size_rate=math.nan, ttc_frames=math.nan)
+    if y <= 0:
+        return Estimate(size=math.inf, size_rate=math.inf, ttc_frames=0.0, contact_in=0.0)
+    ttc = -y / y_rate if y_rate < 0 else math.inf
+    contact = math.inf
+    if math.isfinite(ttc):
+        contact = contact_in() if contact_in is not None else ttc
+    return Estimate(size=focal_px / y, size_rate=-focal_px * y_rate / (y * y), ttc_frames=ttc,
+                    contact_in=contact)

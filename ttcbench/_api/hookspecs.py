@@ -5,33 +5,44 @@ A plugin distribution declares, in its ``pyproject.toml``::
     [project.entry-points.ttcbench]
     my-plugin = "my_package._plugin"
 
-and that module implements any of these hooks with :data:`hookimpl`, each returning a list of
-plugin classes.
+and that module implements any of the hooks with :data:`hookimpl`, each returning a list of
+plugin classes. There is one hook per plugin kind (:data:`~ttcbench._api.interfaces.PLUGIN_KINDS`),
+named after it: ``ttcbench_segmenters``, ``ttcbench_size_models``, ``ttcbench_sources``;
+``ttcbench_bench_items`` adds figures to ``ttcbench bench`` (see :mod:`ttcbench.bench`).
 """
 
 from __future__ import annotations
 
+from typing import Any
+
 import pluggy
 
-from ttcbench._api.interfaces import Segmenter, SizeModel, Source
+from ttcbench._api.interfaces import PLUGIN_KINDS, Plugin
 
-__all__ = ["PROJECT", "hookimpl", "hookspec"]
+__all__ = ["PROJECT", "HookSpecs", "hookimpl", "hookspec"]
 
 PROJECT = "ttcbench"
 hookspec = pluggy.HookspecMarker(PROJECT)
 hookimpl = pluggy.HookimplMarker(PROJECT)
 
 
-@hookspec
-def ttcbench_segmenters() -> list[type[Segmenter]]:  # type: ignore[empty-body]
-    """Return the segmenter classes this plugin provides."""
+def _spec(base: type[Plugin]) -> Any:
+    def spec() -> list[type[Plugin]]:
+        raise NotImplementedError  # pragma: no cover - a specification, never called
+
+    spec.__name__ = spec.__qualname__ = base.hook_name()
+    spec.__doc__ = f"Return the {base.kind_title.lower()} (subclasses of {base.__name__}) " \
+                   "this plugin provides."
+    return hookspec(spec)
 
 
 @hookspec
-def ttcbench_size_models() -> list[type[SizeModel]]:  # type: ignore[empty-body]
-    """Return the size model classes this plugin provides."""
+def ttcbench_bench_items() -> list[Any]:
+    """Return callables ``(BenchContext) -> list[BenchRow]`` for ``ttcbench bench``."""
+    raise NotImplementedError  # pragma: no cover - a specification, never called
 
 
-@hookspec
-def ttcbench_sources() -> list[type[Source]]:  # type: ignore[empty-body]
-    """Return the sequence source classes this plugin provides."""
+#: the hook specifications: one per plugin kind, and the bench items
+HookSpecs = type("HookSpecs", (), {
+    **{base.hook_name(): staticmethod(_spec(base)) for base in PLUGIN_KINDS},
+    "ttcbench_bench_items": staticmethod(ttcbench_bench_items)})

@@ -18,18 +18,14 @@ from typing import Any
 import pluggy
 
 from ttcbench._api import hookspecs
-from ttcbench._api.interfaces import NAME_PATTERN, Plugin, Segmenter, SizeModel, Source
+from ttcbench._api.interfaces import NAME_PATTERN, PLUGIN_KINDS, Plugin
 from ttcbench._api.suggest import closest_first
 from ttcbench.errors import PluginError
 
 __all__ = ["KINDS", "LoadFailure", "PluginHost", "PluginInfo", "load_plugins"]
 
-#: hook name and base class of each plugin kind
-KINDS: dict[str, tuple[str, type[Plugin]]] = {
-    "segmenter": ("ttcbench_segmenters", Segmenter),
-    "model": ("ttcbench_size_models", SizeModel),
-    "source": ("ttcbench_sources", Source),
-}
+#: base class of each plugin kind, by kind name (derived from the interfaces)
+KINDS: dict[str, type[Plugin]] = {base.kind: base for base in PLUGIN_KINDS}
 
 
 @dataclass(frozen=True)
@@ -70,6 +66,8 @@ class PluginHost:
     plugins: dict[str, dict[str, PluginInfo]] = field(
         default_factory=lambda: {kind: {} for kind in KINDS})
     failures: list[LoadFailure] = field(default_factory=list)
+    #: ``ttcbench bench`` items contributed by plugins: (distribution, callable)
+    bench_items: list[tuple[str, Callable[..., Any]]] = field(default_factory=list)
     _conflicts: dict[tuple[str, str], list[str]] = field(default_factory=dict)
 
     def names(self, kind: str) -> list[str]:
@@ -126,7 +124,7 @@ def _dist_of(ep: metadata.EntryPoint) -> tuple[str, str]:
 
 
 def _check_class(kind: str, cls: Any) -> str | None:
-    base = KINDS[kind][1]
+    base = KINDS[kind]
     if not (isinstance(cls, type) and issubclass(cls, base)):
         return f"returned {cls!r}, expected a subclass of ttcbench.{base.__name__}"
     if not NAME_PATTERN.match(cls.name or ""):
@@ -139,7 +137,8 @@ def _register_module(host: PluginHost, manager: pluggy.PluginManager, module: Mo
                      ep: metadata.EntryPoint) -> None:
     dist, version = _dist_of(ep)
     manager.register(module, name=f"{dist}:{ep.name}")
-    for kind, (hook_name, _) in KINDS.items():
+    for kind, base in KINDS.items():
+        hook_name = base.hook_name()
         impls = [i for i in getattr(manager.hook, hook_name).get_hookimpls() if i.plugin is module]
         for impl in impls:
             func: Callable[[], Any] = impl.function
@@ -154,6 +153,20 @@ def _register_module(host: PluginHost, manager: pluggy.PluginManager, module: Mo
                     host.failures.append(LoadFailure(dist, ep.name, problem, hook_name))
                     continue
                 host.add(PluginInfo(kind, cls.name, cls, dist, version, ep.name))
+    _register_bench_items(host, manager, module, dist, ep)
+
+
+def _register_bench_items(host: PluginHost, manager: pluggy.PluginManager, module: ModuleType,
+                          dist: str, ep: metadata.EntryPoint) -> None:
+    impls = [i for i in manager.hook.ttcbench_bench_items.get_hookimpls() if i.plugin is module]
+    for impl in impls:
+        try:
+            func: Callable[[], Any] = impl.function
+            items = list(func())
+        except Exception as exc:  # a third-party hook may raise anything
+            host.failures.append(LoadFailure(dist, ep.name, _cause(exc), "ttcbench_bench_items"))
+            continue
+        host.bench_items += [(dist, item) for item in items if callable(item)]
 
 
 def _cause(exc: BaseException) -> str:
@@ -176,7 +189,7 @@ def load_plugins(strict: bool | None = None,
         strict = os.environ.get("TTCBENCH_STRICT_PLUGINS", "") not in ("", "0")
     host = PluginHost()
     manager = pluggy.PluginManager(hookspecs.PROJECT)
-    manager.add_hookspecs(hookspecs)
+    manager.add_hookspecs(hookspecs.HookSpecs)
     eps = sorted(_entry_points() if entry_points is None else entry_points,
                  key=lambda e: (_dist_of(e)[0], e.name))
     for ep in eps:

@@ -12,25 +12,49 @@ import abc
 import re
 from collections.abc import Iterator
 from pathlib import Path
-from typing import Any, ClassVar
+from typing import Any, ClassVar, Literal
 
 import numpy as np
 from numpy.typing import NDArray
+from pydantic import Field
 
 from ttcbench._api.params import Params, validate_params
-from ttcbench._api.values import Camera, Detection, Estimate, GroundTruth, Measurement, Target
+from ttcbench._api.values import (
+    Camera,
+    Detection,
+    Estimate,
+    GroundTruth,
+    Measurement,
+    Target,
+    usable_size,
+)
 
-__all__ = ["NAME_PATTERN", "Plugin", "Segmenter", "SizeModel", "Source"]
+__all__ = ["NAME_PATTERN", "PLUGIN_KINDS", "Plugin", "Segmenter", "SizeModel", "SizeModelParams",
+           "Source"]
 
 NAME_PATTERN = re.compile(r"^[a-z][a-z0-9]*(-[a-z0-9]+)*$")
 
 
 class Plugin:
-    """Behaviour shared by every plugin class: name, typed parameters, introspection."""
+    """Behaviour shared by every plugin class: name, typed parameters, introspection.
+
+    A plugin kind is a direct subclass that sets ``kind`` (its name in messages and configs)
+    and ``kind_title`` (its heading in ``ttcbench plugins``); its hook is named after the title
+    (``Size models`` -> ``ttcbench_size_models``), see :func:`hook_name`.
+    """
 
     name: ClassVar[str] = ""
     Params: ClassVar[type[Params]] = Params
     kind: ClassVar[str] = "plugin"
+    kind_title: ClassVar[str] = "Plugins"
+    #: frames per second this plugin promises on one core (640x480, no decode), or None;
+    #: ``ttcbench bench`` checks it for every pair the plugin is part of
+    bench_fps_target: ClassVar[float | None] = None
+
+    @classmethod
+    def hook_name(cls) -> str:
+        """The pluggy hook that registers plugins of this kind."""
+        return "ttcbench_" + cls.kind_title.lower().replace(" ", "_")
 
     def __init__(self, **params: Any) -> None:
         self.params = validate_params(self.Params, params, where=f"{self.kind} '{self.name}'")
@@ -58,6 +82,7 @@ class Segmenter(Plugin, abc.ABC):
     """
 
     kind: ClassVar[str] = "segmenter"
+    kind_title: ClassVar[str] = "Segmenters"
 
     def __init__(self, target: Target | None = None, **params: Any) -> None:
         super().__init__(**params)
@@ -72,14 +97,24 @@ class Segmenter(Plugin, abc.ABC):
         """Return the obstacle's detection in a BGR uint8 frame, or None if not found."""
 
 
+class SizeModelParams(Params):
+    """Options every size model has (a model's own ``Params`` derive from this)."""
+
+    border: Literal["skip", "use"] = Field(
+        "skip", description="border-cut detections: skip (predict only) or use")
+
+
 class SizeModel(Plugin, abc.ABC):
     """Filter the apparent size over time and forecast the contact.
 
     Built from its parameters and the :class:`~ttcbench.Camera`. Online: :meth:`update` sees one
-    frame at a time, never a future one.
+    frame at a time, never a future one. Parameters derive from :class:`SizeModelParams`.
     """
 
     kind: ClassVar[str] = "model"
+    kind_title: ClassVar[str] = "Size models"
+    Params: ClassVar[type[Params]] = SizeModelParams
+    params: SizeModelParams
 
     def __init__(self, camera: Camera, **params: Any) -> None:
         super().__init__(**params)
@@ -89,6 +124,15 @@ class SizeModel(Plugin, abc.ABC):
     @abc.abstractmethod
     def reset(self) -> None:
         """Return to the state before the first frame."""
+
+    def usable(self, z: Measurement | None) -> float | None:
+        """The measured size S' (px) if this model should use it, else None.
+
+        None for a missing, non-finite or absurd size, and for a border-cut region unless the
+        ``border`` option says ``use`` (see :func:`ttcbench.usable_size`).
+        """
+        use = isinstance(self.params, SizeModelParams) and self.params.border == "use"
+        return usable_size(z, skip_border=not use)
 
     @abc.abstractmethod
     def update(self, z: Measurement | None) -> Estimate:
@@ -112,6 +156,7 @@ class Source(Plugin, abc.ABC):
     """
 
     kind: ClassVar[str] = "source"
+    kind_title: ClassVar[str] = "Sources"
 
     def __init__(self, base_dir: Path | str = ".", **params: Any) -> None:
         super().__init__(**params)
@@ -142,3 +187,7 @@ class Source(Plugin, abc.ABC):
     def fingerprint(self) -> dict[str, Any]:
         """Describe the sequence's content for cache keys (parameters plus file facts)."""
         return {"source": self.name, "params": self.get_params()}
+
+
+#: every plugin kind, in the order ``ttcbench plugins`` lists them
+PLUGIN_KINDS: tuple[type[Plugin], ...] = (Segmenter, SizeModel, Source)

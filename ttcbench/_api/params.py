@@ -13,11 +13,12 @@ import typing
 from typing import Any, TypeVar
 
 import pydantic
+from pydantic_core import PydanticCustomError
 
 from ttcbench._api.suggest import did_you_mean
 from ttcbench.errors import ParamError
 
-__all__ = ["Params", "format_validation_error", "validate_params"]
+__all__ = ["Params", "format_validation_error", "schema_error", "validate_params"]
 
 P = TypeVar("P", bound="Params")
 
@@ -65,11 +66,48 @@ def _unwrap(annotation: Any) -> Any:
     return annotation
 
 
-def _describe(err: dict[str, Any], cls: type[pydantic.BaseModel]) -> str:
-    loc = ".".join(str(p) for p in err["loc"]) or "value"
+def _section(cls: type[pydantic.BaseModel],
+             loc: tuple[Any, ...]) -> tuple[type[pydantic.BaseModel], int] | None:
+    """The innermost nested model that ``loc`` points into, and where its keys start."""
+    for at in range(len(loc) - 1, 0, -1):
+        owner = _model_at(cls, loc[:at])
+        if isinstance(owner, type) and issubclass(owner, pydantic.BaseModel):
+            return owner, at
+    return None
+
+
+def schema_error(message: str) -> PydanticCustomError:
+    """A validation error with a message of its own; ``{where}`` in it becomes the key path."""
+    return PydanticCustomError("ttcbench", message)
+
+
+def _path(loc: tuple[Any, ...]) -> str:
+    """``('sequences', 0, 'name')`` -> ``sequences[0].name``."""
+    out = ""
+    for part in loc:
+        out += f"[{part}]" if isinstance(part, int) else (f".{part}" if out else str(part))
+    return out
+
+
+def _describe(err: dict[str, Any], cls: type[pydantic.BaseModel], sections: bool = False) -> str:
+    full = _path(tuple(err["loc"]))
     got = err.get("input")
     kind = err["type"]
     ctx = err.get("ctx") or {}
+    if kind == "ttcbench":
+        return str(err["msg"]).replace("{where}", full)
+    if sections:
+        split = _section(cls, tuple(err["loc"]))
+        if split is not None:
+            # "metrics: 'horizon_frames' must be >= 1": the block, then the key inside it
+            section, at = split
+            inner = {**err, "loc": tuple(err["loc"][at:])}
+            return f"{_path(tuple(err['loc'][:at]))}: {_describe(inner, section)}"
+    loc = full or "value"
+    if kind == "missing":
+        return f"missing required key '{loc}'"
+    if kind == "too_short" and ctx.get("min_length") == 1:
+        return f"'{loc}' must be a non-empty list (got {got!r})"
     if kind == "extra_forbidden":
         owner = _model_at(cls, tuple(err["loc"][:-1]))
         fields = list(getattr(owner, "model_fields", {}))
@@ -82,10 +120,18 @@ def _describe(err: dict[str, Any], cls: type[pydantic.BaseModel]) -> str:
     return f"'{loc}': {msg[:1].lower()}{msg[1:]} (got {got!r})"
 
 
-def format_validation_error(exc: pydantic.ValidationError,
-                            cls: type[pydantic.BaseModel]) -> str:
-    """Turn a pydantic error into ``'fps' must be > 0 (got -3)``-style lines."""
-    return "; ".join(_describe(dict(e), cls) for e in exc.errors())
+def format_validation_error(exc: pydantic.ValidationError, cls: type[pydantic.BaseModel],
+                            sections: bool = False) -> str:
+    """Turn a pydantic error into ``'fps' must be > 0 (got -3)``-style lines.
+
+    With ``sections`` (a whole document), an error inside a nested block names the block
+    first: ``metrics: 'horizon_frames' must be >= 1 (got 0)``. Only the first error is kept
+    then, since later ones are often consequences of it.
+    """
+    errors = [dict(e) for e in exc.errors()]
+    if sections:
+        errors = errors[:1]
+    return "; ".join(_describe(e, cls, sections) for e in errors)
 
 
 def validate_params(cls: type[P], data: Any, *, where: str) -> P:

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -115,12 +116,17 @@ class Estimate:
     contact_in : float or None
         Frames from now until contact in the model's own closed form (``inf`` = never), or
         ``None`` to let the runner derive it from :meth:`SizeModel.forecast`.
+    extra : mapping of str to float
+        Further per-frame outputs by column name (for instance a model's regime
+        probabilities); a name declared as a column of the cell (``ttcbench._cell``) is
+        written to ``predictions.csv``.
     """
 
     size: float
     size_rate: float
     ttc_frames: float
     contact_in: float | None = None
+    extra: Mapping[str, float] = field(default_factory=dict)
 
 
 @dataclass(frozen=True, slots=True, kw_only=True)

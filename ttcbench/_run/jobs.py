@@ -10,22 +10,22 @@ import time
 import traceback
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
 
-from ttcbench._api.interfaces import Segmenter, Source
+from ttcbench._api.interfaces import Segmenter, SizeModel, Source
 from ttcbench._api.values import Target
-from ttcbench._run.config import RunConfig
+from ttcbench._cell import Cell, CellKey, CellMeta, Costs
 from ttcbench._run.pipeline import (
-    CellResult,
     MeasurementSeries,
+    ModelSeries,
     SegmenterError,
     run_model,
     segment_sequence,
     truth_columns,
 )
+from ttcbench._run.resolve import PluginSpec, RunConfig
 from ttcbench._run.store import (
     cell_key,
     load_cell,
@@ -35,21 +35,7 @@ from ttcbench._run.store import (
     segmentation_key,
 )
 
-__all__ = ["Cell", "CellFailure", "CellKey", "JobResult", "PluginRun", "SequenceJob", "jobs_of",
-           "run_job"]
-
-Cell = dict[str, NDArray[np.float64]]
-CellKey = tuple[str, str, str]
-
-
-@dataclass(frozen=True)
-class PluginRun:
-    """A configured plugin as a job needs it: label, class, parameters, version."""
-
-    label: str
-    cls: type[Any]
-    params: dict[str, Any]
-    version: str
+__all__ = ["CellFailure", "JobResult", "SequenceJob", "jobs_of", "run_job"]
 
 
 @dataclass(frozen=True)
@@ -62,10 +48,11 @@ class SequenceJob:
     """
 
     sequence: str
+    meta: CellMeta
     source: Source
     target: Target
-    segmenters: tuple[PluginRun, ...]
-    models: tuple[PluginRun, ...]
+    segmenters: tuple[PluginSpec[Segmenter], ...]
+    models: tuple[PluginSpec[SizeModel], ...]
     horizon: int
     cache_dir: Path | None = None
     cells_dir: Path | None = None
@@ -96,26 +83,16 @@ class JobResult:
 def jobs_of(config: RunConfig, *, cache_dir: Path | None = None, cells_dir: Path | None = None,
             resume: bool = False) -> list[SequenceJob]:
     """One job per sequence of ``config``."""
-    segs = tuple(PluginRun(s.label, s.info.cls, s.params, s.info.version)
-                 for s in config.segmenters)
-    models = tuple(PluginRun(m.label, m.info.cls, m.params, m.info.version)
-                   for m in config.models)
-    return [SequenceJob(seq.name, seq.source, seq.target, segs, models,
+    segs, models = tuple(config.segmenters), tuple(config.models)
+    return [SequenceJob(seq.name, seq.meta, seq.source, seq.target, segs, models,
                         config.metrics.horizon_frames, cache_dir, cells_dir, resume)
             for seq in config.sequences]
 
 
-def _columns(series: MeasurementSeries, res: CellResult, truth: Cell, fps: float) -> Cell:
-    n = len(series)
-    frames = np.arange(n, dtype=float)
-    return {
-        "frame": frames, "time_s": frames / fps, "fps": np.full(n, fps),
-        "detected": (~np.isnan(series.size)).astype(float),
-        "touches_border": series.touches_border.astype(float),
-        "size_meas": series.size, "size": res.size, "size_rate": res.size_rate,
-        "ttc_frames_pred": res.ttc_frames, "collision_frame_pred": res.collision_frame,
-        **truth, "seg_us": series.seg_us, "model_us": res.model_us,
-    }
+def _cell(key: CellKey, meta: CellMeta, series: MeasurementSeries, res: ModelSeries,
+          truth: dict[str, NDArray[np.float64]]) -> Cell:
+    data = {**series.frame_columns(), **series.columns, **res.columns, **truth}
+    return Cell(key, meta, data, Costs.of(series.seg_us, res.model_us))
 
 
 def _failure(key: CellKey, plugin: str, exc: BaseException) -> CellFailure:
@@ -123,7 +100,7 @@ def _failure(key: CellKey, plugin: str, exc: BaseException) -> CellFailure:
                        "".join(traceback.format_exception(exc)))
 
 
-def _measure(job: SequenceJob, wanted: list[PluginRun], keys: dict[str, str],
+def _measure(job: SequenceJob, wanted: list[PluginSpec[Segmenter]], keys: dict[str, str],
              out: JobResult) -> dict[str, MeasurementSeries]:
     """Measurement series of the ``wanted`` segmenters.
 
@@ -136,10 +113,10 @@ def _measure(job: SequenceJob, wanted: list[PluginRun], keys: dict[str, str],
             cached = load_series(job.cache_dir, keys[seg.label])
             if cached is not None:
                 series[seg.label] = cached
-    built: list[tuple[PluginRun, Segmenter]] = []
+    built: list[tuple[PluginSpec[Segmenter], Segmenter]] = []
     for seg in (s for s in wanted if s.label not in series):
         try:
-            built.append((seg, seg.cls(target=job.target, **seg.params)))
+            built.append((seg, seg.build(target=job.target)))
         except Exception as exc:  # a third-party plugin may raise anything
             _fail_segmenter(job, seg.label, exc, out)
     while built:
@@ -157,7 +134,7 @@ def _measure(job: SequenceJob, wanted: list[PluginRun], keys: dict[str, str],
 
 
 def _fail_segmenter(job: SequenceJob, label: str, exc: BaseException, out: JobResult) -> None:
-    out.failures += [_failure((job.sequence, label, m.label), f"segmenter '{label}'", exc)
+    out.failures += [_failure(CellKey(job.sequence, label, m.label), f"segmenter '{label}'", exc)
                      for m in job.models]
 
 
@@ -177,7 +154,8 @@ def run_job(job: SequenceJob) -> JobResult:
     done: dict[tuple[str, str], Cell] = {}
     if job.resume and job.cells_dir is not None:
         for pair, skey in store_keys.items():
-            cell = load_cell(job.cells_dir, skey)
+            cell = load_cell(job.cells_dir, skey,
+                             CellKey(job.sequence, *pair), job.meta)
             if cell is not None:
                 done[pair] = cell
     wanted = [s for s in job.segmenters
@@ -191,23 +169,22 @@ def run_job(job: SequenceJob) -> JobResult:
     out.seconds["segmentation"] = time.perf_counter() - t0
     t1 = time.perf_counter()
     camera = job.source.camera
-    truth = truth_columns(job.source.ground_truth(), len(job.source)) if wanted else {}
+    truth = truth_columns(job.source) if wanted else {}
     for seg in job.segmenters:
         for model in job.models:
             pair = (seg.label, model.label)
-            key: CellKey = (job.sequence, seg.label, model.label)
+            key = CellKey(job.sequence, seg.label, model.label)
             if pair in done:
                 out.cells[key] = done[pair]
                 continue
             if seg.label not in series:
                 continue  # its segmenter failed
             try:
-                res = run_model(series[seg.label], model.cls(camera, **model.params),
-                                job.horizon)
+                res = run_model(series[seg.label], model.build(camera), job.horizon)
             except Exception as exc:  # a third-party plugin may raise anything
                 out.failures.append(_failure(key, f"model '{model.label}'", exc))
                 continue
-            cell = _columns(series[seg.label], res, truth, camera.fps)
+            cell = _cell(key, job.meta, series[seg.label], res, truth)
             if job.cells_dir is not None:
                 save_cell(job.cells_dir, store_keys[pair], cell)
             out.cells[key] = cell

@@ -9,8 +9,9 @@ from importlib import metadata
 from typing import Any
 
 from ttcbench import __version__
-from ttcbench._run.config import PluginSpec, RunConfig, data_dir
 from ttcbench._run.executors import default_workers
+from ttcbench._run.resolve import PluginSpec, RunConfig
+from ttcbench._run.schema import data_dir
 
 __all__ = ["provenance"]
 
@@ -26,9 +27,9 @@ def _git_revision() -> str | None:
     return out.stdout.strip() or None
 
 
-def _spec(p: PluginSpec) -> dict[str, Any]:
+def _spec(p: PluginSpec[Any]) -> dict[str, Any]:
     return {"plugin": p.name, "label": p.label, "params": p.params,
-            "distribution": p.info.distribution, "version": p.info.version}
+            "distribution": p.distribution, "version": p.version}
 
 
 def _version(lib: str) -> str | None:
@@ -62,14 +63,14 @@ def _record(config: RunConfig, timings: dict[str, float], versions: dict[str, st
     return {
         "name": config.name,
         "config": config.raw,
-        "sequences": [{"name": s.name, **_spec(s.source_spec),
+        "sequences": [{"name": s.name, **_spec(s.source_spec), "scenario": s.meta.scenario,
+                       "seed": s.meta.seed, "fps": s.meta.fps,
                        "target": {"color": s.target.color, "roi": s.target.roi}}
                       for s in config.sequences],
         "segmenters": [_spec(s) for s in config.segmenters],
         "models": [_spec(m) for m in config.models],
         "metrics": config.metrics.model_dump(mode="json"),
-        "seeds": {s.name: s.source_spec.params["seed"] for s in config.sequences
-                  if "seed" in s.source_spec.params},
+        "seeds": {s.name: s.meta.seed for s in config.sequences if s.meta.seed is not None},
         "versions": {"ttcbench": __version__, "python": sys.version.split()[0],
                      **{lib: _version(lib) for lib in _LIBRARIES}, **versions},
         "git_revision": _git_revision(),

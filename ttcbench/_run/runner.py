@@ -14,11 +14,12 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from ttcbench._cell import Cell, CellKey
 from ttcbench._files import atomic_write_text, write_json
-from ttcbench._run.config import RunConfig
 from ttcbench._run.executors import execute
-from ttcbench._run.jobs import Cell, CellFailure, CellKey, JobResult, jobs_of
+from ttcbench._run.jobs import CellFailure, JobResult, jobs_of
 from ttcbench._run.provenance import provenance
+from ttcbench._run.resolve import RunConfig
 from ttcbench._run.store import clean_partial_files
 from ttcbench._score.report import write_results
 
@@ -47,7 +48,7 @@ def run(config: RunConfig, out_dir: Path, *, versions: dict[str, str] | None = N
     Parameters
     ----------
     config : RunConfig
-        A validated configuration (see :func:`ttcbench._run.config.load_config`).
+        A validated configuration (see :func:`ttcbench._run.resolve.load_config`).
     out_dir : Path
         Output folder, created if needed.
     versions : dict, optional

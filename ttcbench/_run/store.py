@@ -23,6 +23,7 @@ from numpy.typing import NDArray
 from ttcbench import __version__
 from ttcbench._api.interfaces import Source
 from ttcbench._api.values import Target
+from ttcbench._cell import COLUMNS, Cell, CellKey, CellMeta, Costs, columns_of
 from ttcbench._files import TMP_SUFFIX, atomic_write
 from ttcbench._run.pipeline import MeasurementSeries
 
@@ -30,7 +31,7 @@ __all__ = ["FORMAT", "cell_key", "clean_partial_files", "load_arrays", "load_cel
            "load_series", "save_arrays", "save_cell", "save_series", "segmentation_key"]
 
 #: bump when the stored layout or the meaning of a measurement changes
-FORMAT = 1
+FORMAT = 2
 
 
 def _digest(payload: dict[str, Any]) -> str:
@@ -72,27 +73,34 @@ def load_arrays(path: Path) -> dict[str, NDArray[Any]] | None:
 def save_series(root: Path, key: str, series: MeasurementSeries) -> None:
     """Store a measurement series under ``root``."""
     save_arrays(root / f"seg-{key}.npz", {
-        "size": series.size, "touches_border": series.touches_border,
-        "seg_us": series.seg_us, "unreadable": np.array([series.unreadable])})
+        **series.columns, "_seg_us": series.seg_us,
+        "_unreadable": np.array([series.unreadable])})
 
 
 def load_series(root: Path, key: str) -> MeasurementSeries | None:
-    """A cached measurement series, or None."""
+    """A cached measurement series, or None (absent, unreadable or of another layout)."""
     data = load_arrays(root / f"seg-{key}.npz")
-    if data is None:
+    names = [c.name for c in columns_of("detection")]
+    if data is None or not all(n in data for n in (*names, "_seg_us", "_unreadable")):
         return None
-    return MeasurementSeries(data["size"], data["touches_border"], data["seg_us"],
-                             int(data["unreadable"][0]))
+    return MeasurementSeries({n: data[n] for n in names}, data["_seg_us"],
+                             int(data["_unreadable"][0]))
 
 
-def save_cell(root: Path, key: str, cell: dict[str, NDArray[np.float64]]) -> None:
-    """Store a finished cell's columns under ``root``."""
-    save_arrays(root / f"cell-{key}.npz", dict(cell))
+def save_cell(root: Path, key: str, cell: Cell) -> None:
+    """Store a finished cell's columns and costs under ``root``."""
+    costs = cell.costs.as_array() if cell.costs is not None else np.full(4, np.nan)
+    save_arrays(root / f"cell-{key}.npz", {**cell.data, "_costs": costs})
 
 
-def load_cell(root: Path, key: str) -> dict[str, NDArray[np.float64]] | None:
-    """A finished cell's columns, or None."""
-    return load_arrays(root / f"cell-{key}.npz")
+def load_cell(root: Path, key: str, cell: CellKey, meta: CellMeta) -> Cell | None:
+    """A finished cell, or None (absent, unreadable or of another layout)."""
+    data = load_arrays(root / f"cell-{key}.npz")
+    if data is None or not all(c.name in data for c in COLUMNS) or "_costs" not in data:
+        return None
+    costs = data.pop("_costs")
+    return Cell(cell, meta, {c.name: data[c.name] for c in COLUMNS},
+                None if np.isnan(costs[0]) else Costs.from_array(costs))
 
 
 def clean_partial_files(root: Path) -> int:

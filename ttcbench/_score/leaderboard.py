@@ -1,4 +1,4 @@
-"""Leaderboard and per-sequence tables, in CSV and Markdown."""
+"""Leaderboard and per-sequence tables, in CSV and Markdown; ranking and tie-breaking."""
 
 from __future__ import annotations
 
@@ -7,17 +7,13 @@ from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
-import numpy as np
-from numpy.typing import NDArray
-
+from ttcbench._cell import Cells
 from ttcbench._files import atomic_write_text, fmt, write_csv
-from ttcbench._run.config import MetricsOptions
-from ttcbench._score.metrics import LEADERBOARD_METRICS, METRIC_NAMES, aggregate, rank
+from ttcbench._score.metrics import METRIC_NAMES, METRICS, MetricsOptions, aggregate, metric
 
 __all__ = ["LEADERBOARD_COLUMNS", "MARKDOWN_COLUMNS", "PER_SEQUENCE_COLUMNS",
-           "build_leaderboard", "build_per_sequence", "markdown", "write_tables"]
-
-Cells = Mapping[tuple[str, str, str], Mapping[str, NDArray[np.float64]]]
+           "build_leaderboard", "build_per_sequence", "markdown", "rank", "tie_breaker",
+           "write_tables"]
 
 LEADERBOARD_COLUMNS = ("rank", "segmenter", "model", "sequences", "status", *METRIC_NAMES)
 PER_SEQUENCE_COLUMNS = ("sequence", "segmenter", "model", *METRIC_NAMES)
@@ -25,16 +21,34 @@ PER_SEQUENCE_COLUMNS = ("sequence", "segmenter", "model", *METRIC_NAMES)
 MARKDOWN_COLUMNS = ("rank", "segmenter", "model", "rte_median_1_3s", "rte_median", "rte_p90",
                     "cf_err_median_2s", "convergence_frames", "invalid_rate", "missed_warnings",
                     "false_alarms_per_min", "us_per_frame")
-_UNITS = {m.name: m.unit for m in LEADERBOARD_METRICS}
-_COUNTS = {"rank", "sequences", "unconverged", "missed_warnings", "warnings_required",
-           "false_alarms", "frames_scored"}
+_UNITS = {m.name: m.unit for m in METRICS}
+_COUNTS = {"rank", "sequences", *(m.name for m in METRICS if m.count)}
 
 
-def _stats(cells: Sequence[Mapping[str, NDArray[np.float64]]],
-           options: MetricsOptions) -> dict[str, float]:
-    return aggregate(cells, convergence_rte=options.convergence_rte,
-                     warmup_frames=options.warmup_frames, warn_ttc_s=options.warn_ttc_s,
-                     warn_min_lead_s=options.warn_min_lead_s, warn_on=options.warn_on)
+def tie_breaker(name: str) -> str:
+    """The p90 counterpart of a median metric, else the overall RTE p90."""
+    if "_median" in name and name.replace("_median", "_p90") in METRIC_NAMES:
+        return name.replace("_median", "_p90")
+    return "rte_p90"
+
+
+def rank(rows: list[dict[str, Any]], by: str, tie: str | None = None) -> list[dict[str, Any]]:
+    """Sort rows by metric ``by`` in its direction (nan last), ties broken by ``tie``.
+
+    The tie-breaker (default :func:`tie_breaker`) sorts lower first; sets ``rank``.
+    """
+    tie = tie or tie_breaker(by)
+    sign = -1.0 if metric(by).higher_is_better else 1.0
+
+    def key(row: dict[str, Any]) -> tuple[float, float]:
+        v = sign * float(row.get(by, math.nan))
+        t = float(row.get(tie, math.nan))
+        return (math.inf if math.isnan(v) else v, math.inf if math.isnan(t) else t)
+
+    ordered = sorted(rows, key=key)
+    for i, row in enumerate(ordered, start=1):
+        row["rank"] = float(i)
+    return ordered
 
 
 def build_leaderboard(cells: Cells, options: MetricsOptions, segmenters: Sequence[str],
@@ -45,15 +59,13 @@ def build_leaderboard(cells: Cells, options: MetricsOptions, segmenters: Sequenc
     failed = failed or {}
     for seg in segmenters:
         for model in models:
-            mine = [c for (_, g, m), c in cells.items() if g == seg and m == model]
+            mine = [c for k, c in cells.items() if k.segmenter == seg and k.model == model]
             status = failed.get((seg, model), "ok")
             if not mine and status == "ok":
                 continue
             rows.append({"segmenter": seg, "model": model, "sequences": len(mine),
-                         "status": status, **_stats(mine, options)})
-    metric = next(m for m in LEADERBOARD_METRICS if m.name == options.rank_by)
-    ok = rank([r for r in rows if r["status"] == "ok"], options.rank_by,
-              higher_is_better=metric.higher_is_better)
+                         "status": status, **aggregate(mine, options)})
+    ok = rank([r for r in rows if r["status"] == "ok"], options.rank_by)
     bad = [r for r in rows if r["status"] != "ok"]  # incomplete rows rank last
     for i, row in enumerate(bad, start=len(ok) + 1):
         row["rank"] = float(i)
@@ -62,8 +74,8 @@ def build_leaderboard(cells: Cells, options: MetricsOptions, segmenters: Sequenc
 
 def build_per_sequence(cells: Cells, options: MetricsOptions) -> list[dict[str, Any]]:
     """One row per cell (sequence x segmenter x model), in run order."""
-    return [{"sequence": s, "segmenter": g, "model": m, **_stats([c], options)}
-            for (s, g, m), c in cells.items()]
+    return [{"sequence": k.sequence, "segmenter": k.segmenter, "model": k.model,
+             **aggregate([c], options)} for k, c in cells.items()]
 
 
 def _md_cell(col: str, v: Any) -> str:

@@ -24,100 +24,99 @@ file. TTC is in frames in the columns and in seconds (frames / fps) where a name
   With ``warn_on: contact`` the warning uses the time to the forecast contact instead of the
   TTC, so that a model that expects the robot to stop short does not warn.
 - **Cost** = mean microseconds per frame of segmentation and of the model update.
+
+Each :class:`Metric` declares its computation, unit, direction and whether it is a count; the
+computation reads a :class:`Scores` (the cells of one table row, with the intermediate arrays
+that several metrics share computed once). A new metric is one entry of :data:`METRICS`.
 """
 
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
+from functools import cached_property
+from typing import Literal
 
 import numpy as np
 from numpy.typing import NDArray
+from pydantic import Field, field_validator
 
-__all__ = ["LEADERBOARD_METRICS", "METRIC_NAMES", "Metric", "aggregate", "cell_frame_errors",
-           "convergence", "rank", "tie_breaker", "warning_events"]
+from ttcbench._api.params import Params
+from ttcbench._api.suggest import did_you_mean
+from ttcbench._cell import (
+    COLLISION_FRAME_PRED,
+    COLLISION_FRAME_TRUE,
+    DETECTED,
+    FRAME,
+    TTC_PRED,
+    TTC_TRUE,
+    Cell,
+)
 
-Columns = Mapping[str, NDArray[np.float64]]
+__all__ = ["LEADS_S", "METRICS", "METRIC_NAMES", "TTC_BINS_S", "Metric", "MetricsOptions",
+           "Scores", "aggregate", "cell_frame_errors", "convergence", "metric",
+           "warning_events"]
+
+FloatArray = NDArray[np.float64]
 
 #: true-TTC bins in seconds and collision lead times in seconds
 TTC_BINS_S: tuple[tuple[float, float], ...] = ((0, 1), (1, 3), (3, 6), (6, 20))
 LEADS_S: tuple[float, ...] = (1.0, 2.0, 4.0)
 
 
-@dataclass(frozen=True)
-class Metric:
-    """A leaderboard column: its unit, how it aggregates and which way is better."""
+class MetricsOptions(Params):
+    """How forecasts are scored and ranked."""
 
-    name: str
-    unit: str
-    aggregation: str
-    higher_is_better: bool = False
+    horizon_frames: int = Field(300, ge=1, le=100_000,
+                                description="longest forecast searched for a contact")
+    convergence_rte: float = Field(0.10, gt=0, lt=1, description="RTE that counts as converged")
+    warmup_frames: int = Field(10, ge=0, description="frames ignored by the invalid-output rate")
+    warn_ttc_s: float = Field(2.0, gt=0, description="warn when the predicted TTC is below")
+    warn_min_lead_s: float = Field(1.0, ge=0, description="a warning must come this early")
+    warn_on: Literal["ttc", "contact"] = Field(
+        "ttc", description="warn on the predicted TTC or on the time to the forecast contact")
+    rank_by: str = Field("rte_median_1_3s", description="leaderboard metric to rank by")
 
-
-def _bin_name(lo: float, hi: float) -> str:
-    return f"{lo:g}_{hi:g}s"
-
-
-LEADERBOARD_METRICS: tuple[Metric, ...] = (
-    Metric("rte_median", "ratio", "median over approaching frames of all sequences"),
-    Metric("rte_p90", "ratio", "90th percentile over approaching frames"),
-    *(Metric(f"rte_{q}_{_bin_name(lo, hi)}", "ratio", f"{q} over frames with true TTC in "
-             f"[{lo:g}, {hi:g}) s") for lo, hi in TTC_BINS_S for q in ("median", "p90")),
-    *(Metric(f"cf_err_{q}_{lead:g}s", "frames", f"{q} over frames at most {lead:g} s before "
-             "the true contact") for lead in LEADS_S for q in ("median", "p90")),
-    Metric("collision_frame_mae", "frames", "mean over frames with a true and forecast contact"),
-    Metric("convergence_frames", "frames", "median over sequences (never = inf)"),
-    Metric("unconverged", "sequences", "count"),
-    Metric("invalid_rate", "ratio", "share of approaching frames after warm-up"),
-    Metric("warn_time_error_s", "s", "median over sequences with a contact and a warning"),
-    Metric("missed_warnings", "sequences", "count of required warnings not given in time"),
-    Metric("warnings_required", "sequences", "count", higher_is_better=True),
-    Metric("false_alarms", "onsets", "warning onsets on sequences without contact"),
-    Metric("false_alarms_per_min", "1/min", "warning onsets per minute without contact"),
-    Metric("seg_us_per_frame", "us", "mean over frames"),
-    Metric("model_us_per_frame", "us", "mean over frames"),
-    Metric("us_per_frame", "us", "mean over frames: segmentation + model"),
-    Metric("frames_scored", "frames", "approaching frames", higher_is_better=True),
-)
-METRIC_NAMES: tuple[str, ...] = tuple(m.name for m in LEADERBOARD_METRICS)
+    @field_validator("rank_by")
+    @classmethod
+    def _known_metric(cls, name: str) -> str:
+        if name not in METRIC_NAMES:
+            raise ValueError(f"unknown metric '{name}'{did_you_mean(name, METRIC_NAMES)}; "
+                             f"expected one of: {', '.join(METRIC_NAMES)}")
+        return name
 
 
-def _invalid(ttc: NDArray[np.float64]) -> NDArray[np.bool_]:
+def _invalid(ttc: FloatArray) -> NDArray[np.bool_]:
     return ~np.isfinite(ttc) | (ttc < 0)
 
 
-def _approaching(cols: Columns) -> NDArray[np.bool_]:
-    true = cols["ttc_frames_true"]
+def _approaching(cell: Cell) -> NDArray[np.bool_]:
+    true = cell[TTC_TRUE]
     return np.isfinite(true) & (true > 0)
 
 
-def _fps(cols: Columns) -> float:
-    fps = cols.get("fps")
-    return float(fps[0]) if fps is not None and len(fps) else math.nan
-
-
-def cell_frame_errors(cols: Columns) -> NDArray[np.float64]:
+def cell_frame_errors(cell: Cell) -> FloatArray:
     """Per-frame RTE on approaching frames (nan elsewhere; invalid prediction = 1.0)."""
-    pred, true = cols["ttc_frames_pred"], cols["ttc_frames_true"]
+    pred, true = cell[TTC_PRED], cell[TTC_TRUE]
     with np.errstate(invalid="ignore", divide="ignore"):
         rte = np.abs(pred - true) / true
     rte = np.where(_invalid(pred), 1.0, rte)
-    return np.where(_approaching(cols), rte, np.nan)
+    return np.where(_approaching(cell), rte, np.nan)
 
 
-def _first_detection(cols: Columns) -> int | None:
-    det = np.flatnonzero(cols["detected"] > 0)
+def _first_detection(cell: Cell) -> int | None:
+    det = np.flatnonzero(cell[DETECTED] > 0)
     return int(det[0]) if det.size else None
 
 
-def convergence(cols: Columns, threshold: float) -> float:
+def convergence(cell: Cell, threshold: float) -> float:
     """Frames from the first detection until RTE < ``threshold`` for good.
 
     inf if it never settles (or nothing is detected), nan without approaching frames.
     """
-    rte = cell_frame_errors(cols)
-    first = _first_detection(cols)
+    rte = cell_frame_errors(cell)
+    first = _first_detection(cell)
     appr = np.flatnonzero(np.isfinite(rte))
     if appr.size == 0:
         return math.nan
@@ -131,24 +130,25 @@ def convergence(cols: Columns, threshold: float) -> float:
     return float(int(bad[-1]) + 1 - first)
 
 
-def _invalid_counts(cols: Columns, warmup: int) -> tuple[int, int]:
-    first = _first_detection(cols)
+def _invalid_counts(cell: Cell, warmup: int) -> tuple[int, int]:
+    first = _first_detection(cell)
     if first is None:
-        n = int(_approaching(cols).sum())
+        n = int(_approaching(cell).sum())
         return n, n
-    mask = _approaching(cols) & (cols["frame"] >= cols["frame"][first] + warmup)
-    return int((_invalid(cols["ttc_frames_pred"]) & mask).sum()), int(mask.sum())
+    frame = cell[FRAME]
+    mask = _approaching(cell) & (frame >= frame[first] + warmup)
+    return int((_invalid(cell[TTC_PRED]) & mask).sum()), int(mask.sum())
 
 
-def _collision_errors(cols: Columns, lead_s: float) -> NDArray[np.float64]:
-    true, pred, frame = cols["collision_frame_true"], cols["collision_frame_pred"], cols["frame"]
-    ahead = (true - frame) / _fps(cols)
+def _collision_errors(cell: Cell, lead_s: float) -> FloatArray:
+    true, pred, frame = cell[COLLISION_FRAME_TRUE], cell[COLLISION_FRAME_PRED], cell[FRAME]
+    ahead = cell.seconds(true - frame)
     mask = np.isfinite(true) & (ahead >= 0) & (ahead <= lead_s)
     err = np.where(np.isfinite(pred), np.abs(pred - true), true - frame)
     return np.asarray(err[mask], float)
 
 
-def warning_events(cols: Columns, threshold_s: float, min_lead_s: float,
+def warning_events(cell: Cell, threshold_s: float, min_lead_s: float,
                    warn_on: str = "ttc") -> dict[str, float]:
     """Warning outcome of one cell: required, missed, time error (s), false alarms, minutes.
 
@@ -156,36 +156,31 @@ def warning_events(cols: Columns, threshold_s: float, min_lead_s: float,
     until the model's forecast contact (collision_frame_pred - frame), which a model of the
     robot's acceleration can keep high while the robot brakes to a stop.
     """
-    fps = _fps(cols)
-    if warn_on == "contact":
-        pred = cols["collision_frame_pred"] - cols["frame"]
-    else:
-        pred = cols["ttc_frames_pred"]
+    fps, frames = cell.meta.fps, cell[FRAME]
+    pred = cell[COLLISION_FRAME_PRED] - frames if warn_on == "contact" else cell[TTC_PRED]
     warn = np.isfinite(pred) & (pred >= 0) & (pred / fps < threshold_s)
-    contact = cols["collision_frame_true"]
-    has_contact = bool(np.isfinite(contact).any())
+    contact = cell[COLLISION_FRAME_TRUE]
     out = {"required": 0.0, "missed": 0.0, "time_error_s": math.nan, "false_alarms": 0.0,
            "minutes": 0.0}
-    if not has_contact:
+    if not np.isfinite(contact).any():
         onsets = np.flatnonzero(warn & ~np.concatenate([[False], warn[:-1]]))
         out["false_alarms"] = float(onsets.size)
         out["minutes"] = len(pred) / fps / 60.0
         return out
     c = float(contact[np.isfinite(contact)][0])
     deadline = c - min_lead_s * fps
-    frames = cols["frame"]
     warned = np.flatnonzero(warn)
     if deadline <= frames[-1]:
         out["required"] = 1.0
         out["missed"] = float(not (warned.size and frames[warned[0]] <= deadline))
-    true = cols["ttc_frames_true"]
+    true = cell[TTC_TRUE]
     true_warn = np.flatnonzero(np.isfinite(true) & (true / fps < threshold_s))
     if true_warn.size and warned.size:
         out["time_error_s"] = abs(float(frames[warned[0]] - frames[true_warn[0]])) / fps
     return out
 
 
-def _stat(values: NDArray[np.float64], q: float) -> float:
+def _stat(values: FloatArray, q: float) -> float:
     values = values[~np.isnan(values)]
     return float(np.percentile(values, q)) if values.size else math.nan
 
@@ -199,97 +194,188 @@ def _median_inf(values: Sequence[float]) -> float:
     return v[mid] if len(v) % 2 else (v[mid - 1] + v[mid]) / 2
 
 
-def _mean_cost(cells: Sequence[Columns], key: str) -> float:
-    parts = [c[key] for c in cells if key in c]
-    vals = np.concatenate(parts) if parts else np.empty(0)
-    vals = vals[np.isfinite(vals)]
-    return float(vals.mean()) if vals.size else math.nan
+def _bin_name(lo: float, hi: float) -> str:
+    return f"{lo:g}_{hi:g}s"
 
 
-def _rte_metrics(cells: Sequence[Columns]) -> dict[str, float]:
-    rte = np.concatenate([cell_frame_errors(c) for c in cells])
-    secs = np.concatenate([c["ttc_frames_true"] / _fps(c) for c in cells])
-    out = {"rte_median": _stat(rte, 50), "rte_p90": _stat(rte, 90),
-           "frames_scored": float(np.isfinite(rte).sum())}
-    for lo, hi in TTC_BINS_S:
-        in_bin = np.where((secs >= lo) & (secs < hi) if hi < 20 else (secs >= lo) & (secs <= hi),
-                          rte, np.nan)
-        out[f"rte_median_{_bin_name(lo, hi)}"] = _stat(in_bin, 50)
-        out[f"rte_p90_{_bin_name(lo, hi)}"] = _stat(in_bin, 90)
-    return out
+class Scores:
+    """The cells of one table row and the options, with shared intermediate results.
+
+    Every property is computed once, on first use, from the cells' columns.
+    """
+
+    def __init__(self, cells: Sequence[Cell], options: MetricsOptions) -> None:
+        self.cells, self.options = list(cells), options
+
+    @cached_property
+    def rte(self) -> FloatArray:
+        """Per-frame RTE of every cell, concatenated (nan = not scored)."""
+        return np.concatenate([cell_frame_errors(c) for c in self.cells])
+
+    @cached_property
+    def true_ttc_s(self) -> FloatArray:
+        """True TTC in seconds, aligned with :attr:`rte`."""
+        return np.concatenate([c.seconds(c[TTC_TRUE]) for c in self.cells])
+
+    def rte_in_bin(self, lo: float, hi: float) -> FloatArray:
+        """RTE on frames whose true TTC is in [lo, hi) s (the last bin includes hi)."""
+        secs = self.true_ttc_s
+        sel = (secs >= lo) & ((secs < hi) if hi < TTC_BINS_S[-1][1] else (secs <= hi))
+        return np.where(sel, self.rte, np.nan)
+
+    def collision_errors(self, lead_s: float) -> FloatArray:
+        """|forecast - true| contact frame on frames at most ``lead_s`` before contact."""
+        return np.concatenate([_collision_errors(c, lead_s) for c in self.cells])
+
+    @cached_property
+    def collision_abs_errors(self) -> FloatArray:
+        """|forecast - true| contact frame where both exist."""
+        parts = []
+        for c in self.cells:
+            pred, true = c[COLLISION_FRAME_PRED], c[COLLISION_FRAME_TRUE]
+            ok = np.isfinite(pred) & np.isfinite(true)
+            parts.append(np.abs(pred[ok] - true[ok]))
+        return np.concatenate(parts)
+
+    @cached_property
+    def convergence(self) -> list[float]:
+        """Convergence frames of each cell."""
+        return [convergence(c, self.options.convergence_rte) for c in self.cells]
+
+    @cached_property
+    def invalid(self) -> tuple[int, int]:
+        """Invalid and scored approaching frames after the warm-up."""
+        counts = [_invalid_counts(c, self.options.warmup_frames) for c in self.cells]
+        return sum(b for b, _ in counts), sum(t for _, t in counts)
+
+    @cached_property
+    def warnings(self) -> list[dict[str, float]]:
+        """Warning outcome of each cell."""
+        o = self.options
+        return [warning_events(c, o.warn_ttc_s, o.warn_min_lead_s, o.warn_on)
+                for c in self.cells]
+
+    def warning_sum(self, key: str) -> float:
+        """A warning outcome summed over the cells."""
+        return float(sum(e[key] for e in self.warnings))
+
+    def cost(self, part: Literal["seg", "model"]) -> float:
+        """Mean microseconds per frame over every timed frame of the cells."""
+        pairs = [(c.costs.seg_frames, c.costs.seg_us_mean) if part == "seg"
+                 else (c.costs.model_frames, c.costs.model_us_mean)
+                 for c in self.cells if c.costs is not None]
+        pairs = [(n, m) for n, m in pairs if n > 0 and math.isfinite(m)]
+        total = sum(n for n, _ in pairs)
+        return sum(n * m for n, m in pairs) / total if total else math.nan
 
 
-def _collision_metrics(cells: Sequence[Columns]) -> dict[str, float]:
-    out: dict[str, float] = {}
-    for lead in LEADS_S:
-        err = np.concatenate([_collision_errors(c, lead) for c in cells])
-        out[f"cf_err_median_{lead:g}s"] = _stat(err, 50)
-        out[f"cf_err_p90_{lead:g}s"] = _stat(err, 90)
-    both = []
-    for c in cells:
-        pred, true = c["collision_frame_pred"], c["collision_frame_true"]
-        ok = np.isfinite(pred) & np.isfinite(true)
-        both.append(np.abs(pred[ok] - true[ok]))
-    mae = np.concatenate(both)
-    out["collision_frame_mae"] = float(mae.mean()) if mae.size else math.nan
-    return out
+@dataclass(frozen=True)
+class Metric:
+    """A score of a table row: its computation, unit, meaning and direction.
+
+    Parameters
+    ----------
+    name : str
+        Column name in the leaderboard and per-sequence tables.
+    unit : str
+        ``ratio``, ``frames``, ``s``, ``us``, ``1/min``, or what a count counts.
+    description : str
+        How it aggregates, for the README and the table legends.
+    compute : callable
+        The value from a :class:`Scores`; nan when not applicable.
+    higher_is_better : bool
+        Direction for ranking.
+    count : bool
+        A count (summed over sequences, shown as an integer).
+    """
+
+    name: str
+    unit: str
+    description: str
+    compute: Callable[[Scores], float]
+    higher_is_better: bool = False
+    count: bool = False
 
 
-def _warning_metrics(cells: Sequence[Columns], threshold_s: float, min_lead_s: float,
-                     warn_on: str) -> dict[str, float]:
-    events = [warning_events(c, threshold_s, min_lead_s, warn_on) for c in cells]
-    errors = np.array([e["time_error_s"] for e in events])
-    minutes = sum(e["minutes"] for e in events)
-    return {
-        "warn_time_error_s": _stat(errors, 50),
-        "missed_warnings": sum(e["missed"] for e in events),
-        "warnings_required": sum(e["required"] for e in events),
-        "false_alarms": sum(e["false_alarms"] for e in events),
-        "false_alarms_per_min": (sum(e["false_alarms"] for e in events) / minutes
-                                 if minutes > 0 else math.nan),
-    }
+def _rte_bin_metrics() -> list[Metric]:
+    def stat(lo: float, hi: float, pct: float) -> Callable[[Scores], float]:
+        return lambda s: _stat(s.rte_in_bin(lo, hi), pct)
+
+    return [Metric(f"rte_{q}_{_bin_name(lo, hi)}", "ratio",
+                   f"{q} over frames with true TTC in [{lo:g}, {hi:g}) s", stat(lo, hi, pct))
+            for lo, hi in TTC_BINS_S for q, pct in (("median", 50), ("p90", 90))]
 
 
-def aggregate(cells: Sequence[Columns], *, convergence_rte: float = 0.1,
-              warmup_frames: int = 10, warn_ttc_s: float = 2.0,
-              warn_min_lead_s: float = 1.0, warn_on: str = "ttc") -> dict[str, float]:
-    """Every leaderboard metric of one segmenter x model over its cells (one per sequence)."""
+def _collision_metrics() -> list[Metric]:
+    def stat(lead: float, pct: float) -> Callable[[Scores], float]:
+        return lambda s: _stat(s.collision_errors(lead), pct)
+
+    return [Metric(f"cf_err_{q}_{lead:g}s", "frames",
+                   f"{q} over frames at most {lead:g} s before the true contact", stat(lead, pct))
+            for lead in LEADS_S for q, pct in (("median", 50), ("p90", 90))]
+
+
+def _mean(values: FloatArray) -> float:
+    return float(values.mean()) if values.size else math.nan
+
+
+def _per_minute(s: Scores) -> float:
+    minutes = s.warning_sum("minutes")
+    return s.warning_sum("false_alarms") / minutes if minutes > 0 else math.nan
+
+
+def _us_per_frame(s: Scores) -> float:
+    return s.cost("seg") + s.cost("model")
+
+
+def _invalid_rate(s: Scores) -> float:
+    bad, total = s.invalid
+    return bad / total if total else math.nan
+
+
+#: every metric, in table order
+METRICS: tuple[Metric, ...] = (
+    Metric("rte_median", "ratio", "median over approaching frames of all sequences",
+           lambda s: _stat(s.rte, 50)),
+    Metric("rte_p90", "ratio", "90th percentile over approaching frames",
+           lambda s: _stat(s.rte, 90)),
+    *_rte_bin_metrics(),
+    *_collision_metrics(),
+    Metric("collision_frame_mae", "frames", "mean over frames with a true and forecast contact",
+           lambda s: _mean(s.collision_abs_errors)),
+    Metric("convergence_frames", "frames", "median over sequences (never = inf)",
+           lambda s: _median_inf(s.convergence)),
+    Metric("unconverged", "sequences", "count",
+           lambda s: float(sum(math.isinf(x) for x in s.convergence)), count=True),
+    Metric("invalid_rate", "ratio", "share of approaching frames after warm-up", _invalid_rate),
+    Metric("warn_time_error_s", "s", "median over sequences with a contact and a warning",
+           lambda s: _stat(np.array([e["time_error_s"] for e in s.warnings]), 50)),
+    Metric("missed_warnings", "sequences", "count of required warnings not given in time",
+           lambda s: s.warning_sum("missed"), count=True),
+    Metric("warnings_required", "sequences", "count", lambda s: s.warning_sum("required"),
+           higher_is_better=True, count=True),
+    Metric("false_alarms", "onsets", "warning onsets on sequences without contact",
+           lambda s: s.warning_sum("false_alarms"), count=True),
+    Metric("false_alarms_per_min", "1/min", "warning onsets per minute without contact",
+           _per_minute),
+    Metric("seg_us_per_frame", "us", "mean over frames", lambda s: s.cost("seg")),
+    Metric("model_us_per_frame", "us", "mean over frames", lambda s: s.cost("model")),
+    Metric("us_per_frame", "us", "mean over frames: segmentation + model", _us_per_frame),
+    Metric("frames_scored", "frames", "approaching frames",
+           lambda s: float(np.isfinite(s.rte).sum()), higher_is_better=True, count=True),
+)
+METRIC_NAMES: tuple[str, ...] = tuple(m.name for m in METRICS)
+_BY_NAME = {m.name: m for m in METRICS}
+
+
+def metric(name: str) -> Metric:
+    """The metric called ``name``."""
+    return _BY_NAME[name]
+
+
+def aggregate(cells: Sequence[Cell], options: MetricsOptions | None = None) -> dict[str, float]:
+    """Every metric of one table row over its cells (one per sequence)."""
     if not cells:
         return {name: math.nan for name in METRIC_NAMES}
-    conv = [convergence(c, convergence_rte) for c in cells]
-    bad, total = (sum(x) for x in zip(*(_invalid_counts(c, warmup_frames) for c in cells),
-                                      strict=True))
-    seg, model = _mean_cost(cells, "seg_us"), _mean_cost(cells, "model_us")
-    return {
-        **_rte_metrics(cells), **_collision_metrics(cells),
-        **_warning_metrics(cells, warn_ttc_s, warn_min_lead_s, warn_on),
-        "convergence_frames": _median_inf(conv),
-        "unconverged": float(sum(math.isinf(x) for x in conv)),
-        "invalid_rate": bad / total if total else math.nan,
-        "seg_us_per_frame": seg, "model_us_per_frame": model,
-        "us_per_frame": seg + model,
-    }
-
-
-def tie_breaker(metric: str) -> str:
-    """The p90 counterpart of a median metric, else the overall RTE p90."""
-    if "_median" in metric and metric.replace("_median", "_p90") in METRIC_NAMES:
-        return metric.replace("_median", "_p90")
-    return "rte_p90"
-
-
-def rank(rows: list[dict[str, float | str]], by: str, tie: str | None = None,
-         higher_is_better: bool = False) -> list[dict[str, float | str]]:
-    """Sort rows by ``by`` (nan last), ties broken by ``tie`` (lower first); set 'rank'."""
-    tie = tie or tie_breaker(by)
-
-    def key(row: dict[str, float | str]) -> tuple[float, float]:
-        v = float(row.get(by, math.nan))
-        v = -v if higher_is_better else v
-        t = float(row.get(tie, math.nan))
-        return (math.inf if math.isnan(v) else v, math.inf if math.isnan(t) else t)
-
-    ordered = sorted(rows, key=key)
-    for i, row in enumerate(ordered, start=1):
-        row["rank"] = float(i)
-    return ordered
+    scores = Scores(cells, options or MetricsOptions())
+    return {m.name: m.compute(scores) for m in METRICS}

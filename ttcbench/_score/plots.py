@@ -16,14 +16,12 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-from numpy.typing import NDArray
 
+from ttcbench._cell import FRAME, SIZE, SIZE_MEAS, SIZE_TRUE, TTC_PRED, TTC_TRUE, Cell, Cells
 from ttcbench._files import atomic_write
 from ttcbench._score.metrics import cell_frame_errors
 
 __all__ = ["plot_run"]
-
-Cells = Mapping[tuple[str, str, str], Mapping[str, NDArray[np.float64]]]
 _INSET_FRAMES = 30
 
 
@@ -44,30 +42,30 @@ def _save(fig: Any, path: Path) -> None:
     atomic_write(path, lambda fh: fig.savefig(fh, dpi=90, format="png"))
 
 
-def _size_panel(ax: Any, cols: Mapping[str, NDArray[np.float64]], title: str) -> None:
-    k = cols["frame"]
-    ax.plot(k, cols["size_meas"], ".", ms=2.5, color="0.55", label="measured")
-    ax.plot(k, cols["size"], "-", lw=1.2, color="C0", label="filtered")
-    if np.isfinite(cols["size_px_true"]).any():
-        ax.plot(k, cols["size_px_true"], "--", lw=0.8, color="C2", label="true")
+def _size_panel(ax: Any, cell: Cell, title: str) -> None:
+    k = cell[FRAME]
+    ax.plot(k, cell[SIZE_MEAS], ".", ms=2.5, color="0.55", label="measured")
+    ax.plot(k, cell[SIZE], "-", lw=1.2, color="C0", label="filtered")
+    if np.isfinite(cell[SIZE_TRUE]).any():
+        ax.plot(k, cell[SIZE_TRUE], "--", lw=0.8, color="C2", label="true")
     ax.set_title(title, fontsize=8, loc="left")
     ax.set_ylabel("S' (px)", fontsize=8)
     ax.tick_params(labelsize=7)
     n = min(_INSET_FRAMES, len(k))
     if n > 3:
         inset = ax.inset_axes([0.06, 0.5, 0.32, 0.42])
-        inset.plot(k[:n], cols["size_meas"][:n], ".", ms=2.5, color="0.55")
-        inset.plot(k[:n], cols["size"][:n], "-", lw=1.0, color="C0")
+        inset.plot(k[:n], cell[SIZE_MEAS][:n], ".", ms=2.5, color="0.55")
+        inset.plot(k[:n], cell[SIZE][:n], "-", lw=1.0, color="C0")
         inset.tick_params(labelsize=6)
     ax.legend(fontsize=6, loc="lower right")
 
 
-def _ttc_panel(ax: Any, cols: Mapping[str, NDArray[np.float64]]) -> None:
-    k, fps = cols["frame"], float(cols["fps"][0])
-    ax.plot(k, cols["ttc_frames_true"] / fps, "-", lw=1.0, color="k", label="true")
-    pred = np.where(np.isfinite(cols["ttc_frames_pred"]), cols["ttc_frames_pred"], np.nan)
-    ax.plot(k, pred / fps, "-", lw=1.0, color="C3", label="predicted")
-    true = cols["ttc_frames_true"][np.isfinite(cols["ttc_frames_true"])] / fps
+def _ttc_panel(ax: Any, cell: Cell) -> None:
+    k = cell[FRAME]
+    ax.plot(k, cell.seconds(cell[TTC_TRUE]), "-", lw=1.0, color="k", label="true")
+    pred = np.where(np.isfinite(cell[TTC_PRED]), cell[TTC_PRED], np.nan)
+    ax.plot(k, cell.seconds(pred), "-", lw=1.0, color="C3", label="predicted")
+    true = cell.seconds(cell[TTC_TRUE][np.isfinite(cell[TTC_TRUE])])
     top = 1.5 * float(true.max()) if true.size else 10.0
     ax.set_ylim(0, max(top, 1.0))
     ax.set_ylabel("TTC (s)", fontsize=8)
@@ -76,7 +74,7 @@ def _ttc_panel(ax: Any, cols: Mapping[str, NDArray[np.float64]]) -> None:
 
 
 def _sequence_figure(plt: Any, cells: Cells, seq: str, seg: str, out: Path) -> None:
-    mine = [(m, c) for (s, g, m), c in cells.items() if s == seq and g == seg]
+    mine = [(k.model, c) for k, c in cells.items() if (k.sequence, k.segmenter) == (seq, seg)]
     fig, axes = plt.subplots(len(mine), 2, figsize=(10, 2.1 * len(mine) + 0.4),
                              squeeze=False, sharex=True)
     for row, (model, cols) in enumerate(mine):
@@ -90,16 +88,15 @@ def _sequence_figure(plt: Any, cells: Cells, seq: str, seg: str, out: Path) -> N
 
 
 def _rte_vs_lead(plt: Any, cells: Cells, out: Path) -> None:
-    pairs = sorted({(g, m) for _, g, m in cells}, key=lambda p: list(cells).index(
-        next(k for k in cells if k[1:] == p)))
+    pairs = list(dict.fromkeys((k.segmenter, k.model) for k in cells))
     edges = np.arange(0.0, 10.25, 0.5)
     fig, ax = plt.subplots(figsize=(8, 4.5))
     for seg, model in pairs:
         rte, lead = [], []
-        for (_, g, m), c in cells.items():
-            if (g, m) == (seg, model):
+        for k, c in cells.items():
+            if (k.segmenter, k.model) == (seg, model):
                 rte.append(cell_frame_errors(c))
-                lead.append(c["ttc_frames_true"] / c["fps"])
+                lead.append(c.seconds(c[TTC_TRUE]))
         r, t = np.concatenate(rte), np.concatenate(lead)
         centres, medians = [], []
         for lo, hi in itertools.pairwise(edges):
@@ -140,7 +137,7 @@ def plot_run(out_dir: Path, cells: Cells, board: Sequence[Mapping[str, Any]], me
     out = out_dir / "plots"
     out.mkdir(parents=True, exist_ok=True)
     if per_sequence:
-        for seq, seg in dict.fromkeys((s, g) for s, g, _ in cells):
+        for seq, seg in dict.fromkeys((k.sequence, k.segmenter) for k in cells):
             _sequence_figure(plt, cells, seq, seg, out)
     if cells:
         _rte_vs_lead(plt, cells, out)

@@ -8,61 +8,51 @@ for the metric options and the order of segmenters and models).
 from __future__ import annotations
 
 import json
-import re
 from collections.abc import Mapping, Sequence
+from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
 import numpy as np
-from numpy.typing import NDArray
 
-from ttcbench._files import (
-    PREDICTION_COLUMNS,
-    TIMING_COLUMNS,
-    Timing,
-    atomic_write_text,
-    fmt,
-    prediction_rows,
+from ttcbench._cell import (
+    COLLISION_FRAME_PRED,
+    COLLISION_FRAME_TRUE,
+    FRAME,
+    Cell,
+    CellKey,
+    CellMeta,
+    Cells,
     read_predictions,
     read_timings,
-    timing_rows,
-    timings_of,
-    write_csv,
+    write_predictions,
+    write_timings,
 )
-from ttcbench._run.config import MetricsOptions
+from ttcbench._files import atomic_write_text, fmt
 from ttcbench._score.leaderboard import build_leaderboard, build_per_sequence, write_tables
+from ttcbench._score.metrics import MetricsOptions
 from ttcbench.errors import DataError
 
 __all__ = ["SHORT_SEQUENCE_FRAMES", "forecasts_markdown", "rebuild", "scenarios_markdown",
            "write_results"]
 
-Cells = Mapping[tuple[str, str, str], Mapping[str, NDArray[np.float64]]]
-
 
 def write_results(out_dir: Path, cells: Cells, options: MetricsOptions,
                   segmenters: Sequence[str], models: Sequence[str], *, plots: str = "all",
                   failed: Mapping[tuple[str, str], str] | None = None,
-                  timings: Mapping[tuple[str, str, str], Timing] | None = None,
-                  ) -> list[dict[str, Any]]:
+                  timings: bool = True) -> list[dict[str, Any]]:
     """Write predictions, timings, leaderboard, per-sequence table and plots.
 
-    Without ``timings`` they are computed from the cells' per-frame costs and written to
-    ``timings.csv``; given (``ttcbench report``), they are used as read and never rewritten,
-    so costs do not drift by re-averaging averages.
+    ``timings=False`` (``ttcbench report``) leaves ``timings.csv`` as it is: the costs were
+    read from it, and writing them again could only lose digits.
     """
-    # lossless, so that `ttcbench report` recomputes exactly the same tables
-    write_csv(out_dir / "predictions.csv", PREDICTION_COLUMNS, prediction_rows(cells),
-              digits=None)
-    if timings is None and cells and all("seg_us" in c for c in cells.values()):
-        timings = timings_of(cells)
-        write_csv(out_dir / "timings.csv", TIMING_COLUMNS, timing_rows(timings), digits=None)
-    if timings is not None:
-        # score the costs from the per-cell means, exactly as `ttcbench report` reads them
-        cells = _with_costs({k: dict(v) for k, v in cells.items()}, timings)
+    write_predictions(out_dir / "predictions.csv", cells.values())
+    if timings and any(c.costs is not None for c in cells.values()):
+        write_timings(out_dir / "timings.csv", cells.values())
     board = build_leaderboard(cells, options, segmenters, models, failed)
     per_sequence = build_per_sequence(cells, options)
     write_tables(out_dir, board, per_sequence)
-    scenarios = scenarios_markdown(per_sequence)
+    scenarios = scenarios_markdown(cells, per_sequence)
     if scenarios:
         atomic_write_text(out_dir / "scenarios.md", scenarios)
     short = forecasts_markdown(cells)
@@ -82,66 +72,79 @@ SHORT_SEQUENCE_FRAMES = 60
 def forecasts_markdown(cells: Cells) -> str:
     """Frame-by-frame collision-frame forecasts of every model on the short sequences."""
     parts = []
-    for seq, seg in dict.fromkeys((s, g) for s, g, _ in cells):
-        mine = {m: c for (s, g, m), c in cells.items() if s == seq and g == seg}
+    for seq, seg in dict.fromkeys((k.sequence, k.segmenter) for k in cells):
+        mine = {k.model: c for k, c in cells.items() if (k.sequence, k.segmenter) == (seq, seg)}
         first = next(iter(mine.values()))
-        if len(first["frame"]) > SHORT_SEQUENCE_FRAMES:
+        if len(first) > SHORT_SEQUENCE_FRAMES:
             continue
-        truth = first["collision_frame_true"]
+        truth = first[COLLISION_FRAME_TRUE]
         known = truth[np.isfinite(truth)]
         head = f"### {seq} / {seg}: forecast collision frame"
         if known.size:
             head += f" (true: {fmt(float(known[0]))})"
         lines = [head, "", "| frame | " + " | ".join(mine) + " |",
                  "|---|" + "---|" * len(mine)]
-        for k, frame in enumerate(first["frame"]):
-            vals = [fmt(round(float(c["collision_frame_pred"][k]), 2)) or "-"
+        for k, frame in enumerate(first[FRAME]):
+            vals = [fmt(round(float(c[COLLISION_FRAME_PRED][k]), 2)) or "-"
                     for c in mine.values()]
             lines.append(f"| {int(frame)} | " + " | ".join(vals) + " |")
         parts.append("\n".join(lines) + "\n")
     return "\n".join(parts)
 
 
-_SEED_SUFFIX = re.compile(r"-s\d+$")
-
-
-def scenarios_markdown(per_sequence: Sequence[Mapping[str, Any]]) -> str:
-    """A table per scenario: sequences that differ only by their ``-s<seed>`` suffix.
+def scenarios_markdown(cells: Cells, per_sequence: Sequence[Mapping[str, Any]]) -> str:
+    """A table per scenario: the seeds of one configured sequence (cell metadata).
 
     For every segmenter x model: the median RTE over the seeds, and the false alarms and missed
-    warnings summed over them.
+    warnings summed over them. Empty when no sequence is seeded.
     """
-    if not any(_SEED_SUFFIX.search(str(r["sequence"])) for r in per_sequence):
+    scenario = {k.sequence: c.meta.scenario for k, c in cells.items()}
+    if not any(c.meta.seed is not None for c in cells.values()):
         return ""
     pairs = list(dict.fromkeys((r["segmenter"], r["model"]) for r in per_sequence))
     groups: dict[str, dict[tuple[str, str], list[Mapping[str, Any]]]] = {}
     for r in per_sequence:
-        scen = _SEED_SUFFIX.sub("", str(r["sequence"]))
+        scen = scenario[str(r["sequence"])]
         groups.setdefault(scen, {}).setdefault((r["segmenter"], r["model"]), []).append(r)
     head = "| scenario | seeds | " + " | ".join(f"{g} / {m}" for g, m in pairs) + " |"
     lines = ["Median RTE over the seeds; [false alarms, missed warnings] when not zero.", "",
              head, "|---|---|" + "---|" * len(pairs)]
     for scen, by_pair in groups.items():
-        cells = []
+        texts = []
         for pair in pairs:
             rows = by_pair.get(pair, [])
             rte = np.array([float(r["rte_median"]) for r in rows], float)
             text = fmt(round(float(np.nanmedian(rte)), 3)) if np.isfinite(rte).any() else "-"
             fa = sum(int(r["false_alarms"]) for r in rows)
             missed = sum(int(r["missed_warnings"]) for r in rows)
-            cells.append(text + (f" [{fa}, {missed}]" if fa or missed else ""))
+            texts.append(text + (f" [{fa}, {missed}]" if fa or missed else ""))
         n = max(len(v) for v in by_pair.values())
-        lines.append(f"| {scen} | {n} | " + " | ".join(cells) + " |")
+        lines.append(f"| {scen} | {n} | " + " | ".join(texts) + " |")
     return "\n".join(lines) + "\n"
 
 
-def _with_costs(cells: dict[tuple[str, str, str], dict[str, NDArray[np.float64]]],
-                timings: Mapping[tuple[str, str, str], Timing]) -> Cells:
-    for key, (n_seg, seg_us, n_model, model_us) in timings.items():
-        if key in cells:
-            cells[key]["seg_us"] = np.full(n_seg, seg_us)
-            cells[key]["model_us"] = np.full(n_model, model_us)
-    return cells
+def _meta_reader(record: Mapping[str, Any]) -> Any:
+    """Sequence metadata from ``run.json``: scenario and seed of each sequence."""
+    known = {s["name"]: s for s in record.get("sequences", []) if isinstance(s, dict)}
+    seeds = record.get("seeds", {})
+
+    def meta_of(sequence: str, fps: float) -> CellMeta:
+        info = known.get(sequence, {})
+        seed = info.get("seed", seeds.get(sequence))
+        return CellMeta(fps=fps, scenario=str(info.get("scenario", sequence)),
+                        seed=int(seed) if seed is not None else None)
+
+    return meta_of
+
+
+def _read_record(path: Path) -> dict[str, Any]:
+    try:
+        record = json.loads(path.read_text())
+    except (OSError, ValueError) as exc:
+        raise DataError(f"cannot read '{path}': {exc}") from None
+    if not isinstance(record, dict):
+        raise DataError(f"'{path}' is not a run record (expected a JSON object)")
+    return record
 
 
 def rebuild(out_dir: Path, *, plots: str | None = None) -> list[dict[str, Any]]:
@@ -152,21 +155,21 @@ def rebuild(out_dir: Path, *, plots: str | None = None) -> list[dict[str, Any]]:
     preds = out_dir / "predictions.csv"
     if not preds.is_file():
         raise DataError(f"no predictions.csv in '{out_dir}'")
-    cells = read_predictions(preds)
+    run_json = out_dir / "run.json"
+    record = _read_record(run_json) if run_json.is_file() else {}
+    cells: dict[CellKey, Cell] = read_predictions(preds, _meta_reader(record))
     if not cells:
         raise DataError(f"'{preds}' holds no predictions")
-    timings_csv = out_dir / "timings.csv"
-    timings = read_timings(timings_csv) if timings_csv.is_file() else None
-    options, segs, models = MetricsOptions(), [], []
-    run_json = out_dir / "run.json"
-    if run_json.is_file():
-        record = json.loads(run_json.read_text())
-        options = MetricsOptions.model_validate(record.get("metrics", {}))
-        if plots is None:
-            plots = record.get("config", {}).get("output", {}).get("plots", "all")
-        segs = [s["label"] for s in record.get("segmenters", [])]
-        models = [m["label"] for m in record.get("models", [])]
-    segs = segs or list(dict.fromkeys(g for _, g, _ in cells))
-    models = models or list(dict.fromkeys(m for _, _, m in cells))
+    timings = out_dir / "timings.csv"
+    if timings.is_file():
+        costs = read_timings(timings)
+        cells = {k: replace(c, costs=costs.get(k)) for k, c in cells.items()}
+    options = MetricsOptions.model_validate(record.get("metrics", {}))
+    if plots is None:
+        plots = record.get("config", {}).get("output", {}).get("plots", "all")
+    segs = [s["label"] for s in record.get("segmenters", [])]
+    models = [m["label"] for m in record.get("models", [])]
+    segs = segs or list(dict.fromkeys(k.segmenter for k in cells))
+    models = models or list(dict.fromkeys(k.model for k in cells))
     return write_results(out_dir, cells, options, segs, models, plots=plots or "all",
-                         timings=timings)
+                         timings=False)

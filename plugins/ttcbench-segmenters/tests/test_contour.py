@@ -6,9 +6,9 @@ import numpy as np
 import pytest
 
 from ttcbench import Target
-from ttcbench._run.config import data_dir
 from ttcbench._sources import SyntheticSource
 from ttcbench._sources.render import Renderer
+from ttcbench.testing import data_dir
 from ttcbench_segmenters import ContourSegmenter
 
 CAN = data_dir() / "real" / "byu_can"

@@ -11,3 +11,11 @@ from .model import ArimaModel
 def ttcbench_size_models() -> list[type[SizeModel]]:
     """Register ``arima``."""
     return [ArimaModel]
+
+
+@hookimpl
+def ttcbench_bench_items() -> list[object]:
+    """``ttcbench bench``: incremental update vs refitting every frame."""
+    from .bench import refit_vs_incremental
+
+    return [refit_vs_incremental]

@@ -4,14 +4,13 @@ from __future__ import annotations
 
 import math
 import warnings
-from typing import Literal
 
 import numpy as np
 from numpy.typing import NDArray
 from pydantic import Field, field_validator
 
-from ttcbench import Estimate, Measurement, Params, SizeModel, usable_size
-from ttcbench.geometry import contact_from_path
+from ttcbench import Estimate, Measurement, SizeModel, SizeModelParams
+from ttcbench.geometry import contact_from_path, inverse_size_estimate
 
 from .statespace import StateSpaceFilter
 from .transforms import Transform, from_size, to_size
@@ -22,7 +21,7 @@ __all__ = ["ArimaModel", "ArimaParams"]
 _CONTACT_STEPS = 1024
 
 
-class ArimaParams(Params):
+class ArimaParams(SizeModelParams):
     """Options of ``arima``."""
 
     order: tuple[int, int, int] = Field((0, 2, 1), description="ARIMA (p, d, q)")
@@ -31,7 +30,6 @@ class ArimaParams(Params):
     refit_every: int = Field(30, ge=1, description="frames between refits (1 = naive)")
     fit_window: int = Field(150, ge=10, description="most recent frames used by a refit")
     warm_start: bool = Field(True, description="start each refit from the last parameters")
-    border: Literal["skip", "use"] = Field("skip", description="border-cut detections")
 
     @field_validator("order")
     @classmethod
@@ -78,7 +76,7 @@ class ArimaModel(SizeModel):
         self._last = Estimate(size=math.nan, size_rate=math.nan, ttc_frames=math.nan)
 
     def _observe(self, z: Measurement | None) -> float:
-        size = usable_size(z, skip_border=self.params.border == "skip")
+        size = self.usable(z)
         if size is None:
             return math.nan
         return float(from_size(np.array([size]), self.params.transform, self.camera.focal_px)[0])
@@ -132,21 +130,16 @@ class ArimaModel(SizeModel):
         # the filtered level now, by one step back along the forecast's linear trend
         rate = float(ahead[1] - ahead[0])
         y_now = float(ahead[0]) - rate
-        size = float(to_size(np.array([y_now]), kind, f)[0])
+        if kind == "inverse":
+            return inverse_size_estimate(y_now, rate, f, lambda: contact_from_path(
+                to_size(self._path(_CONTACT_STEPS), kind, f)))
         if not (math.isfinite(y_now) and math.isfinite(rate)):
             return Estimate(size=math.nan, size_rate=math.nan, ttc_frames=math.nan)
-        if kind == "inverse":
-            if y_now <= 0:
-                return Estimate(size=math.inf, size_rate=math.inf, ttc_frames=0.0)
-            ttc = -y_now / rate if rate < 0 else math.inf
-            size_rate = -f * rate / (y_now * y_now)
-        else:
-            s_next = float(to_size(np.array([y_now + rate]), kind, f)[0])
-            size_rate = s_next - size
-            ttc = size / size_rate if size > 0 and size_rate > 0 else math.inf
-        contact = (contact_from_path(to_size(self._path(_CONTACT_STEPS), kind, f))
-                   if kind == "inverse" and math.isfinite(ttc) else None)
-        return Estimate(size=size, size_rate=size_rate, ttc_frames=ttc, contact_in=contact)
+        size = float(to_size(np.array([y_now]), kind, f)[0])
+        s_next = float(to_size(np.array([y_now + rate]), kind, f)[0])
+        size_rate = s_next - size
+        ttc = size / size_rate if size > 0 and size_rate > 0 else math.inf
+        return Estimate(size=size, size_rate=size_rate, ttc_frames=ttc)
 
     def forecast(self, steps: int) -> NDArray[np.float64]:
         """S' along the ARIMA forecast of y (negative or inf past contact)."""

@@ -11,8 +11,6 @@ from numpy.typing import NDArray
 
 from ttcbench import Estimate, Measurement, SizeModel
 
-from .common import usable_size
-
 if TYPE_CHECKING:  # filterpy (and scipy) load only when a model runs
     from filterpy.kalman import KalmanFilter
 
@@ -76,12 +74,9 @@ class LinearKalmanModel(SizeModel, abc.ABC):
     def estimate(self, x: NDArray[np.float64]) -> Estimate:
         """Size, rate, TTC and contact of state ``x``."""
 
-    def _skip_border(self) -> bool:
-        return bool(getattr(self.params, "border", "skip") == "skip")
-
     def update(self, z: Measurement | None) -> Estimate:
         """One frame: predict, update if the measurement is usable, estimate."""
-        size = usable_size(z, self._skip_border())
+        size = self.usable(z)
         if self.kf is None:
             if size is None:
                 return self._last

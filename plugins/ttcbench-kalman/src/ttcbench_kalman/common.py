@@ -1,4 +1,4 @@
-"""Pieces shared by the Kalman size models: rate estimation (and the core's ``usable_size``)."""
+"""Pieces shared by the Kalman size models: rate estimation."""
 
 from __future__ import annotations
 
@@ -7,9 +7,7 @@ from collections import deque
 
 import numpy as np
 
-from ttcbench import usable_size
-
-__all__ = ["SlopeWindow", "usable_size"]
+__all__ = ["SlopeWindow"]
 
 
 class SlopeWindow:

@@ -3,13 +3,13 @@
 from __future__ import annotations
 
 import math
-from typing import TYPE_CHECKING, Literal
+from typing import TYPE_CHECKING
 
 import numpy as np
 from numpy.typing import NDArray
 from pydantic import Field
 
-from ttcbench import Estimate, Params
+from ttcbench import Estimate, SizeModelParams
 from ttcbench.geometry import angle_to_size, size_to_angle
 
 from .base import LinearKalmanModel, make_filter, white_noise_q
@@ -20,7 +20,7 @@ if TYPE_CHECKING:
 __all__ = ["CVKalman", "CVKalmanParams"]
 
 
-class CVKalmanParams(Params):
+class CVKalmanParams(SizeModelParams):
     """Options of ``cv-kalman``."""
 
     sigma_px: float = Field(1.0, gt=0, description="measurement noise std of S', px")
@@ -28,7 +28,6 @@ class CVKalmanParams(Params):
         1e-4, ge=0, description="least acceleration std, fraction of theta per frame^2")
     accel_scale: float = Field(
         3.0, gt=0, description="acceleration std in units of the constant-speed acceleration")
-    border: Literal["skip", "use"] = Field("skip", description="border-cut detections")
 
 
 class CVKalman(LinearKalmanModel):
@@ -53,6 +52,7 @@ class CVKalman(LinearKalmanModel):
     name = "cv-kalman"
     Params = CVKalmanParams
     params: CVKalmanParams
+    bench_fps_target = 300.0  # a few dozen flops per frame: segmentation dominates
 
     def observe(self, size: float) -> tuple[float, float]:
         """Angle and its variance."""

@@ -9,7 +9,8 @@ import numpy as np
 from numpy.typing import NDArray
 from pydantic import Field
 
-from ttcbench import Estimate, Params
+from ttcbench import Estimate, SizeModelParams
+from ttcbench.geometry import inverse_size_estimate
 
 from .base import LinearKalmanModel, make_filter, white_noise_q
 
@@ -24,7 +25,7 @@ _F = {
 }
 
 
-class InverseKalmanParams(Params):
+class InverseKalmanParams(SizeModelParams):
     """Options of ``inverse-kalman``."""
 
     motion: Literal["cv", "ca"] = Field(
@@ -35,7 +36,6 @@ class InverseKalmanParams(Params):
     jerk: float = Field(
         0.002, ge=0, description="ca: std of the acceleration change per frame, fraction of speed")
     floor: float = Field(1e-4, ge=0, description="least process std, fraction of y per frame")
-    border: Literal["skip", "use"] = Field("skip", description="border-cut detections")
 
 
 def _first_root(y: float, v: float, a: float) -> float:
@@ -72,6 +72,7 @@ class InverseKalman(LinearKalmanModel):
     name = "inverse-kalman"
     Params = InverseKalmanParams
     params: InverseKalmanParams
+    bench_fps_target = 300.0  # a few dozen flops per frame: segmentation dominates
 
     def observe(self, size: float) -> tuple[float, float]:
         """Y = f/S' and its variance."""
@@ -96,17 +97,12 @@ class InverseKalman(LinearKalmanModel):
 
     def estimate(self, x: NDArray[np.float64]) -> Estimate:
         """Size f/y, its rate, tau = -y/y_rate and the contact of the motion model."""
-        f = self.camera.focal_px
         y, v = float(x[0]), float(x[1])
         a = float(x[2]) if len(x) > 2 else 0.0
-        if not all(math.isfinite(t) for t in (y, v, a)):
+        if not math.isfinite(a):
             return Estimate(size=math.nan, size_rate=math.nan, ttc_frames=math.nan)
-        if y <= 0:  # the filter believes contact has happened
-            return Estimate(size=math.inf, size_rate=math.inf, ttc_frames=0.0, contact_in=0.0)
-        ttc = -y / v if v < 0 else math.inf
-        contact = ttc if self.params.motion == "cv" else _first_root(y, v, a)
-        return Estimate(size=f / y, size_rate=-f * v / (y * y), ttc_frames=ttc,
-                        contact_in=contact)
+        contact = None if self.params.motion == "cv" else (lambda: _first_root(y, v, a))
+        return inverse_size_estimate(y, v, self.camera.focal_px, contact)
 
     def forecast(self, steps: int) -> NDArray[np.float64]:
         """S' = f / y along the model's noise-free path (negative past contact)."""

@@ -3,21 +3,20 @@
 from __future__ import annotations
 
 import math
-from typing import Literal
 
 import numpy as np
 from numpy.typing import NDArray
 from pydantic import Field
 
-from ttcbench import Estimate, Measurement, Params, SizeModel
+from ttcbench import Estimate, Measurement, SizeModel, SizeModelParams
 from ttcbench.geometry import angle_to_size, size_to_angle, tau
 
-from .common import SlopeWindow, usable_size
+from .common import SlopeWindow
 
 __all__ = ["ScalarKalman", "ScalarKalmanParams"]
 
 
-class ScalarKalmanParams(Params):
+class ScalarKalmanParams(SizeModelParams):
     """Options of ``scalar-kalman``."""
 
     sigma_px: float = Field(1.0, gt=0, description="measurement noise std of S', px")
@@ -25,8 +24,6 @@ class ScalarKalmanParams(Params):
         0.02, ge=0, description="process noise std per frame, as a fraction of theta")
     mu_p: float = Field(0.0, description="drift of the state model (Eq. 5), rad per frame")
     rate_window: int = Field(10, ge=2, le=1000, description="frames in the size-rate fit")
-    border: Literal["skip", "use"] = Field(
-        "skip", description="border-cut detections: skip (predict only) or use")
 
 
 class ScalarKalman(SizeModel):
@@ -57,6 +54,7 @@ class ScalarKalman(SizeModel):
     name = "scalar-kalman"
     Params = ScalarKalmanParams
     params: ScalarKalmanParams
+    bench_fps_target = 300.0  # a few dozen flops per frame: segmentation dominates
 
     def reset(self) -> None:
         """Forget all data."""
@@ -89,7 +87,7 @@ class ScalarKalman(SizeModel):
     def update(self, z: Measurement | None) -> Estimate:
         """Predict, fuse the measurement if usable, and compute the tau margin."""
         self.predict()
-        size = usable_size(z, self.params.border == "skip")
+        size = self.usable(z)
         if size is None:
             return self._coast()
         theta2 = float(size_to_angle(size, self.camera.focal_px))

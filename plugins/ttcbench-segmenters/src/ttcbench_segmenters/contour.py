@@ -117,7 +117,7 @@ class ContourSegmenter(Segmenter):
         h, w = shape
         boxes: list[Box] = [tuple(cv2.boundingRect(c)) for c in contours]  # type: ignore[misc]
         areas = [cv2.contourArea(c) for c in contours]
-        if self._prev is not None:
+        if self._prev is not None and boxes:
             px, py, pw, ph = self._prev
             prev = (px - offset[0], py - offset[1], pw, ph)
             scored = [(_iou(b, prev), -abs(math.log(max(b[2] * b[3], 1) / max(pw * ph, 1))), i)

@@ -4,14 +4,13 @@ from __future__ import annotations
 
 import math
 from collections import deque
-from typing import Literal
 
 import numpy as np
 from numpy.typing import NDArray
 from pydantic import Field
 
-from ttcbench import Estimate, Measurement, Params, SizeModel, usable_size
-from ttcbench.geometry import contact_from_path
+from ttcbench import Estimate, Measurement, SizeModel, SizeModelParams
+from ttcbench.geometry import contact_from_path, inverse_size_estimate
 
 from .era import StabilisedModel, identify
 
@@ -21,7 +20,7 @@ __all__ = ["SysIdModel", "SysIdParams"]
 _CONTACT_STEPS = 1024
 
 
-class SysIdParams(Params):
+class SysIdParams(SizeModelParams):
     """Options of ``sysid``."""
 
     window: int = Field(30, ge=8, le=2000, description="frames in the identification window")
@@ -30,7 +29,6 @@ class SysIdParams(Params):
     sv_factor: float = Field(5.0, gt=1, description="Hankel singular values above this x "
                              "their median count toward the order")
     snap: float = Field(0.1, gt=0, lt=1, description="poles within this of 1 are set to 1")
-    border: Literal["skip", "use"] = Field("skip", description="border-cut detections")
 
 
 class SysIdModel(SizeModel):
@@ -66,7 +64,7 @@ class SysIdModel(SizeModel):
         self._last = Estimate(size=math.nan, size_rate=math.nan, ttc_frames=math.nan)
 
     def _observe(self, z: Measurement | None) -> float:
-        size = usable_size(z, skip_border=self.params.border == "skip")
+        size = self.usable(z)
         if size is None:
             return math.nan
         return self.camera.focal_px / size
@@ -101,17 +99,11 @@ class SysIdModel(SizeModel):
         f = self.camera.focal_px
         y_now = float(model.C @ model.x_last)
         rate = float(model.C @ (model.A @ model.x_last)) - y_now
-        if not (math.isfinite(y_now) and math.isfinite(rate)):
-            return Estimate(size=math.nan, size_rate=math.nan, ttc_frames=math.nan)
-        if y_now <= 0:
-            return Estimate(size=math.inf, size_rate=math.inf, ttc_frames=0.0)
-        ttc = -y_now / rate if rate < 0 else math.inf
-        contact = math.inf
-        if math.isfinite(ttc):
+        def contact() -> float:
             with np.errstate(divide="ignore"):
-                contact = contact_from_path(f / model.path(_CONTACT_STEPS))
-        return Estimate(size=f / y_now, size_rate=-f * rate / (y_now * y_now), ttc_frames=ttc,
-                        contact_in=contact)
+                return contact_from_path(f / model.path(_CONTACT_STEPS))
+
+        return inverse_size_estimate(y_now, rate, f, contact)
 
     def forecast(self, steps: int) -> NDArray[np.float64]:
         """Simulate the identified ``StateSpace`` forward; S' = f / y (negative past contact)."""

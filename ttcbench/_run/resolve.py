@@ -1,0 +1,242 @@
+"""Resolution of a run configuration against the installed plugins.
+
+:func:`~ttcbench._run.schema.validate_document` checks the document's shape; :func:`resolve`
+then looks every plugin up, validates its parameters, builds the sources (which check their
+files) and every segmenter against every sequence's target, so that errors come before any
+work. Every error is a :class:`~ttcbench.ConfigError` naming the key path at fault.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Generic, TypeVar
+
+import yaml
+
+from ttcbench._api.contract import build_plugin
+from ttcbench._api.host import PluginHost
+from ttcbench._api.interfaces import Plugin, Segmenter, SizeModel, Source
+from ttcbench._api.params import validate_params
+from ttcbench._api.suggest import did_you_mean
+from ttcbench._api.values import Target
+from ttcbench._cell import CellMeta
+from ttcbench._run.schema import (
+    OutputOptions,
+    PluginEntry,
+    RunDocument,
+    SequenceEntry,
+    prepare,
+    validate_document,
+)
+from ttcbench._score.metrics import MetricsOptions
+from ttcbench.errors import ConfigError, DataError, PluginError
+
+__all__ = ["PluginSpec", "RunConfig", "SequenceSpec", "load_config", "parse_config",
+           "read_yaml", "resolve"]
+
+P = TypeVar("P", bound=Plugin)
+
+
+@dataclass(frozen=True)
+class PluginSpec(Generic[P]):
+    """One configured plugin: its class, validated parameters, label and provenance.
+
+    ``label`` tells repeated plugins apart in tables (``inverse-kalman(motion=ca)``).
+    """
+
+    label: str
+    cls: type[P]
+    params: dict[str, Any]
+    distribution: str
+    version: str
+
+    @property
+    def name(self) -> str:
+        """The plugin's registered name."""
+        return self.cls.name
+
+    @property
+    def kind(self) -> str:
+        """The plugin kind (``segmenter``, ``model``, ``source``)."""
+        return self.cls.kind
+
+    def build(self, *args: Any, **kwargs: Any) -> P:
+        """An instance with these parameters (a ValueError becomes a ParamError)."""
+        return build_plugin(lambda: self.cls(*args, **kwargs, **self.params), self.kind,
+                            self.label)
+
+
+@dataclass
+class SequenceSpec:
+    """One configured sequence: its source instance, effective target and metadata."""
+
+    name: str
+    source: Source
+    target: Target
+    source_spec: PluginSpec[Source]
+    meta: CellMeta
+
+
+@dataclass
+class RunConfig:
+    """A validated run configuration, resolved against the installed plugins."""
+
+    name: str
+    sequences: list[SequenceSpec]
+    segmenters: list[PluginSpec[Segmenter]]
+    models: list[PluginSpec[SizeModel]]
+    metrics: MetricsOptions
+    output: OutputOptions
+    path: Path | None = None
+    raw: dict[str, Any] = field(default_factory=dict)
+
+
+def read_yaml(path: Path) -> Any:
+    """Parse a YAML file with the safe loader; errors name the file, line and column."""
+    try:
+        text = path.read_text()
+    except OSError as exc:
+        raise ConfigError(f"cannot read config '{path}': {exc.strerror or exc}") from None
+    try:
+        return yaml.safe_load(text)
+    except yaml.MarkedYAMLError as exc:
+        mark = exc.problem_mark or exc.context_mark
+        where = f"{path}:{mark.line + 1}:{mark.column + 1}" if mark else str(path)
+        raise ConfigError(f"{where}: YAML syntax error: {exc.problem or exc}") from None
+    except yaml.YAMLError as exc:
+        raise ConfigError(f"{path}: YAML error: {exc}") from None
+
+
+def load_config(path: str | Path, host: PluginHost) -> RunConfig:
+    """Read, validate and resolve the YAML config at ``path``."""
+    path = Path(path)
+    config = parse_config(read_yaml(path), host, base_dir=path.parent)
+    config.path = path
+    return config
+
+
+def parse_config(data: Any, host: PluginHost, base_dir: Path = Path(".")) -> RunConfig:
+    """Validate a config already parsed from YAML and resolve it."""
+    raw = prepare(data)
+    return resolve(validate_document(raw), host, base_dir, raw=raw)
+
+
+def _spec(host: PluginHost, kind: str, name: str, params: dict[str, Any], where: str,
+          label: str | None = None) -> PluginSpec[Any]:
+    try:
+        info = host.get(kind, name)
+    except PluginError as exc:
+        raise ConfigError(f"{where}: {exc}") from None
+    validated = validate_params(info.cls.Params, params, where=f"{where}.{name}")
+    return PluginSpec(label or name, info.cls, validated.model_dump(mode="json"),
+                      info.distribution, info.version)
+
+
+def _plugin_list(entries: Sequence[PluginEntry], kind: str, key: str,
+                 host: PluginHost) -> list[PluginSpec[Any]]:
+    specs = [_spec(host, kind, e.name, e.params, f"{key}[{i}]") for i, e in enumerate(entries)]
+    return _label(specs)
+
+
+def _label(specs: list[PluginSpec[Any]]) -> list[PluginSpec[Any]]:
+    """Give repeated plugins distinct labels from the parameters that differ from defaults."""
+    names = [s.name for s in specs]
+    out: list[PluginSpec[Any]] = []
+    seen: set[str] = set()
+    for s in specs:
+        label = s.name
+        if names.count(s.name) > 1:
+            defaults = s.cls.Params().model_dump(mode="json")
+            diff = [f"{k}={v}" for k, v in s.params.items() if defaults.get(k) != v]
+            label = f"{s.name}({','.join(diff)})" if diff else s.name
+        if label in seen:
+            raise ConfigError(f"the {s.kind} entry '{label}' is listed twice with the same "
+                              "parameters")
+        seen.add(label)
+        out.append(PluginSpec(label, s.cls, s.params, s.distribution, s.version))
+    return out
+
+
+def _source_key(entry: SequenceEntry, where: str, host: PluginHost) -> tuple[str, dict[str, Any]]:
+    if len(entry.source) != 1:
+        sources = ", ".join(host.names("source"))
+        found = ", ".join(map(str, entry.source)) or "none"
+        hint = "".join(did_you_mean(str(k), host.names("source")) for k in entry.source)
+        raise ConfigError(f"{where}: expected exactly one source key ({sources}); "
+                          f"found: {found}{hint}")
+    (name, params), = entry.source.items()
+    if params is not None and not isinstance(params, dict):
+        raise ConfigError(f"{where}.{name}: parameters must be a mapping "
+                          f"(got {type(params).__name__})")
+    return str(name), dict(params or {})
+
+
+def _sequences(entry: SequenceEntry, i: int, host: PluginHost, doc: RunDocument,
+               base_dir: Path) -> list[SequenceSpec]:
+    """The sequences of one entry: one, or one per seed (named ``<name>-s<seed>``)."""
+    where = f"sequences[{i}]"
+    src_name, params = _source_key(entry, where, host)
+    name = entry.name if entry.name is not None else f"{src_name}-{i}"
+    if entry.seeds is None:
+        return [_sequence(name, name, None, src_name, params, entry, where, host, doc,
+                          base_dir)]
+    return [_sequence(f"{name}-s{seed}", name, seed, src_name, {**params, "seed": seed}, entry,
+                      where, host, doc, base_dir) for seed in entry.seeds]
+
+
+def _sequence(name: str, scenario: str, seed: int | None, src_name: str,
+              params: dict[str, Any], entry: SequenceEntry, where: str, host: PluginHost,
+              doc: RunDocument, base_dir: Path) -> SequenceSpec:
+    try:
+        cls = host.get("source", src_name).cls
+    except PluginError as exc:
+        raise ConfigError(f"{where}: {exc}") from None
+    for key in ("focal_px", "fps"):
+        default = getattr(doc.camera, key)
+        if key in cls.Params.model_fields and key not in params and default is not None:
+            params[key] = default
+    spec: PluginSpec[Source] = _spec(host, "source", src_name, params, where, label=name)
+    try:
+        source = spec.build(base_dir=base_dir)
+    except DataError as exc:
+        raise ConfigError(f"{where}.{src_name}: {exc}") from None
+    target = entry.target
+    own = source.target
+    eff = Target(color=target.color if target and target.color is not None else own.color,
+                 roi=target.roi if target and target.roi is not None else own.roi)
+    return SequenceSpec(name, source, eff, spec,
+                        CellMeta(fps=float(source.camera.fps), scenario=scenario, seed=seed))
+
+
+def _check_segmenters(config: RunConfig) -> None:
+    """Build every segmenter against every sequence's target, so errors come before work."""
+    for seq in config.sequences:
+        for j, seg in enumerate(config.segmenters):
+            try:
+                seg.build(target=seq.target)
+            except ConfigError as exc:
+                raise ConfigError(f"segmenters[{j}] on sequence '{seq.name}': {exc}") from None
+
+
+def resolve(doc: RunDocument, host: PluginHost, base_dir: Path = Path("."),
+            raw: dict[str, Any] | None = None) -> RunConfig:
+    """Build the run a validated document describes, against the installed plugins.
+
+    ``raw`` is the document as written (recorded in ``run.json``).
+    """
+    sequences = [s for i, e in enumerate(doc.sequences)
+                 for s in _sequences(e, i, host, doc, base_dir)]
+    names = [s.name for s in sequences]
+    dup = sorted({n for n in names if names.count(n) > 1})
+    if dup:
+        raise ConfigError(f"sequence names must be unique; repeated: {', '.join(dup)}")
+    config = RunConfig(
+        name=doc.name, sequences=sequences,
+        segmenters=_plugin_list(doc.segmenters, "segmenter", "segmenters", host),
+        models=_plugin_list(doc.models, "model", "models", host),
+        metrics=doc.metrics, output=doc.output,
+        raw=raw if raw is not None else doc.model_dump(mode="json", exclude_defaults=True))
+    _check_segmenters(config)
+    return config

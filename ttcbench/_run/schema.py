@@ -1,0 +1,191 @@
+"""The schema of a run configuration: the whole YAML document as pydantic models.
+
+Layout of a config file::
+
+    name: paper
+    camera: {focal_px: 500, fps: 30}      # defaults for sources that lack them
+    sequences:
+      - name: red-cylinder
+        synthetic: {frames: 210, obstacle: {shape: cylinder, color: red}}
+        target: {color: red, roi: [0, 0, 640, 480]}   # optional, overrides the source's
+        seeds: [1, 2, 3]                    # optional: one sequence per seed, named <name>-s<seed>
+    segmenters: [{color: {}}]
+    models: [scalar-kalman, {scalar-kalman: {process_std: 0.05}}]
+    metrics: {horizon_frames: 300}
+    output: {dir: results/paper}
+
+This module checks the document's shape only: what each plugin's parameters mean is checked when
+the document is resolved against the installed plugins (:mod:`ttcbench._run.resolve`). Top-level
+keys starting with ``x-`` are ignored, so they can hold YAML anchors; strings may use
+``${TTCBENCH_DATA}``, the shared data folder.
+"""
+
+from __future__ import annotations
+
+import os
+import re
+from pathlib import Path
+from typing import Annotated, Any, Literal
+
+import pydantic
+from pydantic import Field, field_validator, model_validator
+
+from ttcbench._api.params import Params, format_validation_error, schema_error
+from ttcbench._score.metrics import MetricsOptions
+from ttcbench.errors import ConfigError
+
+__all__ = ["NAME", "CameraDefaults", "OutputOptions", "PluginEntry", "RunDocument",
+           "SequenceEntry", "TargetSpec", "data_dir", "prepare", "validate_document"]
+
+#: names of runs and sequences: they become file names, so no separators or leading dots
+NAME = re.compile(r"[A-Za-z0-9][\w.-]*")
+_ENV = re.compile(r"\$\{(TTCBENCH_DATA)\}")
+
+
+def data_dir() -> Path:
+    """The shared data folder: ``$TTCBENCH_DATA``, else ``../shared/data`` from the cwd."""
+    return Path(os.environ.get("TTCBENCH_DATA") or "../shared/data").resolve()
+
+
+class CameraDefaults(Params):
+    """Camera values for sources that do not set their own."""
+
+    focal_px: float | None = Field(None, gt=0)
+    fps: float | None = Field(None, gt=0)
+
+
+class OutputOptions(Params):
+    """Where results go."""
+
+    dir: str | None = Field(None, description="output folder; --out overrides it")
+    plots: Literal["all", "summary", "none"] = Field(
+        "all", description="all plots, only the summary charts, or none (--no-plots)")
+
+
+class TargetSpec(Params):
+    """A sequence's target description."""
+
+    color: str | dict[str, Any] | None = None
+    roi: tuple[int, int, pydantic.PositiveInt, pydantic.PositiveInt] | None = None
+
+
+class PluginEntry(Params):
+    """A plugin in a list: ``name`` or ``{name: {params}}`` (parameters checked later)."""
+
+    name: str
+    params: dict[str, Any] = {}
+
+    @model_validator(mode="before")
+    @classmethod
+    def _from_yaml(cls, item: Any) -> Any:
+        if isinstance(item, str):
+            return {"name": item, "params": {}}
+        if isinstance(item, dict) and len(item) == 1:
+            (name, params), = item.items()
+            if params is None:
+                params = {}
+            if not isinstance(params, dict):
+                raise schema_error(f"{{where}}.{name}: parameters must be a mapping "
+                                   f"(got {type(params).__name__})")
+            return {"name": str(name), "params": params}
+        raise schema_error("{where}: expected a plugin name or a one-key mapping "
+                           f"{{plugin-name: {{params}}}} (got {item!r})")
+
+
+class SequenceEntry(Params):
+    """One ``sequences`` item: a name, one source key with its parameters, a target, seeds."""
+
+    model_config = pydantic.ConfigDict(extra="forbid", frozen=True)
+
+    name: str | None = None
+    target: TargetSpec | None = None
+    seeds: list[int] | None = None
+    #: every other key: exactly one should name a source (checked against the plugins)
+    source: dict[str, Any] = {}
+
+    @model_validator(mode="before")
+    @classmethod
+    def _split(cls, item: Any) -> Any:
+        if not isinstance(item, dict):
+            raise schema_error("{where}: expected a mapping with 'name' and a source key "
+                               f"(got {item!r})")
+        own = {k: item[k] for k in ("name", "target", "seeds") if k in item}
+        return {**own, "source": {k: v for k, v in item.items() if k not in own}}
+
+    @field_validator("name", mode="before")
+    @classmethod
+    def _safe_name(cls, name: Any) -> Any:
+        if name is not None and not (isinstance(name, str) and NAME.fullmatch(name)):
+            raise schema_error("{where}: must be letters, digits, '.', '-', '_' and start "
+                               f"with a letter or digit (got {name!r})")
+        return name
+
+    @field_validator("seeds", mode="before")
+    @classmethod
+    def _seed_list(cls, seeds: Any) -> Any:
+        if seeds is None:
+            return None
+        if not (isinstance(seeds, list) and seeds and all(
+                isinstance(x, int) and not isinstance(x, bool) and x >= 0 for x in seeds)):
+            raise schema_error(f"{{where}}: expected a non-empty list of integers >= 0 "
+                               f"(got {seeds!r})")
+        return seeds
+
+
+NonEmpty = Annotated[list[Any], Field(min_length=1)]
+
+
+class RunDocument(Params):
+    """A whole run configuration, as written."""
+
+    name: str = "run"
+    description: str | None = None
+    camera: CameraDefaults = CameraDefaults()
+    sequences: Annotated[list[SequenceEntry], Field(min_length=1)]
+    segmenters: Annotated[list[PluginEntry], Field(min_length=1)]
+    models: Annotated[list[PluginEntry], Field(min_length=1)]
+    metrics: MetricsOptions = MetricsOptions()
+    output: OutputOptions = OutputOptions()
+
+    @field_validator("name", mode="before")
+    @classmethod
+    def _safe_name(cls, name: Any) -> Any:
+        if not (isinstance(name, str) and NAME.fullmatch(name)):
+            raise schema_error("'{where}' must be a word of letters, digits, '.', '-', '_' "
+                               f"(got {name!r})")
+        return name
+
+    @field_validator("camera", "metrics", "output", mode="before")
+    @classmethod
+    def _none_is_default(cls, value: Any) -> Any:
+        return {} if value is None else value
+
+
+def _expand(value: Any) -> Any:
+    if isinstance(value, str):
+        return _ENV.sub(lambda _: str(data_dir()), value)
+    if isinstance(value, list):
+        return [_expand(v) for v in value]
+    if isinstance(value, dict):
+        return {k: _expand(v) for k, v in value.items()}
+    return value
+
+
+def prepare(data: Any) -> dict[str, Any]:
+    """The document as validated: ``x-`` keys dropped, ``${TTCBENCH_DATA}`` expanded."""
+    if not isinstance(data, dict):
+        raise ConfigError("a config must be a mapping with keys "
+                          f"{', '.join(RunDocument.model_fields)} (got {type(data).__name__})")
+    # keys starting with "x-" hold YAML anchors for reuse (as in docker-compose files)
+    expanded: dict[str, Any] = _expand({k: v for k, v in data.items()
+                                        if not str(k).startswith("x-")})
+    return expanded
+
+
+def validate_document(data: Any) -> RunDocument:
+    """Check a YAML document against the schema (raises :class:`ConfigError`)."""
+    data = prepare(data)
+    try:
+        return RunDocument.model_validate(data)
+    except pydantic.ValidationError as exc:
+        raise ConfigError(format_validation_error(exc, RunDocument, sections=True)) from None
