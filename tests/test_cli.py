@@ -2,7 +2,7 @@ import csv
 import math
 from pathlib import Path
 
-from ttcbench._cell import PREDICTION_HEADER
+from ttcbench._cell import prediction_header
 
 from .conftest import run_cli, short_scene, write_config
 
@@ -36,7 +36,7 @@ def test_end_to_end_run_on_a_noiseless_constant_speed_scene(tmp_path: Path):
     res = run_cli("run", str(cfg), "--out", str(out), "--quiet")
     assert res.returncode == 0, res.stderr
     preds = _read(out / "predictions.csv")
-    assert tuple(preds[0].keys()) == PREDICTION_HEADER
+    assert tuple(preds[0].keys()) == prediction_header()
     assert set(REQUIRED) <= set(preds[0])
     assert len(preds) == 2 * 40
     assert not any(r["touches_border"] == "1" for r in preds)

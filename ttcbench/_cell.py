@@ -39,7 +39,6 @@ __all__ = [
     "DETECTED",
     "DISTANCE_TRUE",
     "FRAME",
-    "PREDICTION_HEADER",
     "SIZE",
     "SIZE_MEAS",
     "SIZE_RATE",
@@ -55,6 +54,7 @@ __all__ = [
     "Column",
     "Costs",
     "columns_of",
+    "prediction_header",
     "read_predictions",
     "read_timings",
     "write_predictions",
@@ -148,7 +148,6 @@ COLUMNS: tuple[Column, ...] = (
     COLLISION_FRAME_PRED, TTC_TRUE, COLLISION_FRAME_TRUE, DISTANCE_TRUE, SIZE_TRUE,
     BBOX_X, BBOX_Y, BBOX_W, BBOX_H,
 )
-_BY_NAME = {c.name: c for c in COLUMNS}
 _KEY_COLUMNS = ("sequence", "segmenter", "model")
 #: written after ``frame`` from the metadata, so that the file stands on its own
 _META_COLUMNS = ("time_s", "fps")
@@ -157,6 +156,11 @@ _META_COLUMNS = ("time_s", "fps")
 def columns_of(origin: Origin) -> tuple[Column, ...]:
     """The columns a given producer fills, in file order."""
     return tuple(c for c in COLUMNS if c.origin == origin)
+
+
+def prediction_header() -> tuple[str, ...]:
+    """The header of ``predictions.csv``."""
+    return (*_KEY_COLUMNS, FRAME.name, *_META_COLUMNS, *(c.name for c in COLUMNS[1:]))
 
 
 class CellKey(NamedTuple):
@@ -257,14 +261,11 @@ def _rows(cells: Iterable[Cell]) -> Iterable[list[Any]]:
             yield [*cell.key, values[0], frames[k] / cell.meta.fps, cell.meta.fps, *values[1:]]
 
 
-#: the header of ``predictions.csv``
-PREDICTION_HEADER: tuple[str, ...] = (*_KEY_COLUMNS, FRAME.name, *_META_COLUMNS,
-                                      *(c.name for c in COLUMNS[1:]))
 
 
 def write_predictions(path: Path, cells: Iterable[Cell]) -> None:
     """Write ``predictions.csv`` (lossless floats, one row per cell and frame)."""
-    write_csv(path, PREDICTION_HEADER, _rows(cells), digits=None)
+    write_csv(path, prediction_header(), _rows(cells), digits=None)
 
 
 def _number(text: str | None, where: str) -> float:

@@ -5,7 +5,7 @@ import math
 import numpy as np
 from pydantic import Field
 
-from ttcbench import Estimate, Params, SizeModel, hookimpl, usable_size
+from ttcbench import Estimate, SizeModel, SizeModelParams, hookimpl
 
 
 class TwoPoint(SizeModel):
@@ -13,7 +13,7 @@ class TwoPoint(SizeModel):
 
     name = "twopoint"
 
-    class Params(Params):
+    class Params(SizeModelParams):  # adds 'border' (skip or use border-cut regions)
         gap: int = Field(1, ge=1, le=100, description="frames between the two sizes")
 
     def reset(self):
@@ -21,7 +21,7 @@ class TwoPoint(SizeModel):
         self.est = Estimate(size=math.nan, size_rate=math.nan, ttc_frames=math.nan)
 
     def update(self, z):
-        size = usable_size(z)  # None for a missing, invalid or border-cut measurement
+        size = self.usable(z)  # None for a missing, invalid or (by default) border-cut one
         self.y.append(math.nan if size is None else 1.0 / size)
         g = self.params.gap
         if len(self.y) > g and math.isfinite(self.y[-1]) and math.isfinite(self.y[-1 - g]):

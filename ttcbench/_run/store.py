@@ -20,10 +20,10 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from ttcbench import __version__
+from ttcbench import __version__, _cell
 from ttcbench._api.interfaces import Source
 from ttcbench._api.values import Target
-from ttcbench._cell import COLUMNS, Cell, CellKey, CellMeta, Costs, columns_of
+from ttcbench._cell import Cell, CellKey, CellMeta, Costs, columns_of
 from ttcbench._files import TMP_SUFFIX, atomic_write
 from ttcbench._run.pipeline import MeasurementSeries
 
@@ -96,10 +96,10 @@ def save_cell(root: Path, key: str, cell: Cell) -> None:
 def load_cell(root: Path, key: str, cell: CellKey, meta: CellMeta) -> Cell | None:
     """A finished cell, or None (absent, unreadable or of another layout)."""
     data = load_arrays(root / f"cell-{key}.npz")
-    if data is None or not all(c.name in data for c in COLUMNS) or "_costs" not in data:
+    if data is None or not all(c.name in data for c in _cell.COLUMNS) or "_costs" not in data:
         return None
     costs = data.pop("_costs")
-    return Cell(cell, meta, {c.name: data[c.name] for c in COLUMNS},
+    return Cell(cell, meta, {c.name: data[c.name] for c in _cell.COLUMNS},
                 None if np.isnan(costs[0]) else Costs.from_array(costs))
 
 

@@ -9,25 +9,32 @@ from typing import Any
 
 from ttcbench._cell import Cells
 from ttcbench._files import atomic_write_text, fmt, write_csv
-from ttcbench._score.metrics import METRIC_NAMES, METRICS, MetricsOptions, aggregate, metric
+from ttcbench._score import metrics as _metrics
+from ttcbench._score.metrics import MetricsOptions, aggregate, metric, metric_names
 
-__all__ = ["LEADERBOARD_COLUMNS", "MARKDOWN_COLUMNS", "PER_SEQUENCE_COLUMNS",
+__all__ = ["LEADERBOARD_KEYS", "MARKDOWN_COLUMNS", "PER_SEQUENCE_KEYS",
            "build_leaderboard", "build_per_sequence", "markdown", "rank", "tie_breaker",
            "write_tables"]
 
-LEADERBOARD_COLUMNS = ("rank", "segmenter", "model", "sequences", "status", *METRIC_NAMES)
-PER_SEQUENCE_COLUMNS = ("sequence", "segmenter", "model", *METRIC_NAMES)
+LEADERBOARD_KEYS = ("rank", "segmenter", "model", "sequences", "status")
+PER_SEQUENCE_KEYS = ("sequence", "segmenter", "model")
 #: the columns a person reads first
 MARKDOWN_COLUMNS = ("rank", "segmenter", "model", "rte_median_1_3s", "rte_median", "rte_p90",
                     "cf_err_median_2s", "convergence_frames", "invalid_rate", "missed_warnings",
                     "false_alarms_per_min", "us_per_frame")
-_UNITS = {m.name: m.unit for m in METRICS}
-_COUNTS = {"rank", "sequences", *(m.name for m in METRICS if m.count)}
+
+
+def _units() -> dict[str, str]:
+    return {m.name: m.unit for m in _metrics.METRICS}
+
+
+def _counts() -> set[str]:
+    return {"rank", "sequences", *(m.name for m in _metrics.METRICS if m.count)}
 
 
 def tie_breaker(name: str) -> str:
     """The p90 counterpart of a median metric, else the overall RTE p90."""
-    if "_median" in name and name.replace("_median", "_p90") in METRIC_NAMES:
+    if "_median" in name and name.replace("_median", "_p90") in metric_names():
         return name.replace("_median", "_p90")
     return "rte_p90"
 
@@ -83,7 +90,7 @@ def _md_cell(col: str, v: Any) -> str:
         return "never" if col == "convergence_frames" else "inf"
     if isinstance(v, float) and math.isnan(v):
         return "-"
-    if isinstance(v, float) and col not in _COUNTS:
+    if isinstance(v, float) and col not in _counts():
         return fmt(round(v, 3 if abs(v) < 100 else 0), 4)
     return fmt(v)
 
@@ -93,7 +100,8 @@ def markdown(rows: Sequence[Mapping[str, Any]], columns: Sequence[str] = MARKDOW
 
     '-' means not applicable (no such frames), 'never' no convergence.
     """
-    head = [f"{c} ({_UNITS[c]})" if c in _UNITS and _UNITS[c] not in ("sequences",) else c
+    units = _units()
+    head = [f"{c} ({units[c]})" if c in units and units[c] not in ("sequences",) else c
             for c in columns]
     lines = ["| " + " | ".join(head) + " |", "|" + "|".join("---" for _ in columns) + "|"]
     lines += ["| " + " | ".join(_md_cell(c, row.get(c)) for c in columns) + " |" for row in rows]
@@ -103,9 +111,11 @@ def markdown(rows: Sequence[Mapping[str, Any]], columns: Sequence[str] = MARKDOW
 def write_tables(out_dir: Path, board: Sequence[Mapping[str, Any]],
                  per_sequence: Sequence[Mapping[str, Any]]) -> None:
     """Write leaderboard.csv, leaderboard.md and per_sequence.csv."""
-    write_csv(out_dir / "leaderboard.csv", LEADERBOARD_COLUMNS,
-              ([int(r["rank"]) if c == "rank" else r.get(c) for c in LEADERBOARD_COLUMNS]
+    board_cols = (*LEADERBOARD_KEYS, *metric_names())
+    seq_cols = (*PER_SEQUENCE_KEYS, *metric_names())
+    write_csv(out_dir / "leaderboard.csv", board_cols,
+              ([int(r["rank"]) if c == "rank" else r.get(c) for c in board_cols]
                for r in board))
     atomic_write_text(out_dir / "leaderboard.md", markdown(board))
-    write_csv(out_dir / "per_sequence.csv", PER_SEQUENCE_COLUMNS,
-              ([r.get(c) for c in PER_SEQUENCE_COLUMNS] for r in per_sequence))
+    write_csv(out_dir / "per_sequence.csv", seq_cols,
+              ([r.get(c) for c in seq_cols] for r in per_sequence))

@@ -55,7 +55,7 @@ from ttcbench._cell import (
 )
 
 __all__ = ["LEADS_S", "METRICS", "METRIC_NAMES", "TTC_BINS_S", "Metric", "MetricsOptions",
-           "Scores", "aggregate", "cell_frame_errors", "convergence", "metric",
+           "Scores", "aggregate", "cell_frame_errors", "convergence", "metric", "metric_names",
            "warning_events"]
 
 FloatArray = NDArray[np.float64]
@@ -81,9 +81,10 @@ class MetricsOptions(Params):
     @field_validator("rank_by")
     @classmethod
     def _known_metric(cls, name: str) -> str:
-        if name not in METRIC_NAMES:
-            raise ValueError(f"unknown metric '{name}'{did_you_mean(name, METRIC_NAMES)}; "
-                             f"expected one of: {', '.join(METRIC_NAMES)}")
+        names = metric_names()
+        if name not in names:
+            raise ValueError(f"unknown metric '{name}'{did_you_mean(name, names)}; "
+                             f"expected one of: {', '.join(names)}")
         return name
 
 
@@ -365,17 +366,21 @@ METRICS: tuple[Metric, ...] = (
            lambda s: float(np.isfinite(s.rte).sum()), higher_is_better=True, count=True),
 )
 METRIC_NAMES: tuple[str, ...] = tuple(m.name for m in METRICS)
-_BY_NAME = {m.name: m for m in METRICS}
+
+
+def metric_names() -> tuple[str, ...]:
+    """The names of :data:`METRICS`, in table order."""
+    return tuple(m.name for m in METRICS)
 
 
 def metric(name: str) -> Metric:
     """The metric called ``name``."""
-    return _BY_NAME[name]
+    return next(m for m in METRICS if m.name == name)
 
 
 def aggregate(cells: Sequence[Cell], options: MetricsOptions | None = None) -> dict[str, float]:
     """Every metric of one table row over its cells (one per sequence)."""
     if not cells:
-        return {name: math.nan for name in METRIC_NAMES}
+        return {name: math.nan for name in metric_names()}
     scores = Scores(cells, options or MetricsOptions())
     return {m.name: m.compute(scores) for m in METRICS}

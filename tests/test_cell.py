@@ -1,0 +1,75 @@
+"""The cell module: columns by origin, predictions.csv round trip, and the one-place rule."""
+
+import csv
+from importlib import metadata
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from ttcbench import _cell
+from ttcbench._api.host import load_plugins
+from ttcbench._cell import COLUMNS, Column, read_predictions, write_predictions
+from ttcbench._run.resolve import parse_config
+from ttcbench._run.runner import run
+from ttcbench._score import metrics
+from ttcbench._score.metrics import Metric
+
+from .conftest import short_scene
+
+
+def _host():
+    ep = metadata.EntryPoint(name="extra", value="tests.fake_plugins.extra", group="ttcbench")
+    return load_plugins(strict=True, entry_points=[*metadata.entry_points(group="ttcbench"), ep])
+
+
+def test_predictions_round_trip_losslessly(host, tmp_path: Path):
+    cfg = parse_config({"name": "t", "segmenters": ["color"], "models": ["scalar-kalman"],
+                        "sequences": [{"name": "a", "seeds": [1], "synthetic":
+                                       short_scene(frames=20)}]}, host)
+    res = run(cfg, tmp_path, plots=False)
+    back = read_predictions(tmp_path / "predictions.csv")
+    (key, cell), = res.cells.items()
+    for c in COLUMNS:
+        np.testing.assert_array_equal(back[key][c], cell[c], err_msg=c.name)
+    assert back[key].meta.fps == cell.meta.fps
+    assert cell.meta.scenario == "a" and cell.meta.seed == 1
+    # the detected box is recorded per frame
+    assert np.isfinite(cell[_cell.BBOX_W]).sum() == np.isfinite(cell[_cell.SIZE_MEAS]).sum()
+
+
+def test_a_new_column_and_metric_touch_only_the_cell_and_metrics_modules(monkeypatch,
+                                                                         tmp_path: Path):
+    """Declaring one Column and one Metric is all the core needs for a new per-frame output.
+
+    The plugin (tests/fake_plugins/extra.py) reports ``confidence`` in ``Estimate.extra``;
+    nothing else in the core is told about it.
+    """
+    conf = Column("confidence", "ratio", "how sure the model is", "estimate")
+    mean_conf = Metric("confidence_mean", "ratio", "mean over frames",
+                       lambda s: float(np.nanmean(np.concatenate(
+                           [c[conf] for c in s.cells]))))
+    monkeypatch.setattr(_cell, "COLUMNS", (*_cell.COLUMNS, conf))
+    monkeypatch.setattr(metrics, "METRICS", (*metrics.METRICS, mean_conf))
+    cfg = parse_config({"name": "t", "segmenters": ["color"], "models": ["confident"],
+                        "sequences": [{"name": "a", "synthetic": short_scene(frames=10)}]},
+                       _host())
+    run(cfg, tmp_path, plots=False)
+    with (tmp_path / "predictions.csv").open() as fh:
+        rows = list(csv.DictReader(fh))
+    assert [float(r["confidence"]) for r in rows] == [k / 10 for k in range(10)]
+    with (tmp_path / "leaderboard.csv").open() as fh:
+        board, = csv.DictReader(fh)
+    assert float(board["confidence_mean"]) == pytest.approx(0.45)
+
+
+def test_reading_a_bad_predictions_file_names_line_and_column(tmp_path: Path):
+    path = tmp_path / "predictions.csv"
+    write_predictions(path, [])
+    text = path.read_text().strip().split(",")
+    row = ["s", "g", "m", "0", "0", "30"] + ["x"] + [""] * (len(text) - 7)
+    path.write_text(",".join(text) + "\n" + ",".join(row) + "\n")
+    from ttcbench.errors import DataError
+
+    with pytest.raises(DataError, match=r"predictions.csv:2: detected: expected a number"):
+        read_predictions(path)
