@@ -52,8 +52,9 @@ class Target:
     Parameters
     ----------
     color : str or dict or None
-        A colour preset name (``red``, ``green``, ``blue``, ``yellow``) or
-        ``{"ranges": [[[h, s, v], [h, s, v]], ...]}`` in OpenCV HSV (H 0-179).
+        The obstacle's colour as the sequence describes it: a name or a mapping that the
+        segmenters interpret (each documents the vocabulary it understands); the core passes
+        it through unchanged.
     roi : tuple of int or None
         Search region ``(x, y, w, h)`` in pixels.
     """
