@@ -1,13 +1,47 @@
+"""Shared fixtures. The core's tests run on the reference plugins of ``tests/plugins`` and the
+README's example plugin, installed with pip into a site folder of the session, never on the
+built-in distributions (which have their own tests)."""
+
 from __future__ import annotations
 
+import os
+import shutil
 import subprocess
 import sys
+import tempfile
 from pathlib import Path
 
 import pytest
 import yaml
 
 from ttcbench._api.host import load_plugins
+
+HERE = Path(__file__).parent
+#: the installable test distributions every core test sees
+REFERENCE_DISTS = (HERE / "example_plugin", HERE / "plugins" / "ttcbench-reference")
+#: deliberately broken distributions, installed only by the tests that use them
+FAULT_DISTS = tuple(sorted(p for p in (HERE / "plugins").glob("ttcbench-fault-*")))
+
+
+def install(dists: tuple[Path, ...], site: Path) -> Path:
+    """Install distributions with pip into ``site`` (copies, so the tree stays clean)."""
+    src = Path(tempfile.mkdtemp(prefix="ttcbench-dists-"))
+    copies = [shutil.copytree(d, src / d.name) for d in dists]
+    subprocess.run([sys.executable, "-m", "pip", "install", "--quiet", "--no-deps",
+                    "--no-build-isolation", "--target", str(site), *map(str, copies)],
+                   check=True, capture_output=True, timeout=300)
+    shutil.rmtree(src, ignore_errors=True)
+    return site
+
+
+def pytest_configure(config: pytest.Config) -> None:
+    """Install the reference plugins before collection; subprocesses see them too."""
+    if hasattr(config, "workerinput"):  # pragma: no cover - xdist workers inherit the env
+        return
+    site = install(REFERENCE_DISTS, Path(tempfile.mkdtemp(prefix="ttcbench-site-")))
+    sys.path.insert(0, str(site))
+    os.environ["PYTHONPATH"] = os.pathsep.join(
+        p for p in (str(site), os.environ.get("PYTHONPATH", "")) if p)
 
 
 @pytest.fixture(scope="session")

@@ -19,12 +19,12 @@ from .conftest import short_scene
 
 
 def _host():
-    ep = metadata.EntryPoint(name="extra", value="tests.fake_plugins.extra", group="ttcbench")
+    ep = metadata.EntryPoint(name="extra", value="tests.plugins.inprocess.extra", group="ttcbench")
     return load_plugins(strict=True, entry_points=[*metadata.entry_points(group="ttcbench"), ep])
 
 
 def test_predictions_round_trip_losslessly(host, tmp_path: Path):
-    cfg = parse_config({"name": "t", "segmenters": ["color"], "models": ["scalar-kalman"],
+    cfg = parse_config({"name": "t", "segmenters": ["saturated"], "models": ["inverse-line"],
                         "sequences": [{"name": "a", "seeds": [1], "synthetic":
                                        short_scene(frames=20)}]}, host)
     res = run(cfg, tmp_path, plots=False)
@@ -51,7 +51,7 @@ def test_a_new_column_and_metric_touch_only_the_cell_and_metrics_modules(monkeyp
                            [c[conf] for c in s.cells]))))
     monkeypatch.setattr(_cell, "COLUMNS", (*_cell.COLUMNS, conf))
     monkeypatch.setattr(metrics, "METRICS", (*metrics.METRICS, mean_conf))
-    cfg = parse_config({"name": "t", "segmenters": ["color"], "models": ["confident"],
+    cfg = parse_config({"name": "t", "segmenters": ["saturated"], "models": ["confident"],
                         "sequences": [{"name": "a", "synthetic": short_scene(frames=10)}]},
                        _host())
     run(cfg, tmp_path, plots=False)

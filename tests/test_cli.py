@@ -17,10 +17,11 @@ def _read(path: Path) -> list[dict[str, str]]:
         return list(csv.DictReader(fh))
 
 
-def test_plugins_lists_every_builtin():
+def test_plugins_lists_every_installed_plugin():
     out = run_cli("plugins")
     assert out.returncode == 0, out.stderr
-    for name, dist in [("color", "ttcbench-segmenters"), ("scalar-kalman", "ttcbench-kalman"),
+    for name, dist in [("saturated", "ttcbench-reference"), ("inverse-line", "ttcbench-reference"),
+                       ("twopoint", "ttcbench-twopoint"),
                        ("synthetic", "ttcbench"), ("folder", "ttcbench"), ("video", "ttcbench")]:
         assert any(line.split()[:2] == [name, dist] for line in out.stdout.splitlines()), name
 
@@ -31,7 +32,7 @@ def test_end_to_end_run_on_a_noiseless_constant_speed_scene(tmp_path: Path):
         "sequences": [{"name": "cyl", "synthetic": short_scene()},
                       {"name": "box", "synthetic": short_scene(
                           obstacle={"shape": "box", "color": "blue", "distance_m": 1.4})}],
-        "segmenters": ["color"], "models": ["scalar-kalman"]})
+        "segmenters": ["saturated"], "models": ["inverse-line"]})
     out = tmp_path / "out"
     res = run_cli("run", str(cfg), "--out", str(out), "--quiet")
     assert res.returncode == 0, res.stderr
@@ -54,7 +55,7 @@ def test_end_to_end_run_on_a_noiseless_constant_speed_scene(tmp_path: Path):
 def test_bad_config_exits_2_and_writes_nothing(tmp_path: Path):
     cfg = write_config(tmp_path / "c.yaml", {
         "name": "bad", "sequences": [{"name": "a", "synthetic": short_scene()}],
-        "segmenters": ["color"], "models": ["no-such-model"]})
+        "segmenters": ["saturated"], "models": ["no-such-model"]})
     out = tmp_path / "out"
     res = run_cli("run", str(cfg), "--out", str(out))
     assert res.returncode == 2

@@ -10,7 +10,7 @@ from .conftest import short_scene, write_config
 
 def _base(**over):
     data = {"name": "t", "sequences": [{"name": "a", "synthetic": short_scene()}],
-            "segmenters": [{"color": {}}], "models": ["scalar-kalman"]}
+            "segmenters": [{"saturated": {}}], "models": ["inverse-line"]}
     data.update(over)
     return data
 
@@ -19,26 +19,25 @@ def test_valid_config_resolves(host):
     cfg = parse_config(_base(), host)
     assert [s.name for s in cfg.sequences] == ["a"]
     assert cfg.sequences[0].target.color == "red"
-    assert cfg.models[0].label == "scalar-kalman"
-    assert cfg.models[0].params["sigma_px"] == 1.0
+    assert cfg.models[0].label == "inverse-line"
+    assert cfg.models[0].params["window"] == 10
 
 
 def test_repeated_plugin_gets_distinct_labels(host):
-    cfg = parse_config(_base(models=["scalar-kalman", {"scalar-kalman": {"rate_window": 20}}]),
-                       host)
-    assert [m.label for m in cfg.models] == ["scalar-kalman", "scalar-kalman(rate_window=20)"]
+    cfg = parse_config(_base(models=["inverse-line", {"inverse-line": {"window": 20}}]), host)
+    assert [m.label for m in cfg.models] == ["inverse-line", "inverse-line(window=20)"]
 
 
 @pytest.mark.parametrize(("data", "message"), [
     (_base(sequnces=[]), "unknown key 'sequnces' (did you mean 'sequences'?)"),
     (_base(sequences=[]), "'sequences' must be a non-empty list"),
     (_base(segmenters=[]), "'segmenters' must be a non-empty list"),
-    (_base(models=["scalar-kalmn"]),
-     "models[0]: unknown model 'scalar-kalmn'; available: scalar-kalman"),
-    (_base(models=[{"scalar-kalman": {"sigma_px": -2}}]),
-     "models[0].scalar-kalman: 'sigma_px' must be > 0 (got -2)"),
-    (_base(models=[{"scalar-kalman": {"sigma": 2}}]),
-     "unknown key 'sigma' (did you mean 'sigma_px'?)"),
+    (_base(models=["inverse-lin"]),
+     "models[0]: unknown model 'inverse-lin'; available: inverse-line"),
+    (_base(models=[{"inverse-line": {"window": 1}}]),
+     "models[0].inverse-line: 'window' must be >= 2 (got 1)"),
+    (_base(models=[{"inverse-line": {"windw": 2}}]),
+     "unknown key 'windw' (did you mean 'window'?)"),
     (_base(sequences=[{"name": "a", "synthetic": {**short_scene(), "fps": -3}}]),
      "sequences[0].synthetic: 'fps' must be > 0 (got -3)"),
     (_base(sequences=[{"name": "a", "synthetic": {**short_scene(), "focal_px": 0}}]),
@@ -47,8 +46,6 @@ def test_repeated_plugin_gets_distinct_labels(host):
      "unknown source 'synthtic'; available: synthetic"),
     (_base(sequences=[{"name": "a", "folder": {"path": "does/not/exist", "fps": 30,
                                                "focal_px": 500}}]), "is not a directory"),
-    (_base(segmenters=[{"color": {"color": {"ranges": [[[0, 0, 0], [190, 255, 255]]]}}}]),
-     "H must be in 0..179 (got 190)"),
     (_base(sequences=[{"name": "a", "synthetic": short_scene()},
                       {"name": "a", "synthetic": short_scene()}]), "repeated: a"),
     (_base(metrics={"horizon_frames": 0}), "'horizon_frames' must be >= 1 (got 0)"),

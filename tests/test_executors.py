@@ -13,8 +13,8 @@ from .conftest import short_scene
 @pytest.fixture(scope="module")
 def config(host):
     return parse_config({
-        "name": "t", "segmenters": ["color"],
-        "models": ["scalar-kalman", "inverse-kalman", "arima", "sysid"],
+        "name": "t", "segmenters": ["saturated"],
+        "models": ["inverse-line", "twopoint", "slow-line", {"twopoint": {"gap": 3}}],
         "sequences": [{"name": "a", "seeds": [1, 2, 3],
                        "synthetic": short_scene(frames=30, noise={"sensor_std": 3.0})}]}, host)
 

@@ -7,14 +7,15 @@ from ttcbench.errors import PluginError
 
 
 def _ep(name, module):
-    return metadata.EntryPoint(name=name, value=f"tests.fake_plugins.{module}", group="ttcbench")
+    return metadata.EntryPoint(name=name, value=f"tests.plugins.inprocess.{module}",
+                               group="ttcbench")
 
 
-def test_builtin_plugins_come_from_their_distributions(host):
+def test_plugins_come_from_their_distributions(host):
     got = {(kind, name): info.distribution
            for kind, reg in host.plugins.items() for name, info in reg.items()}
-    assert got[("segmenter", "color")] == "ttcbench-segmenters"
-    assert got[("model", "scalar-kalman")] == "ttcbench-kalman"
+    assert got[("segmenter", "saturated")] == "ttcbench-reference"
+    assert got[("model", "inverse-line")] == "ttcbench-reference"
     for src in ("synthetic", "folder", "video"):
         assert got[("source", src)] == "ttcbench"
     assert not host.failures
@@ -25,7 +26,7 @@ def test_broken_plugins_are_isolated():
            _ep("bad", "bad_hooks"), _ep("good", "good")]
     host = load_plugins(strict=False, entry_points=eps)
     assert "constant" in host.names("model")
-    assert "scalar-kalman" in host.names("model")
+    assert "inverse-line" in host.names("model")
     causes = " | ".join(str(f) for f in host.failures)
     assert "entry point 'broken'" in causes and "dependency is missing" in causes
     assert "hook ttcbench_size_models" in causes and "registration exploded" in causes
@@ -45,13 +46,13 @@ def test_strict_mode_makes_failures_fatal(monkeypatch):
 def test_duplicate_names_are_an_error_naming_both():
     eps = [*metadata.entry_points(group="ttcbench"), _ep("clash", "clash")]
     host = load_plugins(strict=False, entry_points=eps)
-    clash = [str(f) for f in host.failures if "'scalar-kalman'" in str(f)]
-    assert len(clash) == 1 and "ttcbench-kalman" in clash[0] and "<unknown>" in clash[0]
+    clash = [str(f) for f in host.failures if "'inverse-line'" in str(f)]
+    assert len(clash) == 1 and "ttcbench-reference" in clash[0] and "<unknown>" in clash[0]
     with pytest.raises(PluginError, match=r"registered by both .* and .*; uninstall one") as err:
-        host.get("model", "scalar-kalman")
-    assert f"ttcbench-kalman {metadata.version('ttcbench-kalman')}" in str(err.value)
+        host.get("model", "inverse-line")
+    assert f"ttcbench-reference {metadata.version('ttcbench-reference')}" in str(err.value)
 
 
 def test_unknown_name_lists_available_closest_first(host):
-    with pytest.raises(PluginError, match="available: scalar-kalman"):
-        host.get("model", "scalar-kalmn")
+    with pytest.raises(PluginError, match="available: inverse-line"):
+        host.get("model", "inverse-lin")

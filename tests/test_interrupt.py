@@ -17,8 +17,8 @@ CONFIG = {
     "name": "kill",
     "sequences": [{"name": "a", "seeds": list(range(6)),
                    "synthetic": short_scene(frames=40, noise={"sensor_std": 3.0})}],
-    "segmenters": ["color"],
-    "models": ["scalar-kalman", "inverse-kalman", "arima"],
+    "segmenters": ["saturated"],
+    "models": ["inverse-line", "twopoint", "slow-line"],
 }
 
 

@@ -3,7 +3,6 @@
 import contextlib
 import csv
 import os
-import shutil
 import subprocess
 import sys
 import tracemalloc
@@ -20,16 +19,14 @@ from ttcbench._run.pipeline import segment_sequence
 from ttcbench._run.resolve import load_config, parse_config
 from ttcbench._sources import SyntheticSource
 from ttcbench.errors import ConfigError
-from ttcbench_segmenters import ColorSegmenter
+from ttcbench_reference import Saturated
 
-from .conftest import short_scene, write_config
-
-FAULTS = Path(__file__).parent / "fault_plugins"
+from .conftest import FAULT_DISTS, install, short_scene, write_config
 
 
 def _good(**over):
     data = {"name": "t", "sequences": [{"name": "a", "synthetic": short_scene(frames=30)}],
-            "segmenters": ["color"], "models": ["scalar-kalman"]}
+            "segmenters": ["saturated"], "models": ["inverse-line"]}
     data.update(over)
     return data
 
@@ -59,17 +56,12 @@ BAD_CONFIGS = [
     (_good(sequences=[{"name": "a", "video": {"path": "missing.mp4", "focal_px": 500}}]),
      "cannot open"),
     (_good(sequences=[{"name": "../evil", "synthetic": short_scene()}]), "sequences[0].name"),
-    (_good(segmenters=[{"color": {"color": {"ranges": [[[0, 0, 0], [180, 255, 255]]]}}}]),
-     "H must be in 0..179 (got 180)"),
-    (_good(segmenters=[{"color": {"color": {"ranges": [[[0, 0, 0], [10, 300, 255]]]}}}]),
-     "S must be in 0..255 (got 300)"),
-    (_good(segmenters=[{"color": {"color": "purple"}}]), "unknown colour preset 'purple'"),
-    (_good(segmenters=["colour"]), "unknown segmenter 'colour'; available: color"),
-    (_good(models=["inverse-kalmann"]), "unknown model 'inverse-kalmann'; available: "
-                                        "inverse-kalman"),
-    (_good(models=[{"inverse-kalman": {"motion": "jerk"}}]), "'motion'"),
-    (_good(models=[{"arima": {"order": [1, 2]}}]), "'order"),
-    (_good(models=[{"scalar-kalman": "fast"}]), "parameters must be a mapping"),
+    (_good(segmenters=[{"saturated": {"s_min": 300}}]), "'s_min' must be <= 255 (got 300)"),
+    (_good(segmenters=["saturate"]), "unknown segmenter 'saturate'; available: saturated"),
+    (_good(models=["twopint"]), "unknown model 'twopint'; available: twopoint"),
+    (_good(models=[{"twopoint": {"gap": "wide"}}]), "'gap'"),
+    (_good(models=[{"twopoint": {"border": "maybe"}}]), "'border'"),
+    (_good(models=[{"inverse-line": "fast"}]), "parameters must be a mapping"),
     (_good(metrics={"rank_by": "rte_medain"}), "did you mean 'rte_median'?"),
     (_good(metrics={"horizon_frames": -1}), "'horizon_frames' must be >= 1 (got -1)"),
     (_good(sequences=[{"name": "a", "seeds": [], "synthetic": short_scene()}]),
@@ -106,7 +98,7 @@ yaml_values = st.recursive(
     | st.text(max_size=12),
     lambda inner: st.lists(inner, max_size=4) | st.dictionaries(
         st.sampled_from(["name", "sequences", "segmenters", "models", "synthetic", "folder",
-                         "color", "scalar-kalman", "frames", "fps", "metrics", "x", "target"]),
+                         "color", "inverse-line", "frames", "fps", "metrics", "x", "target"]),
         inner, max_size=4),
     max_leaves=20)
 
@@ -133,7 +125,7 @@ def test_memory_stays_flat_with_sequence_length():
         src = SyntheticSource(frames=frames, width=64, height=48, focal_px=50,
                               motion={"speed_mps": 0.0})
         tracemalloc.start()
-        segment_sequence(src, [ColorSegmenter(src.target)])
+        segment_sequence(src, [Saturated(src.target)])
         _, top = tracemalloc.get_traced_memory()
         tracemalloc.stop()
         return top
@@ -146,11 +138,7 @@ def test_memory_stays_flat_with_sequence_length():
 @pytest.fixture(scope="module")
 def fault_env(tmp_path_factory):
     """The broken plugin distributions, installed with pip into their own site folder."""
-    site, src = tmp_path_factory.mktemp("site"), tmp_path_factory.mktemp("src")
-    dists = [shutil.copytree(p, src / p.name) for p in sorted(FAULTS.iterdir()) if p.is_dir()]
-    subprocess.run([sys.executable, "-m", "pip", "install", "--quiet", "--no-deps",
-                    "--no-build-isolation", "--target", str(site), *map(str, dists)],
-                   check=True, capture_output=True, timeout=300)
+    site = install(FAULT_DISTS, tmp_path_factory.mktemp("site"))
     env = dict(os.environ)
     env["PYTHONPATH"] = os.pathsep.join([str(site), env.get("PYTHONPATH", "")])
     return env
@@ -166,7 +154,7 @@ def test_import_failure_is_reported_and_isolated(fault_env):
     assert res.returncode == 0
     assert "ttcbench-fault-import (entry point 'fault-import')" in res.stdout
     assert "ModuleNotFoundError" in res.stdout
-    assert "raises-midway" in res.stdout and "scalar-kalman" in res.stdout
+    assert "raises-midway" in res.stdout and "inverse-line" in res.stdout
     strict = _cli(fault_env, "--strict-plugins", "plugins")
     assert strict.returncode == 2 and "strict mode" in strict.stderr
 
@@ -175,8 +163,8 @@ def test_failing_plugins_leave_a_complete_leaderboard_for_the_rest(fault_env, tm
     cfg = write_config(tmp_path / "c.yaml", {
         "name": "faults",
         "sequences": [{"name": "a", "seeds": [1, 2], "synthetic": short_scene(frames=30)}],
-        "segmenters": ["color", "segmenter-raises", "nan-size"],
-        "models": ["scalar-kalman", "inverse-kalman", "raises-midway", "negative-ttc",
+        "segmenters": ["saturated", "segmenter-raises", "nan-size"],
+        "models": ["inverse-line", "twopoint", "raises-midway", "negative-ttc",
                    "wrong-type", "string-ttc"]})
     out = tmp_path / "out"
     res = _cli(fault_env, "run", str(cfg), "--out", str(out), "--workers", "1", "--no-plots",
@@ -185,23 +173,23 @@ def test_failing_plugins_leave_a_complete_leaderboard_for_the_rest(fault_env, tm
     assert "failed" in res.stderr and "errors.log" in res.stderr
     with (out / "leaderboard.csv").open() as fh:
         board = {(r["segmenter"], r["model"]): r for r in csv.DictReader(fh)}
-    for model in ("scalar-kalman", "inverse-kalman"):
-        row = board[("color", model)]
+    for model in ("inverse-line", "twopoint"):
+        row = board[("saturated", model)]
         assert row["status"] == "ok" and row["sequences"] == "2" and row["rte_median"]
-    assert "divided by zero on frame 20" in board[("color", "raises-midway")]["status"]
-    assert "model 'negative-ttc'" in board[("color", "negative-ttc")]["status"]
-    assert "negative TTC" in board[("color", "negative-ttc")]["status"]
-    assert "returned tuple" in board[("color", "wrong-type")]["status"]
-    assert "ttc_frames='soon'" in board[("color", "string-ttc")]["status"]
-    assert "out of memory on frame 10" in board[("segmenter-raises", "scalar-kalman")]["status"]
-    assert "non-finite" in board[("nan-size", "scalar-kalman")]["status"]
+    assert "divided by zero on frame 20" in board[("saturated", "raises-midway")]["status"]
+    assert "model 'negative-ttc'" in board[("saturated", "negative-ttc")]["status"]
+    assert "negative TTC" in board[("saturated", "negative-ttc")]["status"]
+    assert "returned tuple" in board[("saturated", "wrong-type")]["status"]
+    assert "ttc_frames='soon'" in board[("saturated", "string-ttc")]["status"]
+    assert "out of memory on frame 10" in board[("segmenter-raises", "inverse-line")]["status"]
+    assert "non-finite" in board[("nan-size", "inverse-line")]["status"]
     ok_ranks = sorted(int(r["rank"]) for r in board.values() if r["status"] == "ok")
     assert ok_ranks == [1, 2]
     log = (out / "errors.log").read_text()
     assert log.count("Traceback") == 2 * (4 + 6 + 6)  # per sequence: 4 models, 2 x 6 cells
     with (out / "predictions.csv").open() as fh:
         models = {r["model"] for r in csv.DictReader(fh)}
-    assert models == {"scalar-kalman", "inverse-kalman"}
+    assert models == {"inverse-line", "twopoint"}
 
 
 def test_unreadable_and_odd_sized_frames_are_missing_not_fatal(tmp_path: Path, capsys):
@@ -218,7 +206,7 @@ def test_unreadable_and_odd_sized_frames_are_missing_not_fatal(tmp_path: Path, c
     cfg = write_config(tmp_path / "c.yaml", {
         "name": "t", "sequences": [{"name": "f", "folder": {
             "path": "imgs", "fps": 30, "focal_px": 250}, "target": {"color": "red"}}],
-        "segmenters": ["color"], "models": ["scalar-kalman"]})
+        "segmenters": ["saturated"], "models": ["inverse-line"]})
     code = main(["run", str(cfg), "--out", str(tmp_path / "out"), "--workers", "1",
                  "--no-plots", "--quiet"])
     assert code == 0

@@ -13,7 +13,7 @@ from .conftest import short_scene
 
 
 def _config(host, models, n_seq=2, **over):
-    data = {"name": "t", "segmenters": ["color"], "models": models,
+    data = {"name": "t", "segmenters": ["saturated"], "models": models,
             "sequences": [{"name": f"s{i}", "synthetic": short_scene(seed=i, frames=30)}
                           for i in range(n_seq)]}
     data.update(over)
@@ -22,20 +22,21 @@ def _config(host, models, n_seq=2, **over):
 
 @pytest.fixture(scope="module")
 def faulty_host():
-    ep = metadata.EntryPoint(name="faulty", value="tests.fake_plugins.faulty", group="ttcbench")
+    ep = metadata.EntryPoint(name="faulty", value="tests.plugins.inprocess.faulty",
+                             group="ttcbench")
     return load_plugins(strict=True, entry_points=[*metadata.entry_points(group="ttcbench"), ep])
 
 
 def test_a_failing_plugin_fails_only_its_cells(faulty_host, tmp_path: Path):
-    cfg = _config(faulty_host, ["scalar-kalman", "crashes", "negative"])
+    cfg = _config(faulty_host, ["inverse-line", "crashes", "negative"])
     res = run(cfg, tmp_path, plots=False)
     failed = {f.key for f in res.failures}
-    assert failed == {(s, "color", m) for s in ("s0", "s1") for m in ("crashes", "negative")}
-    assert {k for k in res.cells} == {("s0", "color", "scalar-kalman"),
-                                      ("s1", "color", "scalar-kalman")}
+    assert failed == {(s, "saturated", m) for s in ("s0", "s1") for m in ("crashes", "negative")}
+    assert {k for k in res.cells} == {("s0", "saturated", "inverse-line"),
+                                      ("s1", "saturated", "inverse-line")}
     with (tmp_path / "leaderboard.csv").open() as fh:
         board = {r["model"]: r for r in csv.DictReader(fh)}
-    assert board["scalar-kalman"]["status"] == "ok" and board["scalar-kalman"]["rank"] == "1"
+    assert board["inverse-line"]["status"] == "ok" and board["inverse-line"]["rank"] == "1"
     assert "boom on frame 15" in board["crashes"]["status"]
     assert "negative TTC" in board["negative"]["status"]
     log = (tmp_path / "errors.log").read_text()
@@ -43,7 +44,7 @@ def test_a_failing_plugin_fails_only_its_cells(faulty_host, tmp_path: Path):
 
 
 def test_report_rebuilds_the_same_tables(host, tmp_path: Path):
-    run(_config(host, ["scalar-kalman", "inverse-kalman"]), tmp_path, plots=False)
+    run(_config(host, ["inverse-line", "twopoint"]), tmp_path, plots=False)
     before = {n: (tmp_path / n).read_text() for n in ("leaderboard.csv", "per_sequence.csv",
                                                       "leaderboard.md")}
     for name in before:
@@ -52,11 +53,11 @@ def test_report_rebuilds_the_same_tables(host, tmp_path: Path):
     for name, text in before.items():
         assert (tmp_path / name).read_text() == text, name
     plots = {p.name for p in (tmp_path / "plots").glob("*.png")}
-    assert {"s0__color.png", "s1__color.png", "rte_vs_lead.png", "leaderboard.png"} <= plots
+    assert {"s0__saturated.png", "s1__saturated.png", "rte_vs_lead.png", "leaderboard.png"} <= plots
 
 
 def test_seeds_expand_into_sequences(host):
-    cfg = parse_config({"name": "t", "segmenters": ["color"], "models": ["scalar-kalman"],
+    cfg = parse_config({"name": "t", "segmenters": ["saturated"], "models": ["inverse-line"],
                         "sequences": [{"name": "a", "seeds": [3, 4],
                                        "synthetic": short_scene()}]}, host)
     assert [s.name for s in cfg.sequences] == ["a-s3", "a-s4"]
@@ -69,7 +70,7 @@ def test_report_never_rewrites_costs(host, tmp_path: Path):
     0.1 us is a mean that re-averaging changes in its last digits (np.full(30, 0.1).mean()
     != 0.1), which made the leaderboard of a rebuilt run differ from the original.
     """
-    run(_config(host, ["scalar-kalman"]), tmp_path, plots=False)
+    run(_config(host, ["inverse-line"]), tmp_path, plots=False)
     timings = tmp_path / "timings.csv"
     lines = timings.read_text().splitlines()
     head = lines[0].split(",")

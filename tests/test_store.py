@@ -13,9 +13,9 @@ from ttcbench._sources.render import Renderer
 from .conftest import short_scene
 
 
-def _config(host, models=("scalar-kalman", "inverse-kalman"), **scene):
+def _config(host, models=("inverse-line", "twopoint"), **scene):
     return parse_config({
-        "name": "t", "segmenters": ["color"], "models": list(models),
+        "name": "t", "segmenters": ["saturated"], "models": list(models),
         "sequences": [{"name": f"s{i}", "synthetic": short_scene(seed=i, frames=25, **scene)}
                       for i in range(2)]}, host)
 
@@ -49,12 +49,12 @@ def test_resume_reuses_finished_cells(host, tmp_path: Path, monkeypatch):
     run(_config(host), tmp_path, plots=False)
     board = (tmp_path / "leaderboard.csv").read_text()
     preds = (tmp_path / "predictions.csv").read_bytes()
-    import ttcbench_kalman.inverse as inverse
+    import ttcbench_twopoint
 
     def fail(self, z):
         raise AssertionError("a resumed run recomputed a finished cell")
 
-    monkeypatch.setattr(inverse.InverseKalman, "update", fail)
+    monkeypatch.setattr(ttcbench_twopoint.TwoPoint, "update", fail)
     run(_config(host), tmp_path, plots=False, resume=True)
     assert (tmp_path / "leaderboard.csv").read_text() == board
     assert (tmp_path / "predictions.csv").read_bytes() == preds

@@ -1,10 +1,10 @@
 """Registers a model named like a built-in one."""
 
 from ttcbench import hookimpl
-from ttcbench_kalman import ScalarKalman
+from ttcbench_reference import InverseLine
 
 
-class Impostor(ScalarKalman):
+class Impostor(InverseLine):
     """Same name as the built-in."""
 
 

@@ -1,4 +1,8 @@
-"""The real spray-can suite: the best model forecasts the contact within 1.5 frames."""
+"""The shipped product: the committed configs with the built-in plugins.
+
+These tests need the four built-in distributions; the core's own tests (``tests/`` outside
+this folder) do not.
+"""
 
 import csv
 from pathlib import Path
@@ -10,7 +14,8 @@ from ttcbench._run.resolve import load_config
 from ttcbench._run.runner import run
 from ttcbench._run.schema import data_dir
 
-ROOT = Path(__file__).parents[1]
+pytest.importorskip("ttcbench_segmenters", reason="needs the built-in plugin distributions")
+ROOT = Path(__file__).parents[2]
 CAN = data_dir() / "real" / "byu_can"
 
 
