@@ -21,11 +21,15 @@ def test_height_within_one_pixel_of_truth(obstacle):
     seg = ColorSegmenter(src.target)
     gt = src.ground_truth()
     renderer = Renderer(src.params)
-    for k in (0, 30, 59):
+    errors = []
+    for k in range(60):  # consecutive frames: the tracker follows the obstacle
         det = seg.segment(renderer.render(k))
         assert det is not None
-        assert abs(det.size - gt.size_px[k]) <= 1.0, (k, det.size, gt.size_px[k])
+        errors.append(det.size - gt.size_px[k])
+        # the renderer does not anti-alias: a silhouette is whole pixels, +-1 px
+        assert abs(errors[-1]) <= 1.1, (k, det.size, gt.size_px[k])
         assert not det.touches_border
+    assert abs(np.mean(errors)) <= 0.4
 
 
 def test_dimension_width_and_sqrt_area():
@@ -62,3 +66,52 @@ def test_explicit_ranges_and_errors():
         ColorSegmenter(color="purple")
     with pytest.raises(ParamError, match=r"H must be in 0\.\.179"):
         ColorSegmenter(color={"ranges": [[[0, 0, 0], [200, 255, 255]]]})
+
+
+def _lamps(gap: int) -> np.ndarray:
+    frame = np.full((120, 200, 3), 110, np.uint8)  # a grey car body on grey
+    frame[40:80, 40:160] = (95, 95, 95)
+    frame[50:60, 50:50 + 20] = (30, 30, 220)  # two red tail lamps
+    frame[50:60, 50 + 20 + gap:50 + 40 + gap] = (30, 30, 220)
+    return frame
+
+
+def test_union_spans_two_tail_lamps_and_largest_keeps_one():
+    frame = _lamps(gap=60)
+    target = Target(color="red")
+    union = ColorSegmenter(target, regions="union", dimension="width").segment(frame)
+    one = ColorSegmenter(target, regions="largest", dimension="width").segment(frame)
+    assert union.size == pytest.approx(100, abs=0.5)  # 20 + 60 + 20 px
+    assert one.size == pytest.approx(20, abs=0.5)
+
+
+def test_an_established_track_is_not_stolen_by_a_larger_region():
+    target = Target(color="red", roi=(80, 40, 40, 40))
+    seg = ColorSegmenter(target)
+    for k in range(10):  # a red square near the centre, growing slowly
+        frame = np.full((200, 300, 3), 180, np.uint8)
+        s = 10 + k
+        frame[60:60 + s, 95:95 + s] = (30, 30, 220)
+        if k >= 5:  # a larger red distractor appears at the side
+            frame[20:120, 200:290] = (30, 30, 220)
+        det = seg.segment(frame)
+        assert det is not None and det.bbox[0] < 150, (k, det)
+        assert det.size == pytest.approx(s, abs=0.5)
+
+
+def test_track_coasts_through_misses_and_reacquires():
+    seg = ColorSegmenter(Target(color="red"), max_coast=3)
+    red = np.full((100, 100, 3), 180, np.uint8)
+    red[40:60, 40:60] = (30, 30, 220)
+    grey = np.full((100, 100, 3), 180, np.uint8)
+    assert seg.segment(red) is not None
+    assert all(seg.segment(grey) is None for _ in range(5))  # lost after 3 misses
+    assert not seg.tracker.tracking
+    assert seg.segment(red) is not None  # found again in the whole image
+
+
+def test_roi_edge_is_not_the_image_border():
+    frame = np.full((100, 100, 3), 180, np.uint8)
+    frame[20:60, 20:60] = (30, 30, 220)
+    det = ColorSegmenter(Target(color="red", roi=(30, 30, 20, 20)), track=False).segment(frame)
+    assert det is not None and not det.touches_border

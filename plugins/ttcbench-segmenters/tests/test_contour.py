@@ -57,9 +57,14 @@ def test_roi_and_tracking_choose_the_region():
     seg = ContourSegmenter()
     first = seg.segment(frame)
     assert first.bbox[0] == 200  # the largest, near the centre
-    shifted = np.roll(_two_blobs(), 3, axis=1)
-    shifted[60:140, 200:263] = 210  # the tracked blob vanishes: falls back to the other
-    assert seg.segment(shifted).bbox[0] == 23
+    moved = np.roll(_two_blobs(), 3, axis=1)
+    assert seg.segment(moved).bbox[0] == 203  # the track follows its blob
+    moved[60:140, 200:263] = 210  # the tracked blob vanishes: coast, never jump to the other
+    assert seg.segment(moved) is None and seg.tracker.tracking
+    lost = ContourSegmenter(max_coast=2)
+    lost.segment(frame)
+    assert [lost.segment(moved) for _ in range(3)] == [None, None, None]
+    assert lost.segment(moved).bbox[0] == 23  # after the track is dropped: re-acquired
 
 
 def test_sub_pixel_width_and_light_polarity():
@@ -73,3 +78,24 @@ def test_sub_pixel_width_and_light_polarity():
 
 def test_blank_frame_gives_none():
     assert ContourSegmenter().segment(np.full((50, 50, 3), 128, np.uint8)) is None
+
+
+from hypothesis import given, settings  # noqa: E402
+from hypothesis import strategies as st  # noqa: E402
+from hypothesis.extra.numpy import arrays  # noqa: E402
+
+_images = st.tuples(st.integers(1, 60), st.integers(1, 60)).flatmap(
+    lambda hw: arrays(np.uint8, (hw[0], hw[1], 3)))
+
+
+@settings(max_examples=60, deadline=None, database=None)
+@given(st.lists(_images, min_size=1, max_size=6), st.sampled_from(["adaptive", "otsu"]),
+       st.sampled_from(["dark", "light"]))
+def test_contour_never_raises_on_random_sequences(frames, threshold, polarity):
+    seg = ContourSegmenter(threshold=threshold, polarity=polarity)
+    for frame in frames:
+        det = seg.segment(frame)
+        if det is not None:
+            assert det.size > 0 and math.isfinite(det.size)
+            x, y, w, h = det.bbox
+            assert x >= 0 and y >= 0 and x + w <= frame.shape[1] and y + h <= frame.shape[0]

@@ -2,16 +2,18 @@
 
 from __future__ import annotations
 
-from typing import Annotated, Any
+from typing import Annotated, Any, Literal
 
 import cv2
 import numpy as np
 from numpy.typing import NDArray
 from pydantic import Field, field_validator
 
-from ttcbench import Detection, ParamError, Params, Segmenter, Target
+from ttcbench import ParamError, Params, Target
 
-from .regions import Dimension, clean_mask, crop_to_roi, largest_region
+from .regions import Dimension, clean_mask, size_of
+from .tracked import Candidate, TrackedSegmenter, touches_image_border
+from .tracking import Box, TrackingParams
 
 __all__ = ["PRESETS", "ColorParams", "ColorSegmenter"]
 
@@ -24,6 +26,8 @@ PRESETS: dict[str, list[tuple[HSV, HSV]]] = {
     "yellow": [((20, 90, 70), (35, 255, 255))],
 }
 _HSV_MAX = (179, 255, 255)
+#: a colour mask has no supports merged in: its long lines are the nearest silhouette
+_QUANTILE = 100.0
 
 
 class ColorRanges(Params):
@@ -44,7 +48,7 @@ class ColorRanges(Params):
         return ranges
 
 
-class ColorParams(Params):
+class ColorParams(TrackingParams):
     """Options of the ``color`` segmenter."""
 
     color: str | dict[str, Any] | None = Field(
@@ -53,6 +57,9 @@ class ColorParams(Params):
     open_px: int = Field(3, ge=0, le=31, description="opening kernel (removes specks), 0 = off")
     close_px: int = Field(3, ge=0, le=31, description="closing kernel (fills holes), 0 = off")
     min_area_px: int = Field(12, ge=1, description="smaller regions count as no detection")
+    regions: Literal["tracked", "largest", "union"] = Field(
+        "tracked", description="the region that continues the track, the largest region, or "
+        "the union of every region in the search window (an obstacle of several coloured parts)")
 
     @field_validator("color")
     @classmethod
@@ -79,13 +86,18 @@ def _resolve_ranges(color: str | dict[str, Any] | None) -> list[tuple[HSV, HSV]]
         raise ParamError(f"colour {color!r}: {problems}") from None
 
 
-class ColorSegmenter(Segmenter):
-    """HSV colour thresholds, largest connected region, its bounding box (paper Sec. 3.1).
+class ColorSegmenter(TrackedSegmenter):
+    """HSV colour thresholds in a tracked window; the obstacle's region and its extent.
 
-    The frame is converted to HSV (OpenCV convention, H 0-179), thresholded by the union of the
-    colour's ranges, cleaned by a light opening and closing, and the largest 8-connected region
-    inside ``target.roi`` (if any) is the obstacle. Its bounding-box ``height`` (the paper's S',
-    default), ``width`` or ``sqrt_area`` is the apparent size in whole pixels.
+    The search window (see :mod:`ttcbench_segmenters.tracking`) is converted to HSV (OpenCV
+    convention, H 0-179), thresholded by the union of the colour's ranges and cleaned by a light
+    opening and closing (the paper, Sec. 3.1). ``regions``: ``tracked`` (default) takes the
+    8-connected region that continues the track (at acquisition: the largest, weighted toward
+    the centre of ``target.roi`` or the image), ``largest`` the largest region in the window,
+    ``union`` all target-coloured regions together (two tail lamps give a car's width). The
+    size is the region's ``height`` (the paper's S', default) or ``width`` as a sub-pixel
+    typical line extent (see :func:`~ttcbench_segmenters.regions.robust_extent`), or
+    ``sqrt_area``.
     """
 
     name = "color"
@@ -98,15 +110,34 @@ class ColorSegmenter(Segmenter):
         bounds = _resolve_ranges(color)
         self._ranges = [(np.array(lo, np.uint8), np.array(hi, np.uint8)) for lo, hi in bounds]
 
-    def segment(self, frame: NDArray[np.uint8]) -> Detection | None:
-        """Return the largest region of the target colour, or None."""
-        crop, x0, y0 = crop_to_roi(frame, self.target.roi)
-        if crop.size == 0:
-            return None
+    def _mask(self, crop: NDArray[np.uint8]) -> NDArray[np.uint8]:
         hsv = cv2.cvtColor(crop, cv2.COLOR_BGR2HSV)
         mask = np.asarray(cv2.inRange(hsv, *self._ranges[0]), np.uint8)
         for lo, hi in self._ranges[1:]:
             np.bitwise_or(mask, np.asarray(cv2.inRange(hsv, lo, hi), np.uint8), out=mask)
-        mask = clean_mask(mask, self.params.open_px, self.params.close_px)
-        return largest_region(mask, self.params.min_area_px, (x0, y0), frame.shape[:2],
-                              self.params.dimension)
+        return clean_mask(mask, self.params.open_px, self.params.close_px)
+
+    def candidates(self, frame: NDArray[np.uint8],
+                   window: tuple[int, int, int, int]) -> list[Candidate]:
+        """The target-coloured regions of the window (one, their union, with ``union``)."""
+        x0, y0, x1, y1 = window
+        offset, shape = (x0, y0), frame.shape
+        mask = self._mask(frame[y0:y1, x0:x1])
+        n, labels, stats, _ = cv2.connectedComponentsWithStats(mask, connectivity=8)
+        keep = [i for i in range(1, n) if stats[i, cv2.CC_STAT_AREA] >= self.params.min_area_px]
+        if self.params.regions == "union":
+            return [self._candidate(np.isin(labels, keep), offset, shape)] if keep else []
+        if self.params.regions == "largest" and keep:
+            keep = [max(keep, key=lambda i: stats[i, cv2.CC_STAT_AREA])]
+        return [self._candidate(labels == i, offset, shape) for i in keep]
+
+    def _candidate(self, region: NDArray[np.bool_], offset: tuple[int, int],
+                   shape: tuple[int, ...]) -> Candidate:
+        ys, xs = np.nonzero(region)
+        x, y = int(xs.min()), int(ys.min())
+        w, h = int(xs.max()) - x + 1, int(ys.max()) - y + 1
+        area = float(xs.size)
+        size = size_of(region[y:y + h, x:x + w], self.params.dimension, area, _QUANTILE)
+        gx, gy = x + offset[0], y + offset[1]
+        return Candidate(Box(float(gx), float(gy), float(w), float(h)), area, size,
+                         touches_image_border(gx, gy, w, h, shape))

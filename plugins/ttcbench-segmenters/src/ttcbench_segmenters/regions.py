@@ -9,20 +9,9 @@ import cv2
 import numpy as np
 from numpy.typing import NDArray
 
-from ttcbench import Detection
-
-__all__ = ["Dimension", "clean_mask", "crop_to_roi", "largest_region", "measure"]
+__all__ = ["Dimension", "clean_mask", "crop_to_roi", "robust_extent", "size_of"]
 
 Dimension = Literal["height", "width", "sqrt_area"]
-
-
-def measure(dimension: Dimension, w: float, h: float, area: float) -> float:
-    """The apparent size S' (px) of a region by the chosen ``dimension``."""
-    if dimension == "height":
-        return h
-    if dimension == "width":
-        return w
-    return math.sqrt(area)
 
 
 def clean_mask(mask: NDArray[np.uint8], open_px: int, close_px: int) -> NDArray[np.uint8]:
@@ -47,22 +36,34 @@ def crop_to_roi(frame: NDArray[np.uint8],
     return frame[y0:max(y1, y0), x0:max(x1, x0)], x0, y0
 
 
-def largest_region(mask: NDArray[np.uint8], min_area: int, offset: tuple[int, int],
-                   image_shape: tuple[int, int], dimension: Dimension) -> Detection | None:
-    """The largest 8-connected region of ``mask`` as a detection in image coordinates."""
-    if mask.size == 0:
-        return None
-    n, _, stats, _ = cv2.connectedComponentsWithStats(mask, connectivity=8)
-    if n <= 1:
-        return None
-    best = 1 + int(np.argmax(stats[1:, cv2.CC_STAT_AREA]))
-    x, y, w, h, area = (int(v) for v in stats[best, :5])
-    if area < min_area:
-        return None
-    mh, mw = mask.shape
-    touches = x == 0 or y == 0 or x + w >= mw or y + h >= mh
-    x, y = x + offset[0], y + offset[1]
-    ih, iw = image_shape
-    touches = touches or x == 0 or y == 0 or x + w >= iw or y + h >= ih
-    return Detection(bbox=(float(x), float(y), float(w), float(h)), area=float(area),
-                     size=measure(dimension, w, h, area), touches_border=touches)
+def robust_extent(mask: NDArray[np.bool_], axis: int, quantile: float = 50.0) -> float:
+    """Typical per-row (axis=1: width) or per-column (axis=0: height) extent, sub-pixel.
+
+    A region's bounding box is set by its longest line, which may be a support or a shadow
+    merged with the obstacle, and rounded ends make other lines shorter. The ``quantile`` of
+    the line extents (the median by default; a high one for a clean colour mask, whose longest
+    lines are the obstacle's nearest silhouette) is the obstacle's own, and averaging the
+    extents within 1.5 px of it turns whole pixels into a sub-pixel value. A constant factor
+    between this and the true size does not change TTC = S'/(dS'/dt). Each line's extent runs
+    from its first to its last pixel, so the union of two separate regions (two tail lamps)
+    spans the gap.
+    """
+    lines = mask if axis == 1 else mask.T
+    has = lines.any(axis=1)
+    if not has.any():
+        return math.nan
+    lines = lines[has]
+    first = lines.argmax(axis=1)
+    last = lines.shape[1] - 1 - lines[:, ::-1].argmax(axis=1)
+    extents = (last - first + 1).astype(float)
+    q = float(np.percentile(extents, quantile))
+    near = extents[np.abs(extents - q) <= 1.5]
+    return float(near.mean()) if near.size else q
+
+
+def size_of(mask: NDArray[np.bool_], dimension: Dimension, area: float,
+            quantile: float = 50.0) -> float:
+    """The apparent size S' (px) of a region given as a boolean mask of its bounding box."""
+    if dimension == "sqrt_area":
+        return math.sqrt(area)
+    return robust_extent(mask, axis=1 if dimension == "width" else 0, quantile=quantile)
