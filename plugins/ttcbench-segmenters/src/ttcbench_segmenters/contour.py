@@ -140,7 +140,7 @@ def surround_mask(crop: NDArray[np.uint8], p: ContourParams) -> NDArray[np.uint8
 
     The ring (``ring_frac`` of the crop's shorter side) samples the background around the
     obstacle; its colours are clustered (k-means, k = 4, 8-bit CIELAB) and a pixel is
-    foreground when its L1 distance to the nearest cluster exceeds both half Otsu's threshold
+    foreground when its L1 distance to the nearest cluster exceeds both Otsu's threshold
     of the distance map and ``min_contrast``. The distance map of a large window is computed
     at a lower scale and interpolated back, so the threshold still falls between pixels.
     """
@@ -176,5 +176,5 @@ def surround_mask(crop: NDArray[np.uint8], p: ContourParams) -> NDArray[np.uint8
     otsu, _ = cv2.threshold(dist, 0, 255, cv2.THRESH_BINARY + cv2.THRESH_OTSU)
     if f > 1:
         dist = np.asarray(cv2.resize(dist, (w, h), interpolation=cv2.INTER_LINEAR), np.uint8)
-    mask: NDArray[np.uint8] = ((dist > max(otsu / 2.0, p.min_contrast)) * 255).astype(np.uint8)
+    mask: NDArray[np.uint8] = ((dist > max(otsu, p.min_contrast)) * 255).astype(np.uint8)
     return mask
