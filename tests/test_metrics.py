@@ -162,3 +162,13 @@ def test_costs_are_weighted_by_timed_frames():
     a, b = _cell([1.0], [2.0]), _cell([1.0] * 3, [2.0] * 3)
     a.costs, b.costs = Costs(1, 10.0, 1, 1.0), Costs(3, 30.0, 3, 1.0)
     assert aggregate([a, b])["seg_us_per_frame"] == pytest.approx(25.0)
+
+
+def test_size_error_and_detection_rate():
+    cell = _cell(pred=[5.0] * 4, true=[4, 3, 2, 1], detected=[1, 0, 1, 1])
+    cell.data["size_meas"] = np.array([11.0, nan, 18.0, 20.0])
+    cell.data["size_px_true"] = np.array([10.0, 12.0, 20.0, nan])  # frame 3: not known
+    m = aggregate([cell])
+    assert m["detection_rate"] == pytest.approx(2 / 3)  # frames 0 and 2 of 0-2
+    assert m["size_err_median"] == pytest.approx(0.1)  # 0.1 and 0.1
+    assert math.isnan(aggregate([_cell([1.0], [1.0])])["size_err_median"])

@@ -12,9 +12,19 @@ from ttcbench._files import atomic_write_text, fmt, write_csv
 from ttcbench._score import metrics as _metrics
 from ttcbench._score.metrics import MetricsOptions, aggregate, metric, metric_names
 
-__all__ = ["LEADERBOARD_KEYS", "MARKDOWN_COLUMNS", "PER_SEQUENCE_KEYS",
-           "build_leaderboard", "build_per_sequence", "markdown", "rank", "tie_breaker",
-           "write_tables"]
+__all__ = [
+    "LEADERBOARD_KEYS",
+    "MARKDOWN_COLUMNS",
+    "PER_SEQUENCE_KEYS",
+    "SEGMENTER_COLUMNS",
+    "build_leaderboard",
+    "build_per_sequence",
+    "build_segmenter_table",
+    "markdown",
+    "rank",
+    "tie_breaker",
+    "write_tables",
+]
 
 LEADERBOARD_KEYS = ("rank", "segmenter", "model", "sequences", "status")
 PER_SEQUENCE_KEYS = ("sequence", "segmenter", "model")
@@ -79,6 +89,26 @@ def build_leaderboard(cells: Cells, options: MetricsOptions, segmenters: Sequenc
     return ok + bad
 
 
+#: the segmenter table: a measurement method on its own, over the sequences
+SEGMENTER_COLUMNS = ("segmenter", "sequences", "detection_rate", "size_err_median",
+                     "size_err_p90", "seg_us_per_frame")
+
+
+def build_segmenter_table(cells: Cells, options: MetricsOptions,
+                          segmenters: Sequence[str]) -> list[dict[str, Any]]:
+    """One row per segmenter, from the cells of one model (every model sees the same series)."""
+    rows = []
+    for seg in segmenters:
+        mine = [c for k, c in cells.items() if k.segmenter == seg]
+        first_model = next((c.key.model for c in mine), None)
+        mine = [c for c in mine if c.key.model == first_model]
+        if mine:
+            stats = aggregate(mine, options)
+            rows.append({"segmenter": seg, "sequences": len(mine),
+                         **{k: stats[k] for k in SEGMENTER_COLUMNS[2:]}})
+    return rows
+
+
 def build_per_sequence(cells: Cells, options: MetricsOptions) -> list[dict[str, Any]]:
     """One row per cell (sequence x segmenter x model), in run order."""
     return [{"sequence": k.sequence, "segmenter": k.segmenter, "model": k.model,
@@ -109,8 +139,9 @@ def markdown(rows: Sequence[Mapping[str, Any]], columns: Sequence[str] = MARKDOW
 
 
 def write_tables(out_dir: Path, board: Sequence[Mapping[str, Any]],
-                 per_sequence: Sequence[Mapping[str, Any]]) -> None:
-    """Write leaderboard.csv, leaderboard.md and per_sequence.csv."""
+                 per_sequence: Sequence[Mapping[str, Any]],
+                 segmenters: Sequence[Mapping[str, Any]] = ()) -> None:
+    """Write leaderboard.csv/.md, per_sequence.csv and segmenters.csv/.md."""
     board_cols = (*LEADERBOARD_KEYS, *metric_names())
     seq_cols = (*PER_SEQUENCE_KEYS, *metric_names())
     write_csv(out_dir / "leaderboard.csv", board_cols,
@@ -119,3 +150,7 @@ def write_tables(out_dir: Path, board: Sequence[Mapping[str, Any]],
     atomic_write_text(out_dir / "leaderboard.md", markdown(board))
     write_csv(out_dir / "per_sequence.csv", seq_cols,
               ([r.get(c) for c in seq_cols] for r in per_sequence))
+    if segmenters:
+        write_csv(out_dir / "segmenters.csv", SEGMENTER_COLUMNS,
+                  ([r.get(c) for c in SEGMENTER_COLUMNS] for r in segmenters))
+        atomic_write_text(out_dir / "segmenters.md", markdown(segmenters, SEGMENTER_COLUMNS))

@@ -49,6 +49,8 @@ from ttcbench._cell import (
     COLLISION_FRAME_TRUE,
     DETECTED,
     FRAME,
+    SIZE_MEAS,
+    SIZE_TRUE,
     TTC_PRED,
     TTC_TRUE,
     Cell,
@@ -260,6 +262,26 @@ class Scores:
         """A warning outcome summed over the cells."""
         return float(sum(e[key] for e in self.warnings))
 
+    @cached_property
+    def size_errors(self) -> FloatArray:
+        """|measured - true| / true apparent size on frames with a detection and a true size."""
+        parts = []
+        for c in self.cells:
+            meas, true = c[SIZE_MEAS], c[SIZE_TRUE]
+            ok = np.isfinite(meas) & np.isfinite(true) & (true > 0)
+            parts.append(np.abs(meas[ok] - true[ok]) / true[ok])
+        return np.concatenate(parts)
+
+    @cached_property
+    def detection(self) -> tuple[int, int]:
+        """Frames with a detection, of the frames whose true size is known (the obstacle shows)."""
+        hit = shown = 0
+        for c in self.cells:
+            known = np.isfinite(c[SIZE_TRUE]) & (c[SIZE_TRUE] > 0)
+            shown += int(known.sum())
+            hit += int((known & (c[DETECTED] > 0)).sum())
+        return hit, shown
+
     def cost(self, part: Literal["seg", "model"]) -> float:
         """Mean microseconds per frame over every timed frame of the cells."""
         pairs = [(c.costs.seg_frames, c.costs.seg_us_mean) if part == "seg"
@@ -329,6 +351,11 @@ def _us_per_frame(s: Scores) -> float:
     return s.cost("seg") + s.cost("model")
 
 
+def _detection_rate(s: Scores) -> float:
+    hit, shown = s.detection
+    return hit / shown if shown else math.nan
+
+
 def _invalid_rate(s: Scores) -> float:
     bad, total = s.invalid
     return bad / total if total else math.nan
@@ -359,6 +386,13 @@ METRICS: tuple[Metric, ...] = (
            lambda s: s.warning_sum("false_alarms"), count=True),
     Metric("false_alarms_per_min", "1/min", "warning onsets per minute without contact",
            _per_minute),
+    Metric("size_err_median", "ratio", "median |measured - true| / true apparent size (where "
+           "the ground truth has size_px and the segmenter detected)",
+           lambda s: _stat(s.size_errors, 50)),
+    Metric("size_err_p90", "ratio", "90th percentile of the relative size error",
+           lambda s: _stat(s.size_errors, 90)),
+    Metric("detection_rate", "ratio", "frames detected, of those whose true size is known",
+           _detection_rate, higher_is_better=True),
     Metric("seg_us_per_frame", "us", "mean over frames", lambda s: s.cost("seg")),
     Metric("model_us_per_frame", "us", "mean over frames", lambda s: s.cost("model")),
     Metric("us_per_frame", "us", "mean over frames: segmentation + model", _us_per_frame),

@@ -29,7 +29,12 @@ from ttcbench._cell import (
     write_timings,
 )
 from ttcbench._files import atomic_write_text, fmt
-from ttcbench._score.leaderboard import build_leaderboard, build_per_sequence, write_tables
+from ttcbench._score.leaderboard import (
+    build_leaderboard,
+    build_per_sequence,
+    build_segmenter_table,
+    write_tables,
+)
 from ttcbench._score.metrics import MetricsOptions
 from ttcbench.errors import DataError
 
@@ -51,7 +56,7 @@ def write_results(out_dir: Path, cells: Cells, options: MetricsOptions,
         write_timings(out_dir / "timings.csv", cells.values())
     board = build_leaderboard(cells, options, segmenters, models, failed)
     per_sequence = build_per_sequence(cells, options)
-    write_tables(out_dir, board, per_sequence)
+    write_tables(out_dir, board, per_sequence, build_segmenter_table(cells, options, segmenters))
     scenarios = scenarios_markdown(cells, per_sequence)
     if scenarios:
         atomic_write_text(out_dir / "scenarios.md", scenarios)
