@@ -78,8 +78,13 @@ class Segmenter(Plugin, abc.ABC):
     """Find the obstacle in one frame and measure its apparent size.
 
     Built from its parameters and the sequence's :class:`~ttcbench.Target`. It may keep state
-    between frames (tracking); :meth:`reset` clears it before a new sequence.
+    between frames (tracking); :meth:`reset` clears it before a new sequence. Before each
+    :meth:`segment` call the runner sets ``frame_index`` to the frame's position in the
+    sequence (frames that cannot be read are skipped, so calls may jump); it is -1 outside a
+    run.
     """
+
+    frame_index: int = -1
 
     kind: ClassVar[str] = "segmenter"
     kind_title: ClassVar[str] = "Segmenters"

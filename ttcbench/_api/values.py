@@ -56,11 +56,16 @@ class Target:
         segmenters interpret (each documents the vocabulary it understands); the core passes
         it through unchanged.
     roi : tuple of int or None
-        Search region ``(x, y, w, h)`` in pixels.
+        Search region ``(x, y, w, h)`` in pixels: where the obstacle is at the start.
+    detections : str or None
+        A file of per-frame boxes from an external detector or tracker for this sequence
+        (absolute path; the config's relative paths are resolved against the config file),
+        for segmenters that read detections instead of images.
     """
 
     color: str | dict[str, Any] | None = None
     roi: tuple[int, int, int, int] | None = None
+    detections: str | None = None
 
 
 @dataclass(frozen=True, slots=True, kw_only=True)

@@ -95,6 +95,7 @@ def segment_sequence(source: Source, segmenters: list[Segmenter]) -> list[Measur
             unreadable += 1  # a lost frame or one of another size: a missing measurement
             continue
         for i, seg in enumerate(segmenters):
+            seg.frame_index = k
             t0 = time.perf_counter_ns()
             try:
                 det = check_detection(seg.segment(frame), seg.name)

@@ -65,7 +65,8 @@ def _record(config: RunConfig, timings: dict[str, float], versions: dict[str, st
         "config": config.raw,
         "sequences": [{"name": s.name, **_spec(s.source_spec), "scenario": s.meta.scenario,
                        "seed": s.meta.seed, "fps": s.meta.fps,
-                       "target": {"color": s.target.color, "roi": s.target.roi}}
+                       "target": {"color": s.target.color, "roi": s.target.roi,
+                                  "detections": s.target.detections}}
                       for s in config.sequences],
         "segmenters": [_spec(s) for s in config.segmenters],
         "models": [_spec(m) for m in config.models],

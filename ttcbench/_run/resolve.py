@@ -204,8 +204,12 @@ def _sequence(name: str, scenario: str, seed: int | None, src_name: str,
         raise ConfigError(f"{where}.{src_name}: {exc}") from None
     target = entry.target
     own = source.target
+    detections = target.detections if target and target.detections else own.detections
+    if detections is not None:
+        detections = str((base_dir / detections).resolve())
     eff = Target(color=target.color if target and target.color is not None else own.color,
-                 roi=target.roi if target and target.roi is not None else own.roi)
+                 roi=target.roi if target and target.roi is not None else own.roi,
+                 detections=detections)
     return SequenceSpec(name, source, eff, spec,
                         CellMeta(fps=float(source.camera.fps), scenario=scenario, seed=seed))
 

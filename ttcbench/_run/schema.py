@@ -67,6 +67,8 @@ class TargetSpec(Params):
 
     color: str | dict[str, Any] | None = None
     roi: tuple[int, int, pydantic.PositiveInt, pydantic.PositiveInt] | None = None
+    detections: str | None = Field(None, description="per-frame boxes of an external "
+                                   "detector (MOT Challenge or plain CSV), relative to the config")
 
 
 class PluginEntry(Params):

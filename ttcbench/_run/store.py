@@ -39,11 +39,23 @@ def _digest(payload: dict[str, Any]) -> str:
     return hashlib.sha256(text.encode()).hexdigest()[:32]
 
 
+def _file_facts(path: str | None) -> Any:
+    """A file's name, size and modification time (None for no file): part of a cache key."""
+    if path is None:
+        return None
+    try:
+        st = Path(path).stat()
+    except OSError:
+        return {"path": path}
+    return {"path": path, "size": st.st_size, "mtime_ns": st.st_mtime_ns}
+
+
 def segmentation_key(source: Source, target: Target, segmenter: str, params: dict[str, Any],
                      version: str) -> str:
     """Content key of one segmenter's measurements of one sequence."""
     return _digest({"format": FORMAT, "ttcbench": __version__, "source": source.fingerprint(),
-                    "target": {"color": target.color, "roi": target.roi},
+                    "target": {"color": target.color, "roi": target.roi,
+                               "detections": _file_facts(target.detections)},
                     "segmenter": segmenter, "params": params, "version": version})
 
 

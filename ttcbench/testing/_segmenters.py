@@ -97,13 +97,15 @@ _CHECKS = (check_segmenter_builds_from_params, check_segmenter_size_on_rendered_
 
 
 def segmenter_checks(cls: type[Segmenter], *, params: dict[str, Any] | None = None,
-                     color: str = "red", shape: str = "cylinder",
+                     color: str = "red", shape: str = "cylinder", target: Target | None = None,
                      registered: bool = True) -> list[Check]:
     """The checks of a segmenter class (see :func:`size_model_checks`).
 
     The accuracy check renders a synthetic ``shape`` of ``color`` and expects the default
     segmenter's measured height within 1 px of the true one; the segmenter is given
-    ``Target(color=color)``. ``params`` are used by the build, determinism and pickle checks.
+    ``Target(color=color)``, or ``target`` (for instance one naming a detections file).
+    ``params`` are used by the build, determinism and pickle checks.
     """
     funcs = ((registered_check("segmenter"),) if registered else ()) + _CHECKS
-    return bind(cls, funcs, params=params or {}, target=Target(color=color), shape=shape)
+    return bind(cls, funcs, params=params or {},
+                target=target if target is not None else Target(color=color), shape=shape)

@@ -1,7 +1,29 @@
+import tempfile
+from pathlib import Path
+
+from ttcbench import Target
+from ttcbench._api.contract import check_detection
 from ttcbench.testing import segmenter_conformance
-from ttcbench_segmenters import ColorSegmenter, ContourSegmenter
+from ttcbench.testing._segmenters import _scene_frame
+from ttcbench_segmenters import BoxesSegmenter, ColorSegmenter, ContourSegmenter
 
 test_color = segmenter_conformance(ColorSegmenter, params={"dimension": "height",
                                                            "open_px": 5})
 test_contour = segmenter_conformance(ContourSegmenter, params={"threshold": "otsu"},
                                      color="blue", shape="box")
+test_contour_default = segmenter_conformance(ContourSegmenter, color="blue", shape="box")
+
+
+def _kit_detections() -> Path:
+    """A MOT file with the box of the kit's rendered obstacle (as a detector would give)."""
+    frame, _ = _scene_frame("red", "cylinder")
+    det = check_detection(ColorSegmenter(Target(color="red")).segment(frame), "color")
+    x, y, w, h = det.bbox
+    path = Path(tempfile.mkdtemp(prefix="ttcbench-kit-")) / "detections.txt"
+    path.write_text("".join(f"{k + 1},1,{x},{y},{w},{h},1\n" for k in range(20)))
+    return path
+
+
+test_boxes = segmenter_conformance(
+    BoxesSegmenter, target=Target(color="red", detections=str(_kit_detections())),
+    params={"track_id": 1})

@@ -1,8 +1,9 @@
-"""Segmenters for ttcbench: ``color`` (HSV thresholds, the paper's Sec. 3.1) and ``contour``."""
+"""Segmenters for ttcbench: ``color`` (the paper's Sec. 3.1), ``contour``, ``boxes``; tracking."""
 
 from __future__ import annotations
 
+from .boxes import BoxesSegmenter
 from .color import ColorSegmenter
 from .contour import ContourSegmenter
 
-__all__ = ["ColorSegmenter", "ContourSegmenter"]
+__all__ = ["BoxesSegmenter", "ColorSegmenter", "ContourSegmenter"]

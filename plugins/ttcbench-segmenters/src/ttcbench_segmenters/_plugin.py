@@ -4,11 +4,12 @@ from __future__ import annotations
 
 from ttcbench import Segmenter, hookimpl
 
+from .boxes import BoxesSegmenter
 from .color import ColorSegmenter
 from .contour import ContourSegmenter
 
 
 @hookimpl
 def ttcbench_segmenters() -> list[type[Segmenter]]:
-    """Register ``color`` and ``contour``."""
-    return [ColorSegmenter, ContourSegmenter]
+    """Register ``color``, ``contour`` and ``boxes``."""
+    return [ColorSegmenter, ContourSegmenter, BoxesSegmenter]
