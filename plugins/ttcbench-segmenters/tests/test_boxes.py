@@ -75,5 +75,5 @@ def test_bad_files_exit_2_naming_file_and_line(tmp_path: Path, capsys, text, mes
 
 
 def test_no_detections_file_is_a_parameter_error():
-    with pytest.raises(ParamError, match="target.detections"):
+    with pytest.raises(ParamError, match=r"target\.detections"):
         BoxesSegmenter(Target())
