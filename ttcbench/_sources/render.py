@@ -30,18 +30,40 @@ _FLOOR_TINT = np.array([0.985, 1.0, 1.02], np.float32)
 _WALL_TINT = np.array([0.965, 1.0, 1.025], np.float32)
 
 
+class _PrintPattern:
+    """A printed pattern fixed to surfaces: dark blobs of a few cm, a seeded solid texture.
+
+    The brightness factor at world point P is 0.35 where a sum of three plane waves
+    (wavelengths 4-9 cm, seeded directions and phases) is above 0.6, else 1: sharp-edged blobs
+    that give keypoints and optical flow something to hold on to.
+    """
+
+    def __init__(self, seed: int) -> None:
+        rng = np.random.default_rng([seed, 7])
+        dirs = rng.normal(size=(3, 3))
+        dirs /= np.linalg.norm(dirs, axis=1, keepdims=True)
+        self.k = dirs * (2 * np.pi / rng.uniform(0.04, 0.09, size=(3, 1)))
+        self.phase = rng.uniform(0, 2 * np.pi, size=3)
+
+    def __call__(self, points: NDArray[np.float64]) -> NDArray[np.float64]:
+        waves = np.sin(points @ self.k.T + self.phase).sum(axis=1)
+        return np.where(waves > 0.6, 0.35, 1.0)
+
+
 class Renderer:
     """Render frame ``k`` of a :class:`~ttcbench._sources.scene.SceneParams` scene."""
 
     def __init__(self, scene: SceneParams) -> None:
         self.scene = scene
         self.motion = scene.motion.build()
-        self._shapes = [(scene.obstacle.shape_at_origin(),
-                         np.array(COLORS_BGR[scene.obstacle.color], float))]
+        ob = scene.obstacle
+        self._shapes = [(shape, np.array(COLORS_BGR[c], float), ob.texture == "print")
+                        for shape, c in ob.parts()]
         if scene.distractor is not None:
             dis = scene.distractor
-            self._shapes.append((dis.shape_at_origin(),
-                                 dis.shade * np.array(COLORS_BGR[dis.color], float)))
+            self._shapes += [(shape, dis.shade * np.array(COLORS_BGR[c], float),
+                              dis.texture == "print") for shape, c in dis.parts()]
+        self._print = _PrintPattern(scene.seed)
         w, h, f = scene.width, scene.height, scene.focal_px
         self._cx, self._cy = (w - 1) / 2.0, (h - 1) / 2.0
         u = (np.arange(w) - self._cx) / f
@@ -50,7 +72,8 @@ class Renderer:
         # camera frame (x right, y down, z forward) to world axes (X right, Y up, Z forward)
         dirs = np.stack([uu, -vv, np.ones_like(uu)], axis=-1).reshape(-1, 3)
         self._dirs = dirs.astype(np.float32)
-        self._wall_z = scene.obstacle.distance_m + scene.wall_distance_m
+        self._wall_z = ob.distance_m + (0.0 if ob.shape == "wall" else scene.wall_distance_m)
+        self._wall_print = ob.shape == "wall" and ob.texture == "print"
 
     def _pose(self, k: int, rng: np.random.Generator) -> tuple[NDArray[np.float64], float]:
         noise = self.scene.noise
@@ -59,12 +82,22 @@ class Renderer:
         pitch = math.radians(noise.pitch_deg * rng.standard_normal())
         return np.array([0.0, max(height, 0.01), travelled]), pitch
 
-    def _directions(self, pitch: float) -> NDArray[np.float32]:
-        if pitch == 0.0:
-            return self._dirs
-        c, s = np.float32(math.cos(pitch)), np.float32(math.sin(pitch))  # positive: view down
+    def _yaw(self, k: int) -> float:
+        """The slow yaw sweep (radians, positive: the view turns right)."""
+        n = self.scene.noise
+        return math.radians(n.sway_deg) * math.sin(2 * math.pi * k / self.scene.fps
+                                                   / n.sway_period_s)
+
+    def _directions(self, pitch: float, yaw: float = 0.0) -> NDArray[np.float32]:
         d = self._dirs
-        return np.stack([d[:, 0], c * d[:, 1] - s * d[:, 2], s * d[:, 1] + c * d[:, 2]], axis=1)
+        if pitch != 0.0:
+            c, s = np.float32(math.cos(pitch)), np.float32(math.sin(pitch))  # positive: down
+            d = np.stack([d[:, 0], c * d[:, 1] - s * d[:, 2], s * d[:, 1] + c * d[:, 2]], axis=1)
+        if yaw != 0.0:
+            c, s = np.float32(math.cos(yaw)), np.float32(math.sin(yaw))
+            d = np.stack([c * d[:, 0] + s * d[:, 2], d[:, 1], -s * d[:, 0] + c * d[:, 2]],
+                         axis=1)
+        return d
 
     def _background(self, o: NDArray[np.float64], d: NDArray[np.float32]) -> NDArray[np.float32]:
         """Floor and wall, computed in grey (float32) and tinted at the end for speed."""
@@ -84,31 +117,35 @@ class Renderer:
         tw = np.where(np.isfinite(tw), tw, np.float32(0.0))
         wx, wy = o[0] + tw * dx[wall], o[1] + tw * dy[wall]
         grey[wall] = _WALL_GREY + 8.0 * np.sin(wx * 7.0) * np.cos(wy * 11.0)
+        if self._wall_print:
+            grey[wall] *= self._print(np.stack([wx, wy, np.zeros_like(wx)], axis=1))
         tint = np.where(floor[:, None], _FLOOR_TINT, _WALL_TINT)
         return grey[:, None] * tint
 
-    def _region(self, shape: Shape, o: NDArray[np.float64],
-                pitch: float) -> tuple[int, int, int, int] | None:
+    def region(self, shape: Shape, o: NDArray[np.float64], pitch: float,
+               yaw: float = 0.0) -> tuple[int, int, int, int] | None:
         """Pixel rectangle (x0, y0, x1, y1) that holds a shape's projection."""
         w, h = self.scene.width, self.scene.height
         rel = shape.corners() - o
+        cy_, sy_ = math.cos(yaw), math.sin(yaw)
+        xr, zr = cy_ * rel[:, 0] - sy_ * rel[:, 2], sy_ * rel[:, 0] + cy_ * rel[:, 2]
         c, s = math.cos(pitch), math.sin(pitch)
-        yc, zc = c * rel[:, 1] + s * rel[:, 2], -s * rel[:, 1] + c * rel[:, 2]
+        yc, zc = c * rel[:, 1] + s * zr, -s * rel[:, 1] + c * zr
         if np.any(zc <= 1e-3):
             return (0, 0, w, h)
         f = self.scene.focal_px
-        us, vs = self._cx + f * rel[:, 0] / zc, self._cy - f * yc / zc
+        us, vs = self._cx + f * xr / zc, self._cy - f * yc / zc
         x0, x1 = max(int(np.floor(us.min())) - 2, 0), min(int(np.ceil(us.max())) + 3, w)
         y0, y1 = max(int(np.floor(vs.min())) - 2, 0), min(int(np.ceil(vs.max())) + 3, h)
         return (x0, y0, x1, y1) if x0 < x1 and y0 < y1 else None
 
     def _obstacles(self, img: NDArray[np.float32], o: NDArray[np.float64],
-                   d: NDArray[np.float32], pitch: float) -> None:
+                   d: NDArray[np.float32], pitch: float, yaw: float) -> None:
         """Shade the obstacle and any distractor, the nearer surface winning."""
         depth = np.full(len(img), np.inf)
         w = self.scene.width
-        for shape, color in self._shapes:
-            region = self._region(shape, o, pitch)
+        for shape, color, printed in self._shapes:
+            region = self.region(shape, o, pitch, yaw)
             if region is None:
                 continue
             x0, y0, x1, y1 = region
@@ -117,6 +154,8 @@ class Renderer:
             hit = t < depth[idx]
             depth[idx[hit]] = t[hit]
             shade = _AMBIENT + _DIFFUSE * np.clip(normals[hit] @ _LIGHT, 0.0, None)
+            if printed:
+                shade = shade * self._print(o + t[hit, None] * d[idx[hit]].astype(float))
             img[idx[hit]] = (color[None, :] * shade[:, None]).astype(np.float32)
 
     def _occluder(self, img: NDArray[np.float32], k: int) -> None:
@@ -141,9 +180,10 @@ class Renderer:
         scene = self.scene
         rng = np.random.default_rng([scene.seed, k])
         o, pitch = self._pose(k, rng)
-        d = self._directions(pitch)
+        yaw = self._yaw(k)
+        d = self._directions(pitch, yaw)
         img = self._background(o, d)
-        self._obstacles(img, o, d, pitch)
+        self._obstacles(img, o, d, pitch, yaw)
         self._occluder(img, k)
         noise = scene.noise
         gain = (1.0 + noise.light_drift * k / max(scene.frames - 1, 1)) * (

@@ -9,7 +9,14 @@ t = k / fps. Ground truth per frame, under the true motion:
 - ``ttc_frames`` = distance / (closing speed x frame time), blank when the robot is not closing
   in or the obstacle is off its swept path (``|lateral| > half width + robot_half_width_m``);
 - ``collision_frame``: the fractional frame at which the robot really reaches the surface,
-  blank if it never does (it stops, recedes, or passes beside the obstacle).
+  blank if it never does (it stops, recedes, or passes beside the obstacle);
+- ``size_px``: the obstacle's true image height (blank for ``shape: wall``).
+
+Shapes: ``cylinder``, ``sphere``, ``box``; ``car``, a grey box body (``width_m`` x
+``height_m`` x ``depth_m``) with two red tail lamps near its upper corners; ``wall``, no object:
+the background wall itself at ``distance_m`` is the obstacle (a looming surface with no
+outline). ``texture: print`` covers the obstacle (or the wall) with a seeded printed pattern
+of dark blobs, a few centimetres across, fixed to its surface.
 """
 
 from __future__ import annotations
@@ -30,6 +37,7 @@ __all__ = ["COLORS_BGR", "DistractorParams", "MotionParams", "NoiseParams", "Obs
 
 #: obstacle base colours (BGR) of the synthetic scenes; each matches the segmenter preset
 COLORS_BGR: dict[str, tuple[int, int, int]] = {
+    "grey": (118, 118, 122),
     "red": (40, 35, 200),
     "green": (60, 215, 70),
     "blue": (205, 90, 40),
@@ -40,8 +48,9 @@ COLORS_BGR: dict[str, tuple[int, int, int]] = {
 class ObstacleParams(Params):
     """The obstacle: shape, colour, size (m) and placement."""
 
-    shape: Literal["cylinder", "sphere", "box"] = "cylinder"
-    color: Literal["red", "green", "blue", "yellow"] = "red"
+    shape: Literal["cylinder", "sphere", "box", "car", "wall"] = "cylinder"
+    color: Literal["red", "green", "blue", "yellow", "grey"] = "red"
+    texture: Literal["none", "print"] = Field("none", description="print: a printed pattern")
     distance_m: float = Field(2.8, gt=0, description="nearest surface's depth at frame 0")
     lateral_m: float = Field(0.0, description="offset of the obstacle from the path (m)")
     radius_m: float = Field(0.08, gt=0, description="cylinder or sphere radius")
@@ -50,8 +59,28 @@ class ObstacleParams(Params):
     depth_m: float = Field(0.30, gt=0, description="box depth")
     elevation_m: float | None = Field(None, gt=0, description="sphere centre height")
 
+    def parts(self) -> list[tuple[Shape, str]]:
+        """The renderable parts and their colour names (a car: body and two lamps)."""
+        if self.shape == "wall":
+            return []
+        if self.shape != "car":
+            return [(self.shape_at_origin(), self.color)]
+        lamp_w, lamp_h = 0.16 * self.width_m, 0.12 * self.height_m
+        inset = 0.07 * self.width_m + lamp_w / 2
+        lamps = [(Box(self.lateral_m + side * (self.width_m / 2 - inset), self.distance_m - 0.01,
+                      lamp_w, lamp_h, 0.02, base=0.68 * self.height_m), "red")
+                 for side in (-1, 1)]
+        return [(self.shape_at_origin(), "grey"), *lamps]
+
     def shape_at_origin(self) -> Shape:
-        """The obstacle as a renderable shape in the world frame (robot starts at Z = 0)."""
+        """The obstacle as a renderable shape in the world frame (robot starts at Z = 0).
+
+        A car is its body; a wall a box of 100 m wide from the floor to 10 m.
+        """
+        if self.shape == "wall":
+            return Box(self.lateral_m, self.distance_m, 100.0, 10.0, 0.1)
+        if self.shape == "car":
+            return Box(self.lateral_m, self.distance_m, self.width_m, self.height_m, self.depth_m)
         if self.shape == "cylinder":
             return Cylinder(self.lateral_m, self.distance_m, self.radius_m, self.height_m)
         if self.shape == "sphere":
@@ -102,6 +131,9 @@ class NoiseParams(Params):
     light_drift: float = Field(0.0, ge=-0.5, le=0.5, description="gain change over the run")
     bob_m: float = Field(0.0, ge=0, description="std of camera height jitter (uneven floor)")
     pitch_deg: float = Field(0.0, ge=0, le=10, description="std of camera pitch jitter")
+    sway_deg: float = Field(0.0, ge=0, le=30, description="amplitude of a slow camera yaw "
+                            "sweep: the obstacle drifts sideways in the image")
+    sway_period_s: float = Field(4.0, gt=0, description="period of the yaw sweep")
     drop_rate: float = Field(0.0, ge=0, le=1, description="share of frames lost (None)")
 
 
@@ -141,7 +173,8 @@ class SceneParams(Params):
             ttc = np.where(closing, dist / (speed / self.fps), np.nan)
         t_contact = motion.time_to_travel(self.obstacle.distance_m) if self.on_path() else math.inf
         collision = t_contact * self.fps if math.isfinite(t_contact) else math.nan
-        size = np.array([shape.image_height(self.focal_px, self.camera_height_m, float(z))
+        size = np.array([math.nan if self.obstacle.shape == "wall" else
+                         shape.image_height(self.focal_px, self.camera_height_m, float(z))
                          for z in travelled])
         return GroundTruth(ttc_frames=ttc, collision_frame=np.full(self.frames, collision),
                            distance_m=dist, size_px=size)

@@ -166,6 +166,7 @@ class Box(Shape):
     width: float = 0.3
     height: float = 0.3
     depth: float = 0.3
+    base: float = 0.0  # height of its bottom face above the floor (a part of a larger object)
 
     @property
     def half_width(self) -> float:
@@ -173,8 +174,9 @@ class Box(Shape):
         return self.width / 2
 
     def _bounds(self) -> tuple[Arr, Arr]:
-        lo = np.array([self.x - self.width / 2, 0.0, self.z_front])
-        hi = np.array([self.x + self.width / 2, self.height, self.z_front + self.depth])
+        lo = np.array([self.x - self.width / 2, self.base, self.z_front])
+        hi = np.array([self.x + self.width / 2, self.base + self.height,
+                       self.z_front + self.depth])
         return lo, hi
 
     def corners(self) -> Arr:

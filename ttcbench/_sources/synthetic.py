@@ -43,8 +43,27 @@ class SyntheticSource(Source):
 
     @property
     def target(self) -> Target:
-        """The obstacle's colour, for colour segmenters."""
-        return Target(color=self.params.obstacle.color)
+        """The obstacle's colour and where it is at the start.
+
+        The ROI is the obstacle's projected box in frame 0, as a user would mark the obstacle
+        in the first frame (none for a wall). A car's colour is its lamps' (red).
+        """
+        ob = self.params.obstacle
+        color = "red" if ob.shape == "car" else ob.color
+        return Target(color=None if ob.shape == "wall" else color, roi=self._initial_roi())
+
+    def _initial_roi(self) -> tuple[int, int, int, int] | None:
+        p = self.params
+        renderer = Renderer(p)
+        o = np.array([0.0, p.camera_height_m, 0.0])
+        found = [renderer.region(shape, o, 0.0) for shape, _ in p.obstacle.parts()]
+        boxes = [b for b in found if b is not None]
+        if not boxes:
+            return None
+        x0, y0 = min(b[0] for b in boxes), min(b[1] for b in boxes)
+        x1, y1 = max(b[2] for b in boxes), max(b[3] for b in boxes)
+        x0, y0, x1, y1 = max(x0, 0), max(y0, 0), min(x1, p.width), min(y1, p.height)
+        return (x0, y0, x1 - x0, y1 - y0) if x1 > x0 and y1 > y0 else None
 
     def __len__(self) -> int:
         return self.params.frames

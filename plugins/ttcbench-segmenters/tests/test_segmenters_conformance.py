@@ -5,7 +5,13 @@ from ttcbench import Target
 from ttcbench._api.contract import check_detection
 from ttcbench.testing import segmenter_conformance
 from ttcbench.testing._segmenters import _scene_frame
-from ttcbench_segmenters import BoxesSegmenter, ColorSegmenter, ContourSegmenter
+from ttcbench_segmenters import (
+    BoxesSegmenter,
+    ColorSegmenter,
+    ContourSegmenter,
+    ExpansionSegmenter,
+    KeypointsSegmenter,
+)
 
 test_color = segmenter_conformance(ColorSegmenter, params={"dimension": "height",
                                                            "open_px": 5})
@@ -27,3 +33,9 @@ def _kit_detections() -> Path:
 test_boxes = segmenter_conformance(
     BoxesSegmenter, target=Target(color="red", detections=str(_kit_detections())),
     params={"track_id": 1})
+
+_RELATIVE = {"size_on_rendered_frame": "a relative size: the absolute scale is arbitrary"}
+test_keypoints = segmenter_conformance(KeypointsSegmenter, params={"detector": "sift"},
+                                       expected_failures=_RELATIVE)
+test_expansion = segmenter_conformance(ExpansionSegmenter, params={"preset": "ultrafast"},
+                                       expected_failures=_RELATIVE)

@@ -5,5 +5,8 @@ from __future__ import annotations
 from .boxes import BoxesSegmenter
 from .color import ColorSegmenter
 from .contour import ContourSegmenter
+from .expansion import ExpansionSegmenter
+from .keypoints import KeypointsSegmenter
 
-__all__ = ["BoxesSegmenter", "ColorSegmenter", "ContourSegmenter"]
+__all__ = ["BoxesSegmenter", "ColorSegmenter", "ContourSegmenter", "ExpansionSegmenter",
+           "KeypointsSegmenter"]

@@ -7,9 +7,12 @@ from ttcbench import Segmenter, hookimpl
 from .boxes import BoxesSegmenter
 from .color import ColorSegmenter
 from .contour import ContourSegmenter
+from .expansion import ExpansionSegmenter
+from .keypoints import KeypointsSegmenter
 
 
 @hookimpl
 def ttcbench_segmenters() -> list[type[Segmenter]]:
-    """Register ``color``, ``contour`` and ``boxes``."""
-    return [ColorSegmenter, ContourSegmenter, BoxesSegmenter]
+    """Register ``color``, ``contour``, ``keypoints``, ``expansion`` and ``boxes``."""
+    return [ColorSegmenter, ContourSegmenter, KeypointsSegmenter, ExpansionSegmenter,
+            BoxesSegmenter]

@@ -5,8 +5,8 @@ their rates per frame, smoothed by an alpha-beta filter: a constant-velocity mod
 position and in log-scale, which is what an approaching obstacle does (its size grows
 geometrically while TTC is long). Each frame:
 
-1. **predict** the box from the previous state (or, with no track, use ``target.roi``, else
-   the whole image, as the search region);
+1. **predict** the box from the previous state (or, with no track, search around
+   ``target.roi``, the obstacle's box at the start, else the whole image);
 2. **search window**: the predicted box grown by ``search_margin`` times its size on every
    side (at least ``min_search_px``), clipped to the image; segmenters work only inside it;
 3. **associate**: candidates must overlap the prediction (IoU >= ``gate_iou``) and keep its
@@ -63,8 +63,14 @@ class Box:
         return inter / union if union > 0 else 0.0
 
     def grown(self, margin: float, min_px: float) -> Box:
-        """The box grown by ``margin`` x its size (at least ``min_px``) on every side."""
-        dx, dy = max(margin * self.w, min_px), max(margin * self.h, min_px)
+        """The box grown by ``margin`` x its size (at least ``min_px``) on every side.
+
+        A negative ``margin`` shrinks it (``min_px`` is then ignored).
+        """
+        if margin < 0:
+            dx, dy = margin * self.w, margin * self.h
+        else:
+            dx, dy = max(margin * self.w, min_px), max(margin * self.h, min_px)
         return Box(self.x - dx, self.y - dy, self.w + 2 * dx, self.h + 2 * dy)
 
     def window(self, shape: tuple[int, ...]) -> tuple[int, int, int, int]:
@@ -136,8 +142,10 @@ class Tracker:
         pred = self.predicted() if self.params.track else None
         if pred is not None:
             return pred.grown(self.params.search_margin, self.params.min_search_px)
-        if self.initial is not None:
-            return self.initial
+        if self.initial is not None:  # the obstacle's box at the start: look around it
+            if not self.params.track:
+                return self.initial
+            return self.initial.grown(self.params.search_margin, self.params.min_search_px)
         return Box(0.0, 0.0, float(shape[1]), float(shape[0]))
 
     def choose(self, boxes: Sequence[Box], areas: Sequence[float], region: Box,

@@ -1,0 +1,46 @@
+"""keypoints and expansion: the relative size follows 1/distance on textured scenes."""
+
+import numpy as np
+import pytest
+
+from ttcbench._sources import SyntheticSource
+from ttcbench_segmenters import ExpansionSegmenter, KeypointsSegmenter
+
+NOISE = {"sensor_std": 3.0, "light_flicker": 0.02, "bob_m": 0.002, "pitch_deg": 0.2}
+SCENES = {
+    "printed-box": {"obstacle": {"shape": "box", "color": "yellow", "texture": "print",
+                                 "distance_m": 2.5}},
+    "car": {"obstacle": {"shape": "car", "width_m": 0.6, "height_m": 0.45, "depth_m": 0.5,
+                         "distance_m": 3.0, "texture": "print"}},
+    "wall": {"obstacle": {"shape": "wall", "distance_m": 2.5, "texture": "print"}},
+}
+
+
+def _sizes(cls, scene, frames=120, **params):
+    src = SyntheticSource(frames=frames, motion={"speed_mps": 0.4}, noise=NOISE, **scene)
+    seg = cls(src.target, **params)
+    sizes = np.array([np.nan if (d := seg.segment(f)) is None else d.size for f in src.frames()])
+    return sizes, src.ground_truth().distance_m
+
+
+@pytest.mark.parametrize(("cls", "scene", "tol"), [
+    (KeypointsSegmenter, "printed-box", 0.03), (KeypointsSegmenter, "car", 0.03),
+    (ExpansionSegmenter, "printed-box", 0.05), (ExpansionSegmenter, "car", 0.03),
+    (ExpansionSegmenter, "wall", 0.06),
+])
+def test_relative_size_times_distance_stays_constant(cls, scene, tol):
+    sizes, dist = _sizes(cls, SCENES[scene])
+    assert np.isfinite(sizes).mean() >= 0.95
+    ratio = sizes * dist / np.nanmedian((sizes * dist)[:5])
+    assert np.nanmax(np.abs(ratio - 1)) <= tol, np.round(ratio[::10], 3)
+
+
+def test_median_ratio_method_and_missing_texture():
+    sizes, dist = _sizes(KeypointsSegmenter, SCENES["printed-box"], frames=60,
+                         scale_method="median_ratio")
+    ratio = sizes * dist / np.nanmedian((sizes * dist)[:5])
+    assert np.nanmax(np.abs(ratio - 1)) <= 0.05
+    flat = np.full((120, 160, 3), 128, np.uint8)  # nothing to match: no measurement
+    seg = KeypointsSegmenter()
+    assert seg.segment(flat) is not None  # the first frame sets the initial box
+    assert seg.segment(flat) is None
