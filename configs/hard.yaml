@@ -5,7 +5,9 @@
 # contact frame or none).
 name: hard
 description: braking, accelerating, stopping, receding, static, flicker, bob, occlusion and
-  dropouts, growth out of the image, a distractor, an obstacle beside the path.
+  dropouts, growth out of the image, a distractor, an obstacle beside the path; for the
+  measurement methods, a printed box, a car's rear, a sideways drift, a wall with no outline
+  and a distractor the robot passes.
 
 x-scene: &scene
   frames: 150
@@ -97,9 +99,56 @@ sequences:
       <<: *scene
       obstacle: {<<: *cylinder, lateral_m: 0.5}
       motion: {speed_mps: 0.4}
+  # --- scenes for the measurement methods (each segmenter with its defaults) ---
+  # 0.4 m/s toward a yellow box printed with dark blobs, from 2.5 m: colour sees holes,
+  # keypoints and flow see texture
+  - name: printed-box
+    seeds: [1, 2, 3]
+    synthetic:
+      <<: *scene
+      obstacle: {shape: box, color: yellow, texture: print, width_m: 0.3, height_m: 0.3,
+                 depth_m: 0.3, distance_m: 2.5}
+      motion: {speed_mps: 0.4}
+  # 0.4 m/s toward a car's rear: a grey body (0.6 x 0.45 m) with two red tail lamps, from 3 m;
+  # the target colour is the lamps'
+  - name: car-rear
+    seeds: [1, 2, 3]
+    synthetic:
+      <<: *scene
+      obstacle: {shape: car, width_m: 0.6, height_m: 0.45, depth_m: 0.5, distance_m: 3.0,
+                 texture: print}
+      motion: {speed_mps: 0.4}
+  # 0.4 m/s while the camera sweeps +-8 degrees of yaw every 3 s: the obstacle drifts sideways
+  # across a third of the image
+  - name: drift
+    seeds: [1, 2, 3]
+    synthetic:
+      <<: *scene
+      motion: {speed_mps: 0.4}
+      noise: {<<: *noise, sway_deg: 8.0, sway_period_s: 3.0}
+  # 0.4 m/s toward a printed wall 2.5 m ahead and nothing else: no outline to segment (the
+  # colour segmenter is told red and finds nothing)
+  - name: wall
+    seeds: [1, 2, 3]
+    synthetic:
+      <<: *scene
+      obstacle: {shape: wall, distance_m: 2.5, texture: print}
+      motion: {speed_mps: 0.4}
+    target: {color: red}
+  # 0.4 m/s; a red passer-by, the obstacle's own colour, crosses in front of it from 1.5 to
+  # 2.5 s (a full-height band a fifth of the image wide): the track must not follow it
+  - name: distractor-passes
+    seeds: [1, 2, 3]
+    synthetic:
+      <<: *scene
+      motion: {speed_mps: 0.4}
+      occluder: {start_s: 1.5, duration_s: 1.0, width_frac: 0.2, color: red}
 
 segmenters:
   - color: {}
+  - contour: {}
+  - keypoints: {}
+  - expansion: {}
 models:
   - scalar-kalman: {}
   - cv-kalman: {}

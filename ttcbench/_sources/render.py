@@ -173,7 +173,10 @@ class Renderer:
         x0, x1 = max(int(centre - band / 2), 0), min(int(centre + band / 2), w)
         if x0 < x1:
             view = img.reshape(self.scene.height, w, 3)
-            view[:, x0:x1] = np.float32(occ.grey)
+            if occ.color is None:
+                view[:, x0:x1] = np.float32(occ.grey)
+            else:
+                view[:, x0:x1] = np.array(COLORS_BGR[occ.color], np.float32)
 
     def render(self, k: int) -> NDArray[np.uint8]:
         """Return frame ``k`` as a BGR uint8 image (deterministic in the scene's seed)."""

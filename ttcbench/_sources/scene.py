@@ -103,6 +103,9 @@ class OccluderParams(Params):
     duration_s: float = Field(1.0, gt=0, description="time to cross the view")
     width_frac: float = Field(0.25, gt=0, le=1, description="its width, fraction of the image")
     grey: int = Field(70, ge=0, le=255, description="its grey level")
+    color: Literal["red", "green", "blue", "yellow", "grey"] | None = Field(
+        None, description="its colour instead of grey (a distractor of the obstacle's colour "
+        "passing in front of it)")
 
 
 class PhaseParams(Params):
