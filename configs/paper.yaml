@@ -29,6 +29,8 @@ sequences:
 segmenters:
   - color: {}
   - contour: {}
+  - keypoints: {}
+  - expansion: {}
 models:
   - scalar-kalman: {}
   - cv-kalman: {}

@@ -15,6 +15,8 @@ sequences:
       collision_frame: 43.4
 segmenters:
   - contour: {dimension: width}
+  - keypoints: {dimension: width}
+  - expansion: {dimension: width}
 models:
   - scalar-kalman: {}
   - cv-kalman: {}

@@ -85,3 +85,13 @@ def test_report_never_rewrites_costs(host, tmp_path: Path):
     rebuild(tmp_path, plots="none")
     assert timings.read_text() == text
     assert (tmp_path / "leaderboard.csv").read_text() == first
+
+
+def test_a_run_draws_the_measured_boxes_on_three_frames(host, tmp_path: Path):
+    import cv2
+
+    run(_config(host, ["inverse-line"], n_seq=1), tmp_path)
+    img = cv2.imread(str(tmp_path / "plots" / "s0__saturated__boxes.png"))
+    # three 320 x 240 frames side by side (2 px apart), the box drawn in green
+    assert img.shape[0] == 240 and img.shape[1] == 3 * 322
+    assert ((img[..., 1] == 255) & (img[..., 0] == 0) & (img[..., 2] == 0)).sum() > 50

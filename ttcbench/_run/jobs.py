@@ -78,6 +78,8 @@ class JobResult:
     failures: list[CellFailure] = field(default_factory=list)
     seconds: dict[str, float] = field(default_factory=dict)
     notes: list[str] = field(default_factory=list)
+    #: frames kept for the box thumbnails (frame -> (downscaled image, scale)), when segmented
+    thumbnails: dict[int, tuple[NDArray[np.uint8], float]] = field(default_factory=dict)
 
 
 def jobs_of(config: RunConfig, *, cache_dir: Path | None = None, cells_dir: Path | None = None,
@@ -121,7 +123,8 @@ def _measure(job: SequenceJob, wanted: list[PluginSpec[Segmenter]], keys: dict[s
             _fail_segmenter(job, seg.label, exc, out)
     while built:
         try:
-            measured = segment_sequence(job.source, [s for _, s in built])
+            out.thumbnails.clear()
+            measured = segment_sequence(job.source, [s for _, s in built], out.thumbnails)
         except SegmenterError as exc:
             _fail_segmenter(job, built.pop(exc.index)[0].label, exc.cause, out)
             continue  # measure again with the segmenters that still work

@@ -28,8 +28,8 @@ from ttcbench._cell import (
 )
 from ttcbench.geometry import contact_from_path
 
-__all__ = ["MeasurementSeries", "ModelSeries", "SegmenterError", "run_model",
-           "segment_sequence", "truth_columns"]
+__all__ = ["THUMB_WIDTH", "MeasurementSeries", "ModelSeries", "SegmenterError", "run_model",
+           "segment_sequence", "thumbnail_frames", "truth_columns"]
 
 FloatArray = NDArray[np.float64]
 
@@ -76,9 +76,35 @@ class SegmenterError(Exception):
         self.index, self.frame, self.cause = index, frame, cause
 
 
-def segment_sequence(source: Source, segmenters: list[Segmenter]) -> list[MeasurementSeries]:
-    """Run every segmenter over each frame of ``source``, reading the frames once (streamed)."""
+#: frames kept for the thumbnails of a sequence are downscaled to this width at most
+THUMB_WIDTH = 320
+
+
+def thumbnail_frames(n: int) -> tuple[int, ...]:
+    """The frames shown with their measured box: the first, the middle and the last."""
+    return tuple(sorted({0, n // 2, max(n - 1, 0)}))
+
+
+def _thumbnail(frame: NDArray[np.uint8]) -> tuple[NDArray[np.uint8], float]:
+    import cv2
+
+    scale = min(1.0, THUMB_WIDTH / frame.shape[1])
+    if scale == 1.0:
+        return frame.copy(), 1.0
+    size = (max(round(frame.shape[1] * scale), 1), max(round(frame.shape[0] * scale), 1))
+    return np.asarray(cv2.resize(frame, size, interpolation=cv2.INTER_AREA), np.uint8), scale
+
+
+def segment_sequence(source: Source, segmenters: list[Segmenter],
+                     thumbnails: dict[int, tuple[NDArray[np.uint8], float]] | None = None,
+                     ) -> list[MeasurementSeries]:
+    """Run every segmenter over each frame of ``source``, reading the frames once (streamed).
+
+    ``thumbnails``, when given, receives the frames of :func:`thumbnail_frames` (downscaled,
+    with their scale), for the plots of what was measured.
+    """
     n = len(source)
+    keep = set(thumbnail_frames(n)) if thumbnails is not None else set()
     cols = columns_of("detection")
     # flags are 0 without a detection, measured values nan
     out = [MeasurementSeries({c.name: np.full(n, 0.0 if c.integer else np.nan) for c in cols},
@@ -94,6 +120,8 @@ def segment_sequence(source: Source, segmenters: list[Segmenter]) -> list[Measur
         if frame is None or frame.shape != shape:
             unreadable += 1  # a lost frame or one of another size: a missing measurement
             continue
+        if k in keep and thumbnails is not None:
+            thumbnails[k] = _thumbnail(frame)
         for i, seg in enumerate(segmenters):
             seg.frame_index = k
             t0 = time.perf_counter_ns()

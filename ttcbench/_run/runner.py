@@ -93,7 +93,9 @@ def run(config: RunConfig, out_dir: Path, *, versions: dict[str, str] | None = N
     board = write_results(out_dir, cells, config.metrics, [s.label for s in config.segmenters],
                           [m.label for m in config.models],
                           plots=config.output.plots if plots else "none",
-                          failed=_failed_status(failures, len(config.sequences)))
+                          failed=_failed_status(failures, len(config.sequences)),
+                          thumbnails={r.sequence: r.thumbnails for r in results
+                                      if r.thumbnails})
     timings = {
         "segmentation": round(sum(r.seconds.get("segmentation", 0.0) for r in results), 3),
         "models": round(sum(r.seconds.get("models", 0.0) for r in results), 3),

@@ -3,7 +3,9 @@
 - ``<sequence>__<segmenter>.png``: per model, the measured and filtered size over frames with
   an inset of the first frames (as in the paper's Figs. 8-9), and the predicted vs true TTC;
 - ``rte_vs_lead.png``: median RTE against the true time to contact, every model on one chart;
-- ``leaderboard.png``: the ranking metric of every segmenter x model as bars.
+- ``leaderboard.png``: the ranking metric of every segmenter x model as bars;
+- ``<sequence>__<segmenter>__boxes.png``: the first, middle and last frames with the box the
+  segmenter measured and its size, so that one sees at once what was measured.
 """
 
 from __future__ import annotations
@@ -17,7 +19,20 @@ from typing import Any
 
 import numpy as np
 
-from ttcbench._cell import FRAME, SIZE, SIZE_MEAS, SIZE_TRUE, TTC_PRED, TTC_TRUE, Cell, Cells
+from ttcbench._cell import (
+    BBOX_H,
+    BBOX_W,
+    BBOX_X,
+    BBOX_Y,
+    FRAME,
+    SIZE,
+    SIZE_MEAS,
+    SIZE_TRUE,
+    TTC_PRED,
+    TTC_TRUE,
+    Cell,
+    Cells,
+)
 from ttcbench._files import atomic_write
 from ttcbench._score.metrics import cell_frame_errors
 
@@ -130,14 +145,45 @@ def _leaderboard(plt: Any, board: Sequence[Mapping[str, Any]], metric: str, out:
     plt.close(fig)
 
 
+def _boxes_figure(cell: Cell, frames: Mapping[int, tuple[Any, float]], path: Path) -> None:
+    """The kept frames side by side, each with the measured box and size drawn on it."""
+    import cv2
+
+    tiles = []
+    for k, (img, scale) in sorted(frames.items()):
+        tile = np.ascontiguousarray(img.copy())
+        x, y, w, h = (float(cell[c][k]) * scale for c in (BBOX_X, BBOX_Y, BBOX_W, BBOX_H))
+        size = float(cell[SIZE_MEAS][k])
+        if np.isfinite([x, y, w, h]).all():
+            cv2.rectangle(tile, (round(x), round(y)), (round(x + w), round(y + h)),
+                          (0, 255, 0), 1)
+        label = f"frame {k}: " + (f"S' {size:.1f} px" if np.isfinite(size) else "not found")
+        for colour, thick in (((0, 0, 0), 3), ((255, 255, 255), 1)):  # outlined: any background
+            cv2.putText(tile, label, (4, 14), cv2.FONT_HERSHEY_SIMPLEX, 0.4, colour, thick,
+                        cv2.LINE_AA)
+        tiles.append(tile)
+    height = max(t.shape[0] for t in tiles)
+    tiles = [np.pad(t, ((0, height - t.shape[0]), (0, 2), (0, 0))) for t in tiles]
+    ok, png = cv2.imencode(".png", np.hstack(tiles))
+    if ok:
+        atomic_write(path, lambda fh: fh.write(png.tobytes()))
+
+
 def plot_run(out_dir: Path, cells: Cells, board: Sequence[Mapping[str, Any]], metric: str,
-             *, per_sequence: bool = True) -> list[Path]:
+             *, per_sequence: bool = True,
+             thumbnails: Mapping[str, Mapping[int, tuple[Any, float]]] | None = None,
+             ) -> list[Path]:
     """Write the run's plots under ``out_dir/plots`` and return their paths."""
     plt = _pyplot()
     out = out_dir / "plots"
     out.mkdir(parents=True, exist_ok=True)
-    if per_sequence:
-        for seq, seg in dict.fromkeys((k.sequence, k.segmenter) for k in cells):
+    thumbnails = thumbnails or {}
+    for seq, seg in dict.fromkeys((k.sequence, k.segmenter) for k in cells):
+        frames = thumbnails.get(seq)
+        if frames:
+            cell = next(c for k, c in cells.items() if (k.sequence, k.segmenter) == (seq, seg))
+            _boxes_figure(cell, frames, out / f"{_safe(seq)}__{_safe(seg)}__boxes.png")
+        if per_sequence:
             _sequence_figure(plt, cells, seq, seg, out)
     if cells:
         _rte_vs_lead(plt, cells, out)

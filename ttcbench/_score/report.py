@@ -45,11 +45,15 @@ __all__ = ["SHORT_SEQUENCE_FRAMES", "forecasts_markdown", "rebuild", "scenarios_
 def write_results(out_dir: Path, cells: Cells, options: MetricsOptions,
                   segmenters: Sequence[str], models: Sequence[str], *, plots: str = "all",
                   failed: Mapping[tuple[str, str], str] | None = None,
-                  timings: bool = True) -> list[dict[str, Any]]:
+                  timings: bool = True,
+                  thumbnails: Mapping[str, Mapping[int, tuple[Any, float]]] | None = None,
+                  ) -> list[dict[str, Any]]:
     """Write predictions, timings, leaderboard, per-sequence table and plots.
 
     ``timings=False`` (``ttcbench report``) leaves ``timings.csv`` as it is: the costs were
-    read from it, and writing them again could only lose digits.
+    read from it, and writing them again could only lose digits. ``thumbnails`` (frames of
+    each sequence, from a run) give the plots of the measured boxes; ``report`` keeps the
+    ones already drawn.
     """
     write_predictions(out_dir / "predictions.csv", cells.values())
     if timings and any(c.costs is not None for c in cells.values()):
@@ -66,7 +70,8 @@ def write_results(out_dir: Path, cells: Cells, options: MetricsOptions,
     if plots != "none":
         from ttcbench._score.plots import plot_run
 
-        plot_run(out_dir, cells, board, options.rank_by, per_sequence=plots == "all")
+        plot_run(out_dir, cells, board, options.rank_by, per_sequence=plots == "all",
+                 thumbnails=thumbnails or {})
     return board
 
 

@@ -16,3 +16,11 @@ def ttcbench_segmenters() -> list[type[Segmenter]]:
     """Register ``color``, ``contour``, ``keypoints``, ``expansion`` and ``boxes``."""
     return [ColorSegmenter, ContourSegmenter, KeypointsSegmenter, ExpansionSegmenter,
             BoxesSegmenter]
+
+
+@hookimpl
+def ttcbench_bench_items() -> list[object]:
+    """``ttcbench bench``: tracking against full-frame search; relative segmenters' fps."""
+    from .bench import segmenter_rates, tracking_speedup
+
+    return [tracking_speedup, segmenter_rates]
