@@ -31,6 +31,6 @@ def test_best_model_forecasts_contact_within_1_5_frames_from_frame_8(host, tmp_p
     with (tmp_path / "forecasts.md").open() as fh:
         assert "(true: 43.4)" in fh.read()
     with (tmp_path / "leaderboard.csv").open() as fh:
-        assert len(list(csv.DictReader(fh))) == len(config.models)
+        assert len(list(csv.DictReader(fh))) == len(config.models) * len(config.segmenters)
     record = (tmp_path / "run.json").read_text()
     assert str(data_dir()) not in record and "${TTCBENCH_DATA}/real/byu_can" in record
