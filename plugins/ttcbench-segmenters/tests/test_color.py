@@ -45,8 +45,11 @@ def test_dimension_width_and_sqrt_area():
 def test_roi_restricts_search_and_nothing_found_is_none():
     frame = np.full((100, 100, 3), 200, np.uint8)
     frame[10:30, 10:30] = (30, 30, 220)  # red patch, outside the ROI below
-    seg = ColorSegmenter(Target(color="red", roi=(50, 50, 50, 50)))
-    assert seg.segment(frame) is None
+    # track: false keeps to the ROI; tracking searches around it (the obstacle's first box)
+    assert ColorSegmenter(Target(color="red", roi=(60, 60, 40, 40)), track=False
+                          ).segment(frame) is None
+    near = ColorSegmenter(Target(color="red", roi=(25, 25, 20, 20))).segment(frame)
+    assert near is not None and near.bbox == (10, 10, 20, 20)
     det = ColorSegmenter(Target(color="red")).segment(frame)
     assert det.bbox == (10, 10, 20, 20)
 
