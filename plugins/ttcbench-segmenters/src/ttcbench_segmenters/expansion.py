@@ -51,6 +51,7 @@ class ExpansionSegmenter(RelativeScaleSegmenter):
     name = "expansion"
     Params = ExpansionParams
     params: ExpansionParams
+    bench_fps_target = 60.0  # dense flow in the box, on one core
 
     def reset(self) -> None:
         """Forget the previous frame."""

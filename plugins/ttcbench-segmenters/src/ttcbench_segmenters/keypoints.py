@@ -63,6 +63,7 @@ class KeypointsSegmenter(RelativeScaleSegmenter):
     name = "keypoints"
     Params = KeypointsParams
     params: KeypointsParams
+    bench_fps_target = 100.0  # feature detection and matching in the box, on one core
 
     def reset(self) -> None:
         """Forget the previous frame and its keypoints."""
