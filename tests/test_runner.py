@@ -2,6 +2,7 @@ import csv
 from importlib import metadata
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from ttcbench._api.host import load_plugins
@@ -91,7 +92,8 @@ def test_a_run_draws_the_measured_boxes_on_three_frames(host, tmp_path: Path):
     import cv2
 
     run(_config(host, ["inverse-line"], n_seq=1), tmp_path)
-    img = cv2.imread(str(tmp_path / "plots" / "s0__saturated__boxes.png"))
+    img = cv2.imread(str(tmp_path / "plots" / "s0__saturated__boxes.jpg"))
     # three 320 x 240 frames side by side (2 px apart), the box drawn in green
     assert img.shape[0] == 240 and img.shape[1] == 3 * 322
-    assert ((img[..., 1] == 255) & (img[..., 0] == 0) & (img[..., 2] == 0)).sum() > 50
+    green = (img[..., 1].astype(int) - np.maximum(img[..., 0], img[..., 2]) > 80)
+    assert green.sum() > 50

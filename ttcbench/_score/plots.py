@@ -4,8 +4,9 @@
   an inset of the first frames (as in the paper's Figs. 8-9), and the predicted vs true TTC;
 - ``rte_vs_lead.png``: median RTE against the true time to contact, every model on one chart;
 - ``leaderboard.png``: the ranking metric of every segmenter x model as bars;
-- ``<sequence>__<segmenter>__boxes.png``: the first, middle and last frames with the box the
-  segmenter measured and its size, so that one sees at once what was measured.
+- ``<sequence>__<segmenter>__boxes.jpg``: the first, middle and last frames with the box the
+  segmenter measured and its size, so that one sees at once what was measured (with
+  ``plots: all``, by ``run``: ``report`` has no frames and keeps the ones drawn).
 """
 
 from __future__ import annotations
@@ -156,7 +157,7 @@ def _boxes_figure(cell: Cell, frames: Mapping[int, tuple[Any, float]], path: Pat
         size = float(cell[SIZE_MEAS][k])
         if np.isfinite([x, y, w, h]).all():
             cv2.rectangle(tile, (round(x), round(y)), (round(x + w), round(y + h)),
-                          (0, 255, 0), 1)
+                          (0, 255, 0), 2)
         label = f"frame {k}: " + (f"S' {size:.1f} px" if np.isfinite(size) else "not found")
         for colour, thick in (((0, 0, 0), 3), ((255, 255, 255), 1)):  # outlined: any background
             cv2.putText(tile, label, (4, 14), cv2.FONT_HERSHEY_SIMPLEX, 0.4, colour, thick,
@@ -164,9 +165,9 @@ def _boxes_figure(cell: Cell, frames: Mapping[int, tuple[Any, float]], path: Pat
         tiles.append(tile)
     height = max(t.shape[0] for t in tiles)
     tiles = [np.pad(t, ((0, height - t.shape[0]), (0, 2), (0, 0))) for t in tiles]
-    ok, png = cv2.imencode(".png", np.hstack(tiles))
+    ok, jpg = cv2.imencode(".jpg", np.hstack(tiles), [cv2.IMWRITE_JPEG_QUALITY, 85])
     if ok:
-        atomic_write(path, lambda fh: fh.write(png.tobytes()))
+        atomic_write(path, lambda fh: fh.write(jpg.tobytes()))
 
 
 def plot_run(out_dir: Path, cells: Cells, board: Sequence[Mapping[str, Any]], metric: str,
@@ -179,13 +180,13 @@ def plot_run(out_dir: Path, cells: Cells, board: Sequence[Mapping[str, Any]], me
     out.mkdir(parents=True, exist_ok=True)
     thumbnails = thumbnails or {}
     for seq, seg in dict.fromkeys((k.sequence, k.segmenter) for k in cells):
-        frames = thumbnails.get(seq)
+        frames = thumbnails.get(seq) if per_sequence else None
         if frames:
             cell = next(c for k, c in cells.items() if (k.sequence, k.segmenter) == (seq, seg))
-            _boxes_figure(cell, frames, out / f"{_safe(seq)}__{_safe(seg)}__boxes.png")
+            _boxes_figure(cell, frames, out / f"{_safe(seq)}__{_safe(seg)}__boxes.jpg")
         if per_sequence:
             _sequence_figure(plt, cells, seq, seg, out)
     if cells:
         _rte_vs_lead(plt, cells, out)
     _leaderboard(plt, board, metric, out)
-    return sorted(out.glob("*.png"))
+    return sorted([*out.glob("*.png"), *out.glob("*.jpg")])
