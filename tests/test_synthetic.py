@@ -89,3 +89,38 @@ def test_rendering_is_deterministic_per_frame():
     a, b = Renderer(scene), Renderer(scene)
     assert np.array_equal(a.render(3), b.render(3))
     assert not np.array_equal(a.render(3), a.render(2))
+
+
+def test_speed_profile_integrates_exactly_and_finds_contact():
+    from ttcbench._sources.motion import ProfileMotion
+
+    prof = ProfileMotion(np.array([0.0, 2.0, 4.0]), np.array([0.5, 0.5, 0.1]))
+    const = Motion(0.5)
+    t = np.array([0.0, 1.0, 2.0])
+    assert prof.position(t) == pytest.approx(const.position(t))
+    # 2-4 s: speed falls linearly 0.5 -> 0.1, travelled 2 x (0.5 + 0.1) / 2 = 0.6 m
+    assert prof.position(np.array([4.0]))[0] == pytest.approx(1.6)
+    assert prof.position(np.array([6.0]))[0] == pytest.approx(1.8)  # last speed kept
+    assert prof.time_to_travel(1.0) == pytest.approx(2.0)
+    assert prof.time_to_travel(1.8) == pytest.approx(6.0, abs=1e-6)
+    assert ProfileMotion(np.array([0.0, 1.0]), np.array([0.2, 0.0])).time_to_travel(1.0) \
+        == float("inf")
+
+
+def test_swinging_speed_and_profile_scenes(tmp_path):
+    from ttcbench._sources import SyntheticSource
+    from ttcbench.errors import DataError
+
+    src = SyntheticSource(frames=90, motion={"speed_mps": 0.4, "swing": 0.3,
+                                              "swing_period_s": 2.0})
+    gt = src.ground_truth()
+    speed = np.diff(-gt.distance_m) * 30  # m/s between frames
+    assert speed.max() == pytest.approx(0.52, abs=0.01)
+    assert speed.min() == pytest.approx(0.28, abs=0.01)
+    (tmp_path / "odo.csv").write_text("time_s,speed_mps\n0,0.3\n1,0.6\n2,0.3\n")
+    src = SyntheticSource(base_dir=tmp_path, frames=60, motion={"profile": "odo.csv"})
+    d = src.ground_truth().distance_m
+    assert d[0] - d[30] == pytest.approx(0.45, abs=1e-9)  # trapezoid 0.3 -> 0.6 over 1 s
+    (tmp_path / "bad.csv").write_text("time_s,speed_mps\n0,fast\n")
+    with pytest.raises(DataError, match=r"bad\.csv:2: time_s and speed_mps must be numbers"):
+        SyntheticSource(base_dir=tmp_path, frames=10, motion={"profile": "bad.csv"})

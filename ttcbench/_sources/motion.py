@@ -13,7 +13,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-__all__ = ["Motion", "Phase"]
+__all__ = ["Motion", "Phase", "ProfileMotion"]
 
 
 @dataclass(frozen=True)
@@ -115,3 +115,54 @@ class Motion:
             if t is not None:
                 return t
         return math.inf
+
+
+class ProfileMotion:
+    """A speed profile given as samples ``(time_s, speed_mps)``, linear between them.
+
+    Before the first sample the speed is the first sample's, after the last the last's. The
+    position is the exact integral of the piecewise-linear speed (trapezoids); the speed may
+    change sign (the robot backs off).
+    """
+
+    def __init__(self, times_s: NDArray[np.float64], speeds_mps: NDArray[np.float64]) -> None:
+        order = np.argsort(times_s, kind="stable")
+        t, v = np.asarray(times_s, float)[order], np.asarray(speeds_mps, float)[order]
+        if t[0] > 0:
+            t, v = np.concatenate([[0.0], t]), np.concatenate([[v[0]], v])
+        self.t, self.v = t, v
+        self.p = np.concatenate([[0.0], np.cumsum(np.diff(t) * (v[1:] + v[:-1]) / 2)])
+
+    def speed(self, t: NDArray[np.float64]) -> NDArray[np.float64]:
+        """Closing speed (m/s) at times ``t`` (s)."""
+        return np.asarray(np.interp(np.atleast_1d(t), self.t, self.v), float)
+
+    def position(self, t: NDArray[np.float64]) -> NDArray[np.float64]:
+        """Distance travelled (m) at times ``t`` (s)."""
+        tt = np.atleast_1d(np.asarray(t, float))
+        i = np.clip(np.searchsorted(self.t, tt, side="right") - 1, 0, len(self.t) - 1)
+        dt = tt - self.t[i]
+        v0 = self.v[i]
+        slope = np.zeros_like(dt)
+        inner = i < len(self.t) - 1
+        j = i[inner]
+        slope[inner] = (self.v[j + 1] - v0[inner]) / (self.t[j + 1] - self.t[j])
+        return np.asarray(self.p[i] + v0 * dt + 0.5 * slope * dt * dt, float)
+
+    def time_to_travel(self, d: float) -> float:
+        """First time (s) at which the robot has travelled ``d`` metres; inf if never."""
+        if d <= 0:
+            return 0.0
+        hit = np.flatnonzero(self.p >= d)
+        if hit.size == 0:
+            v = self.v[-1]
+            return float(self.t[-1] + (d - self.p[-1]) / v) if v > 0 else math.inf
+        j = int(hit[0])
+        lo, hi = self.t[j - 1], self.t[j]
+        for _ in range(60):  # bisection in the segment, where position is monotone enough
+            mid = (lo + hi) / 2
+            if float(self.position(np.array([mid]))[0]) >= d:
+                hi = mid
+            else:
+                lo = mid
+        return float(hi)

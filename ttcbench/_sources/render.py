@@ -55,7 +55,7 @@ class Renderer:
 
     def __init__(self, scene: SceneParams) -> None:
         self.scene = scene
-        self.motion = scene.motion.build()
+        self.motion = scene.motion.build(scene.frames / scene.fps)
         ob = scene.obstacle
         self._shapes = [(shape, np.array(COLORS_BGR[c], float), ob.texture == "print")
                         for shape, c in ob.parts()]

@@ -21,16 +21,20 @@ of dark blobs, a few centimetres across, fixed to its surface.
 
 from __future__ import annotations
 
+import csv
 import math
+from pathlib import Path
 from typing import Literal
 
 import numpy as np
+from numpy.typing import NDArray
 from pydantic import Field
 
 from ttcbench._api.params import Params
 from ttcbench._api.values import GroundTruth
-from ttcbench._sources.motion import Motion, Phase
+from ttcbench._sources.motion import Motion, Phase, ProfileMotion
 from ttcbench._sources.shapes import Box, Cylinder, Shape, Sphere
+from ttcbench.errors import DataError
 
 __all__ = ["COLORS_BGR", "DistractorParams", "MotionParams", "NoiseParams", "ObstacleParams",
            "OccluderParams", "SceneParams"]
@@ -116,14 +120,59 @@ class PhaseParams(Params):
 
 
 class MotionParams(Params):
-    """Closing speed profile: an initial speed and acceleration phases."""
+    """Closing speed profile: an initial speed and acceleration phases, or a speed profile.
+
+    ``swing`` > 0 makes the speed vary smoothly, ``speed_mps x (1 + swing x sin(2 pi t /
+    swing_period_s))`` (a platform whose speed keeps changing); ``profile`` replays measured
+    speeds: a CSV with columns ``time_s, speed_mps`` (a platform's odometry), linear between
+    samples. Phases apply only to the constant-acceleration profile.
+    """
 
     speed_mps: float = Field(0.35, description="initial closing speed; negative recedes")
     phases: list[PhaseParams] = Field(default_factory=list)
+    swing: float = Field(0.0, ge=0, lt=1, description="relative amplitude of a smooth speed "
+                         "oscillation")
+    swing_period_s: float = Field(3.0, gt=0, description="its period")
+    profile: str | None = Field(None, description="CSV of time_s, speed_mps to replay "
+                                "(relative to the config)")
 
-    def build(self) -> Motion:
-        """The motion profile these parameters describe."""
+    def build(self, duration_s: float = 600.0) -> Motion | ProfileMotion:
+        """The motion profile these parameters describe (``duration_s``: swings end there)."""
+        if self.profile is not None:
+            return ProfileMotion(*read_speed_profile(Path(self.profile)))
+        if self.swing > 0:
+            t = np.arange(0.0, duration_s + 0.01, 0.01)
+            v = self.speed_mps * (1 + self.swing * np.sin(2 * np.pi * t / self.swing_period_s))
+            return ProfileMotion(t, v)
         return Motion(self.speed_mps, [Phase(p.start_s, p.accel_mps2) for p in self.phases])
+
+
+def read_speed_profile(path: Path) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """Read a ``time_s, speed_mps`` CSV; errors name the file and line (DataError)."""
+    try:
+        text = path.read_text()
+    except (OSError, UnicodeDecodeError) as exc:
+        raise DataError(f"cannot read speed profile '{path}': {exc}") from None
+    reader = csv.DictReader(text.splitlines())
+    missing = [c for c in ("time_s", "speed_mps") if c not in (reader.fieldnames or [])]
+    if missing:
+        raise DataError(f"{path}:1: missing columns {', '.join(missing)} "
+                        "(expected a header with time_s, speed_mps)")
+    times, speeds = [], []
+    for line, row in enumerate(reader, start=2):
+        try:
+            t, v = float(row["time_s"]), float(row["speed_mps"])
+        except (TypeError, ValueError):
+            raise DataError(f"{path}:{line}: time_s and speed_mps must be numbers "
+                            f"(got {row.get('time_s')!r}, {row.get('speed_mps')!r})") from None
+        if not (math.isfinite(t) and math.isfinite(v)) or t < 0:
+            raise DataError(f"{path}:{line}: time_s must be >= 0 and both finite "
+                            f"(got {t}, {v})")
+        times.append(t)
+        speeds.append(v)
+    if len(times) < 2 or len(set(times)) != len(times):
+        raise DataError(f"{path}: a speed profile needs at least 2 rows with distinct times")
+    return np.array(times), np.array(speeds)
 
 
 class NoiseParams(Params):
@@ -165,7 +214,7 @@ class SceneParams(Params):
 
     def ground_truth(self) -> GroundTruth:
         """Exact per-frame ground truth under the true motion (see the module docstring)."""
-        motion = self.motion.build()
+        motion = self.motion.build(self.frames / self.fps)
         t = np.arange(self.frames) / self.fps
         travelled = motion.position(t)
         speed = motion.speed(t)

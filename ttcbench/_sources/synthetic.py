@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from collections.abc import Iterator
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -11,7 +12,7 @@ from numpy.typing import NDArray
 from ttcbench._api.interfaces import Source
 from ttcbench._api.values import Camera, GroundTruth, Target
 from ttcbench._sources.render import Renderer
-from ttcbench._sources.scene import SceneParams
+from ttcbench._sources.scene import SceneParams, read_speed_profile
 
 __all__ = ["SyntheticSource"]
 
@@ -34,6 +35,12 @@ class SyntheticSource(Source):
     def __init__(self, base_dir: Any = ".", **params: Any) -> None:
         super().__init__(base_dir, **params)
         self._gt: GroundTruth | None = None
+        profile = self.params.motion.profile
+        if profile is not None:  # resolve against the config, and check it now
+            path = str((self.base_dir / profile).resolve())
+            read_speed_profile(Path(path))
+            motion = self.params.motion.model_copy(update={"profile": path})
+            self.params = self.params.model_copy(update={"motion": motion})
 
     @property
     def camera(self) -> Camera:
