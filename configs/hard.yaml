@@ -143,6 +143,29 @@ sequences:
       <<: *scene
       motion: {speed_mps: 0.4}
       occluder: {start_s: 1.5, duration_s: 1.0, width_frac: 0.2, color: red}
+  # --- speed profiles of real platforms (for the adaptive models) ---
+  # 0.4 m/s swinging +-30 % with a period of 3 s (a platform that keeps changing speed)
+  - name: swing
+    seeds: [1, 2, 3]
+    synthetic:
+      <<: *scene
+      motion: {speed_mps: 0.4, swing: 0.3, swing_period_s: 3.0}
+  # stop and go: 0.4 m/s, brakes at 0.8 m/s^2 from 1 s (stands still from 1.5 s), drives off
+  # at 0.5 m/s^2 from 2 s up to 0.4 m/s
+  - name: stop-and-go
+    seeds: [1, 2, 3]
+    synthetic:
+      <<: *scene
+      motion: {speed_mps: 0.4, phases: [{start_s: 1.0, accel_mps2: -0.8},
+                                        {start_s: 2.0, accel_mps2: 0.5},
+                                        {start_s: 2.8, accel_mps2: 0.0}]}
+  # a replayed speed profile (configs/profiles/odometry-example.csv, time_s, speed_mps): 0.5
+  # m/s slowing to 0.3 around 2 s, then up to 0.6 m/s
+  - name: odometry
+    seeds: [1, 2, 3]
+    synthetic:
+      <<: *scene
+      motion: {profile: profiles/odometry-example.csv}
 
 segmenters:
   - color: {}
@@ -154,6 +177,8 @@ models:
   - cv-kalman: {}
   - inverse-kalman: {}
   - inverse-kalman: {motion: ca}
+  - inverse-kalman: {adaptive: true}
+  - imm: {}
   - arima: {}
   - sysid: {}
 output:

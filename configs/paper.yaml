@@ -36,6 +36,8 @@ models:
   - cv-kalman: {}
   - inverse-kalman: {}
   - inverse-kalman: {motion: ca}
+  - inverse-kalman: {adaptive: true}
+  - imm: {}
   - arima: {}
   - sysid: {}
 output:

@@ -22,6 +22,8 @@ models:
   - cv-kalman: {}
   - inverse-kalman: {}
   - inverse-kalman: {motion: ca}
+  - inverse-kalman: {adaptive: true}
+  - imm: {}
   - arima: {min_frames: 8}
   - sysid: {min_frames: 8}
 metrics:

@@ -39,6 +39,8 @@ __all__ = [
     "DETECTED",
     "DISTANCE_TRUE",
     "FRAME",
+    "REGIME",
+    "REGIME_P",
     "SIZE",
     "SIZE_MEAS",
     "SIZE_RATE",
@@ -141,12 +143,15 @@ BBOX_X = Column("bbox_x", "px", "detected box, left edge", "detection", get=_bbo
 BBOX_Y = Column("bbox_y", "px", "detected box, top edge", "detection", get=_bbox(1))
 BBOX_W = Column("bbox_w", "px", "detected box width", "detection", get=_bbox(2))
 BBOX_H = Column("bbox_h", "px", "detected box height", "detection", get=_bbox(3))
+REGIME = Column("regime", "index", "most probable regime of a multiple-model estimator",
+                "estimate")
+REGIME_P = Column("regime_p", "ratio", "that regime's probability", "estimate")
 
 #: every per-frame column, in the order of ``predictions.csv``
 COLUMNS: tuple[Column, ...] = (
     FRAME, DETECTED, TOUCHES_BORDER, SIZE_MEAS, SIZE, SIZE_RATE, TTC_PRED,
     COLLISION_FRAME_PRED, TTC_TRUE, COLLISION_FRAME_TRUE, DISTANCE_TRUE, SIZE_TRUE,
-    BBOX_X, BBOX_Y, BBOX_W, BBOX_H,
+    BBOX_X, BBOX_Y, BBOX_W, BBOX_H, REGIME, REGIME_P,
 )
 _KEY_COLUMNS = ("sequence", "segmenter", "model")
 #: written after ``frame`` from the metadata, so that the file stands on its own

@@ -1,5 +1,5 @@
 from ttcbench.testing import model_conformance
-from ttcbench_kalman import CVKalman, InverseKalman, ScalarKalman
+from ttcbench_kalman import CVKalman, ImmKalman, InverseKalman, ScalarKalman
 
 test_scalar_kalman = model_conformance(ScalarKalman, params={"rate_window": 15},
                                        noiseless_params={"sigma_px": 0.01})
@@ -8,3 +8,9 @@ test_cv_kalman = model_conformance(CVKalman, params={"accel_scale": 1.0},
 test_inverse_kalman = model_conformance(InverseKalman, params={"motion": "ca"})
 test_inverse_kalman_ca = model_conformance(InverseKalman, params={"motion": "ca"},
                                            noiseless_params={"motion": "ca"})
+
+test_imm = model_conformance(ImmKalman, params={"stay": 0.9},
+                             noiseless_params={"sigma_px": 0.01})
+test_inverse_adaptive = model_conformance(InverseKalman, params={"adaptive": True},
+                                          noiseless_params={"sigma_px": 0.01,
+                                                            "adaptive": True})

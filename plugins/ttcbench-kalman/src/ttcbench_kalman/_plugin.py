@@ -5,11 +5,12 @@ from __future__ import annotations
 from ttcbench import SizeModel, hookimpl
 
 from .cv import CVKalman
+from .imm import ImmKalman
 from .inverse import InverseKalman
 from .scalar import ScalarKalman
 
 
 @hookimpl
 def ttcbench_size_models() -> list[type[SizeModel]]:
-    """Register ``scalar-kalman``, ``cv-kalman`` and ``inverse-kalman``."""
-    return [ScalarKalman, CVKalman, InverseKalman]
+    """Register ``scalar-kalman``, ``cv-kalman``, ``inverse-kalman`` and ``imm``."""
+    return [ScalarKalman, CVKalman, InverseKalman, ImmKalman]

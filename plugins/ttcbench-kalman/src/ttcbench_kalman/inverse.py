@@ -3,13 +3,14 @@
 from __future__ import annotations
 
 import math
+from collections import deque
 from typing import TYPE_CHECKING, Literal
 
 import numpy as np
 from numpy.typing import NDArray
 from pydantic import Field
 
-from ttcbench import Estimate, SizeModelParams
+from ttcbench import Estimate, Measurement, SizeModelParams
 from ttcbench.geometry import inverse_size_estimate
 
 from .base import LinearKalmanModel, make_filter, white_noise_q
@@ -17,7 +18,7 @@ from .base import LinearKalmanModel, make_filter, white_noise_q
 if TYPE_CHECKING:
     from filterpy.kalman import KalmanFilter
 
-__all__ = ["InverseKalman", "InverseKalmanParams"]
+__all__ = ["InverseKalman", "InverseKalmanParams", "first_root"]
 
 _F = {
     "cv": np.array([[1.0, 1.0], [0.0, 1.0]]),
@@ -36,9 +37,13 @@ class InverseKalmanParams(SizeModelParams):
     jerk: float = Field(
         0.002, ge=0, description="ca: std of the acceleration change per frame, fraction of speed")
     floor: float = Field(1e-4, ge=0, description="least process std, fraction of y per frame")
+    adaptive: bool = Field(False, description="scale the process noise by the recent "
+                           "normalised innovations (covariance matching)")
+    adapt_window: int = Field(15, ge=2, le=1000, description="adaptive: innovations averaged")
+    adapt_max: float = Field(30.0, ge=1, description="adaptive: largest process-noise factor")
 
 
-def _first_root(y: float, v: float, a: float) -> float:
+def first_root(y: float, v: float, a: float) -> float:
     """Smallest t > 0 with y + v t + a t^2 / 2 = 0 (inf if none)."""
     if abs(a) < 1e-15:
         return -y / v if v < 0 else math.inf
@@ -62,7 +67,12 @@ class InverseKalman(LinearKalmanModel):
 
     Process noise: cv, discrete white acceleration of std ``speed_change`` x
     :math:`|\dot y|` (a fractional change of the closing speed per frame); ca, white jerk of
-    std ``jerk`` x :math:`|\dot y|`; both at least ``floor`` x y.
+    std ``jerk`` x :math:`|\dot y|`; both at least ``floor`` x y. With ``adaptive: true`` the
+    variance is multiplied by :math:`\alpha_k = \mathrm{clip}(\overline{\nu^2 / S}, 1,`
+    ``adapt_max``:math:`)`, the mean normalised innovation squared of the last
+    ``adapt_window`` updates (innovation :math:`\nu`, its predicted variance S): when the
+    measurements depart from the model more than it expects, as when the speed changes, the
+    filter trusts its model less; at constant speed the NIS is about 1 and nothing changes.
 
     TTC: :math:`\tau = -y/\dot y` frames (inf when :math:`\dot y \ge 0`), exact for a plane at
     constant speed, with no small-angle bias. Contact: at k + tau (cv) or at the first root of
@@ -85,15 +95,36 @@ class InverseKalman(LinearKalmanModel):
         p0 = np.diag([r, (z / 10.0) ** 2, (z / 100.0) ** 2][:n])
         return make_filter(_F[self.params.motion], np.zeros(n) + np.eye(1, n)[0] * z, p0)
 
+    def reset(self) -> None:
+        """Forget all data, including the innovation history of the adaptive option."""
+        super().reset()
+        self._nis: deque[float] = deque(maxlen=self.params.adapt_window)
+
+    def noise_factor(self) -> float:
+        """The adaptive process-noise factor: the mean NIS of the window, in [1, adapt_max]."""
+        if not (self.params.adaptive and self._nis):
+            return 1.0
+        return min(max(sum(self._nis) / len(self._nis), 1.0), self.params.adapt_max)
+
     def process_noise(self, x: NDArray[np.float64]) -> NDArray[np.float64]:
-        """White acceleration (cv) or jerk (ca) scaled by the closing speed."""
+        """White acceleration (cv) or jerk (ca) scaled by the closing speed (and the factor)."""
         p = self.params
         y, v = abs(float(x[0])), abs(float(x[1]))
         if p.motion == "cv":
             sigma = max(p.speed_change * v, p.floor * y)
-            return white_noise_q(2, sigma * sigma)
+            return white_noise_q(2, sigma * sigma * self.noise_factor())
         sigma = max(p.jerk * v, p.floor * y * 0.1)
-        return white_noise_q(3, sigma * sigma)
+        return white_noise_q(3, sigma * sigma * self.noise_factor())
+
+    def update(self, z: Measurement | None) -> Estimate:
+        """One frame (see the base class); records the normalised innovation when adaptive."""
+        had = self.kf is not None
+        est = super().update(z)
+        if self.params.adaptive and had and self.kf is not None and self.usable(z) is not None:
+            s = float(self.kf.S[0, 0])
+            if s > 0:
+                self._nis.append(float(self.kf.y[0, 0]) ** 2 / s)
+        return est
 
     def estimate(self, x: NDArray[np.float64]) -> Estimate:
         """Size f/y, its rate, tau = -y/y_rate and the contact of the motion model."""
@@ -101,7 +132,7 @@ class InverseKalman(LinearKalmanModel):
         a = float(x[2]) if len(x) > 2 else 0.0
         if not math.isfinite(a):
             return Estimate(size=math.nan, size_rate=math.nan, ttc_frames=math.nan)
-        contact = None if self.params.motion == "cv" else (lambda: _first_root(y, v, a))
+        contact = None if self.params.motion == "cv" else (lambda: first_root(y, v, a))
         return inverse_size_estimate(y, v, self.camera.focal_px, contact)
 
     def forecast(self, steps: int) -> NDArray[np.float64]:
