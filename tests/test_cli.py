@@ -70,3 +70,22 @@ def test_synth_writes_a_folder_sequence(tmp_path: Path):
     assert res.returncode == 0, res.stderr
     assert len(list((tmp_path / "seq").glob("frame_*.png"))) == 5
     assert len(_read(tmp_path / "seq" / "gt.csv")) == 5
+
+
+def test_version_and_debug_after_the_command(tmp_path: Path):
+    out = run_cli("--version")
+    assert out.returncode == 0 and out.stdout.startswith("ttcbench ")
+    res = run_cli("run", str(tmp_path / "missing.yaml"), "--debug")
+    assert res.returncode == 2 and "Traceback" in res.stderr
+
+
+def test_a_closed_output_pipe_ends_quietly():
+    import subprocess
+    import sys
+
+    proc = subprocess.Popen([sys.executable, "-m", "ttcbench", "plugins"],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+    proc.stdout.close()  # the reader is gone before anything was written
+    err = proc.stderr.read().decode()
+    assert proc.wait(timeout=60) == 0
+    assert "Traceback" not in err and "internal error" not in err and "Broken" not in err

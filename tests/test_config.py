@@ -75,3 +75,28 @@ def test_paths_are_relative_to_the_config(host, tmp_path: Path):
     cfg = load_config(path, host)
     assert cfg.sequences[0].source.camera.focal_px == 400
     assert cfg.sequences[0].source.camera.fps == 10
+
+
+def test_duplicate_keys_alias_bombs_and_binary_files_are_refused(host, tmp_path: Path):
+    dup = tmp_path / "dup.yaml"
+    dup.write_text("name: a\nmodels: [x]\nmodels: [y]\n")
+    with pytest.raises(ConfigError, match=r"dup\.yaml:3:1: duplicate key 'models'"):
+        load_config(dup, host)
+    bomb = tmp_path / "bomb.yaml"
+    lines = ['a0: &a0 ["lol", "lol", "lol", "lol", "lol", "lol", "lol", "lol", "lol"]']
+    for i in range(1, 9):
+        refs = ", ".join([f"*a{i - 1}"] * 9)
+        lines.append(f"a{i}: &a{i} [{refs}]")
+    lines.append("description: *a8")
+    bomb.write_text("\n".join(lines) + "\n")
+    with pytest.raises(ConfigError, match="expands to more than"):
+        load_config(bomb, host)
+    binary = tmp_path / "bin.yaml"
+    binary.write_bytes(b"\xff\xfe\x00bad")
+    with pytest.raises(ConfigError, match="is not UTF-8 text"):
+        load_config(binary, host)
+    anchors = tmp_path / "anchors.yaml"  # merge keys and ordinary aliases still work
+    anchors.write_text("x-s: &s {frames: 10, width: 64, height: 48, focal_px: 50}\n"
+                       "name: t\nsequences: [{name: a, synthetic: {<<: *s, seed: 1}}]\n"
+                       "segmenters: [saturated]\nmodels: [inverse-line]\n")
+    assert load_config(anchors, host).sequences[0].source.params.seed == 1

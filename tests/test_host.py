@@ -56,3 +56,11 @@ def test_duplicate_names_are_an_error_naming_both():
 def test_unknown_name_lists_available_closest_first(host):
     with pytest.raises(PluginError, match="available: inverse-line"):
         host.get("model", "inverse-lin")
+
+
+def test_sys_exit_at_import_is_reported_and_skipped():
+    eps = [*metadata.entry_points(group="ttcbench"), _ep("refuses", "exits_at_import")]
+    host = load_plugins(strict=False, entry_points=eps)
+    assert "inverse-line" in host.names("model")
+    (failure,) = [f for f in host.failures if f.entry_point == "refuses"]
+    assert "SystemExit: this plugin refuses to load" in str(failure)

@@ -97,3 +97,20 @@ def test_a_run_draws_the_measured_boxes_on_three_frames(host, tmp_path: Path):
     assert img.shape[0] == 240 and img.shape[1] == 3 * 322
     green = (img[..., 1].astype(int) - np.maximum(img[..., 0], img[..., 2]) > 80)
     assert green.sum() > 50
+
+
+def test_system_exit_in_a_plugin_fails_only_its_cells(tmp_path: Path):
+    ep = metadata.EntryPoint(name="exits", value="tests.plugins.inprocess.exits",
+                             group="ttcbench")
+    host = load_plugins(strict=True,
+                        entry_points=[*metadata.entry_points(group="ttcbench"), ep])
+    cfg = parse_config({"name": "t", "segmenters": ["saturated", "exits-segmenter"],
+                        "models": ["inverse-line", "exits-model"],
+                        "sequences": [{"name": "s0", "synthetic": short_scene(frames=20)}]},
+                       host)
+    res = run(cfg, tmp_path, plots=False)
+    failed = {(f.key.segmenter, f.key.model): f.message for f in res.failures}
+    assert failed[("saturated", "exits-model")] == "SystemExit: 3"
+    assert "segmenter gave up" in failed[("exits-segmenter", "inverse-line")]
+    assert set(res.cells) == {("s0", "saturated", "inverse-line")}
+    assert "SystemExit" in (tmp_path / "errors.log").read_text()

@@ -66,3 +66,23 @@ def test_arrays_round_trip_and_damaged_files_read_as_missing(tmp_path: Path):
     (tmp_path / "y.npz").write_bytes(b"PK\x03\x04 truncated")
     assert load_arrays(tmp_path / "y.npz") is None
     assert not list(tmp_path.glob(".*"))  # no temporary file left behind
+
+
+def test_written_files_respect_the_umask(tmp_path: Path):
+    import os
+    import stat
+
+    from ttcbench._files import atomic_write_text
+
+    old = os.umask(0o027)
+    try:
+        atomic_write_text(tmp_path / "a.txt", "x")
+    finally:
+        os.umask(old)
+    assert stat.S_IMODE((tmp_path / "a.txt").stat().st_mode) == 0o640
+    old = os.umask(0o022)
+    try:
+        atomic_write_text(tmp_path / "b.txt", "x")
+    finally:
+        os.umask(old)
+    assert stat.S_IMODE((tmp_path / "b.txt").stat().st_mode) == 0o644

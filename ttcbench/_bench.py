@@ -138,7 +138,9 @@ def _plugin_items(host: PluginHost, ctx: BenchContext) -> list[BenchRow]:
     for dist, item in host.bench_items:
         try:
             rows += [r for r in item(ctx) if isinstance(r, BenchRow)]
-        except Exception as exc:  # a third-party item may raise anything
+        except BaseException as exc:  # a third-party item may raise anything
+            if isinstance(exc, KeyboardInterrupt):  # the user's, not the plugin's
+                raise
             name = getattr(item, "__name__", "item")
             rows.append(BenchRow(f"4 {dist}: {name}", f"failed: {type(exc).__name__}: {exc}",
                                  math.nan, "", "runs", False))

@@ -11,18 +11,32 @@ import sys
 import traceback
 from collections.abc import Sequence
 from pathlib import Path
+from typing import Any
 
 __all__ = ["main"]
 
 
 def _parser() -> argparse.ArgumentParser:
+    from ttcbench import __version__
+
+    # accepted before or after the command; SUPPRESS keeps a subcommand from resetting them
+    common = argparse.ArgumentParser(add_help=False)
+    common.add_argument("--debug", action="store_true", default=argparse.SUPPRESS,
+                        help="show tracebacks on errors")
+    common.add_argument("--strict-plugins", action="store_true", default=argparse.SUPPRESS,
+                        help="fail if any plugin cannot be loaded "
+                             "(env: TTCBENCH_STRICT_PLUGINS=1)")
     p = argparse.ArgumentParser(
-        prog="ttcbench",
+        prog="ttcbench", parents=[common],
         description="Benchmark time-to-contact estimators for a mobile robot's single camera.")
-    p.add_argument("--debug", action="store_true", help="show tracebacks on errors")
-    p.add_argument("--strict-plugins", action="store_true",
-                   help="fail if any plugin cannot be loaded (env: TTCBENCH_STRICT_PLUGINS=1)")
+    p.add_argument("--version", action="version", version=f"ttcbench {__version__}")
     sub = p.add_subparsers(dest="command", required=True, metavar="COMMAND")
+    parser = sub.add_parser
+
+    def add_parser(name: str, **kw: Any) -> argparse.ArgumentParser:
+        return parser(name, parents=[common], **kw)
+
+    sub.add_parser = add_parser  # type: ignore[method-assign]
     run = sub.add_parser("run", help="run a benchmark config")
     run.add_argument("config", type=Path, help="YAML run configuration")
     run.add_argument("--out", type=Path, help="output folder (default: the config's output.dir)")
@@ -161,19 +175,26 @@ def _cmd_bench(args: argparse.Namespace) -> int:
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the ``ttcbench`` command."""
     args = _parser().parse_args(argv)
+    # the shared options default to SUPPRESS, so that a subcommand cannot reset them
+    args.debug = getattr(args, "debug", False)
+    args.strict_plugins = getattr(args, "strict_plugins", False)
+    commands = {"plugins": lambda: _cmd_plugins(args.strict_plugins), "run": lambda: _cmd_run(args),
+                "report": lambda: _cmd_report(args), "bench": lambda: _cmd_bench(args),
+                "synth": lambda: _cmd_synth(args)}
     try:
-        if args.command == "plugins":
-            return _cmd_plugins(args.strict_plugins)
-        if args.command == "run":
-            return _cmd_run(args)
-        if args.command == "report":
-            return _cmd_report(args)
-        if args.command == "bench":
-            return _cmd_bench(args)
-        return _cmd_synth(args)
+        code = commands[args.command]()
+        sys.stdout.flush()  # a closed pipe shows here, not at interpreter exit
+        return code
     except KeyboardInterrupt:
         print("ttcbench: interrupted", file=sys.stderr)
         return 130
+    except BrokenPipeError:
+        # the reader went away (`ttcbench plugins | head -1`): stop quietly, as cat does
+        import os
+
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+        return 0
     except Exception as exc:
         from ttcbench.errors import TTCBenchError
 

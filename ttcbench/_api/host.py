@@ -144,7 +144,9 @@ def _register_module(host: PluginHost, manager: pluggy.PluginManager, module: Mo
             func: Callable[[], Any] = impl.function
             try:
                 classes = list(func())
-            except Exception as exc:  # a third-party hook may raise anything
+            except BaseException as exc:  # a third-party hook may raise anything
+                if isinstance(exc, KeyboardInterrupt):  # the user's, not the plugin's
+                    raise
                 host.failures.append(LoadFailure(dist, ep.name, _cause(exc), hook_name))
                 continue
             for cls in classes:
@@ -163,7 +165,9 @@ def _register_bench_items(host: PluginHost, manager: pluggy.PluginManager, modul
         try:
             func: Callable[[], Any] = impl.function
             items = list(func())
-        except Exception as exc:  # a third-party hook may raise anything
+        except BaseException as exc:  # a third-party hook may raise anything
+            if isinstance(exc, KeyboardInterrupt):  # the user's, not the plugin's
+                raise
             host.failures.append(LoadFailure(dist, ep.name, _cause(exc), "ttcbench_bench_items"))
             continue
         host.bench_items += [(dist, item) for item in items if callable(item)]
@@ -196,7 +200,9 @@ def load_plugins(strict: bool | None = None,
         try:
             module = ep.load()
             _register_module(host, manager, module, ep)
-        except Exception as exc:  # import errors of third-party code are isolated
+        except BaseException as exc:  # import errors of third-party code are isolated
+            if isinstance(exc, KeyboardInterrupt):  # the user's, not the plugin's
+                raise
             host.failures.append(LoadFailure(_dist_of(ep)[0], ep.name, _cause(exc)))
     if strict and host.failures:
         raise PluginError("plugin loading failed (strict mode): "

@@ -119,7 +119,9 @@ def _measure(job: SequenceJob, wanted: list[PluginSpec[Segmenter]], keys: dict[s
     for seg in (s for s in wanted if s.label not in series):
         try:
             built.append((seg, seg.build(target=job.target)))
-        except Exception as exc:  # a third-party plugin may raise anything
+        except BaseException as exc:  # a third-party plugin may raise anything
+            if isinstance(exc, KeyboardInterrupt):  # the user's, not the plugin's
+                raise
             _fail_segmenter(job, seg.label, exc, out)
     while built:
         try:
@@ -184,7 +186,9 @@ def run_job(job: SequenceJob) -> JobResult:
                 continue  # its segmenter failed
             try:
                 res = run_model(series[seg.label], model.build(camera), job.horizon)
-            except Exception as exc:  # a third-party plugin may raise anything
+            except BaseException as exc:  # a third-party plugin may raise anything
+                if isinstance(exc, KeyboardInterrupt):  # the user's, not the plugin's
+                    raise
                 out.failures.append(_failure(key, f"model '{model.label}'", exc))
                 continue
             cell = _cell(key, job.meta, series[seg.label], res, truth)

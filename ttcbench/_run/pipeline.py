@@ -127,7 +127,9 @@ def segment_sequence(source: Source, segmenters: list[Segmenter],
             t0 = time.perf_counter_ns()
             try:
                 det = check_detection(seg.segment(frame), seg.name)
-            except Exception as exc:  # a third-party plugin may raise anything
+            except BaseException as exc:  # a third-party plugin may raise anything
+                if isinstance(exc, KeyboardInterrupt):  # the user's, not the plugin's
+                    raise
                 raise SegmenterError(i, k, exc) from exc
             out[i].seg_us[k] = (time.perf_counter_ns() - t0) / 1e3
             if det is not None:

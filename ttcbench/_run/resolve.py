@@ -93,20 +93,78 @@ class RunConfig:
     raw: dict[str, Any] = field(default_factory=dict)
 
 
+#: a config larger than this, or expanding (through YAML aliases) to more nodes, is refused
+MAX_CONFIG_BYTES, MAX_CONFIG_NODES = 10_000_000, 1_000_000
+
+
+class _StrictLoader(yaml.SafeLoader):
+    """The safe loader, refusing duplicate keys (a second ``models:`` silently won before)."""
+
+    def construct_mapping(self, node: yaml.MappingNode, deep: bool = False) -> dict[Any, Any]:
+        seen: set[Any] = set()
+        for key_node, _ in node.value:
+            if key_node.tag == "tag:yaml.org,2002:merge":
+                continue
+            key = self.construct_object(key_node, deep=deep)
+            if isinstance(key, (str, int, float, bool)) and key in seen:
+                mark = key_node.start_mark
+                raise ConfigError(f"{mark.name}:{mark.line + 1}:{mark.column + 1}: duplicate key "
+                                  f"{key!r} (each key may appear once in a mapping)")
+            if isinstance(key, (str, int, float, bool)):
+                seen.add(key)
+        return super().construct_mapping(node, deep=deep)
+
+
+def _expanded_size(node: yaml.Node, memo: dict[int, int]) -> int:
+    """Nodes of the document once every alias is expanded (counted on the shared graph)."""
+    if id(node) in memo:
+        return memo[id(node)]
+    memo[id(node)] = 1  # a recursive alias counts once instead of looping
+    total = 1
+    if isinstance(node, yaml.SequenceNode):
+        total += sum(_expanded_size(n, memo) for n in node.value)
+    elif isinstance(node, yaml.MappingNode):
+        total += sum(_expanded_size(k, memo) + _expanded_size(v, memo) for k, v in node.value)
+    memo[id(node)] = min(total, MAX_CONFIG_NODES + 1)
+    return memo[id(node)]
+
+
 def read_yaml(path: Path) -> Any:
-    """Parse a YAML file with the safe loader; errors name the file, line and column."""
+    """Parse a YAML file with the safe loader; errors name the file, line and column.
+
+    Refused with one line: a file over ``MAX_CONFIG_BYTES``, a document that YAML aliases
+    expand to more than ``MAX_CONFIG_NODES`` nodes (an alias bomb), a duplicate key.
+    """
     try:
-        text = path.read_text()
+        size = path.stat().st_size
+        if size > MAX_CONFIG_BYTES:
+            raise ConfigError(f"config '{path}' is {size} bytes; at most {MAX_CONFIG_BYTES}")
+        text = path.read_text(encoding="utf-8")
+    except UnicodeDecodeError as exc:
+        raise ConfigError(f"config '{path}' is not UTF-8 text ({exc.reason} at byte "
+                          f"{exc.start})") from None
     except OSError as exc:
         raise ConfigError(f"cannot read config '{path}': {exc.strerror or exc}") from None
+    loader: _StrictLoader | None = None
     try:
-        return yaml.safe_load(text)
+        loader = _StrictLoader(text)
+        loader.name = str(path)
+        node = loader.get_single_node()
+        if node is not None and _expanded_size(node, {}) > MAX_CONFIG_NODES:
+            raise ConfigError(f"{path}: the document expands to more than {MAX_CONFIG_NODES} "
+                              "values through YAML aliases; refusing it")
+        return None if node is None else loader.construct_document(node)
     except yaml.MarkedYAMLError as exc:
         mark = exc.problem_mark or exc.context_mark
         where = f"{path}:{mark.line + 1}:{mark.column + 1}" if mark else str(path)
         raise ConfigError(f"{where}: YAML syntax error: {exc.problem or exc}") from None
     except yaml.YAMLError as exc:
         raise ConfigError(f"{path}: YAML error: {exc}") from None
+    except RecursionError:
+        raise ConfigError(f"{path}: the document is nested too deeply") from None
+    finally:
+        if loader is not None:
+            loader.dispose()
 
 
 def load_config(path: str | Path, host: PluginHost) -> RunConfig:
