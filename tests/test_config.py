@@ -100,3 +100,30 @@ def test_duplicate_keys_alias_bombs_and_binary_files_are_refused(host, tmp_path:
                        "name: t\nsequences: [{name: a, synthetic: {<<: *s, seed: 1}}]\n"
                        "segmenters: [saturated]\nmodels: [inverse-line]\n")
     assert load_config(anchors, host).sequences[0].source.params.seed == 1
+
+
+@pytest.mark.parametrize(("data", "message"), [
+    (_base(sequences=[{"name": "a", "synthetic": {**short_scene(), "fps": float("inf")}}]),
+     "'fps': input should be a finite number"),
+    (_base(sequences=[{"name": "a", "synthetic": {**short_scene(),
+                                                  "motion": {"speed_mps": float("nan")}}}]),
+     "finite number"),
+    (_base(models=[{"inverse-line": {"window": float("inf")}}]), "'window'"),
+    (_base(sequences=[{"name": "x" * 300, "synthetic": short_scene()}]),
+     "must be 1-80 letters"),
+    (_base(sequences=[{"name": "a\n", "synthetic": short_scene()}]), "must be 1-80 letters"),
+    (_base(sequences=[{"name": "a", "seeds": [True], "synthetic": short_scene()}]),
+     "expected a non-empty list of integers"),
+])
+def test_non_finite_numbers_and_bad_names_are_refused(host, data, message):
+    with pytest.raises(ConfigError) as err:
+        parse_config(data, host)
+    assert message in str(err.value)
+
+
+def test_long_plugin_labels_give_short_plot_names():
+    from ttcbench._score.plots import _safe
+
+    label = "color(color={'ranges': " + "[[0, 90, 50], [10, 255, 255]], " * 17 + "})"
+    assert len(_safe(label)) == 60 and _safe(label) != _safe(label + "x")
+    assert _safe("red-cylinder") == "red-cylinder"

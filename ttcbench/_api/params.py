@@ -26,7 +26,9 @@ P = TypeVar("P", bound="Params")
 class Params(pydantic.BaseModel):
     """Base of every plugin's parameter set: keyword-only, typed, immutable, no unknown keys."""
 
-    model_config = pydantic.ConfigDict(extra="forbid", frozen=True, validate_default=True)
+    # inf and nan are never a sensible parameter ('fps: .inf' would pass a > 0 check)
+    model_config = pydantic.ConfigDict(extra="forbid", frozen=True, validate_default=True,
+                                       allow_inf_nan=False)
 
 
 _CONSTRAINTS = {

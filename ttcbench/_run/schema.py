@@ -38,7 +38,7 @@ __all__ = ["NAME", "CameraDefaults", "OutputOptions", "PluginEntry", "RunDocumen
            "SequenceEntry", "TargetSpec", "data_dir", "prepare", "validate_document"]
 
 #: names of runs and sequences: they become file names, so no separators or leading dots
-NAME = re.compile(r"[A-Za-z0-9][\w.-]*")
+NAME = re.compile(r"[A-Za-z0-9][\w.-]{0,79}")
 _ENV = re.compile(r"\$\{(TTCBENCH_DATA)\}")
 
 
@@ -97,7 +97,7 @@ class PluginEntry(Params):
 class SequenceEntry(Params):
     """One ``sequences`` item: a name, one source key with its parameters, a target, seeds."""
 
-    model_config = pydantic.ConfigDict(extra="forbid", frozen=True)
+    model_config = pydantic.ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
 
     name: str | None = None
     target: TargetSpec | None = None
@@ -118,8 +118,8 @@ class SequenceEntry(Params):
     @classmethod
     def _safe_name(cls, name: Any) -> Any:
         if name is not None and not (isinstance(name, str) and NAME.fullmatch(name)):
-            raise schema_error("{where}: must be letters, digits, '.', '-', '_' and start "
-                               f"with a letter or digit (got {name!r})")
+            raise schema_error("{where}: must be 1-80 letters, digits, '.', '-', '_' and "
+                               f"start with a letter or digit (got {name!r})")
         return name
 
     @field_validator("seeds", mode="before")
@@ -153,8 +153,8 @@ class RunDocument(Params):
     @classmethod
     def _safe_name(cls, name: Any) -> Any:
         if not (isinstance(name, str) and NAME.fullmatch(name)):
-            raise schema_error("'{where}' must be a word of letters, digits, '.', '-', '_' "
-                               f"(got {name!r})")
+            raise schema_error("'{where}' must be a word of 1-80 letters, digits, '.', '-', "
+                               f"'_' (got {name!r})")
         return name
 
     @field_validator("camera", "metrics", "output", mode="before")

@@ -11,6 +11,7 @@
 
 from __future__ import annotations
 
+import hashlib
 import itertools
 import math
 import re
@@ -51,7 +52,11 @@ def _pyplot() -> Any:
 
 
 def _safe(name: str) -> str:
-    return re.sub(r"[^\w.-]+", "_", name)
+    """A file-name-safe slug of at most 60 characters (long labels end in a short hash)."""
+    slug = re.sub(r"[^\w.-]+", "_", name)
+    if len(slug) <= 60:
+        return slug
+    return f"{slug[:51]}-{hashlib.sha256(name.encode()).hexdigest()[:8]}"
 
 
 def _save(fig: Any, path: Path) -> None:
