@@ -43,7 +43,7 @@ test: lint typecheck test-core
 $(CORE_VENV)/.installed: pyproject.toml
 	$(PYTHON) -m venv $(CORE_VENV)
 	$(CORE_VENV)/bin/python -m pip install --quiet --upgrade pip
-	$(CORE_VENV)/bin/pip install --quiet -e ".[testing]" "setuptools>=70.1"
+	$(CORE_VENV)/bin/pip install --quiet -e ".[testing]" "setuptools>=77"
 	touch $@
 
 test-core: $(CORE_VENV)/.installed
