@@ -114,3 +114,12 @@ def test_system_exit_in_a_plugin_fails_only_its_cells(tmp_path: Path):
     assert "segmenter gave up" in failed[("exits-segmenter", "inverse-line")]
     assert set(res.cells) == {("s0", "saturated", "inverse-line")}
     assert "SystemExit" in (tmp_path / "errors.log").read_text()
+
+
+def test_a_segmenter_that_finds_nothing_is_noted(host, tmp_path: Path):
+    import json
+
+    cfg = _config(host, ["inverse-line"], n_seq=1, segmenters=[{"saturated": {"s_min": 255}}])
+    res = run(cfg, tmp_path, plots=False)
+    assert any("segmenter 'saturated' detected nothing in any frame" in n for n in res.notes)
+    assert "detected nothing" in " ".join(json.loads((tmp_path / "run.json").read_text())["notes"])

@@ -16,7 +16,7 @@ from numpy.typing import NDArray
 
 from ttcbench._api.interfaces import Segmenter, SizeModel, Source
 from ttcbench._api.values import Target
-from ttcbench._cell import Cell, CellKey, CellMeta, Costs
+from ttcbench._cell import SIZE_MEAS, Cell, CellKey, CellMeta, Costs
 from ttcbench._run.pipeline import (
     MeasurementSeries,
     ModelSeries,
@@ -171,6 +171,11 @@ def run_job(job: SequenceJob) -> JobResult:
     if lost:
         out.notes.append(f"sequence '{job.sequence}': {lost} of {len(job.source)} frames "
                          "unreadable or of another size (treated as missing measurements)")
+    for label, ser in series.items():
+        if len(ser) and not np.isfinite(ser.columns[SIZE_MEAS.name]).any():
+            roi = f" (target.roi {list(job.target.roi)})" if job.target.roi else ""
+            out.notes.append(f"sequence '{job.sequence}': segmenter '{label}' detected nothing "
+                             f"in any frame{roi}")
     out.seconds["segmentation"] = time.perf_counter() - t0
     t1 = time.perf_counter()
     camera = job.source.camera
