@@ -74,15 +74,10 @@ def test_written_files_respect_the_umask(tmp_path: Path):
 
     from ttcbench._files import atomic_write_text
 
-    old = os.umask(0o027)
-    try:
-        atomic_write_text(tmp_path / "a.txt", "x")
-    finally:
-        os.umask(old)
-    assert stat.S_IMODE((tmp_path / "a.txt").stat().st_mode) == 0o640
-    old = os.umask(0o022)
-    try:
-        atomic_write_text(tmp_path / "b.txt", "x")
-    finally:
-        os.umask(old)
-    assert stat.S_IMODE((tmp_path / "b.txt").stat().st_mode) == 0o644
+    for mask, mode in ((0o027, 0o640), (0o022, 0o644)):
+        old = os.umask(mask)
+        try:
+            atomic_write_text(tmp_path / f"{mask:o}.txt", "x")
+        finally:
+            os.umask(old)
+        assert stat.S_IMODE((tmp_path / f"{mask:o}.txt").stat().st_mode) == mode

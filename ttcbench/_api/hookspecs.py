@@ -27,8 +27,8 @@ hookimpl = pluggy.HookimplMarker(PROJECT)
 
 
 def _spec(base: type[Plugin]) -> Any:
-    def spec() -> list[type[Plugin]]:
-        raise NotImplementedError  # pragma: no cover - a specification, never called
+    def spec() -> list[type[Plugin]]:  # type: ignore[empty-body]  # a specification
+        """Return the plugin classes of this kind."""
 
     spec.__name__ = spec.__qualname__ = base.hook_name()
     spec.__doc__ = f"Return the {base.kind_title.lower()} (subclasses of {base.__name__}) " \
@@ -37,9 +37,8 @@ def _spec(base: type[Plugin]) -> Any:
 
 
 @hookspec
-def ttcbench_bench_items() -> list[Any]:
+def ttcbench_bench_items() -> list[Any]:  # type: ignore[empty-body]  # a specification
     """Return callables ``(BenchContext) -> list[BenchRow]`` for ``ttcbench bench``."""
-    raise NotImplementedError  # pragma: no cover - a specification, never called
 
 
 #: the hook specifications: one per plugin kind, and the bench items

@@ -48,12 +48,19 @@ from ttcbench._cell import (
     COLLISION_FRAME_PRED,
     COLLISION_FRAME_TRUE,
     DETECTED,
-    FRAME,
     SIZE_MEAS,
     SIZE_TRUE,
-    TTC_PRED,
     TTC_TRUE,
     Cell,
+)
+from ttcbench._score.frames import (
+    cell_frame_errors,
+    collision_errors,
+    convergence,
+    invalid_counts,
+    median_inf,
+    stat,
+    warning_events,
 )
 
 __all__ = ["LEADS_S", "METRICS", "METRIC_NAMES", "TTC_BINS_S", "Metric", "MetricsOptions",
@@ -90,113 +97,6 @@ class MetricsOptions(Params):
         return name
 
 
-def _invalid(ttc: FloatArray) -> NDArray[np.bool_]:
-    return ~np.isfinite(ttc) | (ttc < 0)
-
-
-def _approaching(cell: Cell) -> NDArray[np.bool_]:
-    true = cell[TTC_TRUE]
-    return np.isfinite(true) & (true > 0)
-
-
-def cell_frame_errors(cell: Cell) -> FloatArray:
-    """Per-frame RTE on approaching frames (nan elsewhere; invalid prediction = 1.0)."""
-    pred, true = cell[TTC_PRED], cell[TTC_TRUE]
-    with np.errstate(invalid="ignore", divide="ignore"):
-        rte = np.abs(pred - true) / true
-    rte = np.where(_invalid(pred), 1.0, rte)
-    return np.where(_approaching(cell), rte, np.nan)
-
-
-def _first_detection(cell: Cell) -> int | None:
-    det = np.flatnonzero(cell[DETECTED] > 0)
-    return int(det[0]) if det.size else None
-
-
-def convergence(cell: Cell, threshold: float) -> float:
-    """Frames from the first detection until RTE < ``threshold`` for good.
-
-    inf if it never settles (or nothing is detected), nan without approaching frames.
-    """
-    rte = cell_frame_errors(cell)
-    first = _first_detection(cell)
-    appr = np.flatnonzero(np.isfinite(rte))
-    if appr.size == 0:
-        return math.nan
-    if first is None:
-        return math.inf
-    bad = appr[rte[appr] >= threshold]
-    if bad.size == 0:
-        return float(max(int(appr[0]) - first, 0))
-    if int(bad[-1]) == int(appr[-1]):
-        return math.inf
-    return float(int(bad[-1]) + 1 - first)
-
-
-def _invalid_counts(cell: Cell, warmup: int) -> tuple[int, int]:
-    first = _first_detection(cell)
-    if first is None:
-        n = int(_approaching(cell).sum())
-        return n, n
-    frame = cell[FRAME]
-    mask = _approaching(cell) & (frame >= frame[first] + warmup)
-    return int((_invalid(cell[TTC_PRED]) & mask).sum()), int(mask.sum())
-
-
-def _collision_errors(cell: Cell, lead_s: float) -> FloatArray:
-    true, pred, frame = cell[COLLISION_FRAME_TRUE], cell[COLLISION_FRAME_PRED], cell[FRAME]
-    ahead = cell.seconds(true - frame)
-    mask = np.isfinite(true) & (ahead >= 0) & (ahead <= lead_s)
-    err = np.where(np.isfinite(pred), np.abs(pred - true), true - frame)
-    return np.asarray(err[mask], float)
-
-
-def warning_events(cell: Cell, threshold_s: float, min_lead_s: float,
-                   warn_on: str = "ttc") -> dict[str, float]:
-    """Warning outcome of one cell: required, missed, time error (s), false alarms, minutes.
-
-    ``warn_on="ttc"`` warns on the predicted TTC (the tau margin); ``"contact"`` on the time
-    until the model's forecast contact (collision_frame_pred - frame), which a model of the
-    robot's acceleration can keep high while the robot brakes to a stop.
-    """
-    fps, frames = cell.meta.fps, cell[FRAME]
-    pred = cell[COLLISION_FRAME_PRED] - frames if warn_on == "contact" else cell[TTC_PRED]
-    warn = np.isfinite(pred) & (pred >= 0) & (pred / fps < threshold_s)
-    contact = cell[COLLISION_FRAME_TRUE]
-    out = {"required": 0.0, "missed": 0.0, "time_error_s": math.nan, "false_alarms": 0.0,
-           "minutes": 0.0}
-    if not np.isfinite(contact).any():
-        onsets = np.flatnonzero(warn & ~np.concatenate([[False], warn[:-1]]))
-        out["false_alarms"] = float(onsets.size)
-        out["minutes"] = len(pred) / fps / 60.0
-        return out
-    c = float(contact[np.isfinite(contact)][0])
-    deadline = c - min_lead_s * fps
-    warned = np.flatnonzero(warn)
-    if deadline <= frames[-1]:
-        out["required"] = 1.0
-        out["missed"] = float(not (warned.size and frames[warned[0]] <= deadline))
-    true = cell[TTC_TRUE]
-    true_warn = np.flatnonzero(np.isfinite(true) & (true / fps < threshold_s))
-    if true_warn.size and warned.size:
-        out["time_error_s"] = abs(float(frames[warned[0]] - frames[true_warn[0]])) / fps
-    return out
-
-
-def _stat(values: FloatArray, q: float) -> float:
-    values = values[~np.isnan(values)]
-    return float(np.percentile(values, q)) if values.size else math.nan
-
-
-def _median_inf(values: Sequence[float]) -> float:
-    """Median that treats inf as a value (never converged), ignoring nan."""
-    v = sorted(x for x in values if not math.isnan(x))
-    if not v:
-        return math.nan
-    mid = len(v) // 2
-    return v[mid] if len(v) % 2 else (v[mid - 1] + v[mid]) / 2
-
-
 def _bin_name(lo: float, hi: float) -> str:
     return f"{lo:g}_{hi:g}s"
 
@@ -228,7 +128,7 @@ class Scores:
 
     def collision_errors(self, lead_s: float) -> FloatArray:
         """|forecast - true| contact frame on frames at most ``lead_s`` before contact."""
-        return np.concatenate([_collision_errors(c, lead_s) for c in self.cells])
+        return np.concatenate([collision_errors(c, lead_s) for c in self.cells])
 
     @cached_property
     def collision_abs_errors(self) -> FloatArray:
@@ -248,7 +148,7 @@ class Scores:
     @cached_property
     def invalid(self) -> tuple[int, int]:
         """Invalid and scored approaching frames after the warm-up."""
-        counts = [_invalid_counts(c, self.options.warmup_frames) for c in self.cells]
+        counts = [invalid_counts(c, self.options.warmup_frames) for c in self.cells]
         return sum(b for b, _ in counts), sum(t for _, t in counts)
 
     @cached_property
@@ -321,20 +221,20 @@ class Metric:
 
 
 def _rte_bin_metrics() -> list[Metric]:
-    def stat(lo: float, hi: float, pct: float) -> Callable[[Scores], float]:
-        return lambda s: _stat(s.rte_in_bin(lo, hi), pct)
+    def of(lo: float, hi: float, pct: float) -> Callable[[Scores], float]:
+        return lambda s: stat(s.rte_in_bin(lo, hi), pct)
 
     return [Metric(f"rte_{q}_{_bin_name(lo, hi)}", "ratio",
-                   f"{q} over frames with true TTC in [{lo:g}, {hi:g}) s", stat(lo, hi, pct))
+                   f"{q} over frames with true TTC in [{lo:g}, {hi:g}) s", of(lo, hi, pct))
             for lo, hi in TTC_BINS_S for q, pct in (("median", 50), ("p90", 90))]
 
 
 def _collision_metrics() -> list[Metric]:
-    def stat(lead: float, pct: float) -> Callable[[Scores], float]:
-        return lambda s: _stat(s.collision_errors(lead), pct)
+    def of(lead: float, pct: float) -> Callable[[Scores], float]:
+        return lambda s: stat(s.collision_errors(lead), pct)
 
     return [Metric(f"cf_err_{q}_{lead:g}s", "frames",
-                   f"{q} over frames at most {lead:g} s before the true contact", stat(lead, pct))
+                   f"{q} over frames at most {lead:g} s before the true contact", of(lead, pct))
             for lead in LEADS_S for q, pct in (("median", 50), ("p90", 90))]
 
 
@@ -364,20 +264,20 @@ def _invalid_rate(s: Scores) -> float:
 #: every metric, in table order
 METRICS: tuple[Metric, ...] = (
     Metric("rte_median", "ratio", "median over approaching frames of all sequences",
-           lambda s: _stat(s.rte, 50)),
+           lambda s: stat(s.rte, 50)),
     Metric("rte_p90", "ratio", "90th percentile over approaching frames",
-           lambda s: _stat(s.rte, 90)),
+           lambda s: stat(s.rte, 90)),
     *_rte_bin_metrics(),
     *_collision_metrics(),
     Metric("collision_frame_mae", "frames", "mean over frames with a true and forecast contact",
            lambda s: _mean(s.collision_abs_errors)),
     Metric("convergence_frames", "frames", "median over sequences (never = inf)",
-           lambda s: _median_inf(s.convergence)),
+           lambda s: median_inf(s.convergence)),
     Metric("unconverged", "sequences", "count",
            lambda s: float(sum(math.isinf(x) for x in s.convergence)), count=True),
     Metric("invalid_rate", "ratio", "share of approaching frames after warm-up", _invalid_rate),
     Metric("warn_time_error_s", "s", "median over sequences with a contact and a warning",
-           lambda s: _stat(np.array([e["time_error_s"] for e in s.warnings]), 50)),
+           lambda s: stat(np.array([e["time_error_s"] for e in s.warnings]), 50)),
     Metric("missed_warnings", "sequences", "count of required warnings not given in time",
            lambda s: s.warning_sum("missed"), count=True),
     Metric("warnings_required", "sequences", "count", lambda s: s.warning_sum("required"),
@@ -388,9 +288,9 @@ METRICS: tuple[Metric, ...] = (
            _per_minute),
     Metric("size_err_median", "ratio", "median |measured - true| / true apparent size (where "
            "the ground truth has size_px and the segmenter detected)",
-           lambda s: _stat(s.size_errors, 50)),
+           lambda s: stat(s.size_errors, 50)),
     Metric("size_err_p90", "ratio", "90th percentile of the relative size error",
-           lambda s: _stat(s.size_errors, 90)),
+           lambda s: stat(s.size_errors, 90)),
     Metric("detection_rate", "ratio", "frames detected, of those whose true size is known",
            _detection_rate, higher_is_better=True),
     Metric("seg_us_per_frame", "us", "mean over frames", lambda s: s.cost("seg")),

@@ -36,7 +36,7 @@ from ttcbench._cell import (
     Cells,
 )
 from ttcbench._files import atomic_write
-from ttcbench._score.metrics import cell_frame_errors
+from ttcbench._score.frames import cell_frame_errors
 
 __all__ = ["plot_run"]
 _INSET_FRAMES = 30

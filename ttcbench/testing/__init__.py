@@ -41,6 +41,7 @@ from ttcbench.testing._segmenters import (
     check_segmenter_pickles,
     check_segmenter_size_on_rendered_frame,
     odd_images,
+    rendered_frame,
     segmenter_checks,
 )
 from ttcbench.testing._sources import (
@@ -62,8 +63,8 @@ __all__ = [
     "check_segmenter_size_on_rendered_frame", "check_size_model", "check_source",
     "check_source_fingerprint_is_stable", "check_source_frames", "check_source_ground_truth",
     "check_source_interface", "check_source_pickles", "data_dir", "model_conformance",
-    "odd_images", "segmenter_checks", "segmenter_conformance", "size_model_checks",
-    "source_checks", "source_conformance",
+    "odd_images", "rendered_frame", "segmenter_checks", "segmenter_conformance",
+    "size_model_checks", "source_checks", "source_conformance",
 ]
 
 

@@ -16,10 +16,13 @@ from ttcbench.testing._common import Check, bind, fail, registered_check
 
 __all__ = ["check_segmenter_builds_from_params", "check_segmenter_deterministic",
            "check_segmenter_odd_images", "check_segmenter_pickles",
-           "check_segmenter_size_on_rendered_frame", "odd_images", "segmenter_checks"]
+           "check_segmenter_size_on_rendered_frame", "odd_images", "rendered_frame",
+           "segmenter_checks"]
 
 
-def _scene_frame(color: str, shape: str) -> tuple[NDArray[np.uint8], float]:
+def rendered_frame(color: str = "red",
+                   shape: str = "cylinder") -> tuple[NDArray[np.uint8], float]:
+    """The kit's rendered frame of a ``shape`` of ``color`` 1.5 m away, and its true height."""
     from ttcbench._sources.render import Renderer
     from ttcbench._sources.scene import SceneParams
 
@@ -56,7 +59,7 @@ def check_segmenter_builds_from_params(cls: type[Segmenter], *, params: dict[str
 def check_segmenter_size_on_rendered_frame(cls: type[Segmenter], *, params: dict[str, Any],
                                            target: Target, shape: str) -> None:
     """A rendered obstacle's height is measured within 1 px by the default segmenter."""
-    frame, truth = _scene_frame(str(target.color), shape)
+    frame, truth = rendered_frame(str(target.color), shape)
     det = _segment(cls(target), frame, cls, "size_on_rendered_frame")
     if det is None:
         raise fail(cls, "size_on_rendered_frame", "segment() found nothing")
@@ -67,7 +70,7 @@ def check_segmenter_size_on_rendered_frame(cls: type[Segmenter], *, params: dict
 def check_segmenter_deterministic(cls: type[Segmenter], *, params: dict[str, Any],
                                   target: Target, shape: str) -> None:
     """Two instances give the same detection of the same frame."""
-    frame, _ = _scene_frame(str(target.color), shape)
+    frame, _ = rendered_frame(str(target.color), shape)
     a, b = cls(target, **params).segment(frame), cls(target, **params).segment(frame)
     if a != b:
         raise fail(cls, "deterministic", f"{a} != {b}")
@@ -86,7 +89,7 @@ def check_segmenter_pickles(cls: type[Segmenter], *, params: dict[str, Any], tar
                             shape: str) -> None:
     """An instance pickles after a frame and its copy segments the next one identically."""
     s = cls(target, **params)
-    frame, _ = _scene_frame(str(target.color), shape)
+    frame, _ = rendered_frame(str(target.color), shape)
     s.segment(frame)
     if pickle.loads(pickle.dumps(s)).segment(frame) != s.segment(frame):
         raise fail(cls, "pickles", "an unpickled copy segments differently")

@@ -3,8 +3,7 @@ from pathlib import Path
 
 from ttcbench import Target
 from ttcbench._api.contract import check_detection
-from ttcbench.testing import segmenter_conformance
-from ttcbench.testing._segmenters import _scene_frame
+from ttcbench.testing import rendered_frame, segmenter_conformance
 from ttcbench_segmenters import (
     BoxesSegmenter,
     ColorSegmenter,
@@ -22,7 +21,7 @@ test_contour_default = segmenter_conformance(ContourSegmenter, color="blue", sha
 
 def _kit_detections() -> Path:
     """A MOT file with the box of the kit's rendered obstacle (as a detector would give)."""
-    frame, _ = _scene_frame("red", "cylinder")
+    frame, _ = rendered_frame("red", "cylinder")
     det = check_detection(ColorSegmenter(Target(color="red")).segment(frame), "color")
     x, y, w, h = det.bbox
     path = Path(tempfile.mkdtemp(prefix="ttcbench-kit-")) / "detections.txt"

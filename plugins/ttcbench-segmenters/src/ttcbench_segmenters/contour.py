@@ -3,14 +3,12 @@
 from __future__ import annotations
 
 import math
-from typing import Any, Literal
+from typing import Literal
 
 import cv2
 import numpy as np
 from numpy.typing import NDArray
 from pydantic import Field
-
-from ttcbench import Target
 
 from .regions import Dimension, clean_mask, robust_extent
 from .tracked import Candidate, TrackedSegmenter, touches_image_border
@@ -64,9 +62,6 @@ class ContourSegmenter(TrackedSegmenter):
     name = "contour"
     Params = ContourParams
     params: ContourParams
-
-    def __init__(self, target: Target | None = None, **params: Any) -> None:
-        super().__init__(target, **params)
 
     def _mask(self, grey: NDArray[np.uint8], block: int) -> NDArray[np.uint8]:
         p = self.params

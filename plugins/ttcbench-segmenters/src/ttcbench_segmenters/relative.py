@@ -27,7 +27,7 @@ import numpy as np
 from numpy.typing import NDArray
 from pydantic import Field
 
-from ttcbench import Detection, Params, Segmenter, Target
+from ttcbench import Detection, Params, Segmenter
 
 from .regions import Dimension
 from .tracking import Box
@@ -76,9 +76,6 @@ class RelativeScaleSegmenter(Segmenter, abc.ABC):
     """Follow a box by the similarity between consecutive frames; size = S'_0 x prod(s)."""
 
     params: Any
-
-    def __init__(self, target: Target | None = None, **params: Any) -> None:
-        super().__init__(target, **params)
 
     def reset(self) -> None:
         """Forget the key frame and the accumulated scale."""
