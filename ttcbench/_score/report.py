@@ -8,6 +8,7 @@ for the metric options and the order of segmenters and models).
 from __future__ import annotations
 
 import json
+import math
 from collections.abc import Mapping, Sequence
 from dataclasses import replace
 from pathlib import Path
@@ -61,7 +62,7 @@ def write_results(out_dir: Path, cells: Cells, options: MetricsOptions,
     board = build_leaderboard(cells, options, segmenters, models, failed)
     per_sequence = build_per_sequence(cells, options)
     write_tables(out_dir, board, per_sequence, build_segmenter_table(cells, options, segmenters))
-    scenarios = scenarios_markdown(cells, per_sequence)
+    scenarios = scenarios_markdown(cells, per_sequence, options.rank_by)
     if scenarios:
         atomic_write_text(out_dir / "scenarios.md", scenarios)
     short = forecasts_markdown(cells)
@@ -102,11 +103,12 @@ def forecasts_markdown(cells: Cells) -> str:
     return "\n".join(parts)
 
 
-def scenarios_markdown(cells: Cells, per_sequence: Sequence[Mapping[str, Any]]) -> str:
+def scenarios_markdown(cells: Cells, per_sequence: Sequence[Mapping[str, Any]],
+                       metric: str = "rte_median") -> str:
     """A table per scenario: the seeds of one configured sequence (cell metadata).
 
-    For every segmenter x model: the median RTE over the seeds, and the false alarms and missed
-    warnings summed over them. Empty when no sequence is seeded.
+    For every segmenter x model: the median of ``metric`` (the ranking metric) over the seeds,
+    and the false alarms and missed warnings summed over them. Empty when no sequence is seeded.
     """
     scenario = {k.sequence: c.meta.scenario for k, c in cells.items()}
     if not any(c.meta.seed is not None for c in cells.values()):
@@ -117,13 +119,14 @@ def scenarios_markdown(cells: Cells, per_sequence: Sequence[Mapping[str, Any]]) 
         scen = scenario[str(r["sequence"])]
         groups.setdefault(scen, {}).setdefault((r["segmenter"], r["model"]), []).append(r)
     head = "| scenario | seeds | " + " | ".join(f"{g} / {m}" for g, m in pairs) + " |"
-    lines = ["Median RTE over the seeds; [false alarms, missed warnings] when not zero.", "",
+    lines = [f"`{metric}`, median over the seeds; [false alarms, missed warnings] when not "
+             "zero.", "",
              head, "|---|---|" + "---|" * len(pairs)]
     for scen, by_pair in groups.items():
         texts = []
         for pair in pairs:
             rows = by_pair.get(pair, [])
-            rte = np.array([float(r["rte_median"]) for r in rows], float)
+            rte = np.array([_number(r.get(metric)) for r in rows], float)
             text = fmt(round(float(np.nanmedian(rte)), 3)) if np.isfinite(rte).any() else "-"
             fa = sum(int(r["false_alarms"]) for r in rows)
             missed = sum(int(r["missed_warnings"]) for r in rows)
@@ -131,6 +134,13 @@ def scenarios_markdown(cells: Cells, per_sequence: Sequence[Mapping[str, Any]]) 
         n = max(len(v) for v in by_pair.values())
         lines.append(f"| {scen} | {n} | " + " | ".join(texts) + " |")
     return "\n".join(lines) + "\n"
+
+
+def _number(value: Any) -> float:
+    try:
+        return float(value)
+    except (TypeError, ValueError):
+        return math.nan
 
 
 def _meta_reader(record: Mapping[str, Any]) -> Any:

@@ -6,6 +6,7 @@ import pytest
 from ttcbench import Camera, Measurement
 from ttcbench_kalman import ImmKalman, InverseKalman
 from ttcbench_kalman.imm import transition_matrix
+from ttcbench_kalman.mixing import ImmBank
 
 CAM = Camera(focal_px=500.0, fps=30.0)
 
@@ -30,7 +31,7 @@ def _mode_probabilities(speeds, noise=0.2):
     out = []
     for s in sizes:
         est = model.update(Measurement(size=s))
-        out.append(np.array(model.imm.mu))
+        out.append(model.bank.mu.copy())
     return np.array(out), est
 
 
@@ -64,3 +65,62 @@ def test_adaptive_noise_grows_with_surprise_and_stays_bounded():
     for s in sizes[-1] * np.linspace(1.0, 1.6, 10):  # a sudden speed-up
         model.update(Measurement(size=float(s)))
     assert calm < 2.0 and model.noise_factor() > calm and model.noise_factor() <= 5.0
+
+
+def test_mixing_matches_a_hand_computed_two_model_step():
+    """1-D state, two regimes (quiet Q = 0, agile Q = 1), one step with z = 1, r = 1."""
+    bank = ImmBank(x=np.array([[0.0], [2.0]]), P=np.array([[[1.0]], [[2.0]]]),
+                   F=np.ones((2, 1, 1)), M=np.array([[0.9, 0.1], [0.2, 0.8]]),
+                   mu=np.array([0.5, 0.5]))
+    bank.step(np.array([[[0.0]], [[1.0]]]), 1.0, 1.0)
+    # by hand: cbar = (0.55, 0.45); omega = [[9/11, 1/9], [2/11, 8/9]]
+    x0, p0 = np.array([4 / 11, 16 / 9]), np.array([215 / 121, 185 / 81])
+    p_pred = p0 + np.array([0.0, 1.0])
+    s = p_pred + 1.0
+    k, nu = p_pred / s, 1.0 - x0
+    like = np.exp(-0.5 * nu * nu / s) / np.sqrt(2 * np.pi * s)
+    mu = np.array([0.55, 0.45]) * like
+    mu /= mu.sum()
+    assert np.allclose(bank.xs[:, 0], x0 + k * nu, rtol=1e-12)
+    assert np.allclose(bank.Ps[:, 0, 0], (1 - k) * p_pred, rtol=1e-12)
+    assert np.allclose(bank.mu, mu, rtol=1e-12)
+    x = mu @ (x0 + k * nu)
+    assert bank.x[0] == pytest.approx(x, rel=1e-12)
+    spread = mu @ ((1 - k) * p_pred + (x0 + k * nu - x) ** 2)
+    assert bank.P[0, 0] == pytest.approx(spread, rel=1e-12)
+
+
+def test_mixing_follows_filterpy_imm_estimator_step_by_step():
+    from filterpy.kalman import IMMEstimator, KalmanFilter
+
+    rng = np.random.default_rng(3)
+    F = np.stack([np.array([[1, 1, 0], [0, 1, 0], [0, 0, 0]]),
+                  np.array([[1, 1, 0], [0, 1, 0], [0, 0, 0]]),
+                  np.array([[1, 1, 0.5], [0, 1, 1], [0, 0, 1]])]).astype(float)
+    Q = np.stack([np.diag(q) for q in ([1e-4, 1e-4, 1e-12], [1e-2, 1e-2, 1e-12],
+                                        [1e-4, 1e-4, 1e-3])])
+    M, mu0, r = transition_matrix(0.9), np.array([0.5, 0.3, 0.2]), 0.04
+    x0, P0 = np.array([10.0, -0.1, 0.0]), np.diag([0.04, 0.01, 1e-4])
+    filters = []
+    for f, q in zip(F, Q, strict=True):
+        kf = KalmanFilter(dim_x=3, dim_z=1)
+        kf.F, kf.Q, kf.H, kf.R = f.copy(), q.copy(), np.eye(1, 3), np.array([[r]])
+        kf.x, kf.P = x0[:, None].copy(), P0.copy()
+        filters.append(kf)
+    ref = IMMEstimator(filters, mu0.copy(), M)
+    bank = ImmBank(x=np.tile(x0, (3, 1)), P=np.tile(P0, (3, 1, 1)), F=F, M=M, mu=mu0)
+    truth = 10.0 - 0.1 * np.arange(1, 60) - 0.002 * np.arange(1, 60) ** 2
+    for z in truth + 0.2 * rng.standard_normal(truth.size):
+        ref.predict()
+        ref.update(np.array([[z]]))
+        bank.step(Q, float(z), r)
+        assert np.allclose(bank.mu, ref.mu, rtol=1e-9, atol=1e-12)
+        assert np.allclose(bank.x, ref.x[:, 0], rtol=1e-9)
+        assert np.allclose(bank.P, ref.P, rtol=1e-8, atol=1e-14)
+
+
+def test_a_frame_without_measurement_keeps_the_predicted_regime_probabilities():
+    bank = ImmBank(x=np.zeros((3, 1)), P=np.ones((3, 1, 1)), F=np.ones((3, 1, 1)),
+                   M=transition_matrix(0.8), mu=np.array([1.0, 0.0, 0.0]))
+    bank.step(np.zeros((3, 1, 1)), None, 1.0)
+    assert np.allclose(bank.mu, [0.8, 0.1, 0.1]) and np.isclose(bank.mu.sum(), 1.0)

@@ -9,7 +9,7 @@ test_inverse_kalman = model_conformance(InverseKalman, params={"motion": "ca"})
 test_inverse_kalman_ca = model_conformance(InverseKalman, params={"motion": "ca"},
                                            noiseless_params={"motion": "ca"})
 
-test_imm = model_conformance(ImmKalman, params={"stay": 0.9},
+test_imm = model_conformance(ImmKalman, params={"regime_s": 1.0},
                              noiseless_params={"sigma_px": 0.01})
 test_inverse_adaptive = model_conformance(InverseKalman, params={"adaptive": True},
                                           noiseless_params={"sigma_px": 0.01,

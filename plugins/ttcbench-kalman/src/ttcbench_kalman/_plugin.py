@@ -14,3 +14,11 @@ from .scalar import ScalarKalman
 def ttcbench_size_models() -> list[type[SizeModel]]:
     """Register ``scalar-kalman``, ``cv-kalman``, ``inverse-kalman`` and ``imm``."""
     return [ScalarKalman, CVKalman, InverseKalman, ImmKalman]
+
+
+@hookimpl
+def ttcbench_bench_items() -> list[object]:
+    """``ttcbench bench``: the cost of one frame of every model (imm: <= 200 us)."""
+    from .bench import model_costs
+
+    return [model_costs]
