@@ -79,11 +79,10 @@ class ImmKalman(SizeModel):
     alike. Every std is at least ``floor`` x y. Measurement: y with :math:`R = (\sigma_{px} f /
     S'^2)^2`. Regime transitions (:func:`transition_matrix`): a regime lasts ``regime_s`` on
     average (stay with :func:`stay_probability`, 0.983 per frame at 30 fps for 2 s), else move
-    to either other regime. Each frame
-    the IMM mixes the filters by their regime probabilities, predicts and updates each, and
-    reweights the regimes by their measurement likelihoods (:class:`~ttcbench_kalman.mixing.ImmBank`,
-    the recursion of filterpy's ``IMMEstimator`` on stacked arrays; a frame without a
-    measurement keeps the predicted regime probabilities).
+    to either other regime. Each frame the IMM mixes the filters by their regime probabilities,
+    predicts and updates each, and reweights the regimes by their measurement likelihoods
+    (:class:`~ttcbench_kalman.mixing.ImmBank`: the recursion of filterpy's ``IMMEstimator`` on
+    stacked arrays; a frame without a measurement keeps the predicted regime probabilities).
 
     TTC from the mixed state: :math:`\tau = -y/\dot y` frames (inf when not approaching);
     contact: the first root of :math:`y + \dot y t + \ddot y t^2/2`. The most probable regime
