@@ -21,6 +21,7 @@ $(STAMP): $(BIN)/python pyproject.toml $(PLUGINS)
 
 install: $(STAMP)
 
+KITTI_DRIVES := kitti-2011_09_26_drive_0001 kitti-2011_09_26_drive_0005
 DATA ?= $(if $(TTCBENCH_DATA),$(TTCBENCH_DATA),../shared/data)
 
 demo: install
@@ -29,6 +30,9 @@ demo: install
 	@if [ -f "$(DATA)/real/byu_can/gt.csv" ]; then \
 		$(BIN)/ttcbench run configs/real.yaml --out results/real; \
 	else echo "skipping configs/real.yaml: no real data under $(DATA) (set TTCBENCH_DATA)"; fi
+	@if $(BIN)/ttcbench data path $(KITTI_DRIVES) >/dev/null 2>&1; then \
+		$(BIN)/ttcbench run configs/kitti.yaml --out results/kitti --quiet; \
+	else echo "skipping configs/kitti.yaml: fetch the drives with: $(BIN)/ttcbench data fetch $(KITTI_DRIVES)"; fi
 
 lint: install
 	$(BIN)/ruff check ttcbench plugins tests

@@ -19,12 +19,43 @@ def test_folder_reads_synth_output_back_identically(tmp_path: Path):
     back = FolderSource(base_dir=tmp_path, path=".", pattern="frame_*.png",
                         camera_file="camera.yaml", ground_truth="gt.csv")
     assert len(back) == 12
-    assert back.camera == src.camera
+    assert back.camera == src.camera and back.target == src.target
     for a, b in zip(src.frames(), back.frames(), strict=True):
         assert np.array_equal(a, b)
     ga, gb = src.ground_truth(), back.ground_truth()
     for col in ("ttc_frames", "collision_frame", "distance_m", "size_px"):
         assert np.array_equal(getattr(ga, col), getattr(gb, col), equal_nan=True)
+
+
+def test_a_recording_with_gaps_round_trips_through_the_folder_format(tmp_path: Path):
+    from ttcbench._sources.export import write_folder
+
+    class Gappy(SyntheticSource):
+        def frames(self):
+            for k, f in enumerate(super().frames()):
+                yield None if k in (3, 4) else f
+
+    src = Gappy(**short_scene(frames=8))
+    write_folder(src, tmp_path / "out")
+    back = FolderSource(base_dir=tmp_path / "out", path=".", pattern="frame_*.png",
+                        camera_file="camera.yaml", ground_truth="gt.csv")
+    frames = list(back.frames())
+    assert [f is None for f in frames] == [k in (3, 4) for k in range(8)]
+    assert back.target.roi == src.target.roi and back.target.color == "red"
+    with pytest.raises(DataError, match="exists and is not an empty folder"):
+        write_folder(src, tmp_path / "out")
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["out"]  # nothing half-written
+
+
+@pytest.mark.parametrize("text, message", [
+    ("- 1\n- 2\n", "must be a mapping"), ("fx: -3\nfps: 30\n", "'focal_px' must be a number > 0"),
+    ("fx: 500\nfps: abc\n", "'fps' must be a number > 0 \\(got 'abc'\\)"),
+    ("fx: 500\nfps: 30\ntarget: [1]\n", "'target' must be a mapping")])
+def test_bad_camera_files_are_named(tmp_path: Path, text, message):
+    _images(tmp_path / "img", 2)
+    (tmp_path / "cam.yaml").write_text(text)
+    with pytest.raises(DataError, match=message):
+        FolderSource(base_dir=tmp_path, path="img", camera_file="cam.yaml")
 
 
 def test_natural_order():

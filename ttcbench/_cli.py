@@ -1,4 +1,4 @@
-"""The ``ttcbench`` command line: ``run``, ``report``, ``plugins``, ``synth``, ``bench``.
+"""The ``ttcbench`` command line: ``run``, ``report``, ``plugins``, ``synth``, ``bench``, ``data``.
 
 Exit status: 0 success, 2 bad input (config, data, plugin), 130 interrupted. Errors print one
 line without a traceback unless ``--debug`` is given.
@@ -18,6 +18,7 @@ __all__ = ["main"]
 
 def _parser() -> argparse.ArgumentParser:
     from ttcbench import __version__
+    from ttcbench._data.cli import add_data_parser
 
     # accepted before or after the command; SUPPRESS keeps a subcommand from resetting them
     common = argparse.ArgumentParser(add_help=False)
@@ -64,6 +65,7 @@ def _parser() -> argparse.ArgumentParser:
                      help="run config whose grid is measured (configs/paper.yaml)")
     ben.add_argument("--frames", type=int, default=210, help="frames per sequence (210)")
     ben.add_argument("--workers", type=int, default=2, help="workers of the pool test (2)")
+    add_data_parser(sub)
     syn = sub.add_parser("synth", help="write a synthetic sequence as PNG frames + gt.csv")
     syn.add_argument("scene", type=Path,
                      help="a run config (its synthetic sequences) or a scene YAML")
@@ -172,6 +174,12 @@ def _cmd_bench(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_data(args: argparse.Namespace) -> int:
+    from ttcbench._data.cli import cmd_data
+
+    return cmd_data(args)
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the ``ttcbench`` command."""
     args = _parser().parse_args(argv)
@@ -180,7 +188,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     args.strict_plugins = getattr(args, "strict_plugins", False)
     commands = {"plugins": lambda: _cmd_plugins(args.strict_plugins), "run": lambda: _cmd_run(args),
                 "report": lambda: _cmd_report(args), "bench": lambda: _cmd_bench(args),
-                "synth": lambda: _cmd_synth(args)}
+                "synth": lambda: _cmd_synth(args), "data": lambda: _cmd_data(args)}
     try:
         code = commands[args.command]()
         sys.stdout.flush()  # a closed pipe shows here, not at interpreter exit

@@ -1,22 +1,18 @@
 """``ttcbench synth``: write synthetic sequences as ``frame_NNN.png`` + ``gt.csv``.
 
-The output folder also gets ``camera.yaml`` (``fx``, ``fps``, image size, target colour), so a
-``folder`` source with ``camera_file: camera.yaml`` and ``ground_truth: gt.csv`` reads the
-sequence back identically.
+The output folder also gets ``camera.yaml`` (``fx``, ``fps``, image size, target colour and
+ROI, the scene), so a ``folder`` source with ``camera_file: camera.yaml`` and
+``ground_truth: gt.csv`` reads the sequence back identically (:mod:`ttcbench._sources.export`).
 """
 
 from __future__ import annotations
 
 from pathlib import Path
 
-import cv2
-import yaml
-
 from ttcbench._api.host import load_plugins
 from ttcbench._api.params import validate_params
-from ttcbench._files import atomic_write_text
 from ttcbench._run.resolve import load_config, read_yaml
-from ttcbench._sources.gtcsv import write_ground_truth
+from ttcbench._sources.export import write_folder
 from ttcbench._sources.scene import SceneParams
 from ttcbench._sources.synthetic import SyntheticSource
 from ttcbench.errors import ConfigError
@@ -26,19 +22,7 @@ __all__ = ["synth", "write_sequence"]
 
 def write_sequence(source: SyntheticSource, out: Path) -> Path:
     """Write one synthetic source's frames, ground truth and camera file into ``out``."""
-    out.mkdir(parents=True, exist_ok=True)
-    n = len(source)
-    width = max(3, len(str(n - 1)))
-    files = [f"frame_{k:0{width}d}.png" for k in range(n)]
-    for name, frame in zip(files, source.frames(), strict=True):
-        if frame is None or not cv2.imwrite(str(out / name), frame):
-            raise OSError(f"cannot write {out / name}")
-    write_ground_truth(out / "gt.csv", source.ground_truth(), files)
-    cam = source.camera
-    atomic_write_text(out / "camera.yaml", yaml.safe_dump({
-        "fx": cam.focal_px, "fps": cam.fps, "width": cam.width, "height": cam.height,
-        "target_color": source.target.color, "scene": source.get_params()}, sort_keys=False))
-    return out
+    return write_folder(source, out, {"scene": source.get_params()})
 
 
 def synth(path: Path, out: Path, only: str | None = None) -> list[Path]:

@@ -162,6 +162,9 @@ class Source(Plugin, abc.ABC):
 
     kind: ClassVar[str] = "source"
     kind_title: ClassVar[str] = "Sources"
+    #: the parameter holding what the source reads (a folder, a file), which
+    #: ``ttcbench data prepare NAME PATH`` fills; None for a source that reads nothing
+    path_param: ClassVar[str | None] = None
 
     def __init__(self, base_dir: Path | str = ".", **params: Any) -> None:
         super().__init__(**params)
@@ -188,6 +191,13 @@ class Source(Plugin, abc.ABC):
     def ground_truth(self) -> GroundTruth | None:
         """Per-frame ground truth, or None when the sequence has none."""
         return None
+
+    def notes(self) -> list[str]:
+        """What a run should tell the user about the data (gaps, dropped images, bad scans).
+
+        Called after :meth:`ground_truth`; each note is one line, without the sequence name.
+        """
+        return []
 
     def fingerprint(self) -> dict[str, Any]:
         """Describe the sequence's content for cache keys (parameters plus file facts)."""

@@ -180,6 +180,8 @@ def run_job(job: SequenceJob) -> JobResult:
     t1 = time.perf_counter()
     camera = job.source.camera
     truth = truth_columns(job.source) if wanted else {}
+    if wanted:
+        out.notes += [f"sequence '{job.sequence}': {note}" for note in job.source.notes()]
     for seg in job.segmenters:
         for model in job.models:
             pair = (seg.label, model.label)

@@ -11,7 +11,7 @@ from typing import Any
 from ttcbench import __version__
 from ttcbench._run.executors import default_workers
 from ttcbench._run.resolve import PluginSpec, RunConfig
-from ttcbench._run.schema import data_dir
+from ttcbench._run.schema import data_cache_dir, data_dir
 
 __all__ = ["provenance"]
 
@@ -39,22 +39,32 @@ def _version(lib: str) -> str | None:
         return None
 
 
-def _portable(value: Any, data: str) -> Any:
-    """Write the shared data folder as ``${TTCBENCH_DATA}``, so records name no machine path."""
+def _portable(value: Any, roots: dict[str, str]) -> Any:
+    """Write the data folders as ``${TTCBENCH_DATA}`` etc., so records name no machine path.
+
+    Only a whole path or a path prefix followed by ``/`` is replaced (``/data`` in
+    ``/database`` is not).
+    """
     if isinstance(value, str):
-        return value.replace(data, "${TTCBENCH_DATA}")
+        for root, name in roots.items():
+            if value == root or value.startswith(root.rstrip("/") + "/"):
+                return "${" + name + "}" + value[len(root.rstrip("/")):]
+        return value
     if isinstance(value, dict):
-        return {k: _portable(v, data) for k, v in value.items()}
+        return {k: _portable(v, roots) for k, v in value.items()}
     if isinstance(value, (list, tuple)):
-        return [_portable(v, data) for v in value]
+        return [_portable(v, roots) for v in value]
     return value
 
 
 def provenance(config: RunConfig, timings: dict[str, float], versions: dict[str, str],
                workers: int) -> dict[str, Any]:
     """The provenance record of a run of ``config``."""
+    # the longer root first: the cache may lie inside the data folder
+    roots = sorted(((str(data_dir()), "TTCBENCH_DATA"),
+                    (str(data_cache_dir()), "TTCBENCH_DATA_CACHE")), key=lambda r: -len(r[0]))
     record: dict[str, Any] = _portable(_record(config, timings, versions, workers),
-                                       str(data_dir()))
+                                       dict(roots))
     return record
 
 

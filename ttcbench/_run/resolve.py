@@ -33,7 +33,7 @@ from ttcbench._run.schema import (
 from ttcbench._score.metrics import MetricsOptions
 from ttcbench.errors import ConfigError, DataError, PluginError
 
-__all__ = ["PluginSpec", "RunConfig", "SequenceSpec", "load_config", "parse_config",
+__all__ = ["PluginSpec", "RunConfig", "SequenceSpec", "load_config", "parse_config", "plugin_spec",
            "read_yaml", "resolve"]
 
 P = TypeVar("P", bound=Plugin)
@@ -181,8 +181,9 @@ def parse_config(data: Any, host: PluginHost, base_dir: Path = Path(".")) -> Run
     return resolve(validate_document(raw), host, base_dir, raw=raw)
 
 
-def _spec(host: PluginHost, kind: str, name: str, params: dict[str, Any], where: str,
-          label: str | None = None) -> PluginSpec[Any]:
+def plugin_spec(host: PluginHost, kind: str, name: str, params: dict[str, Any], where: str,
+                label: str | None = None) -> PluginSpec[Any]:
+    """A configured plugin: looked up, its parameters validated (errors name ``where``)."""
     try:
         info = host.get(kind, name)
     except PluginError as exc:
@@ -194,7 +195,8 @@ def _spec(host: PluginHost, kind: str, name: str, params: dict[str, Any], where:
 
 def _plugin_list(entries: Sequence[PluginEntry], kind: str, key: str,
                  host: PluginHost) -> list[PluginSpec[Any]]:
-    specs = [_spec(host, kind, e.name, e.params, f"{key}[{i}]") for i, e in enumerate(entries)]
+    specs = [plugin_spec(host, kind, e.name, e.params, f"{key}[{i}]")
+             for i, e in enumerate(entries)]
     return _label(specs)
 
 
@@ -255,7 +257,7 @@ def _sequence(name: str, scenario: str, seed: int | None, src_name: str,
         default = getattr(doc.camera, key)
         if key in cls.Params.model_fields and key not in params and default is not None:
             params[key] = default
-    spec: PluginSpec[Source] = _spec(host, "source", src_name, params, where, label=name)
+    spec: PluginSpec[Source] = plugin_spec(host, "source", src_name, params, where, label=name)
     try:
         source = spec.build(base_dir=base_dir)
     except DataError as exc:

@@ -17,7 +17,8 @@ Layout of a config file::
 This module checks the document's shape only: what each plugin's parameters mean is checked when
 the document is resolved against the installed plugins (:mod:`ttcbench._run.resolve`). Top-level
 keys starting with ``x-`` are ignored, so they can hold YAML anchors; strings may use
-``${TTCBENCH_DATA}``, the shared data folder.
+``${TTCBENCH_DATA}`` (the shared data folder) and ``${TTCBENCH_DATA_CACHE}`` (the cache of
+``ttcbench data fetch``).
 """
 
 from __future__ import annotations
@@ -39,7 +40,14 @@ __all__ = ["NAME", "CameraDefaults", "OutputOptions", "PluginEntry", "RunDocumen
 
 #: names of runs and sequences: they become file names, so no separators or leading dots
 NAME = re.compile(r"[A-Za-z0-9][\w.-]{0,79}")
-_ENV = re.compile(r"\$\{(TTCBENCH_DATA)\}")
+_ENV = re.compile(r"\$\{(TTCBENCH_DATA|TTCBENCH_DATA_CACHE)\}")
+
+
+def data_cache_dir() -> Path:
+    """The dataset cache of ``ttcbench data fetch`` (``$TTCBENCH_DATA_CACHE`` or the default)."""
+    from ttcbench._data.registry import cache_dir
+
+    return cache_dir()
 
 
 def data_dir() -> Path:
@@ -165,7 +173,8 @@ class RunDocument(Params):
 
 def _expand(value: Any) -> Any:
     if isinstance(value, str):
-        return _ENV.sub(lambda _: str(data_dir()), value)
+        return _ENV.sub(lambda m: str(data_dir() if m.group(1) == "TTCBENCH_DATA"
+                                      else data_cache_dir()), value)
     if isinstance(value, list):
         return [_expand(v) for v in value]
     if isinstance(value, dict):

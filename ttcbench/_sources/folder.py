@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from collections.abc import Iterator
 from dataclasses import replace
 from pathlib import Path
@@ -14,7 +15,7 @@ from pydantic import Field
 
 from ttcbench._api.interfaces import Source
 from ttcbench._api.params import Params
-from ttcbench._api.values import Camera, GroundTruth
+from ttcbench._api.values import Camera, GroundTruth, Target
 from ttcbench._sources.gtcsv import read_ground_truth
 from ttcbench._sources.imageio import natural_key, read_bgr8
 from ttcbench.errors import DataError
@@ -48,6 +49,7 @@ class FolderSource(Source):
     name = "folder"
     Params = FolderParams
     params: FolderParams
+    path_param = "path"
 
     def __init__(self, base_dir: Any = ".", **params: Any) -> None:
         super().__init__(base_dir, **params)
@@ -72,6 +74,7 @@ class FolderSource(Source):
     def _make_camera(self, folder: Path) -> Camera:
         p = self.params
         extra: dict[str, Any] = {}
+        cam_path: Path | None = None
         if p.camera_file:
             cam_path = _resolve(self.base_dir, p.camera_file)
             try:
@@ -79,20 +82,47 @@ class FolderSource(Source):
             except (OSError, yaml.YAMLError) as exc:
                 raise DataError(f"folder source: cannot read camera file '{cam_path}': "
                                 f"{exc}") from None
+            if not isinstance(extra, dict):
+                raise DataError(f"folder source: camera file '{cam_path}' must be a mapping "
+                                f"with fx and fps (got {type(extra).__name__})")
         focal = p.focal_px or extra.get("focal_px") or extra.get("fx")
         fps = p.fps or extra.get("fps")
         for key, value in (("focal_px", focal), ("fps", fps)):
             if value is None:
                 raise DataError(f"folder source '{folder}': '{key}' is required (set it in the "
                                 "source, in the config's camera section or in camera_file)")
-        first = read_bgr8(self.files[0])
+            ok = isinstance(value, (int, float)) and not isinstance(value, bool)
+            if not (ok and math.isfinite(value) and value > 0):
+                raise DataError(f"folder source: camera file '{cam_path}': '{key}' must be a "
+                                f"number > 0 (got {value!r})")
+        self._target = self._target_from(extra.get("target"), cam_path if p.camera_file
+                                         else None)
+        first = next((img for img in map(read_bgr8, self.files[:10]) if img is not None), None)
         h, w = first.shape[:2] if first is not None else (0, 0)
         return Camera(focal_px=float(focal), fps=float(fps), width=w, height=h)  # type: ignore[arg-type]
+
+    @staticmethod
+    def _target_from(spec: Any, path: Path | None) -> Target:
+        """The camera file's ``target: {color, roi}`` (as ``ttcbench synth`` writes it)."""
+        if spec is None:
+            return Target()
+        roi = spec.get("roi") if isinstance(spec, dict) else None
+        ok = isinstance(spec, dict) and (roi is None or (
+            isinstance(roi, list) and len(roi) == 4 and all(isinstance(v, int) for v in roi)))
+        if not ok:
+            raise DataError(f"folder source: camera file '{path}': 'target' must be a mapping "
+                            "with 'color' and/or 'roi' [x, y, w, h] in pixels")
+        return Target(color=spec.get("color"), roi=tuple(roi) if roi else None)
 
     @property
     def camera(self) -> Camera:
         """Camera from the parameters or the camera file."""
         return self._camera
+
+    @property
+    def target(self) -> Target:
+        """The target of the camera file (``target:``), if it has one."""
+        return self._target
 
     def __len__(self) -> int:
         return len(self.files)

@@ -36,6 +36,7 @@ class VideoSource(Source):
     name = "video"
     Params = VideoParams
     params: VideoParams
+    path_param = "path"
 
     def __init__(self, base_dir: Any = ".", **params: Any) -> None:
         super().__init__(base_dir, **params)

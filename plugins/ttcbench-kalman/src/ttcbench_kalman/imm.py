@@ -114,7 +114,8 @@ class ImmKalman(SizeModel):
         root = math.sqrt(self.camera.fps)
         per_frame = np.array([p.steady / root, p.agile / root, p.jerk / root ** 3])
         sigmas = np.maximum(per_frame * v, least)
-        return (sigmas * sigmas)[:, None, None] * _GG + _EPS
+        q: NDArray[np.float64] = (sigmas * sigmas)[:, None, None] * _GG + _EPS
+        return q
 
     def update(self, z: Measurement | None) -> Estimate:
         """One frame: mix, predict, update with a usable measurement, estimate."""

@@ -1,0 +1,68 @@
+"""End to end: a generated KITTI drive and a generated bag through ``ttcbench`` itself."""
+
+from __future__ import annotations
+
+import csv
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+import yaml
+from recorded_fixtures import make_drive, write_bag
+
+from ttcbench._sources import FolderSource
+
+
+def _cli(*args: str, cwd=None) -> subprocess.CompletedProcess[str]:
+    return subprocess.run([sys.executable, "-m", "ttcbench", *args], capture_output=True,
+                          text=True, timeout=600, cwd=cwd, check=False)
+
+
+@pytest.fixture(scope="module")
+def recordings(tmp_path_factory):
+    root = tmp_path_factory.mktemp("recorded")
+    drive = make_drive(root / "kitti")
+    write_bag(root / "robot.bag", ros1=True)
+    return root, drive
+
+
+def test_prepare_kitti_writes_the_folder_format(recordings, tmp_path):
+    _, drive = recordings
+    res = _cli("data", "prepare", "kitti", str(drive.path), "--out", str(tmp_path / "out"))
+    assert res.returncode == 0, res.stderr
+    assert "1 of 41 frames missing" in res.stdout and "truncated" in res.stdout
+    back = FolderSource(base_dir=tmp_path / "out", path=".", pattern="frame_*.png",
+                        camera_file="camera.yaml", ground_truth="gt.csv")
+    frames = list(back.frames())
+    assert len(frames) == 41 and frames[drive.gap_frame] is None
+    assert back.target.roi is not None and back.camera.focal_px == 700.0
+    gt = back.ground_truth()
+    assert np.isnan(gt.ttc_frames[drive.gap_frame]) and np.isfinite(gt.ttc_frames[5])
+
+
+def test_a_benchmark_runs_on_a_drive_and_a_bag(recordings, tmp_path):
+    root, drive = recordings
+    config = {
+        "name": "recorded",
+        "sequences": [
+            {"name": "kitti-generated", "kitti": {"drive": str(drive.path)}},
+            {"name": "bag-generated", "rosbag": {"path": str(root / "robot.bag"),
+                                                 "topic": "/cam/image_raw",
+                                                 "range_topic": "/range"},
+             "target": {"roi": [270, 120, 100, 60]}}],
+        "segmenters": [{"keypoints": {}}, {"expansion": {}}],
+        "models": [{"inverse-kalman": {}}, {"imm": {}}],
+        "metrics": {"rank_by": "rte_median"},
+    }
+    (tmp_path / "c.yaml").write_text(yaml.safe_dump(config))
+    res = _cli("run", str(tmp_path / "c.yaml"), "--out", str(tmp_path / "out"), "--workers",
+               "1", "--no-plots")
+    assert res.returncode == 0, res.stderr
+    print(res.stdout)  # the leaderboard, for the record
+    assert "note: sequence 'kitti-generated': 1 of 41 frames missing" in res.stderr
+    rows = list(csv.DictReader((tmp_path / "out" / "per_sequence.csv").open()))
+    assert {r["sequence"] for r in rows} == {"kitti-generated", "bag-generated"}
+    best = {s: min(float(r["rte_median"]) for r in rows if r["sequence"] == s)
+            for s in ("kitti-generated", "bag-generated")}
+    assert all(v < 0.15 for v in best.values()), best

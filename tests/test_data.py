@@ -1,0 +1,148 @@
+"""``ttcbench data``: a registry served by a local HTTP server (no network), and prepare."""
+
+from __future__ import annotations
+
+import hashlib
+import http.server
+import io
+import re
+import threading
+import zipfile
+from pathlib import Path
+
+import pytest
+import yaml
+
+from ttcbench._sources import FolderSource, SyntheticSource
+from ttcbench._synth import write_sequence
+
+from .conftest import run_cli, short_scene
+
+
+def _zip() -> bytes:
+    buf = io.BytesIO()
+    with zipfile.ZipFile(buf, "w") as zf:
+        zf.writestr("day/drive_sync/a.txt", "alpha")
+        zf.writestr("day/calib.txt", "P: 1 2 3")
+    return buf.getvalue()
+
+
+ARCHIVE = _zip()
+SHA = hashlib.sha256(ARCHIVE).hexdigest()
+
+
+class _Handler(http.server.BaseHTTPRequestHandler):
+    hits: list[str] = []
+
+    def do_GET(self) -> None:
+        _Handler.hits.append(self.path)
+        if self.path.startswith("/missing"):
+            self.send_error(404)
+            return
+        body = ARCHIVE
+        self.send_response(200)
+        self.send_header("Content-Length", str(len(body)))
+        self.end_headers()
+        # /truncated: the connection drops after half the promised bytes
+        self.wfile.write(body[: len(body) // 2] if self.path.startswith("/truncated") else body)
+
+    def log_message(self, *args: object) -> None:
+        pass
+
+
+@pytest.fixture(scope="module")
+def server():
+    srv = http.server.ThreadingHTTPServer(("127.0.0.1", 0), _Handler)
+    thread = threading.Thread(target=srv.serve_forever, daemon=True)
+    thread.start()
+    yield f"http://127.0.0.1:{srv.server_address[1]}"
+    srv.shutdown()
+
+
+@pytest.fixture
+def registry(tmp_path, server, monkeypatch):
+    reg = {
+        "good": {"description": "a fixture", "path": "day/drive_sync",
+                 "files": [{"url": f"{server}/good/data.zip", "sha256": SHA, "unpack": "zip"}]},
+        "badsum": {"files": [{"url": f"{server}/badsum/data.zip", "sha256": "0" * 64,
+                              "unpack": "zip"}]},
+        "cut": {"files": [{"url": f"{server}/truncated/data.zip", "unpack": "zip"}]},
+        "gone": {"files": [{"url": f"{server}/missing/data.zip"}]},
+        "unpinned": {"path": "day", "files": [{"url": f"{server}/unpinned/data.zip",
+                                               "unpack": "zip"}]},
+    }
+    path = tmp_path / "registry.yaml"
+    path.write_text(yaml.safe_dump(reg))
+    cache = tmp_path / "cache"
+    monkeypatch.setenv("TTCBENCH_REGISTRY", str(path))
+    monkeypatch.setenv("TTCBENCH_DATA_CACHE", str(cache))
+    return cache
+
+
+def _leftovers(cache: Path) -> list[str]:
+    return sorted(p.name for p in cache.iterdir()) if cache.exists() else []
+
+
+def test_fetch_unpacks_verifies_and_then_serves_from_the_cache(registry):
+    assert re.search(r"^good +- ", run_cli("data", "list").stdout, re.M)
+    assert run_cli("data", "path", "good").returncode == 2
+    res = run_cli("data", "fetch", "good")
+    assert res.returncode == 0, res.stderr
+    folder = registry / "good" / "day" / "drive_sync"
+    assert (folder / "a.txt").read_text() == "alpha" and str(folder) in res.stdout
+    assert not (registry / "good" / "data.zip").exists()  # the archive is not kept
+    hits = len(_Handler.hits)
+    again = run_cli("data", "fetch", "good")
+    assert again.returncode == 0 and "in the cache" in again.stdout
+    assert len(_Handler.hits) == hits  # no request: served from the cache
+    assert run_cli("data", "path", "good").stdout.strip() == str(folder)
+    assert re.search(r"^good +fetched ", run_cli("data", "list").stdout, re.M)
+
+
+@pytest.mark.parametrize("name, message", [
+    ("badsum", "checksum mismatch for http://127.0.0.1:"),
+    ("cut", "download of http://127.0.0.1:.*/truncated/data.zip failed"),
+    ("gone", "download of .* failed: HTTPError: 404"),
+    ("nosuch", "unknown dataset 'nosuch'.*ttcbench data list")])
+def test_a_failed_fetch_is_one_line_exit_2_and_leaves_no_trace(registry, name, message):
+    res = run_cli("data", "fetch", name)
+    assert res.returncode == 2, res.stderr
+    lines = res.stderr.strip().splitlines()
+    assert len(lines) == 1 and re.search(message, lines[0]), res.stderr
+    assert [p for p in _leftovers(registry) if p != "pins.json"] == []
+
+
+def test_a_file_without_checksum_is_pinned_at_its_first_fetch(registry):
+    res = run_cli("data", "fetch", "unpinned")
+    assert res.returncode == 0 and f"recorded sha256 {SHA}" in res.stdout
+    pins = yaml.safe_load((registry / "pins.json").read_text())
+    assert list(pins.values()) == [SHA]
+
+
+def test_prepare_writes_a_folder_sequence_that_reads_back(tmp_path):
+    src = SyntheticSource(**short_scene(frames=6))
+    write_sequence(src, tmp_path / "seq")
+    res = run_cli("data", "prepare", "folder", str(tmp_path / "seq"), "--out",
+                  str(tmp_path / "out"), "--param", "pattern=frame_*.png",
+                  "--param", "camera_file=" + str(tmp_path / "seq" / "camera.yaml"),
+                  "--param", "ground_truth=" + str(tmp_path / "seq" / "gt.csv"))
+    assert res.returncode == 0, res.stderr
+    back = FolderSource(base_dir=tmp_path / "out", path=".", pattern="frame_*.png",
+                        camera_file="camera.yaml", ground_truth="gt.csv")
+    assert len(back) == 6 and back.camera == src.camera and back.target == src.target
+    again = run_cli("data", "prepare", "folder", str(tmp_path / "seq"), "--out",
+                    str(tmp_path / "out"), "--param", "pattern=frame_*.png",
+                    "--param", "focal_px=500", "--param", "fps=30")
+    assert again.returncode == 2 and "not an empty folder" in again.stderr
+
+
+@pytest.mark.parametrize("args, message", [
+    (("data", "prepare", "nosuch", "x", "--out", "o"), "unknown source 'nosuch'"),
+    (("data", "prepare", "synthetic", "x", "--out", "o"), "reads no path"),
+    (("data", "prepare", "folder", ".", "--out", "o", "--param", "oops"), "KEY=VALUE"),
+    (("data", "prepare", "folder", ".", "--out", "o", "--param", "fps=-1"),
+     "'fps' must be > 0")])
+def test_prepare_errors(tmp_path, args, message):
+    res = run_cli(*args, cwd=tmp_path)
+    assert res.returncode == 2 and message in res.stderr, res.stderr
+    assert not (tmp_path / "o").exists()

@@ -1,0 +1,161 @@
+"""Fetching a dataset into the cache with ``pooch``: checksums, unpacking, all or nothing.
+
+Layout of the cache::
+
+    CACHE/NAME/...             the unpacked dataset, complete (it has .ttcbench-fetched)
+    CACHE/pins.json            SHA-256 recorded at the first fetch of files without one
+    CACHE/.NAME.*.partial/     a fetch in progress (removed whatever ends it)
+
+A dataset folder is renamed into place only once every file has been downloaded, verified and
+unpacked, so a checksum mismatch, a truncated transfer or an interrupt leaves the cache as it
+was. A second fetch of a complete dataset touches no network.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import hashlib
+import json
+import shutil
+import sys
+import tarfile
+import tempfile
+import zipfile
+from datetime import datetime, timezone
+from pathlib import Path
+from typing import Any
+
+from ttcbench._data.registry import DataFile, Dataset
+from ttcbench._files import atomic_write_text
+from ttcbench.errors import DataError
+
+__all__ = ["MARKER", "fetch", "fetched_path"]
+
+MARKER = ".ttcbench-fetched"
+
+
+def fetched_path(ds: Dataset, cache: Path) -> Path | None:
+    """The folder a config reads, if the dataset is complete in the cache."""
+    root = cache / ds.name
+    return (root / ds.path).resolve() if (root / MARKER).is_file() else None
+
+
+class _Progress:
+    """pooch's progress-bar protocol on stderr (a line per 10 %; nothing when not a TTY)."""
+
+    def __init__(self, label: str) -> None:
+        self.label, self.total, self.n, self.shown = label, 0, 0, -1
+        self.live = sys.stderr.isatty()
+
+    def update(self, k: int) -> None:
+        self.n += k
+        step = int(10 * self.n / self.total) if self.total else 0
+        if self.live and step != self.shown:
+            self.shown = step
+            print(f"\r  {self.label}: {self.n / 1e6:.1f} of {self.total / 1e6:.1f} MB",
+                  end="", file=sys.stderr, flush=True)
+
+    def reset(self) -> None:
+        self.n = 0
+
+    def close(self) -> None:
+        if self.live:
+            print(file=sys.stderr)
+
+
+def _sha256(path: Path) -> str:
+    h = hashlib.sha256()
+    with path.open("rb") as fh:
+        for block in iter(lambda: fh.read(1 << 20), b""):
+            h.update(block)
+    return h.hexdigest()
+
+
+def _safe_members(names: list[str], dest: Path) -> None:
+    root = dest.resolve()
+    for name in names:
+        target = (dest / name).resolve()
+        if target != root and root not in target.parents:
+            raise DataError(f"archive member '{name}' would unpack outside the dataset folder")
+
+
+def _unpack(archive: Path, kind: str, dest: Path) -> None:
+    try:
+        if kind == "zip":
+            with zipfile.ZipFile(archive) as zf:
+                _safe_members(zf.namelist(), dest)
+                zf.extractall(dest)
+        elif kind == "tar":
+            with tarfile.open(archive) as tf:
+                _safe_members(tf.getnames(), dest)
+                tf.extractall(dest, filter="data")
+        else:
+            shutil.move(str(archive), dest / archive.name)
+    except (zipfile.BadZipFile, tarfile.TarError, EOFError) as exc:
+        raise DataError(f"'{archive.name}' is not a valid {kind} archive: {exc}") from None
+
+
+def _download(f: DataFile, want: str | None, folder: Path) -> Path:
+    import pooch
+    import requests
+
+    pooch.get_logger().setLevel("WARNING")  # ttcbench says what it fetches itself
+    bar = _Progress(f.filename)
+    try:
+        path = pooch.retrieve(f.url, known_hash=f"sha256:{want}" if want else None,
+                              fname=f.filename, path=folder, progressbar=bar,
+                              downloader=pooch.HTTPDownloader(progressbar=bar, timeout=60))
+    except ValueError as exc:  # pooch: the hash does not match
+        raise DataError(f"checksum mismatch for {f.url}: {str(exc).splitlines()[0]}") from None
+    except (requests.RequestException, OSError) as exc:
+        raise DataError(f"download of {f.url} failed: {type(exc).__name__}: "
+                        f"{str(exc).splitlines()[0] if str(exc) else 'no detail'}") from None
+    return Path(path)
+
+
+def _read_pins(cache: Path) -> dict[str, str]:
+    try:
+        pins = json.loads((cache / "pins.json").read_text())
+    except (OSError, ValueError):
+        return {}
+    return pins if isinstance(pins, dict) else {}
+
+
+def fetch(ds: Dataset, cache: Path, say: Any = print) -> tuple[Path, bool]:
+    """Fetch ``ds`` into ``cache``; return its config folder and whether it was downloaded."""
+    done = fetched_path(ds, cache)
+    if done is not None:
+        return done, False
+    cache.mkdir(parents=True, exist_ok=True)
+    work = Path(tempfile.mkdtemp(prefix=f".{ds.name}.", suffix=".partial", dir=cache))
+    try:
+        pins, record = _read_pins(cache), []
+        tree = work / "tree"
+        tree.mkdir()
+        for f in ds.files:
+            want = f.sha256 or pins.get(f.url)
+            say(f"fetching {f.url}")
+            path = _download(f, want, work / "downloads")
+            got = _sha256(path)
+            if want and got != want:  # pooch checked already: a second line of defence
+                raise DataError(f"checksum mismatch for {f.url}: expected {want}, got {got}")
+            if not want:
+                say(f"  recorded sha256 {got} (the registry gives none)")
+            _unpack(path, f.unpack, tree)
+            path.unlink(missing_ok=True)
+            record.append({"url": f.url, "sha256": got})
+            pins[f.url] = got
+        atomic_write_text(tree / MARKER, json.dumps({
+            "name": ds.name, "files": record,
+            "fetched": datetime.now(timezone.utc).isoformat(timespec="seconds")}, indent=1))
+        root = cache / ds.name
+        if root.exists():  # an incomplete folder of an older version: replaced
+            shutil.rmtree(root)
+        tree.rename(root)
+        atomic_write_text(cache / "pins.json", json.dumps(pins, indent=1, sort_keys=True))
+    finally:
+        with contextlib.suppress(OSError):
+            shutil.rmtree(work)
+    out = fetched_path(ds, cache)
+    assert out is not None
+    return out, True

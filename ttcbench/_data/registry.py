@@ -1,0 +1,92 @@
+"""The dataset registry: the built-in ``registry.yaml`` plus the user's registry files.
+
+Extra registries (same format) come from ``--registry FILE`` and ``$TTCBENCH_REGISTRY`` (paths
+separated by ``os.pathsep``); a later entry of the same name replaces an earlier one.
+"""
+
+from __future__ import annotations
+
+import os
+from importlib import resources
+from pathlib import Path
+from typing import Literal
+
+import pydantic
+import yaml
+from pydantic import BaseModel, ConfigDict, Field
+
+from ttcbench._api.params import format_validation_error
+from ttcbench.errors import ConfigError
+
+__all__ = ["DataFile", "Dataset", "cache_dir", "load_registry"]
+
+
+class DataFile(BaseModel):
+    """One file of a dataset."""
+
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+    url: str = Field(pattern=r"^https?://\S+$", description="where it is published")
+    sha256: str | None = Field(None, pattern=r"^[0-9a-f]{64}$", description="its SHA-256")
+    unpack: Literal["zip", "tar", "none"] = "none"
+
+    @property
+    def filename(self) -> str:
+        """The last part of the URL."""
+        return self.url.rstrip("/").rsplit("/", 1)[-1]
+
+
+class Dataset(BaseModel):
+    """A named dataset: files to fetch, the folder a config reads and its source kind."""
+
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+    name: str = Field(pattern=r"^[A-Za-z0-9][A-Za-z0-9_.-]{0,79}$")
+    description: str = ""
+    licence: str = ""
+    source: str | None = None
+    path: str = "."
+    files: tuple[DataFile, ...] = Field(min_length=1)
+
+
+def cache_dir(override: Path | None = None) -> Path:
+    """``--cache-dir``, else ``$TTCBENCH_DATA_CACHE``, else the user's cache (``ttcbench``)."""
+    if override is not None:
+        return override.expanduser().resolve()
+    env = os.environ.get("TTCBENCH_DATA_CACHE")
+    if env:
+        return Path(env).expanduser().resolve()
+    xdg = os.environ.get("XDG_CACHE_HOME") or str(Path.home() / ".cache")
+    return Path(xdg) / "ttcbench" / "data"
+
+
+def _read(text: str, where: str) -> dict[str, Dataset]:
+    try:
+        doc = yaml.safe_load(text) or {}
+    except yaml.YAMLError as exc:
+        raise ConfigError(f"{where}: not valid YAML: {exc}") from None
+    if not isinstance(doc, dict):
+        raise ConfigError(f"{where}: a registry is a mapping of dataset names to entries")
+    out = {}
+    for name, entry in doc.items():
+        if not isinstance(entry, dict):
+            raise ConfigError(f"{where}: '{name}' must be a mapping with 'files'")
+        try:
+            out[str(name)] = Dataset.model_validate({"name": str(name), **entry})
+        except pydantic.ValidationError as exc:
+            raise ConfigError(f"{where}: dataset '{name}': "
+                              f"{format_validation_error(exc, Dataset)}") from None
+    return out
+
+
+def load_registry(extra: list[Path] | None = None) -> dict[str, Dataset]:
+    """Every known dataset by name."""
+    text = resources.files("ttcbench._data").joinpath("registry.yaml").read_text()
+    out = _read(text, "the built-in registry")
+    env = [Path(p) for p in os.environ.get("TTCBENCH_REGISTRY", "").split(os.pathsep) if p]
+    for path in [*env, *(extra or [])]:
+        try:
+            out.update(_read(path.read_text(), str(path)))
+        except OSError as exc:
+            raise ConfigError(f"cannot read registry '{path}': {exc.strerror or exc}") from None
+    return out

@@ -1,0 +1,127 @@
+"""Frame timing: recorded timestamps mapped onto the nominal frame grid.
+
+ttcbench's contract counts time in frames of one nominal rate (``Camera.fps``). A source that
+knows when each image was taken (KITTI timestamps, bag messages, video presentation times)
+maps its images onto that grid with :func:`frame_grid`:
+
+- the nominal rate is the given ``fps``, else the median rate of the timestamps (robust to a
+  few gaps and to jitter);
+- image i goes to frame k_i = round((t_i - t_0) x fps);
+- a frame no image maps to is a *gap*: the source yields ``None`` there (a missing
+  measurement, which the models coast through);
+- an image that maps to a frame already taken, or whose time goes backwards, is a *duplicate*
+  and is dropped (the first image of a frame wins).
+
+The run notes how many of each (:meth:`FrameGrid.notes`).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ttcbench.errors import DataError
+
+__all__ = ["FrameGrid", "frame_grid"]
+
+#: the longest gap, in nominal frames, before a recording is refused as not one sequence
+MAX_GAP_FRAMES = 10_000
+
+
+@dataclass(frozen=True)
+class FrameGrid:
+    """Where each recorded image goes on the nominal frame grid.
+
+    Attributes
+    ----------
+    fps : float
+        Nominal frames per second.
+    start_s : float
+        Time of frame 0 (the first image), seconds on the recording's clock.
+    slots : tuple of int or None
+        For every nominal frame, the index of the recorded image shown there, or None (gap).
+    duplicates : int
+        Images dropped because their frame was already taken or their time went backwards.
+    """
+
+    fps: float
+    start_s: float
+    slots: tuple[int | None, ...]
+    duplicates: int
+
+    def __len__(self) -> int:
+        return len(self.slots)
+
+    @property
+    def gaps(self) -> int:
+        """Frames without an image."""
+        return sum(s is None for s in self.slots)
+
+    @property
+    def times_s(self) -> NDArray[np.float64]:
+        """Nominal time of every frame, seconds on the recording's clock."""
+        return self.start_s + np.arange(len(self.slots)) / self.fps
+
+    def notes(self) -> list[str]:
+        """What the mapping did, for the run's notes (empty when every image fitted)."""
+        out = []
+        if self.gaps:
+            out.append(f"{self.gaps} of {len(self)} frames missing in the recording at "
+                       f"{self.fps:g} fps (gaps: missing measurements)")
+        if self.duplicates:
+            out.append(f"{self.duplicates} duplicate or out-of-order images dropped")
+        return out
+
+
+def _median_fps(times: NDArray[np.float64]) -> float:
+    steps = np.diff(times)
+    steps = steps[steps > 0]
+    if steps.size == 0:
+        raise DataError("frame timing: timestamps do not increase; cannot infer the frame "
+                        "rate (give 'fps')")
+    return float(1.0 / np.median(steps))
+
+
+def frame_grid(times_s: Sequence[float] | NDArray[np.float64], fps: float | None = None
+               ) -> FrameGrid:
+    """Map recorded image times (seconds, any origin) onto the nominal grid.
+
+    Parameters
+    ----------
+    times_s : sequence of float
+        The time of every recorded image, in recording order.
+    fps : float, optional
+        The nominal rate; default: the median rate of ``times_s``.
+
+    Raises
+    ------
+    DataError
+        No images, non-finite times, or no rate to be had.
+    """
+    times = np.asarray(times_s, dtype=float)
+    if times.size == 0:
+        raise DataError("frame timing: the recording has no images")
+    if not np.isfinite(times).all():
+        raise DataError("frame timing: timestamps must be finite numbers")
+    if fps is None:
+        fps = _median_fps(times) if times.size > 1 else 1.0
+    if not (math.isfinite(fps) and fps > 0):
+        raise DataError(f"frame timing: 'fps' must be > 0 (got {fps})")
+    slot_of = np.rint((times - times[0]) * fps).astype(np.int64)
+    last = int(slot_of.max())
+    if last >= MAX_GAP_FRAMES * max(times.size, 1):
+        raise DataError(f"frame timing: {times.size} images span {last + 1} frames at "
+                        f"{fps:g} fps; the timestamps are not one recording")
+    slots: list[int | None] = [None] * (last + 1)
+    duplicates, newest = 0, -1
+    for i, k in enumerate(slot_of.tolist()):
+        if k <= newest:
+            duplicates += 1
+            continue
+        slots[k], newest = i, k
+    return FrameGrid(fps=float(fps), start_s=float(times[0]), slots=tuple(slots),
+                     duplicates=duplicates)
