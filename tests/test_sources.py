@@ -58,6 +58,15 @@ def test_bad_camera_files_are_named(tmp_path: Path, text, message):
         FolderSource(base_dir=tmp_path, path="img", camera_file="cam.yaml")
 
 
+def test_video_timestamps_with_a_gap_give_a_missing_frame():
+    from ttcbench._sources.video import _grid
+
+    grid = _grid([0.0, 0.04, 0.08, 0.2, 0.24], 25.0)
+    assert grid.slots == (0, 1, 2, None, None, 3, 4)
+    flat = _grid([0.0, 0.0, 0.0], 25.0)  # a container without times: frame by frame
+    assert flat.slots == (0, 1, 2) and flat.notes() == []
+
+
 def test_natural_order():
     names = ["T10.jpg", "T2.jpg", "T1.jpg"]
     assert sorted(names, key=natural_key) == ["T1.jpg", "T2.jpg", "T10.jpg"]

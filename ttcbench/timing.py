@@ -6,7 +6,10 @@ maps its images onto that grid with :func:`frame_grid`:
 
 - the nominal rate is the given ``fps``, else the median rate of the timestamps (robust to a
   few gaps and to jitter);
-- image i goes to frame k_i = round((t_i - t_0) x fps);
+- image i goes to frame k_i = round((t_i - a) x fps), on a grid a + k / fps fitted to the
+  timestamps (the offset a as the median residual, and with an inferred rate the rate too,
+  by least squares), so that neither the first image's jitter nor a slightly wrong rate
+  shifts later images into the wrong frame; frame 0 holds the first image;
 - a frame no image maps to is a *gap*: the source yields ``None`` there (a missing
   measurement, which the models coast through);
 - an image that maps to a frame already taken, or whose time goes backwards, is a *duplicate*
@@ -102,6 +105,7 @@ def frame_grid(times_s: Sequence[float] | NDArray[np.float64], fps: float | None
     DataError
         No images, non-finite times, or no rate to be had.
     """
+    fps_given = fps
     times = np.asarray(times_s, dtype=float)
     if times.size == 0:
         raise DataError("frame timing: the recording has no images")
@@ -111,7 +115,7 @@ def frame_grid(times_s: Sequence[float] | NDArray[np.float64], fps: float | None
         fps = _median_fps(times) if times.size > 1 else 1.0
     if not (math.isfinite(fps) and fps > 0):
         raise DataError(f"frame timing: 'fps' must be > 0 (got {fps})")
-    slot_of = np.rint((times - times[0]) * fps).astype(np.int64)
+    slot_of, offset, fps = _fit_grid(times, float(fps), fit_rate=fps_given is None)
     last = int(slot_of.max())
     if last >= MAX_GAP_FRAMES * max(times.size, 1):
         raise DataError(f"frame timing: {times.size} images span {last + 1} frames at "
@@ -119,9 +123,26 @@ def frame_grid(times_s: Sequence[float] | NDArray[np.float64], fps: float | None
     slots: list[int | None] = [None] * (last + 1)
     duplicates, newest = 0, -1
     for i, k in enumerate(slot_of.tolist()):
-        if k <= newest:
+        if k <= newest:  # also an image older than the first (k < 0)
             duplicates += 1
             continue
         slots[k], newest = i, k
-    return FrameGrid(fps=float(fps), start_s=float(times[0]), slots=tuple(slots),
-                     duplicates=duplicates)
+    return FrameGrid(fps=fps, start_s=offset, slots=tuple(slots), duplicates=duplicates)
+
+
+def _fit_grid(times: NDArray[np.float64], fps: float, fit_rate: bool
+              ) -> tuple[NDArray[np.int64], float, float]:
+    """Frame of every image, time of frame 0 and the rate, on a grid fitted to ``times``."""
+    slot_of = np.rint((times - times[0]) * fps).astype(np.int64)
+    offset = float(times[0])
+    for _ in range(3):
+        # the first image of each frame only: duplicates would bias the fit
+        first = np.r_[True, slot_of[1:] > np.maximum.accumulate(slot_of)[:-1]]
+        if fit_rate and first.sum() >= 3:
+            slope, _ = np.polyfit(slot_of[first], times[first], 1)
+            if slope > 0:
+                fps = float(1.0 / slope)
+        offset = float(np.median(times - slot_of / fps))
+        slot_of = np.rint((times - offset) * fps).astype(np.int64)
+    base = int(slot_of[0])  # frame 0 is the first image's
+    return slot_of - base, offset + base / fps, fps

@@ -1,4 +1,8 @@
-"""The ``video`` source: a video file decoded with OpenCV, streamed frame by frame."""
+"""The ``video`` source: a video file decoded with OpenCV, streamed frame by frame.
+
+Frame times are the presentation timestamps, mapped onto the grid of the nominal rate
+(:mod:`ttcbench.timing`): a variable-rate or damaged file's gaps become missing frames.
+"""
 
 from __future__ import annotations
 
@@ -17,6 +21,7 @@ from ttcbench._sources.folder import _resolve
 from ttcbench._sources.gtcsv import read_ground_truth
 from ttcbench._sources.imageio import to_bgr8
 from ttcbench.errors import DataError
+from ttcbench.timing import FrameGrid, frame_grid
 
 __all__ = ["VideoSource"]
 
@@ -30,8 +35,19 @@ class VideoParams(Params):
     ground_truth: str | None = Field(None, description="ground-truth CSV")
 
 
+def _grid(stamps: list[float], fps: float) -> FrameGrid:
+    """The frames on the nominal grid by their presentation times.
+
+    A container without usable times (all zero, or not increasing) is read frame by frame.
+    """
+    t = np.asarray(stamps)
+    if len(t) > 1 and np.all(np.diff(t) >= 0) and t[-1] > t[0]:
+        return frame_grid(t, fps)
+    return FrameGrid(fps=fps, start_s=0.0, slots=tuple(range(len(t))), duplicates=0)
+
+
 class VideoSource(Source):
-    """A video file read with OpenCV, streamed frame by frame."""
+    """A video file read with OpenCV, streamed frame by frame onto its timestamps' grid."""
 
     name = "video"
     Params = VideoParams
@@ -48,21 +64,22 @@ class VideoSource(Source):
                 raise DataError(f"video source: cannot open '{self.path}'")
             file_fps = cap.get(cv2.CAP_PROP_FPS)
             w, h = int(cap.get(cv2.CAP_PROP_FRAME_WIDTH)), int(cap.get(cv2.CAP_PROP_FRAME_HEIGHT))
-            n = 0
+            stamps: list[float] = []
             while cap.grab():  # the container's frame count is unreliable: count for real
-                n += 1
+                stamps.append(cap.get(cv2.CAP_PROP_POS_MSEC) / 1000.0)
         finally:
             cap.release()
-        if n == 0:
+        if not stamps:
             raise DataError(f"video source: '{self.path}' has no decodable frames")
         fps = p.fps or (file_fps if file_fps and file_fps > 0 else None)
         if fps is None or p.focal_px is None:
             key = "fps" if fps is None else "focal_px"
             raise DataError(f"video source '{self.path}': '{key}' is required")
-        self._n = n
+        # the file's own rate lays the grid; a given fps only labels the seconds columns
+        self.grid = _grid(stamps, float(file_fps) if file_fps and file_fps > 0 else float(fps))
         self._camera = Camera(focal_px=p.focal_px, fps=float(fps), width=w, height=h)
         gt_path = _resolve(self.base_dir, p.ground_truth) if p.ground_truth else None
-        self._gt = read_ground_truth(gt_path, n) if gt_path else None
+        self._gt = read_ground_truth(gt_path, len(self.grid)) if gt_path else None
 
     @property
     def camera(self) -> Camera:
@@ -70,17 +87,30 @@ class VideoSource(Source):
         return self._camera
 
     def __len__(self) -> int:
-        return self._n
+        return len(self.grid)
 
     def frames(self) -> Iterator[NDArray[np.uint8] | None]:
-        """Decode the frames in order."""
+        """Decode the frames onto the nominal grid (None in gaps of the timestamps)."""
+        slots, k = self.grid.slots, 0
         cap = cv2.VideoCapture(str(self.path))
         try:
-            for _ in range(self._n):
+            i = 0
+            while k < len(slots):
+                if slots[k] is None:
+                    yield None
+                    k += 1
+                    continue
                 ok, frame = cap.read()
-                yield to_bgr8(frame) if ok and frame is not None else None
+                if slots[k] == i:  # else a dropped duplicate
+                    yield to_bgr8(frame) if ok and frame is not None else None
+                    k += 1
+                i += 1
         finally:
             cap.release()
+
+    def notes(self) -> list[str]:
+        """Gaps and duplicates in the presentation timestamps."""
+        return self.grid.notes()
 
     def ground_truth(self) -> GroundTruth | None:
         """The ground-truth CSV, if given."""

@@ -45,15 +45,18 @@ def test_regimes_follow_the_motion():
     assert braking[40:80, 2].mean() > const[40:80, 2].mean()  # more belief in accelerating
 
 
-def test_imm_beats_the_fixed_filter_when_the_speed_keeps_changing():
-    swing = 0.012 * (1 + 0.3 * np.sin(np.arange(150) * 2 * np.pi / 90))
-    z, sizes = _stream(swing, z0=4.0, noise=0.3)
+@pytest.mark.parametrize("seed", [0, 1, 2])
+def test_imm_beats_the_fixed_filter_when_the_speed_keeps_changing(seed):
+    """0.4 m/s swinging +-30 % with a 3 s period, from 2.5 m (the hard suite's swing)."""
+    swing = (0.4 / 30) * (1 + 0.3 * np.sin(np.arange(150) * 2 * np.pi / 90))
+    z, sizes = _stream(swing, z0=2.5, noise=0.5, seed=seed)
+    true = z / swing  # instantaneous tau in frames
+    near = (true >= 30) & (true <= 90)  # the 1-3 s a robot must act in
     errors = {}
     for label, model in (("imm", ImmKalman(CAM)), ("cv", InverseKalman(CAM))):
         ttc = np.array([model.update(Measurement(size=s)).ttc_frames for s in sizes])
-        true = z / swing  # instantaneous tau in frames
-        errors[label] = np.median(np.abs(ttc[40:] - true[40:]) / true[40:])
-    assert errors["imm"] < 0.8 * errors["cv"], errors
+        errors[label] = np.median(np.abs(ttc[near] - true[near]) / true[near])
+    assert errors["imm"] < 0.6 * errors["cv"], errors
 
 
 def test_adaptive_noise_grows_with_surprise_and_stays_bounded():

@@ -92,15 +92,17 @@ def write_calibration(folder: Path) -> None:
         "delta_f: 0 0\ndelta_c: 0 0\n")
 
 
-def make_drive(root: Path, n: int = 40, gap_after: int = 19, seed: int = 0) -> Drive:
+def make_drive(root: Path, n: int = 40, gap_after: int = 19, seed: int = 0,
+               number: int = 99) -> Drive:
     """A KITTI raw drive of ``n`` images at 10 Hz: one timestamp gap, a truncated last scan."""
     rng = np.random.default_rng(seed)
     date = root / "2011_09_26"
-    drive = date / "2011_09_26_drive_0099_sync"
+    drive = date / f"2011_09_26_drive_{number:04d}_sync"
     img_dir, velo_dir = drive / "image_02" / "data", drive / "velodyne_points" / "data"
     img_dir.mkdir(parents=True)
     velo_dir.mkdir(parents=True)
-    write_calibration(date)
+    if not (date / "calib_cam_to_cam.txt").exists():
+        write_calibration(date)
     slots = [i if i <= gap_after else i + 1 for i in range(n)]  # one frame missing
     stamps, dist = [], []
     for i, k in enumerate(slots):

@@ -66,3 +66,45 @@ def test_a_benchmark_runs_on_a_drive_and_a_bag(recordings, tmp_path):
     best = {s: min(float(r["rte_median"]) for r in rows if r["sequence"] == s)
             for s in ("kitti-generated", "bag-generated")}
     assert all(v < 0.15 for v in best.values()), best
+
+
+def test_configs_kitti_resolves_on_drives_where_the_registry_puts_them(tmp_path,
+                                                                       monkeypatch):
+    """configs/kitti.yaml against generated drives at the registry's paths in a cache."""
+    from pathlib import Path
+
+    from ttcbench._api.host import load_plugins
+    from ttcbench._data.fetch import MARKER
+    from ttcbench._data.registry import load_registry
+    from ttcbench._run.resolve import load_config
+
+    config = Path(__file__).parents[3] / "configs" / "kitti.yaml"
+    monkeypatch.setenv("TTCBENCH_DATA_CACHE", str(tmp_path))
+    reg = load_registry()
+    names = [n for n in reg if f"/{n}/" in config.read_text()]
+    assert names, "configs/kitti.yaml names no registered drive"
+    for name in names:
+        number = int(reg[name].path.rsplit("_drive_", 1)[1].split("_")[0])
+        make_drive(tmp_path / name, n=12, gap_after=5, number=number)
+        (tmp_path / name / MARKER).write_text("{}")
+    res = _cli("data", "path", *names)
+    assert res.returncode == 0, res.stderr
+    loaded = load_config(config, load_plugins())
+    assert len(loaded.sequences) == len(names) and len(loaded.models) == 8
+
+
+@pytest.mark.parametrize("change, message", [
+    ({"topic": "/nope"}, "topic '/nope' is not in .*its topics: /cam/camera_info"),
+    ({"path": "missing.bag"}, "does not exist")])
+def test_a_bad_bag_sequence_is_exit_2_with_one_line(recordings, tmp_path, change, message):
+    import re
+
+    root, _ = recordings
+    bag = {"path": str(root / "robot.bag"), "topic": "/cam/image_raw", **change}
+    config = {"name": "bad", "sequences": [{"name": "b", "rosbag": bag}],
+              "segmenters": [{"expansion": {}}], "models": [{"imm": {}}]}
+    (tmp_path / "c.yaml").write_text(yaml.safe_dump(config))
+    res = _cli("run", str(tmp_path / "c.yaml"), "--out", str(tmp_path / "out"))
+    lines = res.stderr.strip().splitlines()
+    assert res.returncode == 2 and len(lines) == 1 and re.search(message, lines[0]), res.stderr
+    assert not (tmp_path / "out").exists()

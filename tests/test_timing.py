@@ -1,0 +1,53 @@
+"""ttcbench.timing: recorded times onto the nominal frame grid."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from ttcbench.errors import DataError
+from ttcbench.timing import frame_grid
+
+
+def test_a_regular_recording_with_jitter_fills_every_frame():
+    t = 100.0 + np.arange(50) / 10.0 + np.random.default_rng(0).normal(0, 0.01, 50)
+    grid = frame_grid(t)
+    assert grid.fps == pytest.approx(10.0, rel=0.02)
+    assert grid.slots == tuple(range(50)) and grid.gaps == 0 and grid.duplicates == 0
+    assert grid.notes() == []
+    assert grid.times_s[0] == pytest.approx(100.0, abs=0.01)
+    assert grid.times_s[-1] == pytest.approx(104.9, abs=0.01)
+
+
+def test_gaps_become_missing_frames_and_duplicates_are_dropped():
+    t = [0.0, 0.1, 0.2, 0.5, 0.5, 0.52, 0.6, 0.55]  # 0.3, 0.4 lost; 0.5 thrice; one late
+    grid = frame_grid(t, fps=10.0)
+    assert grid.slots == (0, 1, 2, None, None, 3, 6)
+    assert grid.gaps == 2 and grid.duplicates == 3
+    assert grid.notes() == ["2 of 7 frames missing in the recording at 10 fps (gaps: missing "
+                            "measurements)", "3 duplicate or out-of-order images dropped"]
+
+
+@pytest.mark.parametrize("times, fps, message", [
+    ([], None, "no images"), ([0.0, float("nan")], None, "finite"),
+    ([1.0, 1.0, 1.0], None, "do not increase"), ([0.0, 1.0], -3.0, "'fps' must be > 0"),
+    ([0.0, 1e9], 30.0, "not one recording")])
+def test_bad_timings_are_named(times, fps, message):
+    with pytest.raises(DataError, match=message):
+        frame_grid(times, fps)
+
+
+@settings(max_examples=200, deadline=None)
+@given(st.lists(st.floats(0, 100, allow_nan=False), min_size=1, max_size=60),
+       st.floats(0.5, 60))
+def test_every_image_is_shown_once_or_dropped(times, fps):
+    grid = frame_grid(times, fps)
+    shown = [s for s in grid.slots if s is not None]
+    assert shown == sorted(set(shown)) and shown[0] == 0  # in order, each once, the first
+    assert len(shown) + grid.duplicates == len(times)
+    assert grid.slots[-1] is not None and grid.gaps == len(grid) - len(shown)
+    for k, i in enumerate(grid.slots):  # each image sits within half a frame of its time
+        if i is not None:
+            assert abs(times[i] - grid.times_s[k]) <= 0.5 / fps + 1e-9
