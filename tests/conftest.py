@@ -45,6 +45,15 @@ def pytest_configure(config: pytest.Config) -> None:
 
 
 @pytest.fixture(scope="session")
+def fault_env(tmp_path_factory):
+    """The broken plugin distributions, installed with pip into their own site folder."""
+    site = install(FAULT_DISTS, tmp_path_factory.mktemp("site"))
+    env = dict(os.environ)
+    env["PYTHONPATH"] = os.pathsep.join([str(site), env.get("PYTHONPATH", "")])
+    return env
+
+
+@pytest.fixture(scope="session")
 def host():
     return load_plugins()
 

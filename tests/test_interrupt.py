@@ -82,7 +82,9 @@ def test_ctrl_c_exits_130_and_says_how_to_resume(reference, tmp_path: Path):
     proc.send_signal(signal.SIGINT)
     assert proc.wait(timeout=60) == 130
     err = proc.stderr.read() if proc.stderr else ""
-    assert "--resume" in err and "Traceback" not in err
+    assert "Traceback" not in err
+    # the printed command repeats the flags that were used
+    assert f"run {cfg} --out {out} --workers 1 --no-plots --quiet --resume" in err, err
     resumed = _start(cfg, out, "--resume")
     assert resumed.wait(timeout=300) == 0
     assert (out / "predictions.csv").read_bytes() == predictions

@@ -2,7 +2,6 @@
 
 import contextlib
 import csv
-import os
 import subprocess
 import sys
 import tracemalloc
@@ -21,7 +20,7 @@ from ttcbench._sources import SyntheticSource
 from ttcbench.errors import ConfigError
 from ttcbench_reference import Saturated
 
-from .conftest import FAULT_DISTS, install, short_scene, write_config
+from .conftest import short_scene, write_config
 
 
 def _good(**over):
@@ -133,15 +132,6 @@ def test_memory_stays_flat_with_sequence_length():
     short, long = peak(200), peak(4000)
     # frames are streamed: only the per-frame result arrays (~40 bytes a frame) grow
     assert long - short < 3800 * 200
-
-
-@pytest.fixture(scope="module")
-def fault_env(tmp_path_factory):
-    """The broken plugin distributions, installed with pip into their own site folder."""
-    site = install(FAULT_DISTS, tmp_path_factory.mktemp("site"))
-    env = dict(os.environ)
-    env["PYTHONPATH"] = os.pathsep.join([str(site), env.get("PYTHONPATH", "")])
-    return env
 
 
 def _cli(env, *args, cwd=None):

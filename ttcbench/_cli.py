@@ -54,6 +54,10 @@ def _parser() -> argparse.ArgumentParser:
                      help="process pool (default) or a Dask cluster")
     run.add_argument("--dask-address", metavar="tcp://HOST:PORT",
                      help="Dask scheduler (default: a local cluster of --workers workers)")
+    run.add_argument("--cell-timeout", type=_timeout, metavar="SECONDS",
+                     help="limit of one plugin's time on one sequence: seconds, 'auto' "
+                          "(60 s + 1 s per frame) or 'none' (default: the config's "
+                          "run.cell_timeout_s, auto)")
     rep = sub.add_parser("report", help="rebuild leaderboard and plots from predictions.csv")
     rep.add_argument("dir", type=Path, help="a run's output folder")
     rep.add_argument("--plots", choices=("all", "summary", "none"),
@@ -72,6 +76,18 @@ def _parser() -> argparse.ArgumentParser:
     syn.add_argument("--out", type=Path, required=True, help="output folder")
     syn.add_argument("--sequence", help="only this sequence of a run config")
     return p
+
+
+def _timeout(text: str) -> float | str:
+    if text in ("auto", "none"):
+        return text
+    try:
+        value = float(text)
+    except ValueError:
+        value = float("nan")
+    if not value > 0 or value == float("inf"):
+        raise argparse.ArgumentTypeError(f"must be seconds > 0, 'auto' or 'none' (got {text!r})")
+    return value
 
 
 def _cmd_plugins(strict: bool) -> int:
@@ -112,16 +128,19 @@ def _cmd_run(args: argparse.Namespace) -> int:
     workers = args.workers if args.workers is not None else default_workers()
     if workers < 1:
         raise ConfigError(f"'--workers' must be >= 1 (got {workers})")
+    if args.dask_address and args.executor != "dask":
+        raise ConfigError("'--dask-address' needs '--executor dask'")
     total = len(config.sequences) * len(config.segmenters) * len(config.models)
     bar = Progress(total) if not args.quiet else None
     try:
         result = run(config, out, versions=host.versions(), workers=workers,
                      plots=not args.no_plots, progress=bar.advance if bar else None,
                      resume=args.resume, cache_dir=args.cache_dir, use_cache=not args.no_cache,
-                     executor=args.executor, dask_address=args.dask_address)
+                     executor=args.executor, dask_address=args.dask_address,
+                     cell_timeout_s=args.cell_timeout)
     except KeyboardInterrupt:
         print(f"\nttcbench: interrupted; finished cells are kept in {out / 'cells'}. Resume "
-              f"with: ttcbench run {args.config} --out {out} --resume", file=sys.stderr)
+              f"with: {_resume_command(args.argv, out)}", file=sys.stderr)
         return 130
     if not args.quiet:
         print(markdown(result.leaderboard), end="")
@@ -136,6 +155,18 @@ def _cmd_run(args: argparse.Namespace) -> int:
               f"tracebacks in {out / 'errors.log'}", file=sys.stderr)
         return 1
     return 0
+
+
+def _resume_command(argv: list[str], out: Path) -> str:
+    """The command line that was run, with ``--out`` made explicit and ``--resume`` added."""
+    import shlex
+
+    words = list(argv)
+    if "--out" not in words and not any(w.startswith("--out=") for w in words):
+        words += ["--out", str(out)]
+    if "--resume" not in words:
+        words.append("--resume")
+    return shlex.join(["ttcbench", *words])
 
 
 def _cmd_report(args: argparse.Namespace) -> int:
@@ -183,6 +214,7 @@ def _cmd_data(args: argparse.Namespace) -> int:
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the ``ttcbench`` command."""
     args = _parser().parse_args(argv)
+    args.argv = list(sys.argv[1:] if argv is None else argv)
     # the shared options default to SUPPRESS, so that a subcommand cannot reset them
     args.debug = getattr(args, "debug", False)
     args.strict_plugins = getattr(args, "strict_plugins", False)

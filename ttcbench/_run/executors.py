@@ -8,14 +8,17 @@ OpenCV and BLAS, so that N workers use N cores.
 from __future__ import annotations
 
 import contextlib
-import multiprocessing
 import os
+import sys
 from collections.abc import Callable, Iterator, Sequence
-from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
 
 from ttcbench._run.jobs import JobResult, SequenceJob, run_job
+from ttcbench._run.workers import WorkerPool
 
 __all__ = ["default_workers", "execute"]
+
+#: how long to wait for a remote Dask scheduler, s
+_DASK_CONNECT_S = 10
 
 _THREAD_VARS = ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS",
                 "NUMEXPR_NUM_THREADS")
@@ -64,34 +67,17 @@ def execute(jobs: Sequence[SequenceJob], workers: int,
     if workers <= 1 or len(jobs) <= 1:
         results = []
         for job in jobs:
-            res = run_job(job)
+            # a plugin's prints go to stderr: stdout holds the tables
+            with contextlib.redirect_stdout(sys.stderr):
+                res = run_job(job)
             if on_done is not None:
                 on_done(res)
             results.append(res)
         return results
-    # spawn, not fork: a forked child inherits the locks of OpenCV's and BLAS's threads and
-    # can deadlock on them
-    ctx = multiprocessing.get_context("spawn")
-    done: dict[int, JobResult] = {}
-    with _single_threaded_children():
-        pool = ProcessPoolExecutor(max_workers=min(workers, len(jobs)), mp_context=ctx,
-                                   initializer=_init_worker)
-    try:
-        pending: dict[Future[JobResult], int] = {pool.submit(run_job, j): i
-                                                 for i, j in enumerate(jobs)}
-        while pending:
-            finished, _ = wait(pending, return_when=FIRST_COMPLETED)
-            for fut in finished:
-                i = pending.pop(fut)
-                done[i] = fut.result()
-                if on_done is not None:
-                    on_done(done[i])
-    except BaseException:
-        # interrupted: drop queued jobs; finished cells are already stored for --resume
-        pool.shutdown(wait=False, cancel_futures=True)
-        raise
-    pool.shutdown(wait=True)
-    return [done[i] for i in range(len(jobs))]
+    # separate interpreters, not fork: a forked child inherits the locks of OpenCV's and
+    # BLAS's threads and can deadlock on them
+    with WorkerPool(min(workers, len(jobs))) as pool:
+        return pool.run(jobs, on_done)
 
 
 def _execute_dask(jobs: Sequence[SequenceJob], workers: int,
@@ -112,7 +98,14 @@ def _execute_dask(jobs: Sequence[SequenceJob], workers: int,
                     dashboard_address=None, silence_logs=40))
             client = stack.enter_context(Client(cluster))
         else:
-            client = stack.enter_context(Client(address))
+            try:
+                client = stack.enter_context(Client(address, timeout=_DASK_CONNECT_S))
+            except (OSError, TimeoutError, ValueError) as exc:
+                from ttcbench.errors import ConfigError
+
+                raise ConfigError(f"--dask-address {address}: cannot reach a Dask scheduler "
+                                  f"within {_DASK_CONNECT_S} s ({type(exc).__name__}: "
+                                  f"{str(exc).splitlines()[0] if str(exc) else ''})") from None
         client.run(_init_worker)
         futures = {client.submit(run_job, job, pure=False): i for i, job in enumerate(jobs)}
         done: dict[int, JobResult] = {}

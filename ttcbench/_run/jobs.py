@@ -17,6 +17,7 @@ from numpy.typing import NDArray
 from ttcbench._api.interfaces import Segmenter, SizeModel, Source
 from ttcbench._api.values import Target
 from ttcbench._cell import SIZE_MEAS, Cell, CellKey, CellMeta, Costs
+from ttcbench._run.deadline import Budget, auto_cell_timeout
 from ttcbench._run.pipeline import (
     MeasurementSeries,
     ModelSeries,
@@ -57,6 +58,8 @@ class SequenceJob:
     cache_dir: Path | None = None
     cells_dir: Path | None = None
     resume: bool = False
+    #: limit of one plugin's time on the sequence, s (None: none)
+    cell_timeout_s: float | None = None
 
 
 @dataclass(frozen=True)
@@ -83,11 +86,14 @@ class JobResult:
 
 
 def jobs_of(config: RunConfig, *, cache_dir: Path | None = None, cells_dir: Path | None = None,
-            resume: bool = False) -> list[SequenceJob]:
-    """One job per sequence of ``config``."""
+            resume: bool = False, cell_timeout_s: float | None | str = "auto"
+            ) -> list[SequenceJob]:
+    """One job per sequence of ``config``; ``cell_timeout_s`` ``auto`` scales with frames."""
     segs, models = tuple(config.segmenters), tuple(config.models)
     return [SequenceJob(seq.name, seq.meta, seq.source, seq.target, segs, models,
-                        config.metrics.horizon_frames, cache_dir, cells_dir, resume)
+                        config.metrics.horizon_frames, cache_dir, cells_dir, resume,
+                        auto_cell_timeout(len(seq.source)) if cell_timeout_s == "auto"
+                        else None if cell_timeout_s is None else float(cell_timeout_s))
             for seq in config.sequences]
 
 
@@ -107,7 +113,7 @@ def _measure(job: SequenceJob, wanted: list[PluginSpec[Segmenter]], keys: dict[s
     """Measurement series of the ``wanted`` segmenters.
 
     From the cache where present, else by segmenting the sequence once with all the missing
-    ones; a segmenter that raises fails its cells.
+    ones; a segmenter that raises (or exceeds its time limit) fails its cells.
     """
     series: dict[str, MeasurementSeries] = {}
     if job.cache_dir is not None:
@@ -126,7 +132,10 @@ def _measure(job: SequenceJob, wanted: list[PluginSpec[Segmenter]], keys: dict[s
     while built:
         try:
             out.thumbnails.clear()
-            measured = segment_sequence(job.source, [s for _, s in built], out.thumbnails)
+            budgets = [Budget(job.cell_timeout_s, f"segmenter '{seg.label}'")
+                       for seg, _ in built]
+            measured = segment_sequence(job.source, [s for _, s in built], out.thumbnails,
+                                        budgets)
         except SegmenterError as exc:
             _fail_segmenter(job, built.pop(exc.index)[0].label, exc.cause, out)
             continue  # measure again with the segmenters that still work
@@ -192,7 +201,8 @@ def run_job(job: SequenceJob) -> JobResult:
             if seg.label not in series:
                 continue  # its segmenter failed
             try:
-                res = run_model(series[seg.label], model.build(camera), job.horizon)
+                with Budget(job.cell_timeout_s, f"model '{model.label}'").running():
+                    res = run_model(series[seg.label], model.build(camera), job.horizon)
             except BaseException as exc:  # a third-party plugin may raise anything
                 if isinstance(exc, KeyboardInterrupt):  # the user's, not the plugin's
                     raise

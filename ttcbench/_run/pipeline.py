@@ -26,6 +26,7 @@ from ttcbench._cell import (
     TOUCHES_BORDER,
     columns_of,
 )
+from ttcbench._run.deadline import Budget
 from ttcbench.geometry import contact_from_path
 
 __all__ = ["THUMB_WIDTH", "MeasurementSeries", "ModelSeries", "SegmenterError", "run_model",
@@ -97,12 +98,14 @@ def _thumbnail(frame: NDArray[np.uint8]) -> tuple[NDArray[np.uint8], float]:
 
 def segment_sequence(source: Source, segmenters: list[Segmenter],
                      thumbnails: dict[int, tuple[NDArray[np.uint8], float]] | None = None,
-                     ) -> list[MeasurementSeries]:
+                     budgets: list[Budget] | None = None) -> list[MeasurementSeries]:
     """Run every segmenter over each frame of ``source``, reading the frames once (streamed).
 
     ``thumbnails``, when given, receives the frames of :func:`thumbnail_frames` (downscaled,
-    with their scale), for the plots of what was measured.
+    with their scale), for the plots of what was measured. ``budgets`` limit each segmenter's
+    time on the sequence (:mod:`ttcbench._run.deadline`).
     """
+    budgets = budgets or [Budget(None, seg.name) for seg in segmenters]
     n = len(source)
     keep = set(thumbnail_frames(n)) if thumbnails is not None else set()
     cols = columns_of("detection")
@@ -126,7 +129,9 @@ def segment_sequence(source: Source, segmenters: list[Segmenter],
             seg.frame_index = k
             t0 = time.perf_counter_ns()
             try:
-                det = check_detection(seg.segment(frame), seg.name)
+                with budgets[i].running():
+                    raw = seg.segment(frame)
+                det = check_detection(raw, seg.name)
             except BaseException as exc:  # a third-party plugin may raise anything
                 if isinstance(exc, KeyboardInterrupt):  # the user's, not the plugin's
                     raise

@@ -26,6 +26,7 @@ from ttcbench._run.schema import (
     OutputOptions,
     PluginEntry,
     RunDocument,
+    RunOptions,
     SequenceEntry,
     prepare,
     validate_document,
@@ -89,6 +90,7 @@ class RunConfig:
     models: list[PluginSpec[SizeModel]]
     metrics: MetricsOptions
     output: OutputOptions
+    run: RunOptions = field(default_factory=RunOptions)
     path: Path | None = None
     raw: dict[str, Any] = field(default_factory=dict)
 
@@ -300,7 +302,7 @@ def resolve(doc: RunDocument, host: PluginHost, base_dir: Path = Path("."),
         name=doc.name, sequences=sequences,
         segmenters=_plugin_list(doc.segmenters, "segmenter", "segmenters", host),
         models=_plugin_list(doc.models, "model", "models", host),
-        metrics=doc.metrics, output=doc.output,
+        metrics=doc.metrics, output=doc.output, run=doc.run,
         raw=raw if raw is not None else doc.model_dump(mode="json", exclude_defaults=True))
     _check_segmenters(config)
     return config

@@ -42,7 +42,8 @@ def run(config: RunConfig, out_dir: Path, *, versions: dict[str, str] | None = N
         workers: int = 1, plots: bool = True,
         progress: Callable[[int, str], None] | None = None, resume: bool = False,
         cache_dir: Path | None = None, use_cache: bool = True, executor: str = "process",
-        dask_address: str | None = None) -> RunResult:
+        dask_address: str | None = None, cell_timeout_s: float | str | None = None
+        ) -> RunResult:
     """Run every cell of ``config`` and write the outputs into ``out_dir``.
 
     Parameters
@@ -68,6 +69,9 @@ def run(config: RunConfig, out_dir: Path, *, versions: dict[str, str] | None = N
     executor, dask_address : str
         ``process`` (a pool of ``workers`` processes, 1 = serial) or ``dask`` (the cluster at
         ``dask_address``, else a local one with ``workers`` workers).
+    cell_timeout_s : float or str, optional
+        Limit of one plugin's time on one sequence (``auto``, ``none`` or seconds); default:
+        the config's ``run.cell_timeout_s``.
     """
     t_start = time.perf_counter()
     per_seq = len(config.segmenters) * len(config.models)
@@ -78,8 +82,10 @@ def run(config: RunConfig, out_dir: Path, *, versions: dict[str, str] | None = N
 
     out_dir.mkdir(parents=True, exist_ok=True)
     clean_partial_files(out_dir)  # left by a run that was killed
+    limit = config.run.cell_timeout_s if cell_timeout_s is None else cell_timeout_s
     jobs = jobs_of(config, cache_dir=(cache_dir or out_dir / "cache") if use_cache else None,
-                   cells_dir=out_dir / "cells", resume=resume)
+                   cells_dir=out_dir / "cells", resume=resume,
+                   cell_timeout_s=None if limit == "none" else limit)
     results = execute(jobs, workers, done, executor=executor, address=dask_address)
     cells: dict[CellKey, Cell] = {}
     failures: list[CellFailure] = []

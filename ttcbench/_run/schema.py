@@ -35,8 +35,9 @@ from ttcbench._api.params import Params, format_validation_error, schema_error
 from ttcbench._score.metrics import MetricsOptions
 from ttcbench.errors import ConfigError
 
-__all__ = ["NAME", "CameraDefaults", "OutputOptions", "PluginEntry", "RunDocument",
-           "SequenceEntry", "TargetSpec", "data_dir", "prepare", "validate_document"]
+__all__ = ["NAME", "CameraDefaults", "OutputOptions", "PluginEntry", "RunDocument", "RunOptions",
+           "SequenceEntry", "TargetSpec", "data_cache_dir", "data_dir", "prepare",
+           "validate_document"]
 
 #: names of runs and sequences: they become file names, so no separators or leading dots
 NAME = re.compile(r"[A-Za-z0-9][\w.-]{0,79}")
@@ -68,6 +69,21 @@ class OutputOptions(Params):
     dir: str | None = Field(None, description="output folder; --out overrides it")
     plots: Literal["all", "summary", "none"] = Field(
         "all", description="all plots, only the summary charts, or none (--no-plots)")
+
+
+class RunOptions(Params):
+    """How cells are run."""
+
+    cell_timeout_s: float | Literal["auto", "none"] = Field(
+        "auto", description="limit of one plugin's time on one sequence, s; auto: 60 s + 1 s "
+        "per frame; none: no limit (--cell-timeout overrides)")
+
+    @field_validator("cell_timeout_s")
+    @classmethod
+    def _positive(cls, value: Any) -> Any:
+        if isinstance(value, float) and not value > 0:
+            raise ValueError(f"'cell_timeout_s' must be > 0, 'auto' or 'none' (got {value:g})")
+        return value
 
 
 class TargetSpec(Params):
@@ -156,6 +172,7 @@ class RunDocument(Params):
     models: Annotated[list[PluginEntry], Field(min_length=1)]
     metrics: MetricsOptions = MetricsOptions()
     output: OutputOptions = OutputOptions()
+    run: RunOptions = RunOptions()
 
     @field_validator("name", mode="before")
     @classmethod
@@ -165,7 +182,7 @@ class RunDocument(Params):
                                f"'_' (got {name!r})")
         return name
 
-    @field_validator("camera", "metrics", "output", mode="before")
+    @field_validator("camera", "metrics", "output", "run", mode="before")
     @classmethod
     def _none_is_default(cls, value: Any) -> Any:
         return {} if value is None else value

@@ -1,0 +1,168 @@
+"""The process around the plugins: time limits, dying workers, a dead parent, Ctrl-C, prints.
+
+Real processes throughout: the hostile models of ``tests/plugins/ttcbench-fault-process``
+(installed with pip) misbehave on the 25 fps sequences only.
+"""
+
+from __future__ import annotations
+
+import csv
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+from .conftest import short_scene, write_config
+
+
+def _config(path: Path, models: list[str], seeds: int = 2) -> Path:
+    return write_config(path, {
+        "name": "procs",
+        "sequences": [{"name": "good", "seeds": list(range(seeds)),
+                       "synthetic": short_scene(frames=20)},
+                      {"name": "bad", "synthetic": short_scene(frames=20, fps=25)}],
+        "segmenters": ["saturated"], "models": models})
+
+
+def _run(env, cfg: Path, out: Path, *extra: str) -> subprocess.CompletedProcess[str]:
+    return subprocess.run([sys.executable, "-m", "ttcbench", "run", str(cfg), "--out", str(out),
+                           "--no-plots", "--quiet", *extra], capture_output=True, text=True,
+                          env=env, timeout=300, check=False)
+
+
+def _board(out: Path) -> dict[str, dict[str, str]]:
+    with (out / "leaderboard.csv").open() as fh:
+        return {r["model"]: r for r in csv.DictReader(fh)}
+
+
+def _group_alive(pgid: int) -> list[int]:
+    """Pids of live (not zombie) processes in process group ``pgid``."""
+    out = []
+    for stat in Path("/proc").glob("[0-9]*/stat"):
+        try:
+            fields = stat.read_text().rsplit(")", 1)[1].split()
+        except OSError:
+            continue
+        if int(fields[2]) == pgid and fields[0] != "Z":
+            out.append(int(stat.parent.name))
+    return out
+
+
+def _children(pid: int) -> list[int]:
+    kids = []
+    for task in Path(f"/proc/{pid}/task").glob("*/children"):
+        try:
+            kids += [int(k) for k in task.read_text().split()]
+        except OSError:
+            pass
+    return kids
+
+
+@pytest.mark.parametrize("workers", ["1", "2"])
+def test_a_hung_plugin_times_out_and_the_run_goes_on(fault_env, tmp_path, workers):
+    cfg = _config(tmp_path / "c.yaml", ["inverse-line", "hangs"])
+    t0 = time.monotonic()
+    res = _run(fault_env, cfg, tmp_path / "out", "--workers", workers, "--cell-timeout", "2")
+    assert res.returncode == 1, res.stderr
+    assert time.monotonic() - t0 < 60
+    board = _board(tmp_path / "out")
+    assert board["inverse-line"]["status"] == "ok" and board["inverse-line"]["sequences"] == "3"
+    assert "bad: model 'hangs': CellTimeout: model 'hangs' timed out after 2 s" in \
+        board["hangs"]["status"]
+    assert "failed on 1 of 3 sequences" in board["hangs"]["status"]
+
+
+def test_a_plugin_stuck_beyond_signals_is_stopped_by_the_pool(fault_env, tmp_path):
+    cfg = _config(tmp_path / "c.yaml", ["inverse-line", "hangs-hard"])
+    res = _run(fault_env, cfg, tmp_path / "out", "--workers", "2", "--cell-timeout", "1")
+    assert res.returncode == 1, res.stderr
+    board = _board(tmp_path / "out")
+    assert "timed out: the worker was stopped after 4 s on sequence 'bad'" in \
+        board["hangs-hard"]["status"]
+    with (tmp_path / "out" / "predictions.csv").open() as fh:
+        done = {(r["sequence"], r["model"]) for r in csv.DictReader(fh)}
+    assert ("good-s0", "hangs-hard") in done and ("good-s1", "inverse-line") in done
+
+
+def test_a_dying_worker_fails_only_its_sequence(fault_env, tmp_path):
+    cfg = _config(tmp_path / "c.yaml", ["inverse-line", "dies"], seeds=3)
+    res = _run(fault_env, cfg, tmp_path / "out", "--workers", "2")
+    assert res.returncode == 1, res.stderr
+    assert "BrokenProcessPool" not in res.stderr and "internal error" not in res.stderr
+    board = _board(tmp_path / "out")
+    assert "worker process died (exit code 7) on sequence 'bad', twice" in \
+        board["dies"]["status"]
+    with (tmp_path / "out" / "predictions.csv").open() as fh:
+        seqs = {r["sequence"] for r in csv.DictReader(fh)}
+    assert seqs == {"good-s0", "good-s1", "good-s2"}
+
+
+def _start_busy_run(env, tmp_path: Path) -> subprocess.Popen[str]:
+    cfg = _config(tmp_path / "c.yaml", ["hangs"], seeds=1)
+    # both workers busy for ever on the bad sequence's twin
+    cfg.write_text(cfg.read_text().replace("fps: 30", "fps: 25"))
+    return subprocess.Popen([sys.executable, "-m", "ttcbench", "run", str(cfg), "--out",
+                             str(tmp_path / "out"), "--workers", "2", "--no-plots",
+                             "--cell-timeout", "none"], stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True, env=env, start_new_session=True)
+
+
+def _wait_for_workers(proc: subprocess.Popen[str], n: int) -> list[int]:
+    deadline = time.monotonic() + 60
+    while time.monotonic() < deadline:
+        kids = _children(proc.pid)
+        if len(kids) >= n:
+            time.sleep(3)  # let them import and start their jobs
+            return _children(proc.pid)
+        time.sleep(0.1)
+    raise AssertionError("the workers did not start")
+
+
+def test_workers_exit_when_their_parent_is_killed(fault_env, tmp_path):
+    proc = _start_busy_run(fault_env, tmp_path)
+    workers = _wait_for_workers(proc, 2)
+    os.kill(proc.pid, signal.SIGKILL)
+    proc.wait()
+    deadline = time.monotonic() + 10
+    while time.monotonic() < deadline and _group_alive(proc.pid):
+        time.sleep(0.2)
+    assert _group_alive(proc.pid) == [], f"workers {workers} outlived their parent"
+
+
+def test_one_ctrl_c_stops_a_parallel_run_cleanly(fault_env, tmp_path):
+    proc = _start_busy_run(fault_env, tmp_path)
+    _wait_for_workers(proc, 2)
+    t0 = time.monotonic()
+    os.killpg(proc.pid, signal.SIGINT)  # what the terminal does: the whole group
+    _, err = proc.communicate(timeout=30)
+    assert proc.returncode == 130 and time.monotonic() - t0 < 5
+    assert "interrupted" in err and "Traceback" not in err and len(err.splitlines()) <= 2, err
+    assert _group_alive(proc.pid) == []
+
+
+def test_no_process_outlives_a_finished_parallel_run(tmp_path):
+    cfg = write_config(tmp_path / "c.yaml", {
+        "name": "ok", "sequences": [{"name": "a", "seeds": [0, 1, 2],
+                                     "synthetic": short_scene(frames=15)}],
+        "segmenters": ["saturated"], "models": ["inverse-line"]})
+    proc = subprocess.Popen([sys.executable, "-m", "ttcbench", "run", str(cfg), "--out",
+                             str(tmp_path / "out"), "--workers", "2", "--no-plots", "--quiet"],
+                            start_new_session=True)
+    assert proc.wait(timeout=300) == 0
+    assert _group_alive(proc.pid) == []
+
+
+@pytest.mark.parametrize("workers", ["1", "2"])
+def test_plugin_prints_stay_out_of_the_tables(fault_env, tmp_path, workers):
+    cfg = _config(tmp_path / "c.yaml", ["inverse-line", "prints"], seeds=1)
+    res = subprocess.run([sys.executable, "-m", "ttcbench", "run", str(cfg), "--out",
+                          str(tmp_path / "out"), "--no-plots", "--workers", workers],
+                         capture_output=True, text=True, env=fault_env, timeout=300,
+                         check=False)
+    assert res.returncode == 0, res.stderr
+    assert "PLUGIN NOISE" not in res.stdout and "| rank |" in res.stdout
+    assert "PLUGIN NOISE" in res.stderr

@@ -1,0 +1,48 @@
+"""A pool worker: ``python -m ttcbench._run.worker PARENT_PID`` (see :mod:`._run.workers`).
+
+Reads ``(index, SequenceJob)`` messages from stdin and answers ``JobResult`` s on the original
+stdout; everything else written to stdout (a plugin's prints) goes to stderr instead. Exits at
+the end of its input, or within half a second of its parent's death.
+"""
+
+from __future__ import annotations
+
+import os
+import sys
+import threading
+import time
+
+__all__ = ["main"]
+
+
+def _watch_parent(parent: int) -> None:
+    while True:
+        time.sleep(0.5)
+        if os.getppid() != parent:  # re-parented: the run is gone, so is this work
+            os._exit(70)
+
+
+def main(argv: list[str]) -> int:
+    """Serve jobs until the input ends."""
+    parent = int(argv[1]) if len(argv) > 1 else os.getppid()
+    threading.Thread(target=_watch_parent, args=(parent,), daemon=True).start()
+    replies = os.fdopen(os.dup(sys.stdout.fileno()), "wb")
+    os.dup2(sys.stderr.fileno(), sys.stdout.fileno())  # plugin prints never reach the pipe
+    requests = sys.stdin.buffer
+
+    import cv2
+
+    from ttcbench._run.jobs import run_job
+    from ttcbench._run.workers import read_message, write_message
+
+    cv2.setNumThreads(1)
+    while True:
+        try:
+            _index, job = read_message(requests)
+        except EOFError:
+            return 0
+        write_message(replies, run_job(job))
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv))

@@ -1,0 +1,213 @@
+"""A pool of worker processes that survives its workers and never outlives its parent.
+
+Each worker is ``python -m ttcbench._run.worker`` talking over its stdin and stdout (pickled,
+length-prefixed messages); a plugin's own prints go to stderr. The pool:
+
+- replaces a worker that dies (``os._exit``, an out-of-memory kill, a segfault): the job it
+  was running is retried once on a fresh worker (reusing the cells it had finished), then
+  fails with the cause named, and every other job completes;
+- stops a job that runs past its time limit (a plugin stuck in native code, beyond the reach
+  of the in-process limit of :mod:`ttcbench._run.deadline`) by killing its worker;
+- kills every worker on Ctrl-C or any error, and waits for them, so no process is left behind;
+- starts workers with SIGINT ignored (Ctrl-C is the parent's to handle), and each worker
+  exits by itself within a second when its parent dies (it watches its parent's pid and its
+  stdin).
+"""
+
+from __future__ import annotations
+
+import os
+import pickle
+import selectors
+import signal
+import struct
+import subprocess
+import sys
+import time
+from collections import deque
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, replace
+from typing import IO, Any
+
+from ttcbench._cell import CellKey
+from ttcbench._run.jobs import CellFailure, JobResult, SequenceJob
+
+__all__ = ["WorkerPool", "read_message", "write_message"]
+
+_HEADER = struct.Struct("<Q")
+_THREAD_VARS = ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS",
+                "NUMEXPR_NUM_THREADS")
+
+
+def write_message(fh: IO[bytes], obj: Any) -> None:
+    """Send one pickled object."""
+    data = pickle.dumps(obj, protocol=pickle.HIGHEST_PROTOCOL)
+    fh.write(_HEADER.pack(len(data)))
+    fh.write(data)
+    fh.flush()
+
+
+def read_message(fh: IO[bytes]) -> Any:
+    """Receive one pickled object (EOFError when the other side is gone)."""
+    head = fh.read(_HEADER.size)
+    if len(head) < _HEADER.size:
+        raise EOFError
+    (n,) = _HEADER.unpack(head)
+    data = fh.read(n)
+    if len(data) < n:
+        raise EOFError
+    return pickle.loads(data)
+
+
+def _ignore_sigint() -> None:
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
+def _cause(code: int | None) -> str:
+    if code is not None and code < 0:
+        try:
+            return f"killed by signal {signal.Signals(-code).name}"
+        except ValueError:
+            return f"killed by signal {-code}"
+    return f"exit code {code}"
+
+
+@dataclass
+class _Worker:
+    proc: subprocess.Popen[bytes]
+    job: int | None = None
+    started: float = 0.0
+
+
+def _failed(job: SequenceJob, message: str) -> JobResult:
+    """Every cell of ``job`` failed for one reason (no traceback: the process is gone)."""
+    out = JobResult(job.sequence)
+    out.failures = [CellFailure(CellKey(job.sequence, s.label, m.label), "worker process",
+                                message, message + "\n")
+                    for s in job.segmenters for m in job.models]
+    return out
+
+
+class WorkerPool:
+    """``size`` worker processes running :class:`SequenceJob` s (use as a context manager)."""
+
+    def __init__(self, size: int) -> None:
+        self.size = size
+        self.workers: list[_Worker] = []
+        self.selector = selectors.DefaultSelector()
+
+    def __enter__(self) -> WorkerPool:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close(graceful=exc[0] is None)
+
+    def _spawn(self) -> _Worker:
+        env = {**os.environ, **{k: "1" for k in _THREAD_VARS}}
+        proc = subprocess.Popen([sys.executable, "-m", "ttcbench._run.worker", str(os.getpid())],
+                                stdin=subprocess.PIPE, stdout=subprocess.PIPE, env=env,
+                                preexec_fn=_ignore_sigint)
+        worker = _Worker(proc)
+        self.workers.append(worker)
+        return worker
+
+    def _retire(self, worker: _Worker) -> None:
+        """Kill (if needed) and reap a worker, and forget it."""
+        if worker.proc.stdout is not None:
+            try:
+                self.selector.unregister(worker.proc.stdout)
+            except (KeyError, ValueError):
+                pass
+        if worker.proc.poll() is None:
+            worker.proc.kill()
+        worker.proc.wait()
+        for fh in (worker.proc.stdin, worker.proc.stdout):
+            if fh is not None:
+                try:
+                    fh.close()
+                except OSError:
+                    pass
+        self.workers.remove(worker)
+
+    def _start(self, worker: _Worker, i: int, job: SequenceJob) -> bool:
+        assert worker.proc.stdin is not None and worker.proc.stdout is not None
+        try:
+            write_message(worker.proc.stdin, (i, job))
+        except (BrokenPipeError, OSError):
+            return False
+        worker.job, worker.started = i, time.monotonic()
+        self.selector.register(worker.proc.stdout, selectors.EVENT_READ, worker)
+        return True
+
+    def run(self, jobs: Sequence[SequenceJob], on_done: Callable[[JobResult], None] | None = None
+            ) -> list[JobResult]:
+        """Run ``jobs``; results in job order whatever happens to the workers."""
+        queue: deque[int] = deque(range(len(jobs)))
+        current = list(jobs)
+        deaths = [0] * len(jobs)
+        done: dict[int, JobResult] = {}
+
+        def finish(i: int, res: JobResult) -> None:
+            done[i] = res
+            if on_done is not None:
+                on_done(res)
+
+        while len(done) < len(jobs):
+            while queue and sum(w.job is not None for w in self.workers) < self.size:
+                idle = next((w for w in self.workers if w.job is None), None) or self._spawn()
+                i = queue.popleft()
+                if not self._start(idle, i, current[i]):
+                    self._retire(idle)
+                    queue.appendleft(i)
+            for key, _ in self.selector.select(timeout=0.5):
+                worker: _Worker = key.data
+                i = worker.job
+                assert i is not None and worker.proc.stdout is not None
+                self.selector.unregister(worker.proc.stdout)
+                try:
+                    res = read_message(worker.proc.stdout)
+                except (EOFError, OSError, pickle.UnpicklingError):
+                    code = worker.proc.wait()
+                    self._retire(worker)
+                    deaths[i] += 1
+                    if deaths[i] == 1:  # once more, reusing the cells it had finished
+                        current[i] = replace(current[i], resume=current[i].cells_dir is not None)
+                        queue.appendleft(i)
+                    else:
+                        finish(i, _failed(jobs[i], f"worker process died ({_cause(code)}) "
+                                                   f"on sequence '{jobs[i].sequence}', twice"))
+                    continue
+                worker.job = None
+                finish(i, res)
+            self._stop_overdue(jobs, finish)
+        return [done[i] for i in range(len(jobs))]
+
+    def _stop_overdue(self, jobs: Sequence[SequenceJob],
+                      finish: Callable[[int, JobResult], None]) -> None:
+        now = time.monotonic()
+        for worker in list(self.workers):
+            if worker.job is None:
+                continue
+            job = jobs[worker.job]
+            if job.cell_timeout_s is None:
+                continue
+            # every plugin's limit, and one more for reading the frames and writing the cells
+            limit = job.cell_timeout_s * (len(job.segmenters) + len(job.models) + 1)
+            if now - worker.started > limit:
+                i = worker.job
+                self._retire(worker)
+                finish(i, _failed(job, f"timed out: the worker was stopped after {limit:g} s "
+                                       f"on sequence '{job.sequence}' (a plugin stuck outside "
+                                       "Python?)"))
+
+    def close(self, graceful: bool = True) -> None:
+        """Stop every worker: ask idle ones to exit, kill the rest; reap them all."""
+        for worker in list(self.workers):
+            if graceful and worker.job is None and worker.proc.stdin is not None:
+                try:
+                    worker.proc.stdin.close()  # end of input: the worker exits
+                    worker.proc.wait(timeout=5)
+                except (OSError, subprocess.TimeoutExpired):
+                    pass
+            self._retire(worker)
+        self.selector.close()
