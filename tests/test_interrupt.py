@@ -71,7 +71,9 @@ def test_sigkill_then_resume_gives_the_uninterrupted_results(reference, tmp_path
     resumed = _start(cfg, out, "--resume")
     assert resumed.wait(timeout=300) == 0
     assert (out / "predictions.csv").read_bytes() == predictions
-    assert not [p for p in out.rglob(".*") if p.is_file()]
+    # no temporary file is left: only the folder's lock and its config fingerprint
+    assert sorted(p.name for p in out.rglob(".*") if p.is_file()) == [
+        ".lock", ".ttcbench-config.json"]
 
 
 def test_ctrl_c_exits_130_and_says_how_to_resume(reference, tmp_path: Path):

@@ -6,6 +6,7 @@ Real processes throughout: the hostile models of ``tests/plugins/ttcbench-fault-
 
 from __future__ import annotations
 
+import contextlib
 import csv
 import os
 import signal
@@ -55,10 +56,8 @@ def _group_alive(pgid: int) -> list[int]:
 def _children(pid: int) -> list[int]:
     kids = []
     for task in Path(f"/proc/{pid}/task").glob("*/children"):
-        try:
+        with contextlib.suppress(OSError):
             kids += [int(k) for k in task.read_text().split()]
-        except OSError:
-            pass
     return kids
 
 

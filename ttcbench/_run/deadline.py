@@ -28,8 +28,10 @@ def auto_cell_timeout(frames: int) -> float:
 
 
 class CellTimeout(BaseException):
-    """A plugin exceeded its time limit (a BaseException: a plugin's ``except Exception``
-    cannot swallow it)."""
+    """A plugin exceeded its time limit.
+
+    A BaseException, so that a plugin's ``except Exception`` cannot swallow it.
+    """
 
 
 def _usable() -> bool:

@@ -86,7 +86,7 @@ class JobResult:
 
 
 def jobs_of(config: RunConfig, *, cache_dir: Path | None = None, cells_dir: Path | None = None,
-            resume: bool = False, cell_timeout_s: float | None | str = "auto"
+            resume: bool = False, cell_timeout_s: float | str | None = "auto"
             ) -> list[SequenceJob]:
     """One job per sequence of ``config``; ``cell_timeout_s`` ``auto`` scales with frames."""
     segs, models = tuple(config.segmenters), tuple(config.models)

@@ -18,10 +18,12 @@ from ttcbench._cell import Cell, CellKey
 from ttcbench._files import atomic_write_text, write_json
 from ttcbench._run.executors import execute
 from ttcbench._run.jobs import CellFailure, JobResult, jobs_of
+from ttcbench._run.outdir import OutputFolder
 from ttcbench._run.provenance import provenance
 from ttcbench._run.resolve import RunConfig
 from ttcbench._run.store import clean_partial_files
 from ttcbench._score.report import write_results
+from ttcbench.errors import ConfigError
 
 __all__ = ["RunResult", "run"]
 
@@ -80,8 +82,22 @@ def run(config: RunConfig, out_dir: Path, *, versions: dict[str, str] | None = N
         if progress is not None:
             progress(per_seq, res.sequence)
 
-    out_dir.mkdir(parents=True, exist_ok=True)
-    clean_partial_files(out_dir)  # left by a run that was killed
+    if cache_dir is not None and cache_dir.exists() and not cache_dir.is_dir():
+        raise ConfigError(f"--cache-dir '{cache_dir}' exists and is not a directory")
+    with OutputFolder(out_dir) as folder:
+        folder.begin(config.raw, resume)
+        clean_partial_files(out_dir)  # left by a run that was killed
+        return _run_locked(config, out_dir, done, versions=versions, workers=workers,
+                           plots=plots, resume=resume, cache_dir=cache_dir,
+                           use_cache=use_cache, executor=executor, dask_address=dask_address,
+                           cell_timeout_s=cell_timeout_s, t_start=t_start)
+
+
+def _run_locked(config: RunConfig, out_dir: Path, done: Callable[[JobResult], None], *,
+                versions: dict[str, str] | None, workers: int, plots: bool, resume: bool,
+                cache_dir: Path | None, use_cache: bool, executor: str,
+                dask_address: str | None, cell_timeout_s: float | str | None,
+                t_start: float) -> RunResult:
     limit = config.run.cell_timeout_s if cell_timeout_s is None else cell_timeout_s
     jobs = jobs_of(config, cache_dir=(cache_dir or out_dir / "cache") if use_cache else None,
                    cells_dir=out_dir / "cells", resume=resume,

@@ -16,6 +16,7 @@ length-prefixed messages); a plugin's own prints go to stderr. The pool:
 
 from __future__ import annotations
 
+import contextlib
 import os
 import pickle
 import selectors
@@ -114,19 +115,15 @@ class WorkerPool:
     def _retire(self, worker: _Worker) -> None:
         """Kill (if needed) and reap a worker, and forget it."""
         if worker.proc.stdout is not None:
-            try:
+            with contextlib.suppress(KeyError, ValueError):
                 self.selector.unregister(worker.proc.stdout)
-            except (KeyError, ValueError):
-                pass
         if worker.proc.poll() is None:
             worker.proc.kill()
         worker.proc.wait()
         for fh in (worker.proc.stdin, worker.proc.stdout):
             if fh is not None:
-                try:
+                with contextlib.suppress(OSError):
                     fh.close()
-                except OSError:
-                    pass
         self.workers.remove(worker)
 
     def _start(self, worker: _Worker, i: int, job: SequenceJob) -> bool:
@@ -161,8 +158,8 @@ class WorkerPool:
                     queue.appendleft(i)
             for key, _ in self.selector.select(timeout=0.5):
                 worker: _Worker = key.data
+                assert worker.job is not None and worker.proc.stdout is not None
                 i = worker.job
-                assert i is not None and worker.proc.stdout is not None
                 self.selector.unregister(worker.proc.stdout)
                 try:
                     res = read_message(worker.proc.stdout)

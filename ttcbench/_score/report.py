@@ -175,6 +175,13 @@ def rebuild(out_dir: Path, *, plots: str | None = None) -> list[dict[str, Any]]:
     preds = out_dir / "predictions.csv"
     if not preds.is_file():
         raise DataError(f"no predictions.csv in '{out_dir}'")
+    from ttcbench._run.outdir import OutputFolder
+
+    with OutputFolder(out_dir):
+        return _rebuild(out_dir, preds, plots)
+
+
+def _rebuild(out_dir: Path, preds: Path, plots: str | None) -> list[dict[str, Any]]:
     run_json = out_dir / "run.json"
     record = _read_record(run_json) if run_json.is_file() else {}
     cells: dict[CellKey, Cell] = read_predictions(preds, _meta_reader(record))

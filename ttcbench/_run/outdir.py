@@ -1,0 +1,134 @@
+"""The output folder as one consistent set: locked while in use, fingerprinted, never stale.
+
+- **Lock**: a run (or ``ttcbench report``) holds an exclusive ``flock`` on ``OUT/.lock`` for
+  its whole duration; a second one fails at once (exit 2) naming the holder's pid and start.
+  The kernel drops the lock when the holder exits, however it exits.
+- **Fingerprint**: ``OUT/.ttcbench-config.json`` records the configuration the folder's cells
+  came from (everything but ``output``, ``run`` and ``description``). ``--resume`` on a
+  different configuration is refused (exit 2) naming the first setting that differs.
+- **No stale outputs**: a new run removes the tables, plots and records an earlier run left
+  (the files ttcbench writes, by name; nothing else), and the finished cells when the
+  configuration changed; ``run.json`` is written last, so a folder without it holds a run
+  that did not finish.
+- **Writable first**: the folder is created and a file written in it before any work.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import fcntl
+import json
+import os
+import shutil
+import socket
+import tempfile
+import time
+from pathlib import Path
+from types import TracebackType
+from typing import IO, Any
+
+from ttcbench._files import atomic_write_text
+from ttcbench.errors import ConfigError
+
+__all__ = ["OUTPUT_FILES", "OutputFolder", "first_difference"]
+
+#: what a run writes at the top of its folder (removed before a new run writes its own)
+OUTPUT_FILES = ("predictions.csv", "leaderboard.csv", "leaderboard.md", "per_sequence.csv",
+                "timings.csv", "run.json", "errors.log", "scenarios.md", "forecasts.md",
+                "segmenters.csv", "segmenters.md", "report.html")
+_FINGERPRINT = ".ttcbench-config.json"
+#: config sections that do not change what the cells hold
+_NOT_CONTENT = ("output", "run", "description")
+
+
+def first_difference(a: Any, b: Any, path: str = "") -> str | None:
+    """The first key path where two JSON-like values differ (``models[1].params.jerk``)."""
+    if isinstance(a, dict) and isinstance(b, dict):
+        for key in sorted(set(a) | set(b), key=str):
+            where = f"{path}.{key}" if path else str(key)
+            if key not in a or key not in b:
+                return where
+            found = first_difference(a[key], b[key], where)
+            if found:
+                return found
+        return None
+    if isinstance(a, list) and isinstance(b, list):
+        for i, (x, y) in enumerate(zip(a, b, strict=False)):
+            found = first_difference(x, y, f"{path}[{i}]")
+            if found:
+                return found
+        return None if len(a) == len(b) else f"{path}[{min(len(a), len(b))}]"
+    return None if a == b else (path or "(the whole config)")
+
+
+class OutputFolder:
+    """``with OutputFolder(out) as folder: folder.begin(config, resume)`` around a run."""
+
+    def __init__(self, path: Path) -> None:
+        self.path = path
+        self._lock: IO[str] | None = None
+
+    def __enter__(self) -> OutputFolder:
+        self._make_writable()
+        self._acquire()
+        return self
+
+    def __exit__(self, kind: type[BaseException] | None, exc: BaseException | None,
+                 tb: TracebackType | None) -> None:
+        if self._lock is not None:
+            self._lock.close()  # releases the flock
+            self._lock = None
+
+    def _make_writable(self) -> None:
+        where = f"output folder '{self.path}'"
+        if self.path.exists() and not self.path.is_dir():
+            raise ConfigError(f"{where} exists and is not a directory")
+        try:
+            self.path.mkdir(parents=True, exist_ok=True)
+            with tempfile.TemporaryFile(dir=self.path):
+                pass
+        except OSError as exc:
+            raise ConfigError(f"cannot write to {where}: {exc.strerror or exc}") from None
+
+    def _acquire(self) -> None:
+        fh = (self.path / ".lock").open("a+")
+        try:
+            fcntl.flock(fh, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except OSError:
+            fh.seek(0)
+            holder = fh.read().strip() or "another process"
+            fh.close()
+            raise ConfigError(f"output folder '{self.path}' is in use by another ttcbench run "
+                              f"({holder}); wait for it or choose another --out") from None
+        fh.seek(0)
+        fh.truncate()
+        fh.write(f"pid {os.getpid()} on {socket.gethostname()}, since "
+                 f"{time.strftime('%Y-%m-%d %H:%M:%S')}")
+        fh.flush()
+        self._lock = fh
+
+    def _recorded(self) -> dict[str, Any] | None:
+        try:
+            data = json.loads((self.path / _FINGERPRINT).read_text())
+        except (OSError, ValueError):
+            return None
+        return data if isinstance(data, dict) else None
+
+    def begin(self, config: dict[str, Any], resume: bool) -> None:
+        """Check ``--resume`` against the recorded config; clear what an earlier run left."""
+        mine = {k: v for k, v in config.items() if k not in _NOT_CONTENT}
+        before = self._recorded()
+        changed = before is not None and before != mine
+        if resume and changed:
+            raise ConfigError(f"--resume: '{self.path}' holds a run of a different config "
+                              f"(first difference: {first_difference(before, mine)}); run "
+                              "without --resume to start over")
+        if not resume:
+            for name in OUTPUT_FILES:
+                with contextlib.suppress(FileNotFoundError):
+                    (self.path / name).unlink()
+            shutil.rmtree(self.path / "plots", ignore_errors=True)
+            if changed:
+                shutil.rmtree(self.path / "cells", ignore_errors=True)
+        atomic_write_text(self.path / _FINGERPRINT, json.dumps(mine, indent=1, sort_keys=True,
+                                                               default=str))
