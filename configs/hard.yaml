@@ -182,5 +182,5 @@ models:
   - arima: {}
   - sysid: {}
 output:
-  dir: results/hard
+  dir: ../results/hard
   plots: summary   # 33 sequences: the summary charts only (`ttcbench report DIR --plots all` for all)

@@ -41,4 +41,4 @@ models:
   - arima: {}
   - sysid: {}
 output:
-  dir: results/paper
+  dir: ../results/paper

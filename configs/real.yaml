@@ -32,4 +32,4 @@ metrics:
   # forecast contact frame (all 18 frames are within 2 s of it)
   rank_by: cf_err_median_2s
 output:
-  dir: results/real
+  dir: ../results/real

@@ -89,3 +89,27 @@ def test_a_closed_output_pipe_ends_quietly():
     err = proc.stderr.read().decode()
     assert proc.wait(timeout=60) == 0
     assert "Traceback" not in err and "internal error" not in err and "Broken" not in err
+
+
+def test_paths_resolve_from_the_config_wherever_it_runs(tmp_path: Path):
+    import json
+    import subprocess
+
+    conf = tmp_path / "project" / "configs"
+    conf.mkdir(parents=True)
+    write_config(conf / "c.yaml", {
+        "name": "where", "sequences": [{"name": "a", "synthetic": short_scene(frames=10)}],
+        "segmenters": ["saturated"], "models": ["inverse-line"],
+        "output": {"dir": "../results/where", "plots": "none"}})
+    elsewhere = tmp_path / "elsewhere"
+    elsewhere.mkdir()
+    res = run_cli("run", str(conf / "c.yaml"), "--quiet", cwd=elsewhere)
+    assert res.returncode == 0, res.stderr
+    out = tmp_path / "project" / "results" / "where"
+    assert (out / "leaderboard.csv").is_file() and not any(elsewhere.iterdir())
+    repo = Path(__file__).resolve().parents[1]
+    head = subprocess.run(["git", "-C", str(repo), "rev-parse", "HEAD"], capture_output=True,
+                          text=True, check=False).stdout.strip()
+    record = json.loads((out / "run.json").read_text())
+    # the revision of ttcbench's checkout, not of the folder it was run from
+    assert record["git_revision"] == (head or None)

@@ -127,3 +127,17 @@ def test_long_plugin_labels_give_short_plot_names():
     label = "color(color={'ranges': " + "[[0, 90, 50], [10, 255, 255]], " * 17 + "})"
     assert len(_safe(label)) == 60 and _safe(label) != _safe(label + "x")
     assert _safe("red-cylinder") == "red-cylinder"
+
+
+def test_the_shared_data_folder_is_found_beside_the_project_of_the_config(tmp_path,
+                                                                          monkeypatch):
+    from ttcbench._run.schema import data_dir
+
+    monkeypatch.delenv("TTCBENCH_DATA", raising=False)
+    (tmp_path / "shared" / "data").mkdir(parents=True)
+    (tmp_path / "project" / "configs").mkdir(parents=True)
+    (tmp_path / "a" / "b").mkdir(parents=True)
+    monkeypatch.chdir(tmp_path / "a" / "b")  # no ../shared/data from here
+    assert data_dir(tmp_path / "project" / "configs") == tmp_path / "shared" / "data"
+    monkeypatch.setenv("TTCBENCH_DATA", str(tmp_path / "a"))
+    assert data_dir(tmp_path / "project" / "configs") == tmp_path / "a"

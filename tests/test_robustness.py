@@ -53,7 +53,11 @@ BAD_CONFIGS = [
     (_good(sequences=[{"name": "a", "folder": {"path": "nowhere", "fps": 30,
                                                "focal_px": 500}}]), "is not a directory"),
     (_good(sequences=[{"name": "a", "video": {"path": "missing.mp4", "focal_px": 500}}]),
-     "cannot open"),
+     "no such file"),
+    (_good(sequences=[{"name": "a", "video": {"path": "img%03d.png", "focal_px": 500}}]),
+     "img%03d.png'"),
+    (_good(run={"cell_timeout_s": -1}), "'cell_timeout_s' must be > 0"),
+    (_good(run={"cell_timout_s": 5}), "did you mean 'cell_timeout_s'?"),
     (_good(sequences=[{"name": "../evil", "synthetic": short_scene()}]), "sequences[0].name"),
     (_good(segmenters=[{"saturated": {"s_min": 300}}]), "'s_min' must be <= 255 (got 300)"),
     (_good(segmenters=["saturate"]), "unknown segmenter 'saturate'; available: saturated"),
@@ -84,6 +88,69 @@ def test_bad_config_exits_2_with_one_clear_message(tmp_path: Path, capsys, confi
     assert message in err, err
     assert "Traceback" not in err and err.count("\n") == 1
     assert not out.exists()
+
+
+def _folder_files(root: Path) -> None:
+    import cv2
+
+    (root / "imgs").mkdir()
+    for k in range(3):
+        cv2.imwrite(str(root / "imgs" / f"f{k}.png"), np.zeros((10, 10, 3), np.uint8))
+    (root / "bin.csv").write_bytes(bytes(range(256)) * 2)
+    (root / "cam.yaml").write_text("fx: -5\nfps: 30\n")
+
+
+def _folder(**params):
+    return _good(sequences=[{"name": "a", "folder": {"path": "imgs", "fps": 30, "focal_px": 500,
+                                                     **params}}])
+
+
+@pytest.mark.parametrize(("config", "message"), [
+    (_folder(pattern="/etc/*"), "'pattern': must be a non-empty glob inside the folder"),
+    (_folder(pattern="../../../*"), "without '..'"),
+    (_folder(pattern=""), "'pattern': must be a non-empty glob"),
+    (_folder(ground_truth="bin.csv"), "bin.csv: not a text CSV (UTF-8)"),
+    (_folder(camera_file="cam.yaml", focal_px=None), "'focal_px' must be a number > 0"),
+], ids=["absolute-pattern", "escaping-pattern", "empty-pattern", "binary-gt", "camera-file"])
+def test_bad_inputs_on_disk_exit_2_with_one_line(tmp_path: Path, capsys, config, message):
+    _folder_files(tmp_path)
+    path = write_config(tmp_path / "c.yaml", config)
+    code = main(["run", str(path), "--out", str(tmp_path / "out"), "--quiet"])
+    err = capsys.readouterr().err
+    assert code == 2 and message in err and err.count("\n") == 1, err
+    assert not (tmp_path / "out").exists()
+
+
+@pytest.mark.parametrize(("damage", "message"), [
+    ("binary-predictions", "not a text CSV (UTF-8)"),
+    ("garbled-predictions", "missing columns"),
+    ("header-only-predictions", "holds no predictions"),
+    ("cut-predictions", "columns (a truncated or damaged file?)"),
+    ("bad-run-json", "run.json: metrics: 'horizon_frames' must be >= 1 (got -1)"),
+    ("list-run-json", "is not a run record"),
+])
+def test_report_on_damaged_outputs_is_exit_2_with_one_line(tmp_path: Path, capsys, damage,
+                                                           message):
+    out = tmp_path / "out"
+    assert main(["run", str(write_config(tmp_path / "c.yaml", _good())), "--out", str(out),
+                 "--quiet", "--no-plots"]) == 0
+    preds, record = out / "predictions.csv", out / "run.json"
+    if damage == "binary-predictions":
+        preds.write_bytes(bytes(range(128, 256)) * 4)
+    elif damage == "garbled-predictions":
+        preds.write_text("a,b,c\n1,2\n")
+    elif damage == "header-only-predictions":
+        preds.write_text(preds.read_text().splitlines()[0] + "\n")
+    elif damage == "cut-predictions":
+        preds.write_text(preds.read_text()[:-40])
+    elif damage == "bad-run-json":
+        record.write_text('{"metrics": {"horizon_frames": -1}}')
+    else:
+        record.write_text("[1]")
+    capsys.readouterr()
+    assert main(["report", str(out)]) == 2
+    err = capsys.readouterr().err
+    assert message in err and err.count("\n") == 1, err
 
 
 def test_bad_config_with_debug_shows_the_traceback(tmp_path: Path, capsys):

@@ -128,5 +128,8 @@ def test_video_round_trip(tmp_path: Path):
     assert len(src) == 5 and src.camera.fps == pytest.approx(15)
     frames = list(src.frames())
     assert len(frames) == 5 and frames[4].shape == (24, 32, 3)
-    with pytest.raises(DataError, match="cannot open"):
+    with pytest.raises(DataError, match="no such file"):
         VideoSource(base_dir=tmp_path, path="missing.avi", focal_px=100)
+    (tmp_path / "junk.avi").write_bytes(b"not a video" * 20)
+    with pytest.raises(DataError, match="cannot open|no decodable frames"):
+        VideoSource(base_dir=tmp_path, path="junk.avi", focal_px=100)

@@ -290,23 +290,39 @@ def read_predictions(path: Path, meta_of: Callable[[str, float], CellMeta] | Non
     scenario is the sequence itself and there is no seed.
     """
     meta_of = meta_of or (lambda seq, fps: CellMeta(fps=fps, scenario=seq))
+    try:
+        raw, fps = _read_rows(path)
+    except UnicodeDecodeError:
+        raise DataError(f"{path}: not a text CSV (UTF-8): a damaged predictions file") from None
+    except csv.Error as exc:
+        raise DataError(f"{path}: not a readable CSV ({exc})") from None
+    return {key: Cell(key, meta_of(key.sequence, fps[key]),
+                      {c: np.asarray(v, float) for c, v in cols.items()})
+            for key, cols in raw.items()}
+
+
+def _read_rows(path: Path) -> tuple[dict[CellKey, dict[str, list[float]]],
+                                    dict[CellKey, float]]:
     raw: dict[CellKey, dict[str, list[float]]] = {}
     fps: dict[CellKey, float] = {}
-    with path.open(newline="") as fh:
+    with path.open(newline="", encoding="utf-8") as fh:
         reader = csv.DictReader(fh)
         missing = [c for c in (*_KEY_COLUMNS, "fps", *(c.name for c in COLUMNS[:12]))
                    if c not in (reader.fieldnames or [])]
         if missing:
             raise DataError(f"{path}: missing columns {', '.join(missing)}")
         for line, row in enumerate(reader, start=2):
+            if None in row.values() or None in row:
+                given = sum(v is not None for k, v in row.items() if k is not None)
+                raise DataError(f"{path}:{line}: the row has {given} values for "
+                                f"{len(reader.fieldnames or [])} columns (a truncated or "
+                                "damaged file?)")
             key = CellKey(row["sequence"], row["segmenter"], row["model"])
             cols = raw.setdefault(key, {c.name: [] for c in COLUMNS})
             fps.setdefault(key, _number(row["fps"], f"{path}:{line}: fps"))
             for name, values in cols.items():
                 values.append(_number(row.get(name), f"{path}:{line}: {name}"))
-    return {key: Cell(key, meta_of(key.sequence, fps[key]),
-                      {c: np.asarray(v, float) for c, v in cols.items()})
-            for key, cols in raw.items()}
+    return raw, fps
 
 
 #: columns of ``timings.csv``: a cell's key and its :class:`Costs`

@@ -120,7 +120,8 @@ def _cmd_run(args: argparse.Namespace) -> int:
 
     host = load_plugins(strict=args.strict_plugins or None)
     config = load_config(args.config, host)
-    out = args.out or (Path(config.output.dir) if config.output.dir else None)
+    out = args.out or (_config_relative(config.path, config.output.dir)
+                       if config.output.dir else None)
     if out is None:
         raise ConfigError("no output folder: pass --out DIR or set output.dir in the config")
     if out.exists() and not out.is_dir():
@@ -155,6 +156,12 @@ def _cmd_run(args: argparse.Namespace) -> int:
               f"tracebacks in {out / 'errors.log'}", file=sys.stderr)
         return 1
     return 0
+
+
+def _config_relative(config: Path | None, path: str) -> Path:
+    """``output.dir`` resolves from the config's folder, as every path in a config does."""
+    p = Path(path).expanduser()
+    return p if p.is_absolute() or config is None else config.parent / p
 
 
 def _resume_command(argv: list[str], out: Path) -> str:

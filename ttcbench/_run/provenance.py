@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import platform
 import subprocess
+from pathlib import Path
 import sys
 from importlib import metadata
 from typing import Any
@@ -19,9 +20,13 @@ _LIBRARIES = ("numpy", "opencv-python-headless", "pluggy", "pydantic", "PyYAML",
 
 
 def _git_revision() -> str | None:
+    """The commit of ttcbench's own checkout (None for an installed release)."""
+    root = Path(__file__).resolve().parents[2]
+    if not (root / ".git").exists() or not (root / "ttcbench" / "__init__.py").is_file():
+        return None
     try:
-        out = subprocess.run(["git", "rev-parse", "HEAD"], capture_output=True, text=True,
-                             timeout=5, check=False)
+        out = subprocess.run(["git", "-C", str(root), "rev-parse", "HEAD"], capture_output=True,
+                             text=True, timeout=5, check=False)
     except (OSError, subprocess.SubprocessError):
         return None
     return out.stdout.strip() or None
@@ -61,7 +66,8 @@ def provenance(config: RunConfig, timings: dict[str, float], versions: dict[str,
                workers: int) -> dict[str, Any]:
     """The provenance record of a run of ``config``."""
     # the longer root first: the cache may lie inside the data folder
-    roots = sorted(((str(data_dir()), "TTCBENCH_DATA"),
+    base = config.path.parent if config.path is not None else None
+    roots = sorted(((str(data_dir(base)), "TTCBENCH_DATA"),
                     (str(data_cache_dir()), "TTCBENCH_DATA_CACHE")), key=lambda r: -len(r[0]))
     record: dict[str, Any] = _portable(_record(config, timings, versions, workers),
                                        dict(roots))

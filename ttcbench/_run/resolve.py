@@ -179,7 +179,7 @@ def load_config(path: str | Path, host: PluginHost) -> RunConfig:
 
 def parse_config(data: Any, host: PluginHost, base_dir: Path = Path(".")) -> RunConfig:
     """Validate a config already parsed from YAML and resolve it."""
-    raw = prepare(data)
+    raw = prepare(data, base_dir)
     return resolve(validate_document(raw), host, base_dir, raw=raw)
 
 

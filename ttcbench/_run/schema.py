@@ -51,9 +51,23 @@ def data_cache_dir() -> Path:
     return cache_dir()
 
 
-def data_dir() -> Path:
-    """The shared data folder: ``$TTCBENCH_DATA``, else ``../shared/data`` from the cwd."""
-    return Path(os.environ.get("TTCBENCH_DATA") or "../shared/data").resolve()
+def data_dir(base: Path | None = None) -> Path:
+    """The shared data folder: ``$TTCBENCH_DATA``, else ``../shared/data``.
+
+    ``../shared/data`` is looked for from the current directory, then beside each folder
+    above ``base`` (the config's folder), so a config finds it from wherever it is run.
+    """
+    env = os.environ.get("TTCBENCH_DATA")
+    if env:
+        return Path(env).resolve()
+    here = Path("../shared/data").resolve()
+    if here.is_dir() or base is None:
+        return here
+    for folder in (base.resolve(), *base.resolve().parents):
+        beside = folder.parent / "shared" / "data"
+        if beside.is_dir():
+            return beside
+    return here
 
 
 class CameraDefaults(Params):
@@ -188,25 +202,25 @@ class RunDocument(Params):
         return {} if value is None else value
 
 
-def _expand(value: Any) -> Any:
+def _expand(value: Any, base: Path | None) -> Any:
     if isinstance(value, str):
-        return _ENV.sub(lambda m: str(data_dir() if m.group(1) == "TTCBENCH_DATA"
+        return _ENV.sub(lambda m: str(data_dir(base) if m.group(1) == "TTCBENCH_DATA"
                                       else data_cache_dir()), value)
     if isinstance(value, list):
-        return [_expand(v) for v in value]
+        return [_expand(v, base) for v in value]
     if isinstance(value, dict):
-        return {k: _expand(v) for k, v in value.items()}
+        return {k: _expand(v, base) for k, v in value.items()}
     return value
 
 
-def prepare(data: Any) -> dict[str, Any]:
+def prepare(data: Any, base: Path | None = None) -> dict[str, Any]:
     """The document as validated: ``x-`` keys dropped, ``${TTCBENCH_DATA}`` expanded."""
     if not isinstance(data, dict):
         raise ConfigError("a config must be a mapping with keys "
                           f"{', '.join(RunDocument.model_fields)} (got {type(data).__name__})")
     # keys starting with "x-" hold YAML anchors for reuse (as in docker-compose files)
     expanded: dict[str, Any] = _expand({k: v for k, v in data.items()
-                                        if not str(k).startswith("x-")})
+                                        if not str(k).startswith("x-")}, base)
     return expanded
 
 

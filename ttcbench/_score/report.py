@@ -15,7 +15,9 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+import pydantic
 
+from ttcbench._api.params import format_validation_error
 from ttcbench._cell import (
     COLLISION_FRAME_PRED,
     COLLISION_FRAME_TRUE,
@@ -191,7 +193,11 @@ def _rebuild(out_dir: Path, preds: Path, plots: str | None) -> list[dict[str, An
     if timings.is_file():
         costs = read_timings(timings)
         cells = {k: replace(c, costs=costs.get(k)) for k, c in cells.items()}
-    options = MetricsOptions.model_validate(record.get("metrics", {}))
+    try:
+        options = MetricsOptions.model_validate(record.get("metrics", {}))
+    except pydantic.ValidationError as exc:
+        raise DataError(f"{out_dir / 'run.json'}: metrics: "
+                        f"{format_validation_error(exc, MetricsOptions)}") from None
     if plots is None:
         plots = record.get("config", {}).get("output", {}).get("plots", "all")
     segs = [s["label"] for s in record.get("segmenters", [])]

@@ -6,12 +6,12 @@ import math
 from collections.abc import Iterator
 from dataclasses import replace
 from pathlib import Path
-from typing import Any
+from typing import Annotated, Any
 
 import numpy as np
 import yaml
 from numpy.typing import NDArray
-from pydantic import Field
+from pydantic import AfterValidator, Field
 
 from ttcbench._api.interfaces import Source
 from ttcbench._api.params import Params
@@ -29,13 +29,23 @@ class FolderParams(Params):
     """Where the images are and what camera took them."""
 
     path: str = Field(description="folder of images, relative to the config file")
-    pattern: str = Field("*", description="glob pattern of the image files")
+    pattern: Annotated[str, AfterValidator(_safe_pattern)] = Field(
+        "*", description="glob pattern of the image files, inside the folder")
     fps: float | None = Field(None, gt=0, description="frames per second (a label if unknown)")
     focal_px: float | None = Field(None, gt=0, description="focal length in pixels")
     camera_file: str | None = Field(None, description="YAML with fx (or focal_px) and fps")
     ground_truth: str | None = Field(None, description="ground-truth CSV")
     collision_frame: float | None = Field(
         None, ge=0, description="true contact frame (0-based), when the CSV has no such column")
+
+
+def _safe_pattern(pattern: str) -> str:
+    """A glob relative to the folder, never reaching outside it."""
+    parts = Path(pattern).parts
+    if not pattern or Path(pattern).is_absolute() or ".." in parts:
+        raise ValueError("must be a non-empty glob inside the folder, without '..' or a "
+                         "leading '/'")
+    return pattern
 
 
 def _resolve(base: Path, path: str) -> Path:

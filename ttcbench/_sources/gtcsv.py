@@ -34,7 +34,17 @@ def read_ground_truth(path: Path, n_frames: int) -> GroundTruth:
     """Read a ground-truth CSV that must list frames 0..n_frames-1 exactly once each."""
     if not path.is_file():
         raise DataError(f"ground truth file not found: {path}")
-    with path.open(newline="") as fh:
+    try:
+        return _read(path, n_frames)
+    except UnicodeDecodeError:
+        raise DataError(f"{path}: not a text CSV (UTF-8); expected columns frame, "
+                        "ttc_frames") from None
+    except csv.Error as exc:
+        raise DataError(f"{path}: not a readable CSV: {exc}") from None
+
+
+def _read(path: Path, n_frames: int) -> GroundTruth:
+    with path.open(newline="", encoding="utf-8") as fh:
         reader = csv.DictReader(fh)
         fields = reader.fieldnames or []
         missing = [c for c in ("frame", "ttc_frames") if c not in fields]

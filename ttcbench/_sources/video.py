@@ -58,6 +58,8 @@ class VideoSource(Source):
         super().__init__(base_dir, **params)
         p = self.params
         self.path = _resolve(self.base_dir, p.path)
+        if not self.path.is_file():  # also keeps OpenCV from reading 'img%03d.png' as a pattern
+            raise DataError(f"video source: no such file '{self.path}'")
         cap = cv2.VideoCapture(str(self.path))
         try:
             if not cap.isOpened():
