@@ -4,9 +4,9 @@ from __future__ import annotations
 
 import platform
 import subprocess
-from pathlib import Path
 import sys
 from importlib import metadata
+from pathlib import Path
 from typing import Any
 
 from ttcbench import __version__
