@@ -131,5 +131,5 @@ def test_video_round_trip(tmp_path: Path):
     with pytest.raises(DataError, match="no such file"):
         VideoSource(base_dir=tmp_path, path="missing.avi", focal_px=100)
     (tmp_path / "junk.avi").write_bytes(b"not a video" * 20)
-    with pytest.raises(DataError, match="cannot open|no decodable frames"):
+    with pytest.raises(DataError, match=r"cannot open|no decodable frames"):
         VideoSource(base_dir=tmp_path, path="junk.avi", focal_px=100)
