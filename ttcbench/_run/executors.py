@@ -12,7 +12,7 @@ import os
 import sys
 from collections.abc import Callable, Iterator, Sequence
 
-from ttcbench._run.jobs import JobResult, SequenceJob, run_job
+from ttcbench._run.jobs import JobResult, SequenceJob, all_stored, run_job
 from ttcbench._run.workers import WorkerPool
 
 __all__ = ["default_workers", "execute"]
@@ -64,20 +64,31 @@ def execute(jobs: Sequence[SequenceJob], workers: int,
     """
     if executor == "dask":
         return _execute_dask(jobs, workers, on_done, address)
-    if workers <= 1 or len(jobs) <= 1:
-        results = []
-        for job in jobs:
-            # a plugin's prints go to stderr: stdout holds the tables
-            with contextlib.redirect_stdout(sys.stderr):
-                res = run_job(job)
-            if on_done is not None:
-                on_done(res)
-            results.append(res)
-        return results
-    # separate interpreters, not fork: a forked child inherits the locks of OpenCV's and
-    # BLAS's threads and can deadlock on them
-    with WorkerPool(min(workers, len(jobs))) as pool:
-        return pool.run(jobs, on_done)
+    # finished jobs (--resume) only load their cells: not worth starting a worker for
+    here = [i for i, job in enumerate(jobs) if workers <= 1 or all_stored(job)]
+    rest = [i for i in range(len(jobs)) if i not in set(here)]
+    if len(rest) == 1:
+        here, rest = sorted([*here, *rest]), []
+    done = dict(zip(here, _serial([jobs[i] for i in here], on_done), strict=True))
+    if rest:
+        # separate interpreters, not fork: a forked child inherits the locks of OpenCV's
+        # and BLAS's threads and can deadlock on them
+        with WorkerPool(min(workers, len(rest))) as pool:
+            done.update(zip(rest, pool.run([jobs[i] for i in rest], on_done), strict=True))
+    return [done[i] for i in range(len(jobs))]
+
+
+def _serial(jobs: Sequence[SequenceJob], on_done: Callable[[JobResult], None] | None
+            ) -> list[JobResult]:
+    results = []
+    for job in jobs:
+        # a plugin's prints go to stderr: stdout holds the tables
+        with contextlib.redirect_stdout(sys.stderr):
+            res = run_job(job)
+        if on_done is not None:
+            on_done(res)
+        results.append(res)
+    return results
 
 
 def _execute_dask(jobs: Sequence[SequenceJob], workers: int,

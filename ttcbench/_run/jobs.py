@@ -36,7 +36,7 @@ from ttcbench._run.store import (
     segmentation_key,
 )
 
-__all__ = ["CellFailure", "JobResult", "SequenceJob", "jobs_of", "run_job"]
+__all__ = ["CellFailure", "JobResult", "SequenceJob", "all_stored", "jobs_of", "run_job"]
 
 
 @dataclass(frozen=True)
@@ -60,6 +60,8 @@ class SequenceJob:
     resume: bool = False
     #: limit of one plugin's time on the sequence, s (None: none)
     cell_timeout_s: float | None = None
+    #: the run's folder, when the job draws its sequence's figures there itself
+    plots_dir: Path | None = None
 
 
 @dataclass(frozen=True)
@@ -86,14 +88,18 @@ class JobResult:
 
 
 def jobs_of(config: RunConfig, *, cache_dir: Path | None = None, cells_dir: Path | None = None,
-            resume: bool = False, cell_timeout_s: float | str | None = "auto"
-            ) -> list[SequenceJob]:
-    """One job per sequence of ``config``; ``cell_timeout_s`` ``auto`` scales with frames."""
+            resume: bool = False, cell_timeout_s: float | str | None = "auto",
+            plots_dir: Path | None = None) -> list[SequenceJob]:
+    """One job per sequence of ``config``; ``cell_timeout_s`` ``auto`` scales with frames.
+
+    With ``plots_dir`` each job draws its sequence's figures there.
+    """
     segs, models = tuple(config.segmenters), tuple(config.models)
     return [SequenceJob(seq.name, seq.meta, seq.source, seq.target, segs, models,
                         config.metrics.horizon_frames, cache_dir, cells_dir, resume,
                         auto_cell_timeout(len(seq.source)) if cell_timeout_s == "auto"
-                        else None if cell_timeout_s is None else float(cell_timeout_s))
+                        else None if cell_timeout_s is None else float(cell_timeout_s),
+                        plots_dir)
             for seq in config.sequences]
 
 
@@ -152,6 +158,24 @@ def _fail_segmenter(job: SequenceJob, label: str, exc: BaseException, out: JobRe
                      for m in job.models]
 
 
+def _keys(job: SequenceJob) -> tuple[dict[str, str], dict[tuple[str, str], str]]:
+    """Content keys of the job's measurement series and of its cells."""
+    seg_keys = {s.label: segmentation_key(job.source, job.target, s.cls.name, s.params,
+                                          s.version) for s in job.segmenters}
+    store_keys = {(s.label, m.label): cell_key(seg_keys[s.label], m.cls.name, m.params,
+                                              m.version, job.horizon)
+                  for s in job.segmenters for m in job.models}
+    return seg_keys, store_keys
+
+
+def all_stored(job: SequenceJob) -> bool:
+    """Whether ``--resume`` finds every cell of ``job`` finished (nothing to compute)."""
+    if not job.resume or job.cells_dir is None:
+        return False
+    _, store_keys = _keys(job)
+    return all((job.cells_dir / f"cell-{k}.npz").is_file() for k in store_keys.values())
+
+
 def run_job(job: SequenceJob) -> JobResult:
     """Segment the sequence once per segmenter, then run every model on each series.
 
@@ -160,11 +184,7 @@ def run_job(job: SequenceJob) -> JobResult:
     raises fails only its own cells: they are recorded in ``failures`` with the traceback.
     """
     out = JobResult(job.sequence)
-    seg_keys = {s.label: segmentation_key(job.source, job.target, s.cls.name, s.params,
-                                          s.version) for s in job.segmenters}
-    store_keys = {(s.label, m.label): cell_key(seg_keys[s.label], m.cls.name, m.params,
-                                              m.version, job.horizon)
-                 for s in job.segmenters for m in job.models}
+    seg_keys, store_keys = _keys(job)
     done: dict[tuple[str, str], Cell] = {}
     if job.resume and job.cells_dir is not None:
         for pair, skey in store_keys.items():
@@ -213,4 +233,21 @@ def run_job(job: SequenceJob) -> JobResult:
                 save_cell(job.cells_dir, store_keys[pair], cell)
             out.cells[key] = cell
     out.seconds["models"] = time.perf_counter() - t1
+    if job.plots_dir is not None and out.cells:
+        _plot(job, out)
     return out
+
+
+def _plot(job: SequenceJob, out: JobResult) -> None:
+    """The sequence's figures, drawn here: in parallel with the other sequences' jobs."""
+    from ttcbench._score.plots import sequence_plots
+
+    assert job.plots_dir is not None
+    t0 = time.perf_counter()
+    try:
+        sequence_plots(job.plots_dir, out.cells, out.thumbnails)
+    except Exception as exc:  # a figure is not worth a run: say so, keep the results
+        out.notes.append(f"sequence '{job.sequence}': its plots failed: "
+                         f"{type(exc).__name__}: {exc}")
+    out.thumbnails.clear()  # drawn: no need to send the frames back
+    out.seconds["plots"] = time.perf_counter() - t0

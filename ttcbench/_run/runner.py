@@ -99,9 +99,13 @@ def _run_locked(config: RunConfig, out_dir: Path, done: Callable[[JobResult], No
                 dask_address: str | None, cell_timeout_s: float | str | None,
                 t_start: float) -> RunResult:
     limit = config.run.cell_timeout_s if cell_timeout_s is None else cell_timeout_s
+    # sequence figures are drawn by the jobs, in parallel (on a Dask cluster the workers may
+    # not see this folder: drawn here then)
+    in_jobs = plots and config.output.plots == "all" and executor != "dask"
     jobs = jobs_of(config, cache_dir=(cache_dir or out_dir / "cache") if use_cache else None,
                    cells_dir=out_dir / "cells", resume=resume,
-                   cell_timeout_s=None if limit == "none" else limit)
+                   cell_timeout_s=None if limit == "none" else limit,
+                   plots_dir=out_dir if in_jobs else None)
     results = execute(jobs, workers, done, executor=executor, address=dask_address)
     cells: dict[CellKey, Cell] = {}
     failures: list[CellFailure] = []
@@ -117,7 +121,7 @@ def _run_locked(config: RunConfig, out_dir: Path, done: Callable[[JobResult], No
                           plots=config.output.plots if plots else "none",
                           failed=_failed_status(failures, len(config.sequences)),
                           thumbnails={r.sequence: r.thumbnails for r in results
-                                      if r.thumbnails})
+                                      if r.thumbnails}, sequences_drawn=in_jobs)
     timings = {
         "segmentation": round(sum(r.seconds.get("segmentation", 0.0) for r in results), 3),
         "models": round(sum(r.seconds.get("models", 0.0) for r in results), 3),

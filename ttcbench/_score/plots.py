@@ -15,7 +15,7 @@ import hashlib
 import itertools
 import math
 import re
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -38,7 +38,7 @@ from ttcbench._cell import (
 from ttcbench._files import atomic_write
 from ttcbench._score.frames import cell_frame_errors
 
-__all__ = ["plot_run"]
+__all__ = ["plot_run", "sequence_plots", "summary_plots"]
 _INSET_FRAMES = 30
 
 
@@ -63,47 +63,55 @@ def _save(fig: Any, path: Path) -> None:
     atomic_write(path, lambda fh: fig.savefig(fh, dpi=90, format="png"))
 
 
-def _size_panel(ax: Any, cell: Cell, title: str) -> None:
-    k = cell[FRAME]
-    ax.plot(k, cell[SIZE_MEAS], ".", ms=2.5, color="0.55", label="measured")
-    ax.plot(k, cell[SIZE], "-", lw=1.2, color="C0", label="filtered")
-    if np.isfinite(cell[SIZE_TRUE]).any():
-        ax.plot(k, cell[SIZE_TRUE], "--", lw=0.8, color="C2", label="true")
+def _size_panel(ax: Any, mine: list[tuple[str, Cell]], title: str) -> None:
+    """Measured S' (one series per segmenter), every model's filtered S', the truth."""
+    first = mine[0][1]
+    k = first[FRAME]
+    ax.plot(k, first[SIZE_MEAS], ".", ms=2.5, color="0.55", label="measured")
+    for i, (model, cell) in enumerate(mine):
+        ax.plot(k, cell[SIZE], "-", lw=1.0, color=f"C{i % 10}", label=model)
+    if np.isfinite(first[SIZE_TRUE]).any():
+        ax.plot(k, first[SIZE_TRUE], "--", lw=0.8, color="k", label="true")
     ax.set_title(title, fontsize=8, loc="left")
     ax.set_ylabel("S' (px)", fontsize=8)
+    ax.set_xlabel("frame", fontsize=8)
     ax.tick_params(labelsize=7)
     n = min(_INSET_FRAMES, len(k))
-    if n > 3:
-        inset = ax.inset_axes([0.06, 0.5, 0.32, 0.42])
-        inset.plot(k[:n], cell[SIZE_MEAS][:n], ".", ms=2.5, color="0.55")
-        inset.plot(k[:n], cell[SIZE][:n], "-", lw=1.0, color="C0")
+    if n > 3:  # the first frames: how fast each filter settles (the paper's Figs. 8d, 9d)
+        inset = ax.inset_axes([0.06, 0.52, 0.3, 0.4])
+        inset.plot(k[:n], first[SIZE_MEAS][:n], ".", ms=2.5, color="0.55")
+        for i, (_, cell) in enumerate(mine):
+            inset.plot(k[:n], cell[SIZE][:n], "-", lw=0.8, color=f"C{i % 10}")
+        inset.locator_params(nbins=3)
         inset.tick_params(labelsize=6)
-    ax.legend(fontsize=6, loc="lower right")
 
 
-def _ttc_panel(ax: Any, cell: Cell) -> None:
-    k = cell[FRAME]
-    ax.plot(k, cell.seconds(cell[TTC_TRUE]), "-", lw=1.0, color="k", label="true")
-    pred = np.where(np.isfinite(cell[TTC_PRED]), cell[TTC_PRED], np.nan)
-    ax.plot(k, cell.seconds(pred), "-", lw=1.0, color="C3", label="predicted")
-    true = cell.seconds(cell[TTC_TRUE][np.isfinite(cell[TTC_TRUE])])
+def _ttc_panel(ax: Any, mine: list[tuple[str, Cell]]) -> None:
+    """The true TTC and every model's forecast, s."""
+    first = mine[0][1]
+    k = first[FRAME]
+    ax.plot(k, first.seconds(first[TTC_TRUE]), "-", lw=1.4, color="k", label="true")
+    for i, (_, cell) in enumerate(mine):
+        pred = np.where(np.isfinite(cell[TTC_PRED]), cell[TTC_PRED], np.nan)
+        ax.plot(k, cell.seconds(pred), "-", lw=0.9, color=f"C{i % 10}")
+    true = first.seconds(first[TTC_TRUE][np.isfinite(first[TTC_TRUE])])
     top = 1.5 * float(true.max()) if true.size else 10.0
     ax.set_ylim(0, max(top, 1.0))
     ax.set_ylabel("TTC (s)", fontsize=8)
+    ax.set_xlabel("frame", fontsize=8)
     ax.tick_params(labelsize=7)
-    ax.legend(fontsize=6, loc="upper right")
 
 
 def _sequence_figure(plt: Any, cells: Cells, seq: str, seg: str, out: Path) -> None:
+    """One sequence and segmenter: sizes and TTC of every model, overlaid."""
     mine = [(k.model, c) for k, c in cells.items() if (k.sequence, k.segmenter) == (seq, seg)]
-    fig, axes = plt.subplots(len(mine), 2, figsize=(10, 2.1 * len(mine) + 0.4),
-                             squeeze=False, sharex=True)
-    for row, (model, cols) in enumerate(mine):
-        _size_panel(axes[row][0], cols, f"{seq} / {seg} / {model}")
-        _ttc_panel(axes[row][1], cols)
-    axes[-1][0].set_xlabel("frame", fontsize=8)
-    axes[-1][1].set_xlabel("frame", fontsize=8)
-    fig.tight_layout()
+    fig, (left, right) = plt.subplots(1, 2, figsize=(11, 3.8))
+    _size_panel(left, mine, f"{seq} / {seg}")
+    _ttc_panel(right, mine)
+    # a fixed layout: tight_layout would cost more than the drawing itself
+    fig.subplots_adjust(left=0.06, right=0.8, bottom=0.13, top=0.92, wspace=0.18)
+    handles, labels = left.get_legend_handles_labels()
+    fig.legend(handles, labels, loc="center right", fontsize=7, frameon=False)
     _save(fig, out / f"{_safe(seq)}__{_safe(seg)}.png")
     plt.close(fig)
 
@@ -175,23 +183,101 @@ def _boxes_figure(cell: Cell, frames: Mapping[int, tuple[Any, float]], path: Pat
         atomic_write(path, lambda fh: fh.write(jpg.tobytes()))
 
 
+#: bump when a figure's look changes, so that cached figures are redrawn
+_STYLE = 2
+_KEY_COLUMNS = (FRAME, SIZE_MEAS, SIZE, SIZE_TRUE, TTC_PRED, TTC_TRUE)
+
+
+def _digest(*parts: Any) -> str:
+    """Content key of arrays and plain values (nested in tuples and lists)."""
+    h = hashlib.sha256(repr(_STYLE).encode())
+
+    def add(part: Any) -> None:
+        if isinstance(part, np.ndarray):  # all non-finite alike, as drawn (and as in the CSV)
+            h.update(np.where(np.isfinite(part), np.asarray(part, np.float64), np.nan).tobytes())
+        elif isinstance(part, (tuple, list)):
+            for p in part:
+                add(p)
+        else:
+            h.update(repr(part).encode())
+
+    add(parts)
+    return h.hexdigest()[:24]
+
+
+def _cells_key(cells: Cells) -> str:
+    return _digest([(k.sequence, k.segmenter, k.model, c.meta.fps,
+                     [c[col] for col in _KEY_COLUMNS]) for k, c in cells.items()])
+
+
+def _cached(path: Path, key: str, draw: Callable[[], None]) -> bool:
+    """Draw ``path`` unless it exists with the same content key; True if it was drawn."""
+    stamp = path.with_name(f".{path.name}.key")
+    try:
+        if path.is_file() and stamp.read_text() == key:
+            return False
+    except OSError:
+        pass
+    draw()
+    atomic_write(stamp, lambda fh: fh.write(key.encode()))
+    return True
+
+
+def sequence_plots(out_dir: Path, cells: Cells,
+                   thumbnails: Mapping[int, tuple[Any, float]] | None = None) -> list[Path]:
+    """The figures of one sequence's cells: each segmenter's sizes and TTCs, its boxes.
+
+    Drawn by the job that computed the cells (in parallel with other sequences) and skipped
+    when a figure of the same content is already there (``--resume``, ``report``).
+    """
+    out = out_dir / "plots"
+    out.mkdir(parents=True, exist_ok=True)
+    written = []
+    plt: Any = None
+    for seq, seg in dict.fromkeys((k.sequence, k.segmenter) for k in cells):
+        mine = {k: c for k, c in cells.items() if (k.sequence, k.segmenter) == (seq, seg)}
+        path = out / f"{_safe(seq)}__{_safe(seg)}.png"
+        key = _cells_key(mine)
+
+        def draw(seq: str = seq, seg: str = seg) -> None:
+            nonlocal plt
+            plt = plt or _pyplot()
+            _sequence_figure(plt, cells, seq, seg, out)
+
+        _cached(path, key, draw)
+        written.append(path)
+        if thumbnails:
+            cell = next(iter(mine.values()))
+            boxes = out / f"{_safe(seq)}__{_safe(seg)}__boxes.jpg"
+            _boxes_figure(cell, thumbnails, boxes)
+            written.append(boxes)
+    return written
+
+
+def summary_plots(out_dir: Path, cells: Cells, board: Sequence[Mapping[str, Any]],
+                  metric: str) -> list[Path]:
+    """The run's summary charts: error against lead time, the leaderboard."""
+    out = out_dir / "plots"
+    out.mkdir(parents=True, exist_ok=True)
+    if cells:
+        _cached(out / "rte_vs_lead.png", _cells_key(cells),
+                lambda: _rte_vs_lead(_pyplot(), cells, out))
+    shown = [(r["segmenter"], r["model"], r.get(metric)) for r in board]
+    _cached(out / "leaderboard.png", _digest(metric, shown),
+            lambda: _leaderboard(_pyplot(), board, metric, out))
+    return [out / "rte_vs_lead.png", out / "leaderboard.png"]
+
+
 def plot_run(out_dir: Path, cells: Cells, board: Sequence[Mapping[str, Any]], metric: str,
              *, per_sequence: bool = True,
              thumbnails: Mapping[str, Mapping[int, tuple[Any, float]]] | None = None,
              ) -> list[Path]:
     """Write the run's plots under ``out_dir/plots`` and return their paths."""
-    plt = _pyplot()
-    out = out_dir / "plots"
-    out.mkdir(parents=True, exist_ok=True)
     thumbnails = thumbnails or {}
-    for seq, seg in dict.fromkeys((k.sequence, k.segmenter) for k in cells):
-        frames = thumbnails.get(seq) if per_sequence else None
-        if frames:
-            cell = next(c for k, c in cells.items() if (k.sequence, k.segmenter) == (seq, seg))
-            _boxes_figure(cell, frames, out / f"{_safe(seq)}__{_safe(seg)}__boxes.jpg")
-        if per_sequence:
-            _sequence_figure(plt, cells, seq, seg, out)
-    if cells:
-        _rte_vs_lead(plt, cells, out)
-    _leaderboard(plt, board, metric, out)
+    if per_sequence:
+        for seq in dict.fromkeys(k.sequence for k in cells):
+            sequence_plots(out_dir, {k: c for k, c in cells.items() if k.sequence == seq},
+                           thumbnails.get(seq))
+    summary_plots(out_dir, cells, board, metric)
+    out = out_dir / "plots"
     return sorted([*out.glob("*.png"), *out.glob("*.jpg")])

@@ -50,15 +50,17 @@ def write_results(out_dir: Path, cells: Cells, options: MetricsOptions,
                   failed: Mapping[tuple[str, str], str] | None = None,
                   timings: bool = True,
                   thumbnails: Mapping[str, Mapping[int, tuple[Any, float]]] | None = None,
+                  sequences_drawn: bool = False,
                   ) -> list[dict[str, Any]]:
     """Write predictions, timings, leaderboard, per-sequence table and plots.
 
-    ``timings=False`` (``ttcbench report``) leaves ``timings.csv`` as it is: the costs were
-    read from it, and writing them again could only lose digits. ``thumbnails`` (frames of
-    each sequence, from a run) give the plots of the measured boxes; ``report`` keeps the
-    ones already drawn.
+    ``timings=False`` (``ttcbench report``) leaves ``predictions.csv`` and ``timings.csv`` as
+    they are: they were read, and writing them again could only lose digits. ``thumbnails``
+    (frames of each sequence, from a run) give the plots of the measured boxes; ``report``
+    keeps the ones already drawn. ``sequences_drawn``: the jobs drew the sequence figures.
     """
-    write_predictions(out_dir / "predictions.csv", cells.values())
+    if timings:  # a run's, not report's: predictions.csv is what report read
+        write_predictions(out_dir / "predictions.csv", cells.values())
     if timings and any(c.costs is not None for c in cells.values()):
         write_timings(out_dir / "timings.csv", cells.values())
     board = build_leaderboard(cells, options, segmenters, models, failed)
@@ -73,7 +75,8 @@ def write_results(out_dir: Path, cells: Cells, options: MetricsOptions,
     if plots != "none":
         from ttcbench._score.plots import plot_run
 
-        plot_run(out_dir, cells, board, options.rank_by, per_sequence=plots == "all",
+        plot_run(out_dir, cells, board, options.rank_by,
+                 per_sequence=plots == "all" and not sequences_drawn,
                  thumbnails=thumbnails or {})
     return board
 

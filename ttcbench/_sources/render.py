@@ -100,27 +100,32 @@ class Renderer:
         return d
 
     def _background(self, o: NDArray[np.float64], d: NDArray[np.float32]) -> NDArray[np.float32]:
-        """Floor and wall, computed in grey (float32) and tinted at the end for speed."""
+        """Floor and wall, computed in grey (float32 throughout) and tinted at the end."""
+        ox, oy, oz = (np.float32(v) for v in o)  # float32 scalars: no float64 temporaries
         dx, dy, dz = d[:, 0], d[:, 1], d[:, 2]
         with np.errstate(divide="ignore", invalid="ignore"):
-            t_floor = np.where(dy < 0, np.float32(-o[1]) / dy, np.float32(np.inf))
-            t_wall = np.where(dz > 0, np.float32(self._wall_z - o[2]) / dz, np.float32(np.inf))
+            t_floor = np.where(dy < 0, -oy / dy, np.float32(np.inf))
+            t_wall = np.where(dz > 0, (np.float32(self._wall_z) - oz) / dz, np.float32(np.inf))
         floor = t_floor < t_wall
         grey = np.empty(len(d), np.float32)
         tf = t_floor[floor]
-        fx, fz = o[0] + tf * dx[floor], o[2] + tf * dz[floor]
-        checker = (np.floor(fx / _TILE_M) + np.floor(fz / _TILE_M)) % 2
+        inv_tile = np.float32(1.0 / _TILE_M)
+        checker = (np.floor((ox + tf * dx[floor]) * inv_tile)
+                   + np.floor((oz + tf * dz[floor]) * inv_tile)) % np.float32(2)
         # distant tiles blur to their mean grey, as through a real lens
-        grey[floor] = _FLOOR_MEAN + _FLOOR_AMP * (2 * checker - 1) * np.exp(-tf / 4.0)
+        grey[floor] = _FLOOR_MEAN + _FLOOR_AMP * (np.float32(2) * checker - np.float32(1)) \
+            * np.exp(tf * np.float32(-0.25))
         wall = ~floor
         tw = t_wall[wall]
         tw = np.where(np.isfinite(tw), tw, np.float32(0.0))
-        wx, wy = o[0] + tw * dx[wall], o[1] + tw * dy[wall]
-        grey[wall] = _WALL_GREY + 8.0 * np.sin(wx * 7.0) * np.cos(wy * 11.0)
+        wx, wy = ox + tw * dx[wall], oy + tw * dy[wall]
+        grey[wall] = _WALL_GREY + np.float32(8.0) * np.sin(wx * np.float32(7.0)) \
+            * np.cos(wy * np.float32(11.0))
         if self._wall_print:
             grey[wall] *= self._print(np.stack([wx, wy, np.zeros_like(wx)], axis=1))
-        tint = np.where(floor[:, None], _FLOOR_TINT, _WALL_TINT)
-        return grey[:, None] * tint
+        out = grey[:, None] * _WALL_TINT
+        out[floor] = grey[floor, None] * _FLOOR_TINT
+        return out
 
     def region(self, shape: Shape, o: NDArray[np.float64], pitch: float,
                yaw: float = 0.0) -> tuple[int, int, int, int] | None:
