@@ -12,22 +12,28 @@ sequence, rendered to ``--frames`` frames, is the sequence of items 1-3:
 3. segment-once vs segment-per-model time of the first segmenter with every model;
 4. the items the plugin distributions contribute (hook ``ttcbench_bench_items``, see
    :mod:`ttcbench.bench`);
-5. process pool with 2 workers vs 1 (target >= 1.7x on 2 cores), Dask local cluster vs pool;
-6. rerun with cached measurements and ``--resume`` vs a cold run (target <= 0.1x).
+5. process pool with 2 workers vs 1, plots included (target >= 1.6x on 2 cores; with
+   ``--pool-config``, also on a bigger grid such as ``configs/hard.yaml``: >= 1.85x), the
+   plots' wall time after the cells (target <= 2 s), Dask local cluster vs pool;
+6. rerun with cached measurements and ``--resume`` vs a cold run, plots included (target
+   <= 0.1x);
+7. processes left behind by all those runs (target 0).
 
-Items 5 and 6 time whole ``ttcbench run`` processes of the config, as a user starts them.
+Items 5-7 time whole ``ttcbench run`` processes of the config, as a user starts them.
 """
 
 from __future__ import annotations
 
+import contextlib
 import importlib.util
+import json
 import math
 import subprocess
 import sys
 import tempfile
 import time
 from collections.abc import Callable, Iterator, Sequence
-from dataclasses import replace
+from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
 
@@ -147,33 +153,79 @@ def _plugin_items(host: PluginHost, ctx: BenchContext) -> list[BenchRow]:
     return rows
 
 
-def _runs(config_path: Path, root: Path, workers: int) -> list[BenchRow]:
-    """Whole runs as a user starts them: one fresh ``ttcbench run`` process each."""
-    def timed(out: str, *args: str) -> float:
-        cmd = [sys.executable, "-m", "ttcbench", "run", str(config_path), "--out",
-               str(root / out), "--no-plots", "--quiet", *args]
-        t0 = time.perf_counter()
-        subprocess.run(cmd, check=True, capture_output=True, timeout=3600)
-        return time.perf_counter() - t0
+@dataclass
+class _Runner:
+    """Fresh ``ttcbench run`` processes, each in a session of its own.
 
-    one = timed("w1", "--workers", "1", "--no-cache")
-    two = timed("w2", "--workers", str(workers), "--no-cache")
-    rows = [BenchRow(f"5 process pool {workers} workers vs 1",
-                     f"speed-up ({one:.1f} s / {two:.1f} s)", one / two, "x", ">= 1.7",
-                     one / two >= 1.7)]
-    cold = timed("cache", "--workers", str(workers))
-    cached = timed("cache", "--workers", str(workers))
-    resumed = timed("cache", "--workers", str(workers), "--resume")
+    Counts the processes each leaves behind.
+    """
+
+    config: Path
+    left_behind: int = 0
+
+    def __call__(self, out: Path, *args: str) -> tuple[float, dict[str, float]]:
+        """Wall time of one run and the timings of its ``run.json``."""
+        cmd = [sys.executable, "-m", "ttcbench", "run", str(self.config), "--out", str(out),
+               "--quiet", *args]
+        t0 = time.perf_counter()
+        proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
+                                start_new_session=True)
+        _, err = proc.communicate(timeout=7200)
+        wall = time.perf_counter() - t0
+        if proc.returncode != 0:
+            raise RuntimeError(f"{' '.join(cmd)} failed: {err.decode()[-500:]}")
+        self.left_behind += _alive_in_session(proc.pid)
+        record = json.loads((out / "run.json").read_text())
+        return wall, record.get("timings_s", {})
+
+
+def _alive_in_session(session: int) -> int:
+    """Live processes of session ``session`` (Linux's /proc; 0 elsewhere)."""
+    n = 0
+    for stat in Path("/proc").glob("[0-9]*/stat"):
+        with contextlib.suppress(OSError, IndexError, ValueError):
+            fields = stat.read_text().rsplit(")", 1)[1].split()
+            n += int(fields[3]) == session and fields[0] != "Z"
+    return n
+
+
+def _pool(run: _Runner, root: Path, workers: int, goal: float) -> tuple[list[BenchRow], float]:
+    """The pool against one worker, plots included, as a user runs the config."""
+    one, _ = run(root / "w1", "--workers", "1", "--no-cache")
+    two, timings = run(root / "w2", "--workers", str(workers), "--no-cache")
+    plots_s = timings.get("total", math.nan) - timings.get("cells_wall", math.nan)
+    name = run.config.stem
+    return [BenchRow(f"5 process pool {workers} workers vs 1", f"{name}, with plots "
+                     f"({one:.1f} s / {two:.1f} s)", one / two, "x", f">= {goal:g}",
+                     one / two >= goal),
+            BenchRow("5 plots after the cells", f"{name}, {workers} workers", plots_s, "s",
+                     "<= 2", plots_s <= 2)], two
+
+
+def _runs(config_path: Path, root: Path, workers: int,
+          pool_config: Path | None = None) -> list[BenchRow]:
+    """Whole runs as a user starts them: one fresh ``ttcbench run`` process each."""
+    run = _Runner(config_path)
+    rows, two = _pool(run, root / "pool", workers, 1.6)
+    if pool_config is not None:  # a bigger grid: the pool should come close to N x
+        big = _Runner(pool_config)
+        rows += _pool(big, root / "big", workers, 1.85)[0]
+        run.left_behind += big.left_behind
+    cold, _ = run(root / "cache", "--workers", str(workers))
+    cached, _ = run(root / "cache", "--workers", str(workers))
+    resumed, _ = run(root / "cache", "--workers", str(workers), "--resume")
     rows += [BenchRow("6 cached-measurement rerun vs cold",
                       f"time ({cached:.1f} s / {cold:.1f} s)", cached / cold, "x"),
-             BenchRow("6 --resume rerun vs cold", f"time ({resumed:.1f} s / {cold:.1f} s)",
-                      resumed / cold, "x", "<= 0.1", resumed / cold <= 0.1)]
+             BenchRow("6 --resume rerun vs cold", f"with plots ({resumed:.1f} s / "
+                      f"{cold:.1f} s)", resumed / cold, "x", "<= 0.1", resumed / cold <= 0.1)]
     # last: a local Dask cluster keeps the machine busy for a while after it closes
-    if importlib.util.find_spec("distributed") is None:  # pragma: no cover - optional extra
-        return rows
-    on_dask = timed("dask", "--workers", str(workers), "--no-cache", "--executor", "dask")
-    rows.insert(1, BenchRow("5 Dask local cluster vs process pool",
-                            f"time ({on_dask:.1f} s / {two:.1f} s)", on_dask / two, "x"))
+    if importlib.util.find_spec("distributed") is not None:
+        on_dask, _ = run(root / "dask", "--workers", str(workers), "--no-cache",
+                         "--executor", "dask")
+        rows.insert(2, BenchRow("5 Dask local cluster vs process pool",
+                                f"time ({on_dask:.1f} s / {two:.1f} s)", on_dask / two, "x"))
+    rows.append(BenchRow("7 processes left behind", "after every run above", run.left_behind,
+                         "", "0", run.left_behind == 0))
     return rows
 
 
@@ -195,7 +247,7 @@ def _bench_config(path: Path, frames: int, host: PluginHost) -> tuple[RunConfig,
 
 def run_bench(host: PluginHost, out: Path, *, config: Path, frames: int = 210,
               workers: int = 2, report: Callable[[BenchRow], None] | None = None,
-              ) -> list[BenchRow]:
+              pool_config: Path | None = None) -> list[BenchRow]:
     """Measure every figure of the module docstring and write ``out/bench.csv``."""
     cv2.setNumThreads(1)  # one core, as on a robot's budget
     grid, grid_path = _bench_config(config, frames, host)
@@ -224,7 +276,7 @@ def run_bench(host: PluginHost, out: Path, *, config: Path, frames: int = 210,
                 add(_pair_rows(s, m, ctx, folder))
         add(_grid(replace(grid, sequences=[seq])))
         add(_plugin_items(host, ctx))
-        add(_runs(grid_path, Path(tmp) / "runs", workers))
+        add(_runs(grid_path, Path(tmp) / "runs", workers, pool_config))
     write_csv(out / "bench.csv", ("item", "case", "value", "unit", "target", "ok"),
               ([r.item, r.case, r.value, r.unit, r.target,
                 "" if r.ok is None else ("yes" if r.ok else "no")] for r in rows))

@@ -69,6 +69,8 @@ def _parser() -> argparse.ArgumentParser:
                      help="run config whose grid is measured (configs/paper.yaml)")
     ben.add_argument("--frames", type=int, default=210, help="frames per sequence (210)")
     ben.add_argument("--workers", type=int, default=2, help="workers of the pool test (2)")
+    ben.add_argument("--pool-config", type=Path, help="also time the pool on this config as "
+                     "it is (e.g. configs/hard.yaml; target 1.85x)")
     add_data_parser(sub)
     syn = sub.add_parser("synth", help="write a synthetic sequence as PNG frames + gt.csv")
     syn.add_argument("scene", type=Path,
@@ -204,7 +206,7 @@ def _cmd_bench(args: argparse.Namespace) -> int:
     print(f"ttcbench bench: {default_workers()} cores, {args.frames} frames of 640x480, "
           f"ratios from one run")
     rows = run_bench(load_plugins(), args.out, config=args.config, frames=args.frames,
-                     workers=args.workers,
+                     workers=args.workers, pool_config=args.pool_config,
                      report=lambda r: print(format_row(r), flush=True))
     missed = [r for r in rows if r.ok is False]
     print(f"wrote {args.out / 'bench.csv'}; {len(missed)} of "
