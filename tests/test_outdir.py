@@ -122,3 +122,25 @@ def test_the_lock_is_released_when_the_holder_exits(tmp_path):
         with pytest.raises(OSError):
             fcntl.flock(fh, fcntl.LOCK_EX | fcntl.LOCK_NB)
         fh.close()
+
+
+def test_bad_input_after_the_folder_was_made_leaves_nothing_and_loses_nothing(tmp_path):
+    from ttcbench.errors import DataError
+
+    fresh = tmp_path / "fresh"
+    with pytest.raises(DataError), OutputFolder(fresh) as folder:
+        folder.begin({"name": "a"}, resume=False)
+        raise DataError("the scheduler is unreachable")
+    assert not fresh.exists()  # it made the folder: it removes it
+    used = tmp_path / "used"
+    with OutputFolder(used) as folder:
+        folder.begin({"name": "old"}, resume=False)
+    (used / "leaderboard.csv").write_text("the old results")
+    before = (used / ".ttcbench-config.json").read_text()
+    with pytest.raises(DataError), OutputFolder(used) as folder:
+        folder.begin({"name": "new"}, resume=False)
+        raise DataError("bad input found late")
+    assert (used / "leaderboard.csv").read_text() == "the old results"
+    assert (used / ".ttcbench-config.json").read_text() == before
+    with OutputFolder(used) as folder:  # and --resume of the old config still works
+        folder.begin({"name": "old"}, resume=True)

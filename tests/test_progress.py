@@ -22,3 +22,13 @@ def test_progress_is_quiet_when_not_on_a_terminal():
     out = io.StringIO()
     Progress(3, stream=out).advance(3)
     assert out.getvalue() == ""
+
+
+def test_progress_follows_the_frames_of_each_sequence():
+    out = _Tty()
+    bar = Progress(4, stream=out, frames={"a": 100, "b": 100})
+    bar.frames("a", 50)
+    assert "0/4 cells, 50/200 frames" in out.getvalue()
+    assert "[" + "#" * 7 + " " in out.getvalue()  # a quarter of the way
+    bar.advance(2, "a")  # a finished: all its frames count
+    assert "2/4 cells, 100/200 frames" in out.getvalue()

@@ -134,10 +134,12 @@ def _cmd_run(args: argparse.Namespace) -> int:
     if args.dask_address and args.executor != "dask":
         raise ConfigError("'--dask-address' needs '--executor dask'")
     total = len(config.sequences) * len(config.segmenters) * len(config.models)
-    bar = Progress(total) if not args.quiet else None
+    bar = Progress(total, frames={s.name: len(s.source) for s in config.sequences}
+                   ) if not args.quiet else None
     try:
         result = run(config, out, versions=host.versions(), workers=workers,
                      plots=not args.no_plots, progress=bar.advance if bar else None,
+                     on_frames=bar.frames if bar else None,
                      resume=args.resume, cache_dir=args.cache_dir, use_cache=not args.no_cache,
                      executor=args.executor, dask_address=args.dask_address,
                      cell_timeout_s=args.cell_timeout)

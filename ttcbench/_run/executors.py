@@ -55,7 +55,8 @@ def _single_threaded_children() -> Iterator[None]:
 
 def execute(jobs: Sequence[SequenceJob], workers: int,
             on_done: Callable[[JobResult], None] | None = None, *,
-            executor: str = "process", address: str | None = None) -> list[JobResult]:
+            executor: str = "process", address: str | None = None,
+            on_frames: Callable[[str, int], None] | None = None) -> list[JobResult]:
     """Run ``jobs`` and return their results in job order.
 
     ``executor="process"``: ``workers`` processes (1 = in this process); ``"dask"``: on the
@@ -69,22 +70,25 @@ def execute(jobs: Sequence[SequenceJob], workers: int,
     rest = [i for i in range(len(jobs)) if i not in set(here)]
     if len(rest) == 1:
         here, rest = sorted([*here, *rest]), []
-    done = dict(zip(here, _serial([jobs[i] for i in here], on_done), strict=True))
+    done = dict(zip(here, _serial([jobs[i] for i in here], on_done, on_frames), strict=True))
     if rest:
         # separate interpreters, not fork: a forked child inherits the locks of OpenCV's
         # and BLAS's threads and can deadlock on them
         with WorkerPool(min(workers, len(rest))) as pool:
-            done.update(zip(rest, pool.run([jobs[i] for i in rest], on_done), strict=True))
+            done.update(zip(rest, pool.run([jobs[i] for i in rest], on_done, on_frames),
+                            strict=True))
     return [done[i] for i in range(len(jobs))]
 
 
-def _serial(jobs: Sequence[SequenceJob], on_done: Callable[[JobResult], None] | None
-            ) -> list[JobResult]:
+def _serial(jobs: Sequence[SequenceJob], on_done: Callable[[JobResult], None] | None,
+            on_frames: Callable[[str, int], None] | None = None) -> list[JobResult]:
     results = []
     for job in jobs:
+        tell = None if on_frames is None else (
+            lambda k, seq=job.sequence: on_frames(seq, k))
         # a plugin's prints go to stderr: stdout holds the tables
         with contextlib.redirect_stdout(sys.stderr):
-            res = run_job(job)
+            res = run_job(job, tell)
         if on_done is not None:
             on_done(res)
         results.append(res)

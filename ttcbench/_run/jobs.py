@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import time
 import traceback
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -115,7 +116,8 @@ def _failure(key: CellKey, plugin: str, exc: BaseException) -> CellFailure:
 
 
 def _measure(job: SequenceJob, wanted: list[PluginSpec[Segmenter]], keys: dict[str, str],
-             out: JobResult) -> dict[str, MeasurementSeries]:
+             out: JobResult, on_frame: Callable[[int], None] | None = None
+             ) -> dict[str, MeasurementSeries]:
     """Measurement series of the ``wanted`` segmenters.
 
     From the cache where present, else by segmenting the sequence once with all the missing
@@ -141,7 +143,7 @@ def _measure(job: SequenceJob, wanted: list[PluginSpec[Segmenter]], keys: dict[s
             budgets = [Budget(job.cell_timeout_s, f"segmenter '{seg.label}'")
                        for seg, _ in built]
             measured = segment_sequence(job.source, [s for _, s in built], out.thumbnails,
-                                        budgets)
+                                        budgets, on_frame)
         except SegmenterError as exc:
             _fail_segmenter(job, built.pop(exc.index)[0].label, exc.cause, out)
             continue  # measure again with the segmenters that still work
@@ -176,12 +178,13 @@ def all_stored(job: SequenceJob) -> bool:
     return all((job.cells_dir / f"cell-{k}.npz").is_file() for k in store_keys.values())
 
 
-def run_job(job: SequenceJob) -> JobResult:
+def run_job(job: SequenceJob, on_frame: Callable[[int], None] | None = None) -> JobResult:
     """Segment the sequence once per segmenter, then run every model on each series.
 
     Finished cells are stored as they complete (``cells_dir``), and with ``resume`` loaded
     instead of computed; measurements come from the cache when they are there. A plugin that
     raises fails only its own cells: they are recorded in ``failures`` with the traceback.
+    ``on_frame(k)`` hears of each frame read, for progress.
     """
     out = JobResult(job.sequence)
     seg_keys, store_keys = _keys(job)
@@ -195,7 +198,7 @@ def run_job(job: SequenceJob) -> JobResult:
     wanted = [s for s in job.segmenters
               if any((s.label, m.label) not in done for m in job.models)]
     t0 = time.perf_counter()
-    series = _measure(job, wanted, seg_keys, out) if wanted else {}
+    series = _measure(job, wanted, seg_keys, out, on_frame) if wanted else {}
     lost = max((ser.unreadable for ser in series.values()), default=0)
     if lost:
         out.notes.append(f"sequence '{job.sequence}': {lost} of {len(job.source)} frames "

@@ -6,11 +6,14 @@
 - **Fingerprint**: ``OUT/.ttcbench-config.json`` records the configuration the folder's cells
   came from (everything but ``output``, ``run`` and ``description``). ``--resume`` on a
   different configuration is refused (exit 2) naming the first setting that differs.
-- **No stale outputs**: a new run removes the tables, plots and records an earlier run left
-  (the files ttcbench writes, by name; nothing else), and the finished cells when the
-  configuration changed; ``run.json`` is written last, so a folder without it holds a run
-  that did not finish.
-- **Writable first**: the folder is created and a file written in it before any work.
+- **No stale outputs**: once its cells are computed, a new run removes the tables and records
+  an earlier run left (the files ttcbench writes, by name; nothing else) and the figures of
+  sequences and segmenters it does not have; ``run.json`` is written last, so a folder
+  without it holds a run that did not finish. The finished cells (``cells/``) are kept: they
+  are keyed by content, so they can only be reused by a run that computes the same thing.
+- **Nothing lost on bad input**: the folder is created and written to before any work; a run
+  that then fails on bad input (exit 2) removes a folder it created and restores the
+  fingerprint of one it did not, so an earlier run's results stay as they were.
 """
 
 from __future__ import annotations
@@ -28,7 +31,7 @@ from types import TracebackType
 from typing import IO, Any
 
 from ttcbench._files import atomic_write_text
-from ttcbench.errors import ConfigError
+from ttcbench.errors import ConfigError, TTCBenchError
 
 __all__ = ["OUTPUT_FILES", "OutputFolder", "first_difference"]
 
@@ -67,14 +70,22 @@ class OutputFolder:
     def __init__(self, path: Path) -> None:
         self.path = path
         self._lock: IO[str] | None = None
+        self.created = False
+        self._previous: str | None = None
 
     def __enter__(self) -> OutputFolder:
+        self.created = not self.path.exists()
         self._make_writable()
         self._acquire()
         return self
 
     def __exit__(self, kind: type[BaseException] | None, exc: BaseException | None,
                  tb: TracebackType | None) -> None:
+        if kind is not None and issubclass(kind, TTCBenchError):
+            if self.created:
+                shutil.rmtree(self.path, ignore_errors=True)
+            elif self._previous is not None:
+                atomic_write_text(self.path / _FINGERPRINT, self._previous)
         if self._lock is not None:
             self._lock.close()  # releases the flock
             self._lock = None
@@ -109,26 +120,39 @@ class OutputFolder:
 
     def _recorded(self) -> dict[str, Any] | None:
         try:
-            data = json.loads((self.path / _FINGERPRINT).read_text())
+            self._previous = (self.path / _FINGERPRINT).read_text()
+            data = json.loads(self._previous)
         except (OSError, ValueError):
             return None
         return data if isinstance(data, dict) else None
 
     def begin(self, config: dict[str, Any], resume: bool) -> None:
-        """Check ``--resume`` against the recorded config; clear what an earlier run left."""
+        """Check ``--resume`` against the recorded config, and record this run's."""
         mine = {k: v for k, v in config.items() if k not in _NOT_CONTENT}
         before = self._recorded()
-        changed = before is not None and before != mine
-        if resume and changed:
+        if resume and before is not None and before != mine:
             raise ConfigError(f"--resume: '{self.path}' holds a run of a different config "
                               f"(first difference: {first_difference(before, mine)}); run "
                               "without --resume to start over")
-        if not resume:
-            for name in OUTPUT_FILES:
-                with contextlib.suppress(FileNotFoundError):
-                    (self.path / name).unlink()
-            shutil.rmtree(self.path / "plots", ignore_errors=True)
-            if changed:
-                shutil.rmtree(self.path / "cells", ignore_errors=True)
         atomic_write_text(self.path / _FINGERPRINT, json.dumps(mine, indent=1, sort_keys=True,
                                                                default=str))
+
+    def clear_stale(self, figures: set[str] | None) -> None:
+        """Remove an earlier run's tables and records, and the figures not in ``figures``.
+
+        ``figures``: the ``sequence__segmenter`` prefixes of this run's sequence figures
+        (None: no sequence figures, as with ``plots: summary`` or ``none``).
+        """
+        for name in OUTPUT_FILES:
+            with contextlib.suppress(FileNotFoundError):
+                (self.path / name).unlink()
+        plots = self.path / "plots"
+        if not plots.is_dir():
+            return
+        for path in plots.iterdir():
+            stem = path.name.lstrip(".").removesuffix(".key")  # .NAME.png.key: a cache stamp
+            stem = stem.removesuffix(".png").removesuffix(".jpg")
+            prefix = stem.removesuffix("__boxes")
+            if "__" in prefix and (figures is None or prefix not in figures):
+                with contextlib.suppress(OSError):
+                    path.unlink()

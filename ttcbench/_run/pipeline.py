@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import math
 import time
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -98,12 +99,14 @@ def _thumbnail(frame: NDArray[np.uint8]) -> tuple[NDArray[np.uint8], float]:
 
 def segment_sequence(source: Source, segmenters: list[Segmenter],
                      thumbnails: dict[int, tuple[NDArray[np.uint8], float]] | None = None,
-                     budgets: list[Budget] | None = None) -> list[MeasurementSeries]:
+                     budgets: list[Budget] | None = None,
+                     on_frame: Callable[[int], None] | None = None) -> list[MeasurementSeries]:
     """Run every segmenter over each frame of ``source``, reading the frames once (streamed).
 
     ``thumbnails``, when given, receives the frames of :func:`thumbnail_frames` (downscaled,
     with their scale), for the plots of what was measured. ``budgets`` limit each segmenter's
-    time on the sequence (:mod:`ttcbench._run.deadline`).
+    time on the sequence (:mod:`ttcbench._run.deadline`); ``on_frame(k)`` is told of each
+    frame read (k frames so far), for progress.
     """
     budgets = budgets or [Budget(None, seg.name) for seg in segmenters]
     n = len(source)
@@ -119,6 +122,8 @@ def segment_sequence(source: Source, segmenters: list[Segmenter],
     for k, frame in enumerate(source.frames()):
         if k >= n:
             break
+        if on_frame is not None:
+            on_frame(k + 1)
         shape = shape or (frame.shape if frame is not None else None)
         if frame is None or frame.shape != shape:
             unreadable += 1  # a lost frame or one of another size: a missing measurement

@@ -22,6 +22,7 @@ from ttcbench._run.outdir import OutputFolder
 from ttcbench._run.provenance import provenance
 from ttcbench._run.resolve import RunConfig
 from ttcbench._run.store import clean_partial_files
+from ttcbench._score.plots import figure_stem
 from ttcbench._score.report import write_results
 from ttcbench.errors import ConfigError
 
@@ -44,8 +45,8 @@ def run(config: RunConfig, out_dir: Path, *, versions: dict[str, str] | None = N
         workers: int = 1, plots: bool = True,
         progress: Callable[[int, str], None] | None = None, resume: bool = False,
         cache_dir: Path | None = None, use_cache: bool = True, executor: str = "process",
-        dask_address: str | None = None, cell_timeout_s: float | str | None = None
-        ) -> RunResult:
+        dask_address: str | None = None, cell_timeout_s: float | str | None = None,
+        on_frames: Callable[[str, int], None] | None = None) -> RunResult:
     """Run every cell of ``config`` and write the outputs into ``out_dir``.
 
     Parameters
@@ -62,6 +63,8 @@ def run(config: RunConfig, out_dir: Path, *, versions: dict[str, str] | None = N
         Write the plots under ``out_dir/plots``.
     progress : callable, optional
         Called as ``progress(cells_done, label)`` when a sequence finishes.
+    on_frames : callable, optional
+        Called as ``on_frames(sequence, k)`` as a sequence's frames are read (k so far).
     resume : bool
         Reuse the finished cells stored in ``out_dir/cells`` (see :mod:`ttcbench._run.store`).
     cache_dir : Path, optional
@@ -87,17 +90,19 @@ def run(config: RunConfig, out_dir: Path, *, versions: dict[str, str] | None = N
     with OutputFolder(out_dir) as folder:
         folder.begin(config.raw, resume)
         clean_partial_files(out_dir)  # left by a run that was killed
-        return _run_locked(config, out_dir, done, versions=versions, workers=workers,
+        return _run_locked(config, folder, done, versions=versions, workers=workers,
                            plots=plots, resume=resume, cache_dir=cache_dir,
                            use_cache=use_cache, executor=executor, dask_address=dask_address,
-                           cell_timeout_s=cell_timeout_s, t_start=t_start)
+                           cell_timeout_s=cell_timeout_s, t_start=t_start,
+                           on_frames=on_frames)
 
 
-def _run_locked(config: RunConfig, out_dir: Path, done: Callable[[JobResult], None], *,
+def _run_locked(config: RunConfig, folder: OutputFolder, done: Callable[[JobResult], None], *,
                 versions: dict[str, str] | None, workers: int, plots: bool, resume: bool,
                 cache_dir: Path | None, use_cache: bool, executor: str,
                 dask_address: str | None, cell_timeout_s: float | str | None,
-                t_start: float) -> RunResult:
+                t_start: float, on_frames: Callable[[str, int], None] | None) -> RunResult:
+    out_dir = folder.path
     limit = config.run.cell_timeout_s if cell_timeout_s is None else cell_timeout_s
     # sequence figures are drawn by the jobs, in parallel (on a Dask cluster the workers may
     # not see this folder: drawn here then)
@@ -106,7 +111,8 @@ def _run_locked(config: RunConfig, out_dir: Path, done: Callable[[JobResult], No
                    cells_dir=out_dir / "cells", resume=resume,
                    cell_timeout_s=None if limit == "none" else limit,
                    plots_dir=out_dir if in_jobs else None)
-    results = execute(jobs, workers, done, executor=executor, address=dask_address)
+    results = execute(jobs, workers, done, executor=executor, address=dask_address,
+                      on_frames=on_frames)
     cells: dict[CellKey, Cell] = {}
     failures: list[CellFailure] = []
     notes: list[str] = []
@@ -115,6 +121,8 @@ def _run_locked(config: RunConfig, out_dir: Path, done: Callable[[JobResult], No
         failures += res.failures
         notes += res.notes
     t_cells = time.perf_counter()
+    drawn = plots and config.output.plots == "all"
+    folder.clear_stale({figure_stem(k.sequence, k.segmenter) for k in cells} if drawn else None)
     _write_errors(out_dir / "errors.log", failures)
     board = write_results(out_dir, cells, config.metrics, [s.label for s in config.segmenters],
                           [m.label for m in config.models],

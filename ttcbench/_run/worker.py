@@ -1,8 +1,9 @@
 """A pool worker: ``python -m ttcbench._run.worker PARENT_PID`` (see :mod:`._run.workers`).
 
-Reads ``(index, SequenceJob)`` messages from stdin and answers ``JobResult`` s on the original
-stdout; everything else written to stdout (a plugin's prints) goes to stderr instead. Exits at
-the end of its input, or within half a second of its parent's death.
+Reads ``(index, SequenceJob)`` messages from stdin and answers on the original stdout with
+``("frames", k)`` as frames are read (at most a few a second) and ``("done", JobResult)``;
+everything else written to stdout (a plugin's prints) goes to stderr instead. Exits at the end
+of its input, or within half a second of its parent's death.
 """
 
 from __future__ import annotations
@@ -11,8 +12,13 @@ import os
 import sys
 import threading
 import time
+from collections.abc import Callable
+from typing import Any
 
 __all__ = ["main"]
+
+#: least time between two progress messages, s
+_PROGRESS_S = 0.25
 
 
 def _watch_parent(parent: int) -> None:
@@ -20,6 +26,19 @@ def _watch_parent(parent: int) -> None:
         time.sleep(0.5)
         if os.getppid() != parent:  # re-parented: the run is gone, so is this work
             os._exit(70)
+
+
+class _Throttled:
+    """``("frames", k)`` to the parent, at most every ``_PROGRESS_S``."""
+
+    def __init__(self, replies: Any, send: Callable[[Any, Any], None]) -> None:
+        self.replies, self.send, self.last = replies, send, 0.0
+
+    def __call__(self, k: int) -> None:
+        now = time.monotonic()
+        if now - self.last >= _PROGRESS_S:
+            self.last = now
+            self.send(self.replies, ("frames", k))
 
 
 def main(argv: list[str]) -> int:
@@ -41,7 +60,7 @@ def main(argv: list[str]) -> int:
             _index, job = read_message(requests)
         except EOFError:
             return 0
-        write_message(replies, run_job(job))
+        write_message(replies, ("done", run_job(job, _Throttled(replies, write_message))))
 
 
 if __name__ == "__main__":

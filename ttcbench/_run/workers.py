@@ -136,9 +136,12 @@ class WorkerPool:
         self.selector.register(worker.proc.stdout, selectors.EVENT_READ, worker)
         return True
 
-    def run(self, jobs: Sequence[SequenceJob], on_done: Callable[[JobResult], None] | None = None
-            ) -> list[JobResult]:
-        """Run ``jobs``; results in job order whatever happens to the workers."""
+    def run(self, jobs: Sequence[SequenceJob], on_done: Callable[[JobResult], None] | None = None,
+            on_frames: Callable[[str, int], None] | None = None) -> list[JobResult]:
+        """Run ``jobs``; results in job order whatever happens to the workers.
+
+        ``on_frames(sequence, k)`` hears how many frames of a sequence were read so far.
+        """
         queue: deque[int] = deque(range(len(jobs)))
         current = list(jobs)
         deaths = [0] * len(jobs)
@@ -160,10 +163,10 @@ class WorkerPool:
                 worker: _Worker = key.data
                 assert worker.job is not None and worker.proc.stdout is not None
                 i = worker.job
-                self.selector.unregister(worker.proc.stdout)
                 try:
-                    res = read_message(worker.proc.stdout)
-                except (EOFError, OSError, pickle.UnpicklingError):
+                    tag, payload = read_message(worker.proc.stdout)
+                except (EOFError, OSError, pickle.UnpicklingError, ValueError, TypeError):
+                    self.selector.unregister(worker.proc.stdout)
                     code = worker.proc.wait()
                     self._retire(worker)
                     deaths[i] += 1
@@ -174,8 +177,13 @@ class WorkerPool:
                         finish(i, _failed(jobs[i], f"worker process died ({_cause(code)}) "
                                                    f"on sequence '{jobs[i].sequence}', twice"))
                     continue
+                if tag == "frames":
+                    if on_frames is not None:
+                        on_frames(jobs[i].sequence, int(payload))
+                    continue
+                self.selector.unregister(worker.proc.stdout)
                 worker.job = None
-                finish(i, res)
+                finish(i, payload)
             self._stop_overdue(jobs, finish)
         return [done[i] for i in range(len(jobs))]
 

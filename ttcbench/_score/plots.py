@@ -38,7 +38,7 @@ from ttcbench._cell import (
 from ttcbench._files import atomic_write
 from ttcbench._score.frames import cell_frame_errors
 
-__all__ = ["plot_run", "sequence_plots", "summary_plots"]
+__all__ = ["figure_stem", "plot_run", "sequence_plots", "summary_plots"]
 _INSET_FRAMES = 30
 
 
@@ -57,6 +57,11 @@ def _safe(name: str) -> str:
     if len(slug) <= 60:
         return slug
     return f"{slug[:51]}-{hashlib.sha256(name.encode()).hexdigest()[:8]}"
+
+
+def figure_stem(sequence: str, segmenter: str) -> str:
+    """The file-name stem of a sequence's figures for one segmenter."""
+    return f"{_safe(sequence)}__{_safe(segmenter)}"
 
 
 def _save(fig: Any, path: Path) -> None:
@@ -112,7 +117,7 @@ def _sequence_figure(plt: Any, cells: Cells, seq: str, seg: str, out: Path) -> N
     fig.subplots_adjust(left=0.06, right=0.8, bottom=0.13, top=0.92, wspace=0.18)
     handles, labels = left.get_legend_handles_labels()
     fig.legend(handles, labels, loc="center right", fontsize=7, frameon=False)
-    _save(fig, out / f"{_safe(seq)}__{_safe(seg)}.png")
+    _save(fig, out / f"{figure_stem(seq, seg)}.png")
     plt.close(fig)
 
 
@@ -236,7 +241,7 @@ def sequence_plots(out_dir: Path, cells: Cells,
     plt: Any = None
     for seq, seg in dict.fromkeys((k.sequence, k.segmenter) for k in cells):
         mine = {k: c for k, c in cells.items() if (k.sequence, k.segmenter) == (seq, seg)}
-        path = out / f"{_safe(seq)}__{_safe(seg)}.png"
+        path = out / f"{figure_stem(seq, seg)}.png"
         key = _cells_key(mine)
 
         def draw(seq: str = seq, seg: str = seg) -> None:
@@ -248,7 +253,7 @@ def sequence_plots(out_dir: Path, cells: Cells,
         written.append(path)
         if thumbnails:
             cell = next(iter(mine.values()))
-            boxes = out / f"{_safe(seq)}__{_safe(seg)}__boxes.jpg"
+            boxes = out / f"{figure_stem(seq, seg)}__boxes.jpg"
             _boxes_figure(cell, thumbnails, boxes)
             written.append(boxes)
     return written
