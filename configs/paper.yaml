@@ -42,3 +42,7 @@ models:
   - sysid: {}
 output:
   dir: ../results/paper
+  # the paper's own pipeline drawn as its Figs. 8-9: measured angle, filtered over measured,
+  # the noisiest window zoomed, the first 30 frames (results/paper/plots/*__filter.png)
+  filter_figures:
+    - {segmenter: color, model: scalar-kalman}

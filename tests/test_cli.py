@@ -113,3 +113,19 @@ def test_paths_resolve_from_the_config_wherever_it_runs(tmp_path: Path):
     record = json.loads((out / "run.json").read_text())
     # the revision of ttcbench's checkout, not of the folder it was run from
     assert record["git_revision"] == (head or None)
+
+
+def test_filter_figures_are_drawn_for_the_configured_pairs(tmp_path: Path):
+    cfg = {"name": "fig", "sequences": [{"name": "a", "synthetic": short_scene(frames=40)}],
+           "segmenters": ["saturated"], "models": ["inverse-line", "twopoint"],
+           "output": {"filter_figures": [{"segmenter": "saturated", "model": "inverse-line"}]}}
+    res = run_cli("run", str(write_config(tmp_path / "c.yaml", cfg)), "--out",
+                  str(tmp_path / "out"), "--quiet")
+    assert res.returncode == 0, res.stderr
+    figures = sorted(p.name for p in (tmp_path / "out" / "plots").glob("*__filter.png"))
+    assert figures == ["a__saturated__inverse-line__filter.png"]
+    cfg["output"]["filter_figures"][0]["model"] = "nope"
+    bad = run_cli("run", str(write_config(tmp_path / "d.yaml", cfg)), "--out",
+                  str(tmp_path / "o2"), "--quiet")
+    assert bad.returncode == 2
+    assert "output.filter_figures[0].model: 'nope' is not a configured model label" in bad.stderr

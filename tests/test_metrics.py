@@ -172,3 +172,55 @@ def test_size_error_and_detection_rate():
     assert m["detection_rate"] == pytest.approx(2 / 3)  # frames 0 and 2 of 0-2
     assert m["size_err_median"] == pytest.approx(0.1)  # 0.1 and 0.1
     assert math.isnan(aggregate([_cell([1.0], [1.0])])["size_err_median"])
+
+
+def _size_cell(true, measured, filtered, detected=None):
+    cell = _cell(pred=np.full(len(true), 5.0), true=np.full(len(true), 5.0), detected=detected)
+    from ttcbench._cell import SIZE, SIZE_MEAS, SIZE_TRUE
+
+    cell.data[SIZE_TRUE.name] = np.asarray(true, float)
+    cell.data[SIZE_MEAS.name] = np.asarray(measured, float)
+    cell.data[SIZE.name] = np.asarray(filtered, float)
+    return cell
+
+
+def test_filter_convergence_on_a_stream_with_known_convergence():
+    from ttcbench._score.frames import filter_convergence, measurement_noise
+
+    rng = np.random.default_rng(4)
+    k = np.arange(200, dtype=float)
+    true = 50.0 + 0.5 * k
+    noise = rng.normal(0, 0.01, k.size)
+    measured = true * (1 + noise)
+    filtered = true * (1 + 0.2 * np.exp(-k / 3.0))  # a filter settling with 3 frames' time
+    sigma = 1.4826 * np.median(np.abs(noise - np.median(noise)))
+    assert measurement_noise(_size_cell(true, measured, filtered)) == pytest.approx(sigma)
+    # |filtered / true - 1| = 0.2 exp(-k/3) <= 2 sigma from frame ceil(3 ln(0.1 / sigma)) on
+    expected = math.ceil(3 * math.log(0.2 / (2 * sigma)))
+    assert filter_convergence(_size_cell(true, measured, filtered)) == expected
+    # a late excursion restarts the count; one at the end means never
+    late = filtered.copy()
+    late[150] *= 1.2
+    assert filter_convergence(_size_cell(true, measured, late)) == 151
+    late[-1] *= 1.2
+    assert filter_convergence(_size_cell(true, measured, late)) == math.inf
+    # counted from the first detection
+    det = (k >= 4).astype(float)
+    assert filter_convergence(_size_cell(true, measured, filtered, det)) == expected - 4
+    # no filtered size (a model that forecasts TTC only): not defined
+    assert math.isnan(filter_convergence(_size_cell(true, measured, np.full(k.size, nan))))
+
+
+def test_filter_convergence_without_truth_uses_the_measurements():
+    from ttcbench._score.frames import filter_convergence, measurement_noise
+
+    rng = np.random.default_rng(5)
+    k = np.arange(300, dtype=float)
+    size = 60.0 + 0.2 * k
+    measured = size * (1 + rng.normal(0, 0.02, k.size))
+    filtered = size * (1 + 0.5 * np.exp(-k / 4.0))
+    unknown = np.full(k.size, nan)
+    sigma = measurement_noise(_size_cell(unknown, measured, filtered))
+    assert sigma == pytest.approx(0.02, rel=0.15)  # from second differences
+    got = filter_convergence(_size_cell(unknown, measured, filtered))
+    assert 8 <= got <= 40

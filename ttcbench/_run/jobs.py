@@ -63,6 +63,8 @@ class SequenceJob:
     cell_timeout_s: float | None = None
     #: the run's folder, when the job draws its sequence's figures there itself
     plots_dir: Path | None = None
+    #: (segmenter, model) labels drawn as the paper draws its filter (four panels)
+    filter_figures: tuple[tuple[str, str], ...] = ()
 
 
 @dataclass(frozen=True)
@@ -100,7 +102,8 @@ def jobs_of(config: RunConfig, *, cache_dir: Path | None = None, cells_dir: Path
                         config.metrics.horizon_frames, cache_dir, cells_dir, resume,
                         auto_cell_timeout(len(seq.source)) if cell_timeout_s == "auto"
                         else None if cell_timeout_s is None else float(cell_timeout_s),
-                        plots_dir)
+                        plots_dir,
+                        tuple((f.segmenter, f.model) for f in config.output.filter_figures))
             for seq in config.sequences]
 
 
@@ -248,7 +251,8 @@ def _plot(job: SequenceJob, out: JobResult) -> None:
     assert job.plots_dir is not None
     t0 = time.perf_counter()
     try:
-        sequence_plots(job.plots_dir, out.cells, out.thumbnails)
+        sequence_plots(job.plots_dir, out.cells, out.thumbnails,
+                       filters=job.filter_figures, focal_px=job.source.camera.focal_px)
     except Exception as exc:  # a figure is not worth a run: say so, keep the results
         out.notes.append(f"sequence '{job.sequence}': its plots failed: "
                          f"{type(exc).__name__}: {exc}")

@@ -140,8 +140,8 @@ class OutputFolder:
     def clear_stale(self, figures: set[str] | None) -> None:
         """Remove an earlier run's tables and records, and the figures not in ``figures``.
 
-        ``figures``: the ``sequence__segmenter`` prefixes of this run's sequence figures
-        (None: no sequence figures, as with ``plots: summary`` or ``none``).
+        ``figures``: the file-name stems of this run's sequence figures (None: no sequence
+        figures, as with ``plots: summary`` or ``none``).
         """
         for name in OUTPUT_FILES:
             with contextlib.suppress(FileNotFoundError):
@@ -152,7 +152,6 @@ class OutputFolder:
         for path in plots.iterdir():
             stem = path.name.lstrip(".").removesuffix(".key")  # .NAME.png.key: a cache stamp
             stem = stem.removesuffix(".png").removesuffix(".jpg")
-            prefix = stem.removesuffix("__boxes")
-            if "__" in prefix and (figures is None or prefix not in figures):
+            if "__" in stem and (figures is None or stem not in figures):
                 with contextlib.suppress(OSError):
                     path.unlink()

@@ -305,4 +305,16 @@ def resolve(doc: RunDocument, host: PluginHost, base_dir: Path = Path("."),
         metrics=doc.metrics, output=doc.output, run=doc.run,
         raw=raw if raw is not None else doc.model_dump(mode="json", exclude_defaults=True))
     _check_segmenters(config)
+    _check_filter_figures(config)
     return config
+
+
+def _check_filter_figures(config: RunConfig) -> None:
+    """``output.filter_figures`` must name configured labels."""
+    segs, models = [s.label for s in config.segmenters], [m.label for m in config.models]
+    for i, fig in enumerate(config.output.filter_figures):
+        for key, value, known in (("segmenter", fig.segmenter, segs),
+                                  ("model", fig.model, models)):
+            if value not in known:
+                raise ConfigError(f"output.filter_figures[{i}].{key}: '{value}' is not a "
+                                  f"configured {key} label (labels: {', '.join(known)})")

@@ -22,7 +22,7 @@ from ttcbench._run.outdir import OutputFolder
 from ttcbench._run.provenance import provenance
 from ttcbench._run.resolve import RunConfig
 from ttcbench._run.store import clean_partial_files
-from ttcbench._score.plots import figure_stem
+from ttcbench._score.plots import figure_stem, filter_stem
 from ttcbench._score.report import write_results
 from ttcbench.errors import ConfigError
 
@@ -122,7 +122,7 @@ def _run_locked(config: RunConfig, folder: OutputFolder, done: Callable[[JobResu
         notes += res.notes
     t_cells = time.perf_counter()
     drawn = plots and config.output.plots == "all"
-    folder.clear_stale({figure_stem(k.sequence, k.segmenter) for k in cells} if drawn else None)
+    folder.clear_stale(_figure_stems(config, cells) if drawn else None)
     _write_errors(out_dir / "errors.log", failures)
     board = write_results(out_dir, cells, config.metrics, [s.label for s in config.segmenters],
                           [m.label for m in config.models],
@@ -142,6 +142,18 @@ def _run_locked(config: RunConfig, folder: OutputFolder, done: Callable[[JobResu
     record["notes"] = notes
     write_json(out_dir / "run.json", record)
     return RunResult(out_dir, cells, board, timings, failures, notes)
+
+
+def _figure_stems(config: RunConfig, cells: dict[CellKey, Cell]) -> set[str]:
+    """File-name stems of the sequence figures this run's cells have."""
+    stems = set()
+    filters = {(f.segmenter, f.model) for f in config.output.filter_figures}
+    for k in cells:
+        stem = figure_stem(k.sequence, k.segmenter)
+        stems |= {stem, f"{stem}__boxes"}
+        if (k.segmenter, k.model) in filters:
+            stems.add(filter_stem(k.sequence, k.segmenter, k.model))
+    return stems
 
 
 def _failed_status(failures: list[CellFailure], n_sequences: int) -> dict[tuple[str, str], str]:

@@ -35,9 +35,9 @@ from ttcbench._api.params import Params, format_validation_error, schema_error
 from ttcbench._score.metrics import MetricsOptions
 from ttcbench.errors import ConfigError
 
-__all__ = ["NAME", "CameraDefaults", "OutputOptions", "PluginEntry", "RunDocument", "RunOptions",
-           "SequenceEntry", "TargetSpec", "data_cache_dir", "data_dir", "prepare",
-           "validate_document"]
+__all__ = ["NAME", "CameraDefaults", "FilterFigure", "OutputOptions", "PluginEntry",
+           "RunDocument", "RunOptions", "SequenceEntry", "TargetSpec", "data_cache_dir",
+           "data_dir", "prepare", "validate_document"]
 
 #: names of runs and sequences: they become file names, so no separators or leading dots
 NAME = re.compile(r"[A-Za-z0-9][\w.-]{0,79}")
@@ -77,12 +77,23 @@ class CameraDefaults(Params):
     fps: float | None = Field(None, gt=0)
 
 
+class FilterFigure(Params):
+    """A segmenter x model whose filtered angle is drawn as the paper draws it."""
+
+    segmenter: str = Field(description="segmenter label, as in the leaderboard")
+    model: str = Field(description="model label, as in the leaderboard")
+
+
 class OutputOptions(Params):
     """Where results go."""
 
-    dir: str | None = Field(None, description="output folder; --out overrides it")
+    dir: str | None = Field(None, description="output folder, relative to the config; --out "
+                            "overrides it")
     plots: Literal["all", "summary", "none"] = Field(
         "all", description="all plots, only the summary charts, or none (--no-plots)")
+    filter_figures: list[FilterFigure] = Field(
+        [], description="pairs drawn in four panels per sequence (measured angle, filtered "
+        "over measured, the noisiest window, the first 30 frames), with plots: all")
 
 
 class RunOptions(Params):

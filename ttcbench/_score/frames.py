@@ -17,6 +17,9 @@ from ttcbench._cell import (
     COLLISION_FRAME_TRUE,
     DETECTED,
     FRAME,
+    SIZE,
+    SIZE_MEAS,
+    SIZE_TRUE,
     TTC_PRED,
     TTC_TRUE,
     Cell,
@@ -26,7 +29,9 @@ __all__ = [
     "cell_frame_errors",
     "collision_errors",
     "convergence",
+    "filter_convergence",
     "invalid_counts",
+    "measurement_noise",
     "median_inf",
     "stat",
     "warning_events",
@@ -140,3 +145,55 @@ def median_inf(values: Sequence[float]) -> float:
         return math.nan
     mid = len(v) // 2
     return v[mid] if len(v) % 2 else (v[mid - 1] + v[mid]) / 2
+
+
+def _mad_sigma(x: FloatArray) -> float:
+    return float(1.4826 * np.median(np.abs(x - np.median(x))))
+
+
+def measurement_noise(cell: Cell) -> float:
+    """Relative std of the measured size (robust: 1.4826 x MAD).
+
+    Against the true size where it is known; else from the measured series' second
+    differences, which remove a smooth approach (var(d2) = 6 var(noise)). nan with fewer than
+    five usable frames.
+    """
+    meas, true = cell[SIZE_MEAS], cell[SIZE_TRUE]
+    ok = np.isfinite(meas) & np.isfinite(true) & (true > 0)
+    if ok.sum() >= 5:
+        return _mad_sigma((meas[ok] - true[ok]) / true[ok])
+    m = meas[np.isfinite(meas)]
+    if m.size < 7:
+        return math.nan
+    return _mad_sigma(np.diff(m, 2) / m[1:-1]) / math.sqrt(6.0)
+
+
+def filter_convergence(cell: Cell, k_sigma: float = 2.0) -> float:
+    """The paper's convergence measure: frames until the filtered size stays near the truth.
+
+    Frames from the first detection until the model's filtered size S' stays within
+    ``k_sigma`` measurement-noise stds (:func:`measurement_noise`) of the true size for
+    every later frame where both are known; where the true size is unknown, within
+    ``k_sigma + 1`` stds of the measured size (the measurement's own noise added). Relative
+    errors of S' and of the angle theta = 2 atan(S'/2f) agree to first order, so this is the
+    paper's "filtered theta reaches the measurements" (Figs. 8d, 9d) without the focal length.
+    inf if it never settles, nan for a model without a filtered size or too few frames.
+    """
+    sigma = measurement_noise(cell)
+    filt, true, meas = cell[SIZE], cell[SIZE_TRUE], cell[SIZE_MEAS]
+    first = _first_detection(cell)
+    if first is None or not (math.isfinite(sigma) and sigma > 0) or not np.isfinite(filt).any():
+        return math.nan
+    use_true = np.isfinite(true) & (true > 0)
+    ref = np.where(use_true, true, meas)
+    tol = np.where(use_true, k_sigma, k_sigma + 1.0) * sigma * np.abs(ref)
+    frames = np.flatnonzero(np.isfinite(filt) & np.isfinite(ref))
+    frames = frames[frames >= first]
+    if frames.size == 0:
+        return math.nan
+    bad = frames[np.abs(filt[frames] - ref[frames]) > tol[frames]]
+    if bad.size == 0:
+        return float(int(frames[0]) - first)
+    if int(bad[-1]) == int(frames[-1]):
+        return math.inf
+    return float(int(bad[-1]) + 1 - first)

@@ -30,7 +30,8 @@ LEADERBOARD_KEYS = ("rank", "segmenter", "model", "sequences", "status")
 PER_SEQUENCE_KEYS = ("sequence", "segmenter", "model")
 #: the columns a person reads first
 MARKDOWN_COLUMNS = ("rank", "segmenter", "model", "rte_median_1_3s", "rte_median", "rte_p90",
-                    "cf_err_median_2s", "convergence_frames", "invalid_rate", "missed_warnings",
+                    "cf_err_median_2s", "convergence_frames", "filter_convergence_frames",
+                    "invalid_rate", "missed_warnings",
                     "false_alarms_per_min", "us_per_frame")
 
 
@@ -117,7 +118,7 @@ def build_per_sequence(cells: Cells, options: MetricsOptions) -> list[dict[str, 
 
 def _md_cell(col: str, v: Any) -> str:
     if isinstance(v, float) and math.isinf(v):
-        return "never" if col == "convergence_frames" else "inf"
+        return "never" if col.endswith("convergence_frames") else "inf"
     if isinstance(v, float) and math.isnan(v):
         return "-"
     if isinstance(v, float) and col not in _counts():

@@ -57,6 +57,7 @@ from ttcbench._score.frames import (
     cell_frame_errors,
     collision_errors,
     convergence,
+    filter_convergence,
     invalid_counts,
     median_inf,
     stat,
@@ -144,6 +145,11 @@ class Scores:
     def convergence(self) -> list[float]:
         """Convergence frames of each cell."""
         return [convergence(c, self.options.convergence_rte) for c in self.cells]
+
+    @cached_property
+    def filter_convergence(self) -> list[float]:
+        """The paper's convergence measure of each cell (see :func:`filter_convergence`)."""
+        return [filter_convergence(c) for c in self.cells]
 
     @cached_property
     def invalid(self) -> tuple[int, int]:
@@ -273,6 +279,9 @@ METRICS: tuple[Metric, ...] = (
            lambda s: _mean(s.collision_abs_errors)),
     Metric("convergence_frames", "frames", "median over sequences (never = inf)",
            lambda s: median_inf(s.convergence)),
+    Metric("filter_convergence_frames", "frames", "median over sequences of the frames until "
+           "the filtered size stays within 2 measurement-noise stds of the true size (the "
+           "paper's measure; never = inf)", lambda s: median_inf(s.filter_convergence)),
     Metric("unconverged", "sequences", "count",
            lambda s: float(sum(math.isinf(x) for x in s.convergence)), count=True),
     Metric("invalid_rate", "ratio", "share of approaching frames after warm-up", _invalid_rate),

@@ -16,10 +16,12 @@ import itertools
 import math
 import re
 from collections.abc import Callable, Mapping, Sequence
+from functools import partial
 from pathlib import Path
 from typing import Any
 
 import numpy as np
+from numpy.typing import NDArray
 
 from ttcbench._cell import (
     BBOX_H,
@@ -38,7 +40,10 @@ from ttcbench._cell import (
 from ttcbench._files import atomic_write
 from ttcbench._score.frames import cell_frame_errors
 
-__all__ = ["figure_stem", "plot_run", "sequence_plots", "summary_plots"]
+FloatArray = NDArray[np.float64]
+
+__all__ = ["figure_stem", "filter_figure", "filter_stem", "plot_run", "sequence_plots",
+           "summary_plots"]
 _INSET_FRAMES = 30
 
 
@@ -62,6 +67,11 @@ def _safe(name: str) -> str:
 def figure_stem(sequence: str, segmenter: str) -> str:
     """The file-name stem of a sequence's figures for one segmenter."""
     return f"{_safe(sequence)}__{_safe(segmenter)}"
+
+
+def filter_stem(sequence: str, segmenter: str, model: str) -> str:
+    """The file-name stem of a model's four-panel filter figure."""
+    return f"{figure_stem(sequence, segmenter)}__{_safe(model)}__filter"
 
 
 def _save(fig: Any, path: Path) -> None:
@@ -229,11 +239,15 @@ def _cached(path: Path, key: str, draw: Callable[[], None]) -> bool:
 
 
 def sequence_plots(out_dir: Path, cells: Cells,
-                   thumbnails: Mapping[int, tuple[Any, float]] | None = None) -> list[Path]:
-    """The figures of one sequence's cells: each segmenter's sizes and TTCs, its boxes.
+                   thumbnails: Mapping[int, tuple[Any, float]] | None = None, *,
+                   filters: Sequence[tuple[str, str]] = (), focal_px: float | None = None,
+                   ) -> list[Path]:
+    """The figures of one sequence's cells.
 
-    Drawn by the job that computed the cells (in parallel with other sequences) and skipped
-    when a figure of the same content is already there (``--resume``, ``report``).
+    Each segmenter's sizes and TTCs, its boxes, and the paper's four filter panels of the
+    ``filters`` (segmenter, model) pairs. Drawn by the job that computed the cells (in
+    parallel with other sequences) and skipped when a figure of the same content is already
+    there (``--resume``, ``report``).
     """
     out = out_dir / "plots"
     out.mkdir(parents=True, exist_ok=True)
@@ -256,6 +270,12 @@ def sequence_plots(out_dir: Path, cells: Cells,
             boxes = out / f"{figure_stem(seq, seg)}__boxes.jpg"
             _boxes_figure(cell, thumbnails, boxes)
             written.append(boxes)
+    for k, cell in cells.items():
+        if (k.segmenter, k.model) in filters:
+            path = out / f"{filter_stem(k.sequence, k.segmenter, k.model)}.png"
+            _cached(path, _digest(_cells_key({k: cell}), focal_px),
+                    partial(filter_figure, cell, path, focal_px))
+            written.append(path)
     return written
 
 
@@ -286,3 +306,50 @@ def plot_run(out_dir: Path, cells: Cells, board: Sequence[Mapping[str, Any]], me
     summary_plots(out_dir, cells, board, metric)
     out = out_dir / "plots"
     return sorted([*out.glob("*.png"), *out.glob("*.jpg")])
+
+
+def _noisiest_window(residual: FloatArray, width: int) -> int:
+    """Start of the ``width`` frames where the measurements vary most about the filter."""
+    r = np.where(np.isfinite(residual), residual, 0.0)
+    if r.size <= width:
+        return 0
+    sq = np.convolve(r * r, np.ones(width), mode="valid")
+    return int(np.argmax(sq))
+
+
+def filter_figure(cell: Cell, path: Path, focal_px: float | None) -> None:
+    """The paper's Figs. 8-9 for one cell: the apparent angle theta = 2 atan(S'/2f).
+
+    (a) measured theta per frame; (b) the filtered theta over the measurements; (c) the
+    30 frames where the measurements vary most about the filter, zoomed; (d) the first 30
+    frames, the initial convergence. Without a focal length, S' in pixels instead.
+    """
+    plt = _pyplot()
+    k = cell[FRAME]
+    if focal_px:
+        meas, filt = (2 * np.arctan(cell[c] / (2 * focal_px)) for c in (SIZE_MEAS, SIZE))
+        unit = "theta (rad)"
+    else:
+        meas, filt, unit = cell[SIZE_MEAS], cell[SIZE], "S' (px)"
+    fig, axes = plt.subplots(2, 2, figsize=(10, 6))
+    (a, b), (c, d) = axes
+    a.plot(k, meas, ".", ms=2.5, color="0.35")
+    a.set_title("(a) measured", fontsize=9, loc="left")
+    w = min(_INSET_FRAMES, len(k))
+    start = _noisiest_window(meas - filt, w)
+    for ax, sl, title in ((b, slice(None), "(b) filtered over measured"),
+                          (c, slice(start, start + w), f"(c) noisiest {w} frames"),
+                          (d, slice(0, w), f"(d) first {w} frames")):
+        ax.plot(k[sl], meas[sl], ".", ms=3, color="0.55", label="measured")
+        ax.plot(k[sl], filt[sl], "-", lw=1.2, color="C0", label="filtered")
+        ax.set_title(title, fontsize=9, loc="left")
+    b.legend(fontsize=7, loc="upper left")
+    for ax in axes.ravel():
+        ax.set_ylabel(unit, fontsize=8)
+        ax.set_xlabel("frame", fontsize=8)
+        ax.tick_params(labelsize=7)
+    key = cell.key
+    fig.suptitle(f"{key.sequence} / {key.segmenter} / {key.model}", fontsize=9)
+    fig.subplots_adjust(left=0.08, right=0.98, bottom=0.09, top=0.9, hspace=0.45, wspace=0.25)
+    _save(fig, path)
+    plt.close(fig)
