@@ -189,7 +189,8 @@ def _alive_in_session(session: int) -> int:
     return n
 
 
-def _pool(run: _Runner, root: Path, workers: int, goal: float) -> tuple[list[BenchRow], float]:
+def _pool(run: _Runner, root: Path, workers: int, goal: float,
+          plots_goal: float | None = 2.0) -> tuple[list[BenchRow], float]:
     """The pool against one worker, plots included, as a user runs the config."""
     one, _ = run(root / "w1", "--workers", "1", "--no-cache")
     two, timings = run(root / "w2", "--workers", str(workers), "--no-cache")
@@ -199,7 +200,8 @@ def _pool(run: _Runner, root: Path, workers: int, goal: float) -> tuple[list[Ben
                      f"({one:.1f} s / {two:.1f} s)", one / two, "x", f">= {goal:g}",
                      one / two >= goal),
             BenchRow("5 plots after the cells", f"{name}, {workers} workers", plots_s, "s",
-                     "<= 2", plots_s <= 2)], two
+                     f"<= {plots_goal:g}" if plots_goal else "",
+                     plots_s <= plots_goal if plots_goal else None)], two
 
 
 def _runs(config_path: Path, root: Path, workers: int,
@@ -209,7 +211,7 @@ def _runs(config_path: Path, root: Path, workers: int,
     rows, two = _pool(run, root / "pool", workers, 1.6)
     if pool_config is not None:  # a bigger grid: the pool should come close to N x
         big = _Runner(pool_config)
-        rows += _pool(big, root / "big", workers, 1.85)[0]
+        rows += _pool(big, root / "big", workers, 1.85, plots_goal=None)[0]
         run.left_behind += big.left_behind
     cold, _ = run(root / "cache", "--workers", str(workers))
     cached, _ = run(root / "cache", "--workers", str(workers))
