@@ -224,3 +224,20 @@ def test_filter_convergence_without_truth_uses_the_measurements():
     assert sigma == pytest.approx(0.02, rel=0.15)  # from second differences
     got = filter_convergence(_size_cell(unknown, measured, filtered))
     assert 8 <= got <= 40
+
+
+def test_filter_settling_is_the_initial_transient():
+    from ttcbench._score.frames import filter_convergence, filter_settling
+
+    k = np.arange(100, dtype=float)
+    true = 50.0 + 0.5 * k
+    measured = true * (1 + np.where(k % 2 == 0, 0.01, -0.01))  # sigma 1.48 %
+    filtered = true * (1 + 0.5 * np.exp(-k / 3.0))
+    filtered[80:] = true[80:] * 1.2  # far off late: it settled early, but not for good
+    cell = _size_cell(true, measured, filtered)
+    # within 3 sigma of the (+-1 %) measurements: 0.5 exp(-k/3) <= 3 sigma -+ 1 %
+    tol = 3 * 1.4826 * 0.01
+    lo, hi = 3 * math.log(0.5 / (tol + 0.0101)), 3 * math.log(0.5 / (tol - 0.0101))
+    assert math.floor(lo) <= filter_settling(cell) <= math.ceil(hi)
+    assert filter_convergence(cell) == math.inf
+    assert filter_settling(_size_cell(true, measured, true * 1.2)) == math.inf

@@ -30,6 +30,7 @@ __all__ = [
     "collision_errors",
     "convergence",
     "filter_convergence",
+    "filter_settling",
     "invalid_counts",
     "measurement_noise",
     "median_inf",
@@ -168,30 +169,87 @@ def measurement_noise(cell: Cell) -> float:
     return _mad_sigma(np.diff(m, 2) / m[1:-1]) / math.sqrt(6.0)
 
 
-def filter_convergence(cell: Cell, k_sigma: float = 2.0) -> float:
-    """The paper's convergence measure: frames until the filtered size stays near the truth.
+#: frames of the running median the filtered size is compared with
+_SMOOTH = 5
 
-    Frames from the first detection until the model's filtered size S' stays within
-    ``k_sigma`` measurement-noise stds (:func:`measurement_noise`) of the true size for
-    every later frame where both are known; where the true size is unknown, within
-    ``k_sigma + 1`` stds of the measured size (the measurement's own noise added). Relative
-    errors of S' and of the angle theta = 2 atan(S'/2f) agree to first order, so this is the
-    paper's "filtered theta reaches the measurements" (Figs. 8d, 9d) without the focal length.
-    inf if it never settles, nan for a model without a filtered size or too few frames.
+
+def _running_median(x: FloatArray, width: int) -> FloatArray:
+    """Centred running median over the finite values (nan where the frame itself is nan).
+
+    The window shrinks symmetrically at the ends, so that a growing series is not biased
+    toward its past there.
+    """
+    out = np.full(x.size, np.nan)
+    for i in np.flatnonzero(np.isfinite(x)):
+        half = min(width // 2, int(i), x.size - 1 - int(i))
+        window = x[i - half: i + half + 1]
+        out[i] = np.median(window[np.isfinite(window)])
+    return out
+
+
+def _filter_within(cell: Cell, k_sigma: float, truth: bool
+                   ) -> tuple[NDArray[np.int64], NDArray[np.bool_], int] | None:
+    """Frames with a filtered size, and whether each is within tolerance.
+
+    Within ``k_sigma + 1`` noise stds of the measured size (a centred running median of
+    five frames, and the measurement's own noise added: a single noisy frame must not undo
+    convergence) and, with ``truth``, within ``k_sigma`` stds of the true size where known.
+    From the first detection on (returned too); None when not defined.
     """
     sigma = measurement_noise(cell)
     filt, true, meas = cell[SIZE], cell[SIZE_TRUE], cell[SIZE_MEAS]
     first = _first_detection(cell)
     if first is None or not (math.isfinite(sigma) and sigma > 0) or not np.isfinite(filt).any():
-        return math.nan
-    use_true = np.isfinite(true) & (true > 0)
-    ref = np.where(use_true, true, meas)
-    tol = np.where(use_true, k_sigma, k_sigma + 1.0) * sigma * np.abs(ref)
-    frames = np.flatnonzero(np.isfinite(filt) & np.isfinite(ref))
+        return None
+    frames = np.flatnonzero(np.isfinite(filt) & np.isfinite(meas))
     frames = frames[frames >= first]
     if frames.size == 0:
+        return None
+    f, t = filt[frames], true[frames]
+    m = _running_median(meas, _SMOOTH)[frames]
+    ok = np.abs(f - m) <= (k_sigma + 1.0) * sigma * np.abs(m)
+    if truth:
+        known = np.isfinite(t) & (t > 0)
+        ok &= ~known | (np.abs(f - t) <= k_sigma * sigma * np.abs(np.where(known, t, 0.0)))
+    return frames, ok, first
+
+
+def filter_settling(cell: Cell, k_sigma: float = 2.0, hold: int = 10) -> float:
+    """The initial transient: frames until the filtered size holds near the truth.
+
+    Frames from the first detection until the filtered size is within ``k_sigma + 1``
+    measurement-noise stds of the measured size for ``hold`` frames in a row: the paper's
+    "the filtered theta reaches the measurements" of its Figs. 8d and 9d (the first 30
+    frames). inf if it never holds.
+    """
+    found = _filter_within(cell, k_sigma, truth=False)
+    if found is None:
         return math.nan
-    bad = frames[np.abs(filt[frames] - ref[frames]) > tol[frames]]
+    frames, ok, first = found
+    run = 0
+    for i, good in enumerate(ok):
+        run = run + 1 if good else 0
+        if run >= hold:
+            return float(int(frames[i - hold + 1]) - first)
+    return math.inf
+
+
+def filter_convergence(cell: Cell, k_sigma: float = 2.0) -> float:
+    """The paper's convergence measure: frames until the filtered size stays near the truth.
+
+    Frames from the first detection until the model's filtered size S' stays, for every
+    later frame, within ``k_sigma + 1`` measurement-noise stds (:func:`measurement_noise`)
+    of the measured size and, where the true size is known, within ``k_sigma`` stds of it:
+    close to the measurements and to the truth. Relative
+    errors of S' and of the angle theta = 2 atan(S'/2f) agree to first order, so this is the
+    paper's "filtered theta reaches the measurements" (Figs. 8d, 9d) without the focal length.
+    inf if it never settles, nan for a model without a filtered size or too few frames.
+    """
+    found = _filter_within(cell, k_sigma, truth=True)
+    if found is None:
+        return math.nan
+    frames, ok, first = found
+    bad = frames[~ok]
     if bad.size == 0:
         return float(int(frames[0]) - first)
     if int(bad[-1]) == int(frames[-1]):

@@ -30,7 +30,8 @@ LEADERBOARD_KEYS = ("rank", "segmenter", "model", "sequences", "status")
 PER_SEQUENCE_KEYS = ("sequence", "segmenter", "model")
 #: the columns a person reads first
 MARKDOWN_COLUMNS = ("rank", "segmenter", "model", "rte_median_1_3s", "rte_median", "rte_p90",
-                    "cf_err_median_2s", "convergence_frames", "filter_convergence_frames",
+                    "cf_err_median_2s", "convergence_frames", "filter_settle_frames",
+                    "filter_convergence_frames",
                     "invalid_rate", "missed_warnings",
                     "false_alarms_per_min", "us_per_frame")
 

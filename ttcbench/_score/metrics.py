@@ -58,6 +58,7 @@ from ttcbench._score.frames import (
     collision_errors,
     convergence,
     filter_convergence,
+    filter_settling,
     invalid_counts,
     median_inf,
     stat,
@@ -150,6 +151,11 @@ class Scores:
     def filter_convergence(self) -> list[float]:
         """The paper's convergence measure of each cell (see :func:`filter_convergence`)."""
         return [filter_convergence(c) for c in self.cells]
+
+    @cached_property
+    def filter_settling(self) -> list[float]:
+        """The initial transient of each cell (see :func:`filter_settling`)."""
+        return [filter_settling(c) for c in self.cells]
 
     @cached_property
     def invalid(self) -> tuple[int, int]:
@@ -280,8 +286,11 @@ METRICS: tuple[Metric, ...] = (
     Metric("convergence_frames", "frames", "median over sequences (never = inf)",
            lambda s: median_inf(s.convergence)),
     Metric("filter_convergence_frames", "frames", "median over sequences of the frames until "
-           "the filtered size stays within 2 measurement-noise stds of the true size (the "
-           "paper's measure; never = inf)", lambda s: median_inf(s.filter_convergence)),
+           "the filtered size stays within 3 measurement-noise stds of the measured size and "
+           "2 of the true one (never = inf)", lambda s: median_inf(s.filter_convergence)),
+    Metric("filter_settle_frames", "frames", "median over sequences of the frames until the "
+           "filtered size is within 3 stds of the measured size for 10 frames in a row (the "
+           "paper's initial convergence; never = inf)", lambda s: median_inf(s.filter_settling)),
     Metric("unconverged", "sequences", "count",
            lambda s: float(sum(math.isinf(x) for x in s.convergence)), count=True),
     Metric("invalid_rate", "ratio", "share of approaching frames after warm-up", _invalid_rate),
