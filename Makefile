@@ -1,4 +1,5 @@
-# ttcbench: `make demo` sets up .venv, installs the core and every plugin, runs the benchmark;
+# ttcbench: `make demo` sets up .venv, installs the core and every plugin, runs the benchmark
+# into out/ (`make results`: into results/, the committed reference);
 # `make test` installs what it needs, then lints, type-checks and runs the tests.
 PYTHON ?= python3
 VENV   := .venv
@@ -9,7 +10,7 @@ STAMP  := $(VENV)/.installed
 
 CORE_VENV := .venv-core
 
-.PHONY: install demo test test-core lint typecheck clean
+.PHONY: install demo results test test-core lint typecheck clean
 
 $(BIN)/python:
 	$(PYTHON) -m venv $(VENV)
@@ -24,15 +25,22 @@ install: $(STAMP)
 KITTI_DRIVES := kitti-2011_09_26_drive_0001 kitti-2011_09_26_drive_0005
 DATA ?= $(if $(TTCBENCH_DATA),$(TTCBENCH_DATA),../shared/data)
 
+# `make demo` writes into out/ (not versioned), so that running it leaves the tree as it was;
+# `make results` runs the same into results/, the committed reference results
+DEMO_OUT ?= out
+
 demo: install
-	$(BIN)/ttcbench run configs/paper.yaml --out results/paper
-	$(BIN)/ttcbench run configs/hard.yaml --out results/hard --quiet
+	$(BIN)/ttcbench run configs/paper.yaml --out $(DEMO_OUT)/paper
+	$(BIN)/ttcbench run configs/hard.yaml --out $(DEMO_OUT)/hard --quiet
 	@if [ -f "$(DATA)/real/byu_can/gt.csv" ]; then \
-		$(BIN)/ttcbench run configs/real.yaml --out results/real; \
+		$(BIN)/ttcbench run configs/real.yaml --out $(DEMO_OUT)/real; \
 	else echo "skipping configs/real.yaml: no real data under $(DATA) (set TTCBENCH_DATA)"; fi
 	@if $(BIN)/ttcbench data path $(KITTI_DRIVES) >/dev/null 2>&1; then \
-		$(BIN)/ttcbench run configs/kitti.yaml --out results/kitti --quiet; \
+		$(BIN)/ttcbench run configs/kitti.yaml --out $(DEMO_OUT)/kitti --quiet; \
 	else echo "skipping configs/kitti.yaml: fetch the drives with: $(BIN)/ttcbench data fetch $(KITTI_DRIVES)"; fi
+
+results:
+	$(MAKE) demo DEMO_OUT=results
 
 lint: install
 	$(BIN)/ruff check ttcbench plugins tests
