@@ -165,3 +165,18 @@ def test_plugin_prints_stay_out_of_the_tables(fault_env, tmp_path, workers):
     assert res.returncode == 0, res.stderr
     assert "PLUGIN NOISE" not in res.stdout and "| rank |" in res.stdout
     assert "PLUGIN NOISE" in res.stderr
+
+
+def test_a_malformed_dask_address_is_exit_2_and_writes_nothing(tmp_path):
+    pytest.importorskip("distributed")
+    cfg = _config(tmp_path / "c.yaml", ["inverse-line"], seeds=1)
+    res = subprocess.run([sys.executable, "-m", "ttcbench", "run", str(cfg), "--out",
+                          str(tmp_path / "out"), "--executor", "dask", "--dask-address",
+                          "not an address"], capture_output=True, text=True, timeout=120,
+                         check=False)
+    assert res.returncode == 2 and "--dask-address not an address: not an address" in res.stderr
+    assert not (tmp_path / "out").exists()
+    alone = subprocess.run([sys.executable, "-m", "ttcbench", "run", str(cfg), "--out",
+                            str(tmp_path / "out"), "--dask-address", "tcp://127.0.0.1:1"],
+                           capture_output=True, text=True, timeout=120, check=False)
+    assert alone.returncode == 2 and "needs '--executor dask'" in alone.stderr

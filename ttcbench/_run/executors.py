@@ -118,8 +118,9 @@ def _execute_dask(jobs: Sequence[SequenceJob], workers: int,
             except (OSError, TimeoutError, ValueError) as exc:
                 from ttcbench.errors import ConfigError
 
-                raise ConfigError(f"--dask-address {address}: cannot reach a Dask scheduler "
-                                  f"within {_DASK_CONNECT_S} s ({type(exc).__name__}: "
+                why = "not an address" if isinstance(exc, ValueError) else (
+                    f"no scheduler answered within {_DASK_CONNECT_S} s")
+                raise ConfigError(f"--dask-address {address}: {why} ({type(exc).__name__}: "
                                   f"{str(exc).splitlines()[0] if str(exc) else ''})") from None
         client.run(_init_worker)
         futures = {client.submit(run_job, job, pure=False): i for i, job in enumerate(jobs)}
