@@ -51,3 +51,11 @@ def test_every_image_is_shown_once_or_dropped(times, fps):
     for k, i in enumerate(grid.slots):  # each image sits within half a frame of its time
         if i is not None:
             assert abs(times[i] - grid.times_s[k]) <= 0.5 / fps + 1e-9
+
+
+def test_place_streams_recorded_items_onto_the_grid():
+    grid = frame_grid([0.0, 0.1, 0.2, 0.5, 0.5, 0.6], fps=10.0)
+    placed = list(grid.place(["a", "b", "c", "d", "d-again", "e"]))
+    assert placed == ["a", "b", "c", None, None, "d", "e"]
+    assert len(placed) == len(grid)
+    assert list(grid.place(["a", "b"])) == ["a", "b"]  # a shorter stream ends early

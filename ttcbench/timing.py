@@ -21,8 +21,9 @@ The run notes how many of each (:meth:`FrameGrid.notes`).
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Iterable, Iterator, Sequence
 from dataclasses import dataclass
+from typing import TypeVar
 
 import numpy as np
 from numpy.typing import NDArray
@@ -30,6 +31,8 @@ from numpy.typing import NDArray
 from ttcbench.errors import DataError
 
 __all__ = ["FrameGrid", "frame_grid"]
+
+T = TypeVar("T")
 
 #: the longest gap, in nominal frames, before a recording is refused as not one sequence
 MAX_GAP_FRAMES = 10_000
@@ -68,6 +71,24 @@ class FrameGrid:
     def times_s(self) -> NDArray[np.float64]:
         """Nominal time of every frame, seconds on the recording's clock."""
         return self.start_s + np.arange(len(self.slots)) / self.fps
+
+    def place(self, recorded: Iterable[T]) -> Iterator[T | None]:
+        """Stream the recorded items (in recording order) onto the grid.
+
+        Yields one value per nominal frame: the item shown there, or None in a gap;
+        dropped duplicates are skipped (read, not yielded). Pass cheap items (messages, file
+        names) and decode what is yielded, so that nothing dropped is decoded.
+        """
+        slots, k = self.slots, 0
+        for i, item in enumerate(recorded):
+            while k < len(slots) and slots[k] is None:
+                yield None
+                k += 1
+            if k == len(slots):
+                return
+            if slots[k] == i:
+                yield item
+                k += 1
 
     def notes(self) -> list[str]:
         """What the mapping did, for the run's notes (empty when every image fitted)."""

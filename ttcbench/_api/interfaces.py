@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import abc
 import re
-from collections.abc import Iterator
+from collections.abc import Iterable, Iterator
 from pathlib import Path
 from typing import Any, ClassVar, Literal
 
@@ -202,6 +202,18 @@ class Source(Plugin, abc.ABC):
     def fingerprint(self) -> dict[str, Any]:
         """Describe the sequence's content for cache keys (parameters plus file facts)."""
         return {"source": self.name, "params": self.get_params()}
+
+    @staticmethod
+    def file_facts(paths: Iterable[Path]) -> list[tuple[str, int, int]]:
+        """(name, size, mtime in ns) of each existing file: what a fingerprint adds for files."""
+        out = []
+        for path in paths:
+            try:
+                st = path.stat()
+            except OSError:
+                continue
+            out.append((path.name, st.st_size, st.st_mtime_ns))
+        return out
 
 
 #: every plugin kind, in the order ``ttcbench plugins`` lists them

@@ -149,5 +149,4 @@ class FolderSource(Source):
     def fingerprint(self) -> dict[str, Any]:
         """Parameters plus the name, size and mtime of every file read."""
         files = [*self.files, *([self._gt_path] if self._gt_path else [])]
-        stats = [(f.name, f.stat().st_size, f.stat().st_mtime_ns) for f in files]
-        return {**super().fingerprint(), "files": stats}
+        return {**super().fingerprint(), "files": self.file_facts(files)}

@@ -79,6 +79,7 @@ class VideoSource(Source):
             raise DataError(f"video source '{self.path}': '{key}' is required")
         # the file's own rate lays the grid; a given fps only labels the seconds columns
         self.grid = _grid(stamps, float(file_fps) if file_fps and file_fps > 0 else float(fps))
+        self._recorded = len(stamps)
         self._camera = Camera(focal_px=p.focal_px, fps=float(fps), width=w, height=h)
         gt_path = _resolve(self.base_dir, p.ground_truth) if p.ground_truth else None
         self._gt = read_ground_truth(gt_path, len(self.grid)) if gt_path else None
@@ -93,20 +94,10 @@ class VideoSource(Source):
 
     def frames(self) -> Iterator[NDArray[np.uint8] | None]:
         """Decode the frames onto the nominal grid (None in gaps of the timestamps)."""
-        slots, k = self.grid.slots, 0
         cap = cv2.VideoCapture(str(self.path))
         try:
-            i = 0
-            while k < len(slots):
-                if slots[k] is None:
-                    yield None
-                    k += 1
-                    continue
-                ok, frame = cap.read()
-                if slots[k] == i:  # else a dropped duplicate
-                    yield to_bgr8(frame) if ok and frame is not None else None
-                    k += 1
-                i += 1
+            for frame in self.grid.place(cap.read()[1] for _ in range(self._recorded)):
+                yield None if frame is None else to_bgr8(frame)
         finally:
             cap.release()
 
@@ -120,5 +111,4 @@ class VideoSource(Source):
 
     def fingerprint(self) -> dict[str, Any]:
         """Parameters plus the file's size and mtime."""
-        st = self.path.stat()
-        return {**super().fingerprint(), "file": (self.path.name, st.st_size, st.st_mtime_ns)}
+        return {**super().fingerprint(), "file": self.file_facts([self.path])[0]}

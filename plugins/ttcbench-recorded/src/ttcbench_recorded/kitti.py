@@ -206,5 +206,4 @@ class KittiSource(Source):
     def fingerprint(self) -> dict[str, Any]:
         """Parameters plus the name, size and mtime of every image and scan."""
         files = [*self.images, *(self._scan_path(f) for f in self.images)]
-        stats = [(f.name, f.stat().st_size, f.stat().st_mtime_ns) for f in files if f.exists()]
-        return {**super().fingerprint(), "files": stats}
+        return {**super().fingerprint(), "files": self.file_facts(files)}

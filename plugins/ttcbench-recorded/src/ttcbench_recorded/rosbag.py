@@ -192,17 +192,10 @@ class RosbagSource(Source):
 
     def frames(self) -> Iterator[NDArray[np.uint8] | None]:
         """Stream the image topic onto the nominal grid (None in gaps, for corrupt images)."""
-        slots, k = self.grid.slots, 0
         with bagio.open_bag(self.path) as reader:
-            for i, (_, msg) in enumerate(bagio.messages(reader, self.params.topic, self.path)):
-                while k < len(slots) and slots[k] is None:
-                    yield None
-                    k += 1
-                if k == len(slots):
-                    return
-                if slots[k] == i:  # else a dropped duplicate
-                    yield None if msg is None else self._decode(msg)
-                    k += 1
+            stream = (msg for _, msg in bagio.messages(reader, self.params.topic, self.path))
+            for msg in self.grid.place(stream):
+                yield None if msg is None else self._decode(msg)
 
     def ground_truth(self) -> GroundTruth | None:
         """From the range topic or CSV, interpolated to the frame times; None without one."""
@@ -221,6 +214,6 @@ class RosbagSource(Source):
 
     def fingerprint(self) -> dict[str, Any]:
         """Parameters plus the size and mtime of the bag's files."""
-        files = [self.path] if self.path.is_file() else sorted(self.path.iterdir())
-        stats = [(f.name, f.stat().st_size, f.stat().st_mtime_ns) for f in files if f.is_file()]
-        return {**super().fingerprint(), "files": stats}
+        files = [self.path] if self.path.is_file() else sorted(
+            f for f in self.path.iterdir() if f.is_file())
+        return {**super().fingerprint(), "files": self.file_facts(files)}
