@@ -181,6 +181,11 @@ models:
   - imm: {}
   - arima: {}
   - sysid: {}
+policies:
+  - threshold: {}
+  - hysteresis: {}
+  - probabilistic: {}
+  - stop-aware: {}
 output:
   dir: ../results/hard
   plots: summary   # 33 sequences: the summary charts only (`ttcbench report DIR --plots all` for all)

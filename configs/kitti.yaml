@@ -31,6 +31,11 @@ models:
   - imm: {}
   - arima: {}
   - sysid: {}
+policies:
+  - threshold: {}
+  - hysteresis: {}
+  - probabilistic: {}
+  - stop-aware: {}
 metrics:
   # a car ahead in city traffic is mostly 3-15 s away: rank over all frames with a true TTC
   rank_by: rte_median

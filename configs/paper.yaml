@@ -40,6 +40,11 @@ models:
   - imm: {}
   - arima: {}
   - sysid: {}
+policies:
+  - threshold: {}
+  - hysteresis: {}
+  - probabilistic: {}
+  - stop-aware: {}
 output:
   dir: ../results/paper
   # the paper's own pipeline drawn as its Figs. 8-9: measured angle, filtered over measured,

@@ -26,6 +26,11 @@ models:
   - imm: {}
   - arima: {min_frames: 8}
   - sysid: {min_frames: 8}
+policies:
+  - threshold: {}
+  - hysteresis: {}
+  - probabilistic: {}
+  - stop-aware: {}
 metrics:
   warmup_frames: 5
   # the question on this sequence is when the camera reaches the can: rank by the error of the

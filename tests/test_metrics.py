@@ -26,6 +26,7 @@ from ttcbench._score.metrics import (
     aggregate,
     cell_frame_errors,
     convergence,
+    ttc_warnings,
     warning_events,
 )
 
@@ -85,15 +86,22 @@ def test_rte_bins_and_collision_errors():
     assert m["collision_frame_mae"] == pytest.approx(0.375)  # 1, 0, 0.5, 0
 
 
+def _events(cell, threshold_s=5.2, min_lead_s=1.0):
+    return warning_events(cell, ttc_warnings(cell, threshold_s), threshold_s, min_lead_s)
+
+
 def test_warning_events():
-    a = warning_events(CELL_A, threshold_s=5.2, min_lead_s=1.0)
-    # predicted TTC < 5.2 first at frame 2, true TTC < 5.2 first at frame 1
-    assert a == {"required": 1.0, "missed": 0.0, "time_error_s": 1.0, "false_alarms": 0.0,
-                 "minutes": 0.0}
-    b = warning_events(CELL_B, threshold_s=5.2, min_lead_s=1.0)
-    assert b["false_alarms"] == 2.0 and b["minutes"] == pytest.approx(1.0)
-    c = warning_events(CELL_C, threshold_s=5.2, min_lead_s=1.0)
+    a = _events(CELL_A)
+    # predicted TTC < 5.2 first at frame 2, true TTC < 5.2 first at frame 1; contact at
+    # frame 6 (fps 1): the lead is 4 s
+    assert a == {"required": 1.0, "missed": 0.0, "lead_s": 4.0, "time_error_s": 1.0,
+                 "false_alarms": 0.0, "onsets": 1.0, "minutes": 0.0}
+    b = _events(CELL_B)
+    assert b["false_alarms"] == 2.0 and b["onsets"] == 2.0
+    assert b["minutes"] == pytest.approx(1.0)
+    c = _events(CELL_C)
     assert c["required"] == 1.0 and c["missed"] == 1.0 and math.isnan(c["time_error_s"])
+    assert math.isnan(c["lead_s"])
 
 
 def test_aggregate_over_sequences():
@@ -137,18 +145,18 @@ def test_rank_puts_nan_last_and_breaks_ties_by_p90():
     assert tie_breaker("invalid_rate") == "rte_p90"
 
 
-def test_warning_on_the_forecast_contact():
-    # a braking robot: TTC falls below 2 s, but the model forecasts no contact (blank)
-    cell = _cell(pred=[5, 3, 1.5, 1.2, 2.5], true=[nan] * 5, fps=1.0,
-                 cf_pred=[nan, nan, nan, nan, nan])
-    assert warning_events(cell, 2.0, 1.0, warn_on="ttc")["false_alarms"] == 1.0
-    assert warning_events(cell, 2.0, 1.0, warn_on="contact")["false_alarms"] == 0.0
-    # contact at frame 3; the forecast contact is 4, 2.5 and 1.5 s ahead: a warning at frame 2,
-    # just in time for the 1 s deadline (frame 2), while the TTC (5 s) would never warn
-    near = _cell(pred=[5, 5, 5], true=[3, 2, 1], fps=1.0, cf_pred=[4.0, 3.5, 3.5], cf_true=3.0)
-    ev = warning_events(near, 2.0, 1.0, warn_on="contact")
+def test_warnings_given_by_a_policy_replace_the_baseline():
+    # a braking robot: TTC falls below 2 s; a policy that keeps quiet gives no false alarm
+    cell = _cell(pred=[5, 3, 1.5, 1.2, 2.5], true=[nan] * 5, fps=1.0)
+    assert aggregate([cell], _opts(warn_ttc_s=2.0))["false_alarms"] == 1.0
+    quiet = [np.zeros(5, bool)]
+    assert aggregate([cell], _opts(warn_ttc_s=2.0), quiet)["false_alarms"] == 0.0
+    # contact at frame 3: a warning at frame 2 is just in time for the 1 s deadline
+    near = _cell(pred=[5, 5, 5], true=[3, 2, 1], fps=1.0, cf_true=3.0)
+    ev = warning_events(near, np.array([False, False, True]), 2.0, 1.0)
     assert ev["required"] == 1.0 and ev["missed"] == 0.0 and ev["time_error_s"] == 0.0
-    assert warning_events(near, 2.0, 1.0, warn_on="ttc")["missed"] == 1.0
+    assert ev["lead_s"] == 1.0
+    assert warning_events(near, ttc_warnings(near, 2.0), 2.0, 1.0)["missed"] == 1.0
 
 
 def test_every_metric_declares_unit_and_direction():

@@ -16,7 +16,7 @@ from __future__ import annotations
 from importlib.metadata import PackageNotFoundError, version
 
 from ttcbench._api.hookspecs import hookimpl
-from ttcbench._api.interfaces import Segmenter, SizeModel, SizeModelParams, Source
+from ttcbench._api.interfaces import Policy, Segmenter, SizeModel, SizeModelParams, Source
 from ttcbench._api.params import Params
 from ttcbench._api.values import (
     Camera,
@@ -53,6 +53,7 @@ __all__ = [
     "Params",
     "PluginContractError",
     "PluginError",
+    "Policy",
     "Segmenter",
     "SizeModel",
     "SizeModelParams",

@@ -33,20 +33,26 @@ __all__ = [
     "BBOX_W",
     "BBOX_X",
     "BBOX_Y",
+    "COLLISION_FRAME_HI",
+    "COLLISION_FRAME_LO",
     "COLLISION_FRAME_PRED",
     "COLLISION_FRAME_TRUE",
     "COLUMNS",
     "DETECTED",
     "DISTANCE_TRUE",
     "FRAME",
+    "INTERVAL_LEVEL",
     "REGIME",
     "REGIME_P",
     "SIZE",
+    "SIZE_ACCEL",
     "SIZE_MEAS",
     "SIZE_RATE",
     "SIZE_TRUE",
     "TIMING_COLUMNS",
     "TOUCHES_BORDER",
+    "TTC_HI",
+    "TTC_LO",
     "TTC_PRED",
     "TTC_TRUE",
     "Cell",
@@ -117,6 +123,15 @@ def _bbox(i: int) -> Callable[[Any], float]:
     return lambda det: det.bbox[i]
 
 
+def _end(i: int) -> Callable[[Any], float]:
+    return lambda est: est.ttc_interval[i] if est.ttc_interval is not None else math.nan
+
+
+def _level(est: Any) -> float:
+    some = est.ttc_interval is not None or est.contact_interval is not None
+    return float(est.level) if some else math.nan
+
+
 FRAME = Column("frame", "frame", "0-based frame index", "frame", integer=True)
 DETECTED = Column("detected", "flag", "1 when the segmenter found the obstacle", "runner",
                   integer=True)
@@ -128,9 +143,22 @@ SIZE = Column("size", "px", "filtered apparent size", "estimate")
 SIZE_RATE = Column("size_rate", "px/frame", "rate of the filtered size", "estimate")
 TTC_PRED = Column("ttc_frames_pred", "frames", "predicted time to contact (inf = none)",
                   "estimate", get=lambda est: est.ttc_frames)
+SIZE_ACCEL = Column("size_accel", "px/frame^2",
+                    "acceleration of the filtered size (models with acceleration)", "estimate")
 COLLISION_FRAME_PRED = Column(
     "collision_frame_pred", "frame",
     "forecast absolute contact frame (blank: none within the horizon)", "runner")
+TTC_LO = Column("ttc_lo", "frames", "lower end of the TTC's predictive interval", "estimate",
+                get=_end(0))
+TTC_HI = Column("ttc_hi", "frames", "upper end of the TTC's predictive interval (inf: 'not "
+                "approaching' is within it)", "estimate", get=_end(1))
+COLLISION_FRAME_LO = Column("collision_frame_lo", "frame",
+                            "earliest contact frame of the contact's predictive interval",
+                            "runner")
+COLLISION_FRAME_HI = Column("collision_frame_hi", "frame", "latest contact frame of the "
+                            "interval (inf: no contact is within it)", "runner")
+INTERVAL_LEVEL = Column("interval_level", "ratio", "nominal coverage of the intervals",
+                        "estimate", get=_level)
 TTC_TRUE = Column("ttc_frames_true", "frames", "true time to contact", "truth",
                   get=lambda gt: gt.ttc_frames)
 COLLISION_FRAME_TRUE = Column("collision_frame_true", "frame", "true absolute contact frame",
@@ -151,8 +179,11 @@ REGIME_P = Column("regime_p", "ratio", "that regime's probability", "estimate")
 COLUMNS: tuple[Column, ...] = (
     FRAME, DETECTED, TOUCHES_BORDER, SIZE_MEAS, SIZE, SIZE_RATE, TTC_PRED,
     COLLISION_FRAME_PRED, TTC_TRUE, COLLISION_FRAME_TRUE, DISTANCE_TRUE, SIZE_TRUE,
-    BBOX_X, BBOX_Y, BBOX_W, BBOX_H, REGIME, REGIME_P,
+    BBOX_X, BBOX_Y, BBOX_W, BBOX_H, REGIME, REGIME_P, SIZE_ACCEL, TTC_LO, TTC_HI,
+    COLLISION_FRAME_LO, COLLISION_FRAME_HI, INTERVAL_LEVEL,
 )
+#: the columns a ``predictions.csv`` must have (later ones are blank when absent)
+_REQUIRED = COLUMNS[:12]
 _KEY_COLUMNS = ("sequence", "segmenter", "model")
 #: written after ``frame`` from the metadata, so that the file stands on its own
 _META_COLUMNS = ("time_s", "fps")
@@ -307,7 +338,7 @@ def _read_rows(path: Path) -> tuple[dict[CellKey, dict[str, list[float]]],
     fps: dict[CellKey, float] = {}
     with path.open(newline="", encoding="utf-8") as fh:
         reader = csv.DictReader(fh)
-        missing = [c for c in (*_KEY_COLUMNS, "fps", *(c.name for c in COLUMNS[:12]))
+        missing = [c for c in (*_KEY_COLUMNS, "fps", *(c.name for c in _REQUIRED))
                    if c not in (reader.fieldnames or [])]
         if missing:
             raise DataError(f"{path}: missing columns {', '.join(missing)}")

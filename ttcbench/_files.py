@@ -63,7 +63,8 @@ def fmt(value: Any, digits: int | None = 6) -> str:
     """CSV cell text: blank for nan/inf/None, integers without a point, floats rounded.
 
     Floats keep ``digits`` significant digits; ``None`` gives the shortest text that reads
-    back exactly.
+    back exactly, and writes infinities as ``inf`` / ``-inf`` (a TTC of inf, "not
+    approaching", is not a missing value).
     """
     if value is None:
         return ""
@@ -73,6 +74,8 @@ def fmt(value: Any, digits: int | None = 6) -> str:
         return str(int(value))
     if isinstance(value, (float, np.floating)):
         v = float(value)
+        if math.isinf(v) and digits is None:
+            return "inf" if v > 0 else "-inf"
         if not math.isfinite(v):
             return ""
         if v == int(v) and abs(v) < 1e15:

@@ -68,7 +68,40 @@ def check_estimate(est: object, name: str) -> Estimate:
     if est.contact_in is not None and est.contact_in < 0:
         raise PluginContractError(f"model '{name}' returned a negative contact_in "
                                   f"({est.contact_in}); use inf for 'no contact'")
+    if not (is_number(est.size_accel)):
+        raise PluginContractError(f"model '{name}' returned size_accel={est.size_accel!r}; "
+                                  "expected a number (nan when not estimated)")
+    if est.ttc_interval is not None or est.contact_interval is not None:
+        if not (is_number(est.level) and 0 < est.level < 1):
+            raise PluginContractError(f"model '{name}' returned level={est.level!r}; "
+                                      "expected the intervals' coverage in (0, 1)")
+        _check_interval(est.ttc_interval, est.ttc_frames, "ttc", name)
+        _check_interval(est.contact_interval, est.contact_in, "contact", name)
     return est
+
+
+#: relative slack of "the interval contains the point estimate" (rounding of 1/r)
+_SLACK = 1e-6
+
+
+def _check_interval(interval: object, point: float | None, what: str, name: str) -> None:
+    """An interval: None, or (lo, hi) with 0 <= lo <= hi, containing a finite point estimate."""
+    if interval is None:
+        return
+    if not (isinstance(interval, tuple) and len(interval) == 2
+            and all(is_number(v) for v in interval)):
+        raise PluginContractError(f"model '{name}' returned {what}_interval={interval!r}; "
+                                  "expected a tuple (lo, hi) of numbers or None")
+    lo, hi = float(interval[0]), float(interval[1])
+    if math.isnan(lo) or math.isnan(hi) or lo < 0 or lo > hi:
+        raise PluginContractError(f"model '{name}' returned {what}_interval=({lo}, {hi}); "
+                                  "expected 0 <= lo <= hi (hi = inf: 'never' is possible)")
+    if point is None or math.isnan(point):
+        return
+    slack = _SLACK * max(abs(point), 1.0) if math.isfinite(point) else 0.0
+    if not (lo - slack <= point <= hi + slack):
+        raise PluginContractError(f"model '{name}' returned {what}_interval=({lo:g}, {hi:g}) "
+                                  f"that does not contain its estimate {point:g}")
 
 
 def check_ground_truth(gt: object, n_frames: int, name: str) -> GroundTruth | None:

@@ -7,7 +7,8 @@ A plugin distribution declares, in its ``pyproject.toml``::
 
 and that module implements any of the hooks with :data:`hookimpl`, each returning a list of
 plugin classes. There is one hook per plugin kind (:data:`~ttcbench._api.interfaces.PLUGIN_KINDS`),
-named after it: ``ttcbench_segmenters``, ``ttcbench_size_models``, ``ttcbench_sources``;
+named after it: ``ttcbench_segmenters``, ``ttcbench_size_models``, ``ttcbench_sources``,
+``ttcbench_policies``;
 ``ttcbench_bench_items`` adds figures to ``ttcbench bench`` (see :mod:`ttcbench.bench`).
 """
 

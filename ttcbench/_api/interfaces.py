@@ -1,4 +1,4 @@
-"""The three plugin interfaces: :class:`Segmenter`, :class:`SizeModel` and :class:`Source`.
+"""The plugin interfaces: :class:`Segmenter`, :class:`SizeModel`, :class:`Source`, :class:`Policy`.
 
 A plugin class sets ``name`` (short, lower-case, hyphenated), declares its options as a nested
 ``Params`` class (see :class:`ttcbench.Params`) and implements the abstract methods. Instances are
@@ -29,8 +29,8 @@ from ttcbench._api.values import (
     usable_size,
 )
 
-__all__ = ["NAME_PATTERN", "PLUGIN_KINDS", "Plugin", "Segmenter", "SizeModel", "SizeModelParams",
-           "Source"]
+__all__ = ["NAME_PATTERN", "PLUGIN_KINDS", "Plugin", "Policy", "Segmenter", "SizeModel",
+           "SizeModelParams", "Source"]
 
 NAME_PATTERN = re.compile(r"^[a-z][a-z0-9]*(-[a-z0-9]+)*$")
 
@@ -107,6 +107,8 @@ class SizeModelParams(Params):
 
     border: Literal["skip", "use"] = Field(
         "skip", description="border-cut detections: skip (predict only) or use")
+    interval_level: float = Field(
+        0.9, ge=0.5, le=0.999, description="nominal coverage of the predictive intervals")
 
 
 class SizeModel(Plugin, abc.ABC):
@@ -216,5 +218,34 @@ class Source(Plugin, abc.ABC):
         return out
 
 
+class Policy(Plugin, abc.ABC):
+    """Decide, frame by frame, whether the robot warns of a coming collision.
+
+    Built from its parameters and the sequence's frame rate ``fps`` (frames per second; TTCs
+    are in frames). :meth:`decide` sees each frame's :class:`~ttcbench.Estimate` in order,
+    never a future one, as the size model produced it (with its intervals, ``size_accel``
+    and the declared ``extra`` columns; ``contact_in`` is the runner's forecast contact within
+    the horizon, inf when none); :meth:`reset` comes before a new sequence. Policies run on
+    the stored estimates when the tables are written, so a new policy needs no new model runs.
+    """
+
+    kind: ClassVar[str] = "policy"
+    kind_title: ClassVar[str] = "Policies"
+
+    def __init__(self, fps: float = 30.0, **params: Any) -> None:
+        super().__init__(**params)
+        if not (isinstance(fps, (int, float)) and fps > 0):
+            raise ValueError(f"'fps' must be > 0 (got {fps!r})")
+        self.fps = float(fps)
+        self.reset()
+
+    def reset(self) -> None:
+        """Forget any state kept from earlier frames."""
+
+    @abc.abstractmethod
+    def decide(self, est: Estimate) -> bool:
+        """Whether to warn on this frame (an all-nan estimate: the model has none yet)."""
+
+
 #: every plugin kind, in the order ``ttcbench plugins`` lists them
-PLUGIN_KINDS: tuple[type[Plugin], ...] = (Segmenter, SizeModel, Source)
+PLUGIN_KINDS: tuple[type[Plugin], ...] = (Segmenter, SizeModel, Source, Policy)

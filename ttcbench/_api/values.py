@@ -122,6 +122,18 @@ class Estimate:
     contact_in : float or None
         Frames from now until contact in the model's own closed form (``inf`` = never), or
         ``None`` to let the runner derive it from :meth:`SizeModel.forecast`.
+    ttc_interval : tuple of float or None
+        Predictive interval ``(lo, hi)`` of the TTC in frames at nominal coverage ``level``:
+        0 <= lo <= ttc_frames <= hi; ``hi = inf`` when "not approaching" is within it
+        (``(inf, inf)``: surely not approaching). None when the model has none.
+    contact_interval : tuple of float or None
+        The same for the frames until contact (for a model with acceleration the contact
+        differs from the TTC); None when the model has none.
+    level : float
+        The nominal coverage of both intervals (0 < level < 1), as declared by the model.
+    size_accel : float
+        d²S'/dt² in pixels per frame² of a model that estimates the acceleration (nan when it
+        does not); warning policies use it to tell braking from approaching.
     extra : mapping of str to float
         Further per-frame outputs by column name (for instance a model's regime
         probabilities); a name declared as a column of the cell (``ttcbench._cell``) is
@@ -132,6 +144,10 @@ class Estimate:
     size_rate: float
     ttc_frames: float
     contact_in: float | None = None
+    ttc_interval: tuple[float, float] | None = None
+    contact_interval: tuple[float, float] | None = None
+    level: float = 0.9
+    size_accel: float = math.nan
     extra: Mapping[str, float] = field(default_factory=dict)
 
 

@@ -20,6 +20,8 @@ from ttcbench._api.contract import check_detection, check_estimate, check_ground
 from ttcbench._api.interfaces import Segmenter, SizeModel, Source
 from ttcbench._api.values import Measurement
 from ttcbench._cell import (
+    COLLISION_FRAME_HI,
+    COLLISION_FRAME_LO,
     COLLISION_FRAME_PRED,
     DETECTED,
     FRAME,
@@ -165,8 +167,10 @@ def run_model(series: MeasurementSeries, model: SizeModel, horizon: int) -> Mode
     """Feed ``series`` to ``model`` frame by frame; derive the collision frame forecast."""
     n = len(series)
     cols = columns_of("estimate")
-    out = {c.name: np.full(n, np.nan) for c in (*cols, COLLISION_FRAME_PRED)}
+    out = {c.name: np.full(n, np.nan)
+           for c in (*cols, COLLISION_FRAME_PRED, COLLISION_FRAME_LO, COLLISION_FRAME_HI)}
     coll = out[COLLISION_FRAME_PRED.name]
+    coll_lo, coll_hi = out[COLLISION_FRAME_LO.name], out[COLLISION_FRAME_HI.name]
     us = np.full(n, np.nan)
     model.reset()
     for k in range(n):
@@ -178,6 +182,9 @@ def run_model(series: MeasurementSeries, model: SizeModel, horizon: int) -> Mode
         for c in cols:
             out[c.name][k] = c.value(est)
         coll[k] = k + contact if math.isfinite(contact) else math.nan
+        if est.contact_interval is not None:
+            lo, hi = (float(v) if v <= horizon else math.inf for v in est.contact_interval)
+            coll_lo[k], coll_hi[k] = k + lo, k + hi
     return ModelSeries(out, us)
 
 

@@ -86,6 +86,7 @@ def _record(config: RunConfig, timings: dict[str, float], versions: dict[str, st
                       for s in config.sequences],
         "segmenters": [_spec(s) for s in config.segmenters],
         "models": [_spec(m) for m in config.models],
+        "policies": [_spec(p) for p in config.policies],
         "metrics": config.metrics.model_dump(mode="json"),
         "seeds": {s.name: s.meta.seed for s in config.sequences if s.meta.seed is not None},
         "versions": {"ttcbench": __version__, "python": sys.version.split()[0],

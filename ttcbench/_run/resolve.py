@@ -17,7 +17,7 @@ import yaml
 
 from ttcbench._api.contract import build_plugin
 from ttcbench._api.host import PluginHost
-from ttcbench._api.interfaces import Plugin, Segmenter, SizeModel, Source
+from ttcbench._api.interfaces import Plugin, Policy, Segmenter, SizeModel, Source
 from ttcbench._api.params import validate_params
 from ttcbench._api.suggest import did_you_mean
 from ttcbench._api.values import Target
@@ -91,6 +91,7 @@ class RunConfig:
     metrics: MetricsOptions
     output: OutputOptions
     run: RunOptions = field(default_factory=RunOptions)
+    policies: list[PluginSpec[Policy]] = field(default_factory=list)
     path: Path | None = None
     raw: dict[str, Any] = field(default_factory=dict)
 
@@ -303,7 +304,13 @@ def resolve(doc: RunDocument, host: PluginHost, base_dir: Path = Path("."),
         segmenters=_plugin_list(doc.segmenters, "segmenter", "segmenters", host),
         models=_plugin_list(doc.models, "model", "models", host),
         metrics=doc.metrics, output=doc.output, run=doc.run,
+        policies=_plugin_list(doc.policies, "policy", "policies", host),
         raw=raw if raw is not None else doc.model_dump(mode="json", exclude_defaults=True))
+    for i, policy in enumerate(config.policies):  # its own checks, before any work
+        try:
+            policy.build(30.0)
+        except ConfigError as exc:
+            raise ConfigError(f"policies[{i}]: {exc}") from None
     _check_segmenters(config)
     _check_filter_figures(config)
     return config

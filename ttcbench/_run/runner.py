@@ -129,7 +129,8 @@ def _run_locked(config: RunConfig, folder: OutputFolder, done: Callable[[JobResu
                           plots=config.output.plots if plots else "none",
                           failed=_failed_status(failures, len(config.sequences)),
                           thumbnails={r.sequence: r.thumbnails for r in results
-                                      if r.thumbnails}, sequences_drawn=in_jobs)
+                                      if r.thumbnails}, sequences_drawn=in_jobs,
+                          policies=[(p.label, p.build) for p in config.policies])
     timings = {
         "segmentation": round(sum(r.seconds.get("segmentation", 0.0) for r in results), 3),
         "models": round(sum(r.seconds.get("models", 0.0) for r in results), 3),

@@ -11,6 +11,7 @@ Layout of a config file::
         seeds: [1, 2, 3]                    # optional: one sequence per seed, named <name>-s<seed>
     segmenters: [{color: {}}]
     models: [scalar-kalman, {scalar-kalman: {process_std: 0.05}}]
+    policies: [threshold, {probabilistic: {p: 0.9}}]   # optional: warning policies
     metrics: {horizon_frames: 300}
     output: {dir: results/paper}
 
@@ -195,6 +196,7 @@ class RunDocument(Params):
     sequences: Annotated[list[SequenceEntry], Field(min_length=1)]
     segmenters: Annotated[list[PluginEntry], Field(min_length=1)]
     models: Annotated[list[PluginEntry], Field(min_length=1)]
+    policies: list[PluginEntry] = []
     metrics: MetricsOptions = MetricsOptions()
     output: OutputOptions = OutputOptions()
     run: RunOptions = RunOptions()

@@ -31,7 +31,7 @@ __all__ = ["FORMAT", "cell_key", "clean_partial_files", "load_arrays", "load_cel
            "load_series", "save_arrays", "save_cell", "save_series", "segmentation_key"]
 
 #: bump when the stored layout or the meaning of a measurement changes
-FORMAT = 3
+FORMAT = 4
 
 
 def _digest(payload: dict[str, Any]) -> str:

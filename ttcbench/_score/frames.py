@@ -35,6 +35,8 @@ __all__ = [
     "measurement_noise",
     "median_inf",
     "stat",
+    "stopped_contact_frames",
+    "ttc_warnings",
     "warning_events",
 ]
 
@@ -102,36 +104,75 @@ def collision_errors(cell: Cell, lead_s: float) -> FloatArray:
     return np.asarray(err[mask], float)
 
 
-def warning_events(cell: Cell, threshold_s: float, min_lead_s: float,
-                   warn_on: str = "ttc") -> dict[str, float]:
-    """Warning outcome of one cell: required, missed, time error (s), false alarms, minutes.
+def ttc_warnings(cell: Cell, threshold_s: float) -> NDArray[np.bool_]:
+    """The baseline warning rule: warn on frames whose predicted TTC is below ``threshold_s``.
 
-    ``warn_on="ttc"`` warns on the predicted TTC (the tau margin); ``"contact"`` on the time
-    until the model's forecast contact (collision_frame_pred - frame), which a model of the
-    robot's acceleration can keep high while the robot brakes to a stop.
+    The rule of the ``threshold`` policy with its defaults, used when a run lists no policies.
+    """
+    pred = cell[TTC_PRED]
+    return np.asarray(np.isfinite(pred) & (pred >= 0) & (pred / cell.meta.fps < threshold_s))
+
+
+def warning_events(cell: Cell, warn: NDArray[np.bool_], threshold_s: float,
+                   min_lead_s: float) -> dict[str, float]:
+    """Warning outcome of one cell given its per-frame warnings ``warn``.
+
+    Keys: ``required`` (a contact the sequence reaches at least ``min_lead_s`` before its
+    end), ``missed`` (no warning by then), ``lead_s`` (true contact - first warning, s, when
+    warned in time), ``time_error_s`` (|first warning - first frame whose true TTC is below
+    ``threshold_s``|), ``false_alarms`` (warning onsets on a sequence without contact),
+    ``onsets`` (warning onsets on any sequence) and ``minutes`` (of sequences without contact).
     """
     fps, frames = cell.meta.fps, cell[FRAME]
-    pred = cell[COLLISION_FRAME_PRED] - frames if warn_on == "contact" else cell[TTC_PRED]
-    warn = np.isfinite(pred) & (pred >= 0) & (pred / fps < threshold_s)
+    warn = np.asarray(warn, bool)
+    onsets = np.flatnonzero(warn & ~np.concatenate([[False], warn[:-1]]))
     contact = cell[COLLISION_FRAME_TRUE]
-    out = {"required": 0.0, "missed": 0.0, "time_error_s": math.nan, "false_alarms": 0.0,
-           "minutes": 0.0}
+    out = {"required": 0.0, "missed": 0.0, "lead_s": math.nan, "time_error_s": math.nan,
+           "false_alarms": 0.0, "onsets": float(onsets.size), "minutes": 0.0}
     if not np.isfinite(contact).any():
-        onsets = np.flatnonzero(warn & ~np.concatenate([[False], warn[:-1]]))
         out["false_alarms"] = float(onsets.size)
-        out["minutes"] = len(pred) / fps / 60.0
+        out["minutes"] = len(warn) / fps / 60.0
         return out
     c = float(contact[np.isfinite(contact)][0])
     deadline = c - min_lead_s * fps
     warned = np.flatnonzero(warn)
+    in_time = bool(warned.size and frames[warned[0]] <= deadline)
     if deadline <= frames[-1]:
         out["required"] = 1.0
-        out["missed"] = float(not (warned.size and frames[warned[0]] <= deadline))
+        out["missed"] = float(not in_time)
+    if in_time:
+        out["lead_s"] = (c - float(frames[warned[0]])) / fps
     true = cell[TTC_TRUE]
     true_warn = np.flatnonzero(np.isfinite(true) & (true / fps < threshold_s))
     if true_warn.size and warned.size:
         out["time_error_s"] = abs(float(frames[warned[0]] - frames[true_warn[0]])) / fps
     return out
+
+
+def stopped_contact_frames(cell: Cell) -> float:
+    """Most frames of one standstill during which the model still forecast a contact.
+
+    A standstill is a run of frames, after an approaching one, whose true TTC is not a
+    positive number (the closing speed dropped to zero or reversed) on a sequence without
+    contact from then on; a frame counts when the model's forecast contact falls within the
+    horizon. nan when the sequence has no standstill.
+    """
+    true, pred = cell[TTC_TRUE], cell[COLLISION_FRAME_PRED]
+    contact = cell[COLLISION_FRAME_TRUE]
+    approaching = np.isfinite(true) & (true > 0)
+    contact_ahead = np.flip(np.cumsum(np.flip(np.isfinite(contact)))) > 0
+    worst, run, seen, inside = math.nan, 0, False, False
+    for k in range(len(true)):
+        if approaching[k]:
+            if inside:
+                worst = max(0.0 if math.isnan(worst) else worst, float(run))
+            seen, inside, run = True, False, 0
+        elif seen and not contact_ahead[k]:
+            inside = True
+            run += int(np.isfinite(pred[k]))
+    if inside:
+        worst = max(0.0 if math.isnan(worst) else worst, float(run))
+    return worst
 
 
 def stat(values: FloatArray, q: float) -> float:

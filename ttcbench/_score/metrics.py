@@ -16,13 +16,19 @@ file. TTC is in frames in the columns and in seconds (frames / fps) where a name
   (default 10 %) on every later approaching frame; never settling counts as not converged.
 - **Invalid rate** = share of approaching frames, from ``warmup`` frames after the first
   detection, whose TTC is nan, inf or negative.
-- **Collision warning**: the robot warns on frames whose predicted TTC is below ``warn_ttc_s``
-  (default 2 s). On a sequence with a contact, a warning is required when the sequence reaches
-  ``warn_min_lead_s`` (1 s) before the contact, and missed if none came by then; the warning
-  time error is |first warning - first frame the true TTC is below the threshold| in seconds.
-  On a sequence without contact, every onset of a warning is a false alarm (per minute).
-  With ``warn_on: contact`` the warning uses the time to the forecast contact instead of the
-  TTC, so that a model that expects the robot to stop short does not warn.
+- **Collision warning**: a warning policy (:class:`~ttcbench.Policy`) decides per frame; the
+  leaderboard's warning columns are those of the run's first policy, and without policies
+  the baseline rule: warn on frames whose predicted TTC is below ``warn_ttc_s`` (2 s). On a
+  sequence with a contact, a warning is required when the sequence reaches
+  ``warn_min_lead_s`` (1 s) before the contact, and missed if none came by then; the lead
+  time is true contact - first warning (s); the warning time error is |first warning - first
+  frame the true TTC is below ``warn_ttc_s``| in seconds. On a sequence without contact,
+  every onset of a warning is a false alarm (per minute).
+- **Intervals** (:mod:`ttcbench._score.coverage`): coverage of the true TTC by the
+  predictive interval (overall and per true-TTC bin) against the declared level, median
+  relative width, median relative interval (Winkler) score.
+- **Standstill**: the most frames of one standstill (true closing speed zero or reversed,
+  no contact after) during which the model still forecast a contact within the horizon.
 - **Cost** = mean microseconds per frame of segmentation and of the model update.
 
 Each :class:`Metric` declares its computation, unit, direction and whether it is a count; the
@@ -53,6 +59,7 @@ from ttcbench._cell import (
     TTC_TRUE,
     Cell,
 )
+from ttcbench._score.coverage import IntervalScores, interval_scores
 from ttcbench._score.frames import (
     cell_frame_errors,
     collision_errors,
@@ -62,12 +69,14 @@ from ttcbench._score.frames import (
     invalid_counts,
     median_inf,
     stat,
+    stopped_contact_frames,
+    ttc_warnings,
     warning_events,
 )
 
 __all__ = ["LEADS_S", "METRICS", "METRIC_NAMES", "TTC_BINS_S", "Metric", "MetricsOptions",
            "Scores", "aggregate", "cell_frame_errors", "convergence", "metric", "metric_names",
-           "warning_events"]
+           "ttc_warnings", "warning_events"]
 
 FloatArray = NDArray[np.float64]
 
@@ -85,8 +94,6 @@ class MetricsOptions(Params):
     warmup_frames: int = Field(10, ge=0, description="frames ignored by the invalid-output rate")
     warn_ttc_s: float = Field(2.0, gt=0, description="warn when the predicted TTC is below")
     warn_min_lead_s: float = Field(1.0, ge=0, description="a warning must come this early")
-    warn_on: Literal["ttc", "contact"] = Field(
-        "ttc", description="warn on the predicted TTC or on the time to the forecast contact")
     rank_by: str = Field("rte_median_1_3s", description="leaderboard metric to rank by")
 
     @field_validator("rank_by")
@@ -106,11 +113,15 @@ def _bin_name(lo: float, hi: float) -> str:
 class Scores:
     """The cells of one table row and the options, with shared intermediate results.
 
-    Every property is computed once, on first use, from the cells' columns.
+    Every property is computed once, on first use, from the cells' columns. ``warn`` holds
+    each cell's per-frame warnings by a policy (default: :func:`ttc_warnings`).
     """
 
-    def __init__(self, cells: Sequence[Cell], options: MetricsOptions) -> None:
+    def __init__(self, cells: Sequence[Cell], options: MetricsOptions,
+                 warn: Sequence[NDArray[np.bool_]] | None = None) -> None:
         self.cells, self.options = list(cells), options
+        self.warn = list(warn) if warn is not None else [
+            ttc_warnings(c, options.warn_ttc_s) for c in self.cells]
 
     @cached_property
     def rte(self) -> FloatArray:
@@ -167,12 +178,28 @@ class Scores:
     def warnings(self) -> list[dict[str, float]]:
         """Warning outcome of each cell."""
         o = self.options
-        return [warning_events(c, o.warn_ttc_s, o.warn_min_lead_s, o.warn_on)
-                for c in self.cells]
+        return [warning_events(c, w, o.warn_ttc_s, o.warn_min_lead_s)
+                for c, w in zip(self.cells, self.warn, strict=True)]
 
     def warning_sum(self, key: str) -> float:
         """A warning outcome summed over the cells."""
         return float(sum(e[key] for e in self.warnings))
+
+    @cached_property
+    def intervals(self) -> list[IntervalScores]:
+        """Interval scores of each cell."""
+        return [interval_scores(c) for c in self.cells]
+
+    def interval_values(self, key: str, lo: float = 0.0, hi: float = math.inf) -> FloatArray:
+        """One interval score of every frame whose true TTC is in [lo, hi) s, as floats."""
+        parts = [np.asarray(getattr(i, key), float)[(i.true_s >= lo) & (i.true_s < hi)]
+                 for i in self.intervals]
+        return np.concatenate(parts) if parts else np.empty(0)
+
+    @cached_property
+    def standstill(self) -> list[float]:
+        """Frames of contact forecasts during the worst standstill of each cell."""
+        return [stopped_contact_frames(c) for c in self.cells]
 
     @cached_property
     def size_errors(self) -> FloatArray:
@@ -241,6 +268,20 @@ def _rte_bin_metrics() -> list[Metric]:
             for lo, hi in TTC_BINS_S for q, pct in (("median", 50), ("p90", 90))]
 
 
+def _coverage_metrics() -> list[Metric]:
+    def of(lo: float, hi: float) -> Callable[[Scores], float]:
+        return lambda s: _mean(s.interval_values("covered", lo, hi))
+
+    return [Metric(f"coverage_{_bin_name(lo, hi)}", "ratio", f"interval coverage on frames "
+                   f"with true TTC in [{lo:g}, {hi:g}) s", of(lo, hi)) for lo, hi in TTC_BINS_S]
+
+
+def _interval_rate(s: Scores) -> float:
+    have = sum(i.covered.size for i in s.intervals)
+    total = sum(i.approaching for i in s.intervals)
+    return have / total if total else math.nan
+
+
 def _collision_metrics() -> list[Metric]:
     def of(lead: float, pct: float) -> Callable[[Scores], float]:
         return lambda s: stat(s.collision_errors(lead), pct)
@@ -304,6 +345,25 @@ METRICS: tuple[Metric, ...] = (
            lambda s: s.warning_sum("false_alarms"), count=True),
     Metric("false_alarms_per_min", "1/min", "warning onsets per minute without contact",
            _per_minute),
+    Metric("warn_lead_median_s", "s", "median over sequences with a contact warned in time "
+           "of the true contact - first warning", lambda s: stat(np.array(
+               [e["lead_s"] for e in s.warnings]), 50), higher_is_better=True),
+    Metric("alarm_onsets", "onsets", "warning onsets on all sequences",
+           lambda s: s.warning_sum("onsets"), count=True),
+    Metric("interval_level", "ratio", "nominal coverage the model declares (median)",
+           lambda s: stat(s.interval_values("level"), 50)),
+    Metric("interval_coverage", "ratio", "share of approaching frames with an interval whose "
+           "interval holds the true TTC", lambda s: _mean(s.interval_values("covered"))),
+    *_coverage_metrics(),
+    Metric("interval_width_median", "ratio", "median (hi - lo) / true TTC (inf: 'never' "
+           "within)", lambda s: stat(s.interval_values("width"), 50)),
+    Metric("interval_score_median", "ratio", "median relative interval (Winkler) score",
+           lambda s: stat(s.interval_values("score"), 50)),
+    Metric("interval_rate", "ratio", "share of approaching frames with an interval",
+           _interval_rate, higher_is_better=True),
+    Metric("stopped_contact_frames", "frames", "most frames of one standstill with a "
+           "forecast contact (max over sequences)",
+           lambda s: max((x for x in s.standstill if not math.isnan(x)), default=math.nan)),
     Metric("size_err_median", "ratio", "median |measured - true| / true apparent size (where "
            "the ground truth has size_px and the segmenter detected)",
            lambda s: stat(s.size_errors, 50)),
@@ -330,9 +390,13 @@ def metric(name: str) -> Metric:
     return next(m for m in METRICS if m.name == name)
 
 
-def aggregate(cells: Sequence[Cell], options: MetricsOptions | None = None) -> dict[str, float]:
-    """Every metric of one table row over its cells (one per sequence)."""
+def aggregate(cells: Sequence[Cell], options: MetricsOptions | None = None,
+              warn: Sequence[NDArray[np.bool_]] | None = None) -> dict[str, float]:
+    """Every metric of one table row over its cells (one per sequence).
+
+    ``warn``: each cell's per-frame warnings by a policy (default: the baseline rule).
+    """
     if not cells:
         return {name: math.nan for name in metric_names()}
-    scores = Scores(cells, options or MetricsOptions())
+    scores = Scores(cells, options or MetricsOptions(), warn)
     return {m.name: m.compute(scores) for m in METRICS}

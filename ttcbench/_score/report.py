@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import json
 import math
+import sys
 from collections.abc import Mapping, Sequence
 from dataclasses import replace
 from pathlib import Path
@@ -36,10 +37,12 @@ from ttcbench._score.leaderboard import (
     build_leaderboard,
     build_per_sequence,
     build_segmenter_table,
+    build_warnings,
     write_tables,
 )
 from ttcbench._score.metrics import MetricsOptions
-from ttcbench.errors import DataError
+from ttcbench._score.policies import PolicyMaker, first_warnings, policy_warnings
+from ttcbench.errors import DataError, PluginError
 
 __all__ = ["SHORT_SEQUENCE_FRAMES", "forecasts_markdown", "rebuild", "scenarios_markdown",
            "write_results"]
@@ -51,8 +54,13 @@ def write_results(out_dir: Path, cells: Cells, options: MetricsOptions,
                   timings: bool = True,
                   thumbnails: Mapping[str, Mapping[int, tuple[Any, float]]] | None = None,
                   sequences_drawn: bool = False,
+                  policies: Sequence[tuple[str, PolicyMaker]] = (),
                   ) -> list[dict[str, Any]]:
-    """Write predictions, timings, leaderboard, per-sequence table and plots.
+    """Write predictions, timings, leaderboard, per-sequence, segmenter, warning tables, plots.
+
+    ``policies`` (label, maker) give the warnings table; the first one's warnings are the
+    leaderboard's warning columns (without policies: the baseline rule). A policy that fails
+    is reported on stderr and in its rows' status.
 
     ``timings=False`` (``ttcbench report``) leaves ``predictions.csv`` and ``timings.csv`` as
     they are: they were read, and writing them again could only lose digits. ``thumbnails``
@@ -63,9 +71,17 @@ def write_results(out_dir: Path, cells: Cells, options: MetricsOptions,
         write_predictions(out_dir / "predictions.csv", cells.values())
     if timings and any(c.costs is not None for c in cells.values()):
         write_timings(out_dir / "timings.csv", cells.values())
-    board = build_leaderboard(cells, options, segmenters, models, failed)
-    per_sequence = build_per_sequence(cells, options)
-    write_tables(out_dir, board, per_sequence, build_segmenter_table(cells, options, segmenters))
+    warn, policy_failed = policy_warnings(cells, policies)
+    for message in policy_failed.values():
+        print(f"ttcbench: warning: {message}", file=sys.stderr)
+    labels = [label for label, _ in policies]
+    first = first_warnings(warn, labels)
+    board = build_leaderboard(cells, options, segmenters, models, failed, first)
+    per_sequence = build_per_sequence(cells, options, first)
+    warning_rows = build_warnings(cells, options, segmenters, models, warn, labels,
+                                  policy_failed) if policies else []
+    write_tables(out_dir, board, per_sequence, build_segmenter_table(cells, options, segmenters),
+                 warning_rows)
     scenarios = scenarios_markdown(cells, per_sequence, options.rank_by)
     if scenarios:
         atomic_write_text(out_dir / "scenarios.md", scenarios)
@@ -208,4 +224,28 @@ def _rebuild(out_dir: Path, preds: Path, plots: str | None) -> list[dict[str, An
     segs = segs or list(dict.fromkeys(k.segmenter for k in cells))
     models = models or list(dict.fromkeys(k.model for k in cells))
     return write_results(out_dir, cells, options, segs, models, plots=plots or "all",
-                         timings=False)
+                         timings=False, policies=_recorded_policies(record))
+
+
+def _recorded_policies(record: Mapping[str, Any]) -> list[tuple[str, PolicyMaker]]:
+    """The run's policies, rebuilt from ``run.json`` with the installed plugins."""
+    entries = [p for p in record.get("policies", []) if isinstance(p, dict)]
+    if not entries:
+        return []
+    from ttcbench._api.host import load_plugins
+    from ttcbench._run.resolve import plugin_spec
+    from ttcbench.errors import ConfigError
+
+    host = load_plugins()
+    out: list[tuple[str, PolicyMaker]] = []
+    for i, entry in enumerate(entries):
+        label = str(entry.get("label", entry.get("plugin")))
+        try:
+            spec = plugin_spec(host, "policy", str(entry.get("plugin")),
+                               dict(entry.get("params") or {}), f"run.json: policies[{i}]",
+                               label=label)
+        except (ConfigError, PluginError) as exc:
+            print(f"ttcbench: warning: policy '{label}' left out: {exc}", file=sys.stderr)
+            continue
+        out.append((label, spec.build))
+    return out

@@ -11,6 +11,13 @@ from pydantic import Field, field_validator
 
 from ttcbench import Estimate, Measurement, SizeModel, SizeModelParams
 from ttcbench.geometry import contact_from_path, inverse_size_estimate
+from ttcbench.intervals import (
+    InnovationWindow,
+    inverse_size_rate,
+    rate_interval,
+    relative_rate,
+    with_intervals,
+)
 
 from .statespace import StateSpaceFilter
 from .transforms import Transform, from_size, to_size
@@ -59,6 +66,15 @@ class ArimaModel(SizeModel):
     :math:`\tau = -y/\dot y` frames for the inverse transform, :math:`S'/\dot S'` for the
     others (inf when not approaching). Contact: the first step at which the forecast path of
     1/S' reaches 0 (inverse transform: computed here; others: searched by the runner).
+
+    Intervals: the level and rate are linear in the fitted state-space model's predicted
+    state a, :math:`(y, \dot y) = J a` with :math:`J = [2Z - ZT;\; ZT - Z]`, so their
+    covariance is :math:`J P J^T` (P the state covariance of the model as fitted by maximum
+    likelihood: what statsmodels' forecast intervals are made of), scaled by the mean NIS of
+    the last 30 one-step prediction errors (at least 1: covariance matching); the expansion rate
+    :math:`r = -\dot y/y` (inverse) or :math:`\dot y/y` (size, angle) gets its std by the delta
+    method and the TTC interval is :math:`1/(r \pm z\sigma_r)`. The forecast is a linear
+    trend, so the contact interval is the TTC's (widened to hold the path's own contact).
     """
 
     name = "arima"
@@ -73,6 +89,7 @@ class ArimaModel(SizeModel):
         self._filter: StateSpaceFilter | None = None
         self._params: NDArray[np.float64] | None = None
         self._since_fit = 0
+        self._innovations = InnovationWindow()
         self._last = Estimate(size=math.nan, size_rate=math.nan, ttc_frames=math.nan)
 
     def _observe(self, z: Measurement | None) -> float:
@@ -105,7 +122,7 @@ class ArimaModel(SizeModel):
             self._fit()
             return
         if self._filter is not None:
-            self._filter.step(y)
+            self._innovations.push(*self._filter.step(y))
             self._since_fit += 1
 
     def update(self, z: Measurement | None) -> Estimate:
@@ -131,8 +148,27 @@ class ArimaModel(SizeModel):
         rate = float(ahead[1] - ahead[0])
         y_now = float(ahead[0]) - rate
         if kind == "inverse":
-            return inverse_size_estimate(y_now, rate, f, lambda: contact_from_path(
+            est = inverse_size_estimate(y_now, rate, f, lambda: contact_from_path(
                 to_size(self._path(_CONTACT_STEPS), kind, f)))
+        else:
+            est = self._direct_estimate(y_now, rate)
+        return self._with_interval(est, y_now, rate)
+
+    def _with_interval(self, est: Estimate, y_now: float, rate: float) -> Estimate:
+        assert self._filter is not None
+        cov = self._filter.level_rate_cov()
+        moments = (inverse_size_rate if self.params.transform == "inverse" else relative_rate)
+        r, s = moments(y_now, rate, cov[0, 0], cov[0, 1], cov[1, 1])
+        iv = rate_interval(r, s * math.sqrt(self._innovations.factor()),
+                           self.params.interval_level)
+        if iv is None or math.isnan(est.ttc_frames):
+            return est
+        c = est.contact_in
+        contact_iv = iv if c is None or math.isnan(c) else (min(iv[0], c), max(iv[1], c))
+        return with_intervals(est, iv, contact_iv, self.params.interval_level)
+
+    def _direct_estimate(self, y_now: float, rate: float) -> Estimate:
+        kind, f = self.params.transform, self.camera.focal_px
         if not (math.isfinite(y_now) and math.isfinite(rate)):
             return Estimate(size=math.nan, size_rate=math.nan, ttc_frames=math.nan)
         size = float(to_size(np.array([y_now]), kind, f)[0])

@@ -57,8 +57,12 @@ class StateSpaceFilter:
                    c=np.array(fr.state_intercept[:, -1], float),
                    d=float(fr.obs_intercept[0, -1]))
 
-    def step(self, y: float) -> None:
-        """Absorb observation ``y`` (nan: none) and predict the next state."""
+    def step(self, y: float) -> tuple[float, float]:
+        """Absorb observation ``y`` (nan: none) and predict the next state.
+
+        Returns the one-step prediction error and its variance (nan, nan without ``y``).
+        """
+        v = f = math.nan
         if math.isfinite(y):
             pz = self.P @ self.Z
             f = float(self.Z @ pz) + self.H
@@ -68,6 +72,18 @@ class StateSpaceFilter:
                 self.P = self.P - np.outer(pz, pz) / f
         self.a = self.T @ self.a + self.c
         self.P = self.T @ self.P @ self.T.T + self.RQR
+        return v, f
+
+    def level_rate_cov(self) -> NDArray[np.float64]:
+        """Covariance (2, 2) of the level now and its rate, as the estimate defines them.
+
+        The estimate takes the rate as the step between the first two forecasts,
+        :math:`(ZT - Z) a`, and the level now as one step back from the first,
+        :math:`(2Z - ZT) a`; both linear in the predicted state a of covariance P.
+        """
+        zt = self._rows[1]
+        J = np.stack([2.0 * self.Z - zt, zt - self.Z])
+        return np.asarray(J @ self.P @ J.T, float)
 
     def forecast(self, steps: int) -> NDArray[np.float64]:
         """Expected y for the next ``steps`` frames."""

@@ -10,6 +10,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ttcbench import Estimate, Measurement, SizeModel
+from ttcbench.intervals import InnovationWindow
 
 if TYPE_CHECKING:  # filterpy (and scipy) load only when a model runs
     from filterpy.kalman import KalmanFilter
@@ -45,8 +46,10 @@ class LinearKalmanModel(SizeModel, abc.ABC):
     """A linear Kalman filter on a transform of the size, observed directly each frame.
 
     Subclasses define the transform (:meth:`observe`), its measurement variance, the filter's
-    initial state, the process noise of each step and how the state maps back to an estimate.
-    A missing, invalid or (by default) border-cut measurement means predict only.
+    initial state, the process noise of each step, how the state maps back to an estimate and
+    its intervals (:meth:`intervals`, from the covariance scaled by the recent innovations,
+    :class:`ttcbench.intervals.InnovationWindow`). A missing, invalid or (by default)
+    border-cut measurement means predict only.
     """
 
     kf: KalmanFilter | None
@@ -56,6 +59,7 @@ class LinearKalmanModel(SizeModel, abc.ABC):
         import filterpy.kalman  # noqa: F401 - warms the import
 
         self.kf = None
+        self._innovations = InnovationWindow()
         self._last = Estimate(size=math.nan, size_rate=math.nan, ttc_frames=math.nan)
 
     @abc.abstractmethod
@@ -74,6 +78,11 @@ class LinearKalmanModel(SizeModel, abc.ABC):
     def estimate(self, x: NDArray[np.float64]) -> Estimate:
         """Size, rate, TTC and contact of state ``x``."""
 
+    @abc.abstractmethod
+    def intervals(self, est: Estimate, x: NDArray[np.float64], P: NDArray[np.float64],
+                  scale: float) -> Estimate:
+        """``est`` with its predictive intervals from state ``x`` and covariance ``scale P``."""
+
     def update(self, z: Measurement | None) -> Estimate:
         """One frame: predict, update if the measurement is usable, estimate."""
         size = self.usable(z)
@@ -87,7 +96,10 @@ class LinearKalmanModel(SizeModel, abc.ABC):
             if size is not None:
                 zt, r = self.observe(size)
                 self.kf.update(np.array([[zt]]), R=np.array([[r]]))
-        self._last = self.estimate(self.kf.x[:, 0].copy())
+                self._innovations.push(float(self.kf.y[0, 0]), float(self.kf.S[0, 0]))
+        x = self.kf.x[:, 0].copy()
+        self._last = self.intervals(self.estimate(x), x, self.kf.P,
+                                    self._innovations.factor())
         return self._last
 
     def state_path(self, steps: int) -> NDArray[np.float64]:

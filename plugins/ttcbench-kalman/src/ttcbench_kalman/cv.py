@@ -11,6 +11,7 @@ from pydantic import Field
 
 from ttcbench import Estimate, SizeModelParams
 from ttcbench.geometry import angle_to_size, size_to_angle
+from ttcbench.intervals import rate_interval, relative_rate, with_intervals
 
 from .base import LinearKalmanModel, make_filter, white_noise_q
 
@@ -47,6 +48,10 @@ class CVKalman(LinearKalmanModel):
     TTC: :math:`\tau = \theta/\dot\theta` frames (inf when :math:`\dot\theta \le 0`); contact is
     forecast at k + tau (the tau margin). :meth:`forecast` extrapolates the state literally,
     :math:`\theta + j\dot\theta`, whose contact (theta = pi) comes much later than tau.
+
+    Intervals: :math:`r = \dot\theta/\theta = 1/\tau` with delta-method variance
+    :math:`g P g^T`, :math:`g = (-\dot\theta/\theta^2, 1/\theta)`, P scaled by the recent mean
+    NIS (at least 1); TTC and contact interval :math:`1/(r \pm z\sigma_r)`.
     """
 
     name = "cv-kalman"
@@ -82,6 +87,16 @@ class CVKalman(LinearKalmanModel):
             return Estimate(size=size, size_rate=size_rate, ttc_frames=math.nan)
         ttc = theta / rate if rate > 0 else math.inf
         return Estimate(size=size, size_rate=size_rate, ttc_frames=ttc, contact_in=ttc)
+
+    def intervals(self, est: Estimate, x: NDArray[np.float64], P: NDArray[np.float64],
+                  scale: float) -> Estimate:
+        """TTC and contact intervals of r = theta_rate / theta."""
+        r, s = relative_rate(float(x[0]), float(x[1]), float(P[0, 0]), float(P[0, 1]),
+                             float(P[1, 1]))
+        iv = rate_interval(r, s * math.sqrt(scale), self.params.interval_level)
+        if iv is None or math.isnan(est.ttc_frames):
+            return est
+        return with_intervals(est, iv, iv, self.params.interval_level)
 
     def forecast(self, steps: int) -> NDArray[np.float64]:
         """S' along the constant-rate angle path (negative past theta = pi)."""

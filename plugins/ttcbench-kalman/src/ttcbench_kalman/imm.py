@@ -10,7 +10,9 @@ from pydantic import Field
 
 from ttcbench import Estimate, Measurement, SizeModel, SizeModelParams
 from ttcbench.geometry import inverse_size_estimate
+from ttcbench.intervals import InnovationWindow
 
+from .common import inverse_intervals, size_accel
 from .inverse import first_root
 from .mixing import ImmBank
 
@@ -88,6 +90,10 @@ class ImmKalman(SizeModel):
     contact: the first root of :math:`y + \dot y t + \ddot y t^2/2`. The most probable regime
     and its probability are reported as ``regime`` (0 steady, 1 agile, 2 accelerating) and
     ``regime_p``.
+
+    Intervals: from the mixed state and covariance as in ``inverse-kalman`` (the rate
+    :math:`r = -\dot y/y` by the delta method, the contact from the root's derivative), the
+    covariance scaled by the mean NIS of the mixture's last 30 innovations (at least 1).
     """
 
     name = "imm"
@@ -98,6 +104,7 @@ class ImmKalman(SizeModel):
     def reset(self) -> None:
         """Forget all data."""
         self.bank: ImmBank | None = None
+        self._innovations = InnovationWindow()
         self._last = Estimate(size=math.nan, size_rate=math.nan, ttc_frames=math.nan)
 
     def _start(self, y: float, r: float) -> ImmBank:
@@ -128,6 +135,7 @@ class ImmKalman(SizeModel):
             self.bank = self._start(f / size, r)
         else:
             self.bank.step(self.process_noise(self.bank.x), None if size is None else f / size, r)
+            self._innovations.push(self.bank.innovation, self.bank.innovation_var)
         self._last = self._estimate()
         return self._last
 
@@ -138,8 +146,11 @@ class ImmKalman(SizeModel):
         mu = self.bank.mu
         regime = int(np.argmax(mu))
         extra: dict[str, float] = {"regime": float(regime), "regime_p": float(mu[regime])}
-        return Estimate(size=est.size, size_rate=est.size_rate, ttc_frames=est.ttc_frames,
-                        contact_in=est.contact_in, extra=extra)
+        est = Estimate(size=est.size, size_rate=est.size_rate, ttc_frames=est.ttc_frames,
+                       contact_in=est.contact_in, extra=extra)
+        return inverse_intervals(est, self.bank.x, self.bank.P, self.params.interval_level,
+                                 est.contact_in, size_accel(y, v, a, self.camera.focal_px),
+                                 self._innovations.factor())
 
     def forecast(self, steps: int) -> NDArray[np.float64]:
         """S' = f / y along the mixed state's constant-acceleration path."""

@@ -14,6 +14,7 @@ from ttcbench import Estimate, Measurement, SizeModelParams
 from ttcbench.geometry import inverse_size_estimate
 
 from .base import LinearKalmanModel, make_filter, white_noise_q
+from .common import inverse_intervals, size_accel
 
 if TYPE_CHECKING:
     from filterpy.kalman import KalmanFilter
@@ -77,6 +78,13 @@ class InverseKalman(LinearKalmanModel):
     TTC: :math:`\tau = -y/\dot y` frames (inf when :math:`\dot y \ge 0`), exact for a plane at
     constant speed, with no small-angle bias. Contact: at k + tau (cv) or at the first root of
     :math:`y + \dot y t + \ddot y t^2/2 = 0` (ca; inf when the robot stops before contact).
+
+    Intervals (at ``interval_level``): the expansion rate :math:`r = -\dot y/y = 1/\tau` has,
+    by the delta method, variance :math:`g P g^T` with :math:`g = (\dot y/y^2, -1/y)` and P
+    the state covariance times the mean NIS of the last 30 updates (at least 1); the TTC
+    interval is :math:`1/(r \pm z\sigma_r)` (:func:`ttcbench.intervals.rate_interval`, 'never'
+    where r <= 0). The ca contact interval comes from the root's own derivative
+    (:func:`~ttcbench_kalman.common.contact_rate`).
     """
 
     name = "inverse-kalman"
@@ -134,6 +142,14 @@ class InverseKalman(LinearKalmanModel):
             return Estimate(size=math.nan, size_rate=math.nan, ttc_frames=math.nan)
         contact = None if self.params.motion == "cv" else (lambda: first_root(y, v, a))
         return inverse_size_estimate(y, v, self.camera.focal_px, contact)
+
+    def intervals(self, est: Estimate, x: NDArray[np.float64], P: NDArray[np.float64],
+                  scale: float) -> Estimate:
+        """TTC and contact intervals of the rate r = -y_rate/y (see the class docstring)."""
+        accel = (size_accel(float(x[0]), float(x[1]), float(x[2]), self.camera.focal_px)
+                 if len(x) > 2 else None)
+        return inverse_intervals(est, x, P, self.params.interval_level, est.contact_in, accel,
+                                 scale)
 
     def forecast(self, steps: int) -> NDArray[np.float64]:
         """S' = f / y along the model's noise-free path (negative past contact)."""

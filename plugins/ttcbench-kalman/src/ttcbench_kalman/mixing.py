@@ -48,6 +48,10 @@ class ImmBank:
        Without a measurement the regimes keep their predicted probabilities,
        :math:`\mu = \bar c`;
     5. output: :math:`x = \sum_j \mu_j x_j`, :math:`P = \sum_j \mu_j (P_j + (x_j - x)(x_j - x)^T)`.
+
+    ``innovation`` and ``innovation_var`` hold the last update's innovation of the mixture's
+    predicted measurement, :math:`\nu = z - \sum_j \bar c_j x_{j,0}`, and its variance
+    :math:`\sum_j \bar c_j (S_j + (x_{j,0} - \bar x_0)^2)` (nan after a frame without one).
     """
 
     def __init__(self, *, x: Array, P: Array, F: Array, M: Array, mu: Array) -> None:
@@ -57,6 +61,7 @@ class ImmBank:
         self.Ft = np.ascontiguousarray(self.F.transpose(0, 2, 1))
         self.M = np.asarray(M, dtype=float)
         self.mu = np.array(mu, dtype=float)
+        self.innovation = self.innovation_var = math.nan
         self._eye = np.broadcast_to(np.eye(self.xs.shape[1]), self.Ps.shape).copy()
         self.x, self.P = self._combine()
 
@@ -82,6 +87,7 @@ class ImmBank:
         self.Ps = self.F @ P0 @ self.Ft + Q
         if z is None:
             self.mu = cbar
+            self.innovation = self.innovation_var = math.nan
         else:
             self._update(cbar, z, r)
         self.x, self.P = self._combine()
@@ -90,6 +96,9 @@ class ImmBank:
         S = self.Ps[:, 0, 0] + r
         K = self.Ps[:, :, 0] / S[:, None]
         nu = z - self.xs[:, 0]
+        mean = float(cbar @ self.xs[:, 0])
+        self.innovation = z - mean
+        self.innovation_var = float(cbar @ (S + (self.xs[:, 0] - mean) ** 2))
         self.xs = self.xs + K * nu[:, None]
         A = self._eye.copy()
         A[:, :, 0] -= K

@@ -10,6 +10,7 @@ from pydantic import Field
 
 from ttcbench import Estimate, Measurement, SizeModel, SizeModelParams
 from ttcbench.geometry import angle_to_size, size_to_angle, tau
+from ttcbench.intervals import rate_interval
 
 from .common import SlopeWindow
 
@@ -49,6 +50,13 @@ class ScalarKalman(SizeModel):
     (m - 1)/2 frames ago, so :math:`\tau = \bar S'/(d\hat S'/dt) - (m-1)/2` frames (positive
     when approaching, clipped at 0, ``inf`` when the size does not grow). Contact is at k + tau;
     the size path forecast is the constant-closing-speed one, :math:`S'(k+j) = \hat S'/(1-j/\tau)`.
+
+    Intervals: the sizes in the fit scatter by :math:`\sigma^2 = \max(\text{residual
+    variance}, (dS'/d\theta)^2 s^2)` px² (the filter's own variance in px), so the rate has
+    variance :math:`\sigma^2/\sum t^2` and the centre :math:`\sigma^2/m`; by the delta method
+    :math:`\sigma_\tau^2 = (\bar S'/\dot S'^2)^2 \sigma_{\dot S'}^2 + \sigma_{\bar S'}^2/\dot S'^2`
+    and :math:`\sigma_r = \sigma_\tau/\tau^2` for r = 1/tau; TTC and contact interval
+    :math:`1/(r \pm z\sigma_r)`. While coasting they move on with the TTC.
     """
 
     name = "scalar-kalman"
@@ -97,8 +105,28 @@ class ScalarKalman(SizeModel):
         centre, rate, lag = self._sizes.fit()
         # the fit gives size and rate at the window's centre, `lag` frames ago
         ttc = max(tau(centre, rate) - lag, 0.0) if not math.isnan(rate) else math.nan
-        self._last = Estimate(size=s_hat, size_rate=rate, ttc_frames=ttc, contact_in=ttc)
+        iv = self._interval(centre, rate, ttc)
+        self._last = Estimate(size=s_hat, size_rate=rate, ttc_frames=ttc, contact_in=ttc,
+                              ttc_interval=iv, contact_interval=iv,
+                              level=self.params.interval_level)
         return self._last
+
+    def _interval(self, centre: float, rate: float, ttc: float) -> tuple[float, float] | None:
+        """The TTC interval of the rate fit (see the class docstring)."""
+        m = len(self._sizes.values)
+        if m < 3 or not (math.isfinite(ttc) or ttc == math.inf) or centre <= 0:
+            return None
+        dsize = self.camera.focal_px * (1.0 + math.tan(self.x / 2.0) ** 2)
+        var = max(self._sizes.residual_var, dsize * dsize * self.P)
+        var_rate, var_centre = var / self._sizes.tt, var / m
+        if not math.isfinite(ttc) or rate <= 0:
+            return rate_interval(rate / centre, math.sqrt(var_rate) / centre,
+                                 self.params.interval_level)
+        if ttc <= 0:
+            return (0.0, 0.0)
+        var_ttc = (centre / rate ** 2) ** 2 * var_rate + var_centre / rate ** 2
+        return rate_interval(1.0 / ttc, math.sqrt(var_ttc) / ttc ** 2,
+                             self.params.interval_level)
 
     def _coast(self) -> Estimate:
         """No usable measurement: move the tau estimate one frame on (constant closing speed).
@@ -112,8 +140,12 @@ class ScalarKalman(SizeModel):
             return last
         ttc = max(last.ttc_frames - 1.0, 0.0)
         size = last.size / (1.0 - 1.0 / last.ttc_frames) if last.ttc_frames > 1 else math.inf
+        iv = last.ttc_interval
+        if iv is not None:
+            iv = (max(iv[0] - 1.0, 0.0), max(iv[1] - 1.0, ttc))
         self._last = Estimate(size=size, size_rate=size / ttc if ttc > 0 else math.inf,
-                              ttc_frames=ttc, contact_in=ttc)
+                              ttc_frames=ttc, contact_in=ttc, ttc_interval=iv,
+                              contact_interval=iv, level=last.level)
         return self._last
 
     def forecast(self, steps: int) -> NDArray[np.float64]:

@@ -37,10 +37,24 @@ class StabilisedModel:
     era_poles: NDArray[np.complex128]
     n_chain: int = 2
     others: tuple[float, ...] = ()
+    #: covariance of ``x_last`` from the least-squares refit (residual variance x (B^T B)^-1)
+    x_cov: NDArray[np.float64] | None = None
+    #: the refit's residual variance (the measurement noise it implies)
+    resid_var: float = float("nan")
+
+    def predict_next(self) -> tuple[float, float]:
+        """The next frame's y and its variance (state uncertainty plus the residual noise)."""
+        x = self.A @ self.x_last
+        y = float(self.C @ x)
+        if self.x_cov is None:
+            return y, float("nan")
+        ca = self.C @ self.A
+        return y, float(ca @ self.x_cov @ ca) + self.resid_var
 
     def advanced(self) -> StabilisedModel:
         """The same model one frame later (no new data)."""
-        return replace(self, x_last=self.A @ self.x_last)
+        cov = None if self.x_cov is None else self.A @ self.x_cov @ self.A.T
+        return replace(self, x_last=self.A @ self.x_last, x_cov=cov)
 
     def path(self, steps: int) -> NDArray[np.float64]:
         """Y for the next ``steps`` frames, C A^j x_last for j = 1..steps (closed form)."""
@@ -113,5 +127,21 @@ def identify(y: NDArray[np.float64], *, max_order: int, sv_factor: float,
     t = np.arange(w, dtype=float)
     basis = _basis(t, n_chain, others)
     x0, *_ = np.linalg.lstsq(basis, y, rcond=None)
-    x_last = np.linalg.matrix_power(a, w - 1) @ x0
-    return StabilisedModel(a, c, x_last, r, poles, n_chain, tuple(others))
+    to_last = np.linalg.matrix_power(a, w - 1)
+    cov, var = _state_cov(basis, y, x0, to_last)
+    return StabilisedModel(a, c, to_last @ x0, r, poles, n_chain, tuple(others), cov, var)
+
+
+def _state_cov(basis: NDArray[np.float64], y: NDArray[np.float64], x0: NDArray[np.float64],
+               to_last: NDArray[np.float64]) -> tuple[NDArray[np.float64] | None, float]:
+    """Covariance of the refitted state at the window's end, s^2 (B^T B)^-1 moved on, and s^2."""
+    dof = len(y) - basis.shape[1]
+    if dof <= 0:
+        return None, float("nan")
+    resid = y - basis @ x0
+    var = float(resid @ resid) / dof
+    try:
+        inv = np.linalg.inv(basis.T @ basis)
+    except np.linalg.LinAlgError:
+        return None, var
+    return np.asarray(to_last @ (var * inv) @ to_last.T, float), var

@@ -11,6 +11,7 @@ from pydantic import Field
 
 from ttcbench import Estimate, Measurement, SizeModel, SizeModelParams
 from ttcbench.geometry import contact_from_path, inverse_size_estimate
+from ttcbench.intervals import InnovationWindow, inverse_size_rate, rate_interval, with_intervals
 
 from .era import StabilisedModel, identify
 
@@ -49,6 +50,15 @@ class SysIdModel(SizeModel):
     :meth:`forecast` simulates the identified ``StateSpace`` forward with
     ``control.initial_response``, and the contact is computed from the same response in closed
     form (C A^j x), so that no simulation is needed per frame.
+
+    Intervals: the refit's state covariance :math:`s^2 (B^T B)^{-1}` (s² the residual
+    variance of the identified model on its window, B its basis), moved to the newest frame,
+    gives the covariance of :math:`(y, \dot y) = (C x, C(A - I) x)`; the rate
+    :math:`r = -\dot y/y` gets its std by the delta method, scaled by the mean NIS of the
+    last 30 one-step prediction errors (at least 1: residuals of a window fit are
+    correlated and understate the error), and the TTC interval is
+    :math:`1/(r \pm z\sigma_r)`; the contact interval is the TTC's, widened to hold the
+    model's own contact.
     """
 
     name = "sysid"
@@ -61,6 +71,7 @@ class SysIdModel(SizeModel):
 
         self._window: deque[float] = deque(maxlen=self.params.window)
         self._model: StabilisedModel | None = None
+        self._innovations = InnovationWindow()
         self._last = Estimate(size=math.nan, size_rate=math.nan, ttc_frames=math.nan)
 
     def _observe(self, z: Measurement | None) -> float:
@@ -82,6 +93,9 @@ class SysIdModel(SizeModel):
     def update(self, z: Measurement | None) -> Estimate:
         """Slide the window, re-identify, and estimate from the model's state."""
         y = self._observe(z)
+        if self._model is not None and math.isfinite(y):
+            predicted, var = self._model.predict_next()
+            self._innovations.push(y - predicted, var)
         self._window.append(y)
         if math.isnan(y) and self._model is not None:
             self._model = self._model.advanced()
@@ -103,7 +117,19 @@ class SysIdModel(SizeModel):
             with np.errstate(divide="ignore"):
                 return contact_from_path(f / model.path(_CONTACT_STEPS))
 
-        return inverse_size_estimate(y_now, rate, f, contact)
+        est = inverse_size_estimate(y_now, rate, f, contact)
+        if model.x_cov is None or math.isnan(est.ttc_frames):
+            return est
+        J = np.stack([model.C, model.C @ (model.A - np.eye(len(model.C)))])
+        cov = J @ model.x_cov @ J.T
+        r, s = inverse_size_rate(y_now, rate, cov[0, 0], cov[0, 1], cov[1, 1])
+        iv = rate_interval(r, s * math.sqrt(self._innovations.factor()),
+                           self.params.interval_level)
+        if iv is None:
+            return est
+        c = est.contact_in
+        contact_iv = iv if c is None or math.isnan(c) else (min(iv[0], c), max(iv[1], c))
+        return with_intervals(est, iv, contact_iv, self.params.interval_level)
 
     def forecast(self, steps: int) -> NDArray[np.float64]:
         """Simulate the identified ``StateSpace`` forward; S' = f / y (negative past contact)."""

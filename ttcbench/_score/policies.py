@@ -1,0 +1,132 @@
+"""Running warning policies over the stored estimates of cells.
+
+A policy (:class:`~ttcbench.Policy`) sees the estimates a size model produced, frame by frame;
+they are rebuilt from the cell's columns (the same values ``predictions.csv`` holds), so the
+warnings of any policy can be computed, or recomputed by ``ttcbench report``, without running
+a model again. A policy that raises, or returns something other than a bool, fails its own
+rows only, with a message naming it, the cell and the frame.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Iterator, Mapping, Sequence
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ttcbench._api.interfaces import Policy
+from ttcbench._api.values import Estimate
+from ttcbench._cell import (
+    COLLISION_FRAME_HI,
+    COLLISION_FRAME_LO,
+    COLLISION_FRAME_PRED,
+    FRAME,
+    INTERVAL_LEVEL,
+    REGIME,
+    REGIME_P,
+    SIZE,
+    SIZE_ACCEL,
+    SIZE_RATE,
+    TTC_HI,
+    TTC_LO,
+    TTC_PRED,
+    Cell,
+    CellKey,
+    Cells,
+)
+
+__all__ = [
+    "PolicyMaker",
+    "PolicyRunError",
+    "estimates",
+    "first_warnings",
+    "policy_warnings",
+    "run_policy",
+]
+
+#: builds a policy for a sequence's frame rate
+PolicyMaker = Callable[[float], Policy]
+Warnings = dict[CellKey, NDArray[np.bool_]]
+
+
+class PolicyRunError(Exception):
+    """A policy raised or broke its contract; the message names it, the cell and the frame."""
+
+
+def _interval(lo: float, hi: float, offset: float = 0.0) -> tuple[float, float] | None:
+    if math.isnan(lo) or math.isnan(hi):
+        return None
+    return lo - offset, hi - offset
+
+
+def estimates(cell: Cell) -> Iterator[Estimate]:
+    """The model's estimate of each frame, rebuilt from the cell's columns.
+
+    ``contact_in`` is the runner's forecast contact in frames from now (inf: none within the
+    horizon, nan before the model has a TTC); the contact interval is relative to the frame.
+    """
+    cols = [cell[c].tolist() for c in (FRAME, SIZE, SIZE_RATE, TTC_PRED, COLLISION_FRAME_PRED,
+                                       TTC_LO, TTC_HI, COLLISION_FRAME_LO, COLLISION_FRAME_HI,
+                                       INTERVAL_LEVEL, SIZE_ACCEL, REGIME, REGIME_P)]
+    for (k, size, rate, ttc, coll, lo, hi, clo, chi, level, accel, regime,
+         regime_p) in zip(*cols, strict=True):
+        contact = coll - k if not math.isnan(coll) else (math.nan if math.isnan(ttc)
+                                                         else math.inf)
+        extra = {} if math.isnan(regime) else {"regime": regime, "regime_p": regime_p}
+        yield Estimate(size=size, size_rate=rate, ttc_frames=ttc, contact_in=contact,
+                       ttc_interval=_interval(lo, hi), contact_interval=_interval(clo, chi, k),
+                       level=level if 0 < level < 1 else 0.9, size_accel=accel, extra=extra)
+
+
+def run_policy(policy: Policy, cell: Cell, label: str) -> NDArray[np.bool_]:
+    """The per-frame warnings of ``policy`` on ``cell`` (raises :class:`PolicyRunError`)."""
+    where = f"policy '{label}' on {'/'.join(cell.key)}"
+    out = np.zeros(len(cell), bool)
+    policy.reset()
+    for k, est in enumerate(estimates(cell)):
+        try:
+            decision: Any = policy.decide(est)
+        except BaseException as exc:  # a third-party plugin may raise anything
+            if isinstance(exc, KeyboardInterrupt):
+                raise
+            raise PolicyRunError(f"{where} failed on frame {k}: {type(exc).__name__}: "
+                               f"{exc}") from exc
+        if not isinstance(decision, (bool, np.bool_)):
+            raise PolicyRunError(f"{where} returned {decision!r} on frame {k}; expected a "
+                               "bool (warn or not)")
+        out[k] = bool(decision)
+    return out
+
+
+def policy_warnings(cells: Cells, policies: Sequence[tuple[str, PolicyMaker]]
+                    ) -> tuple[dict[str, Warnings], dict[str, str]]:
+    """Every policy's warnings on every cell, and the failure of each policy that failed.
+
+    A failed policy has no warnings; its message is the first failure's.
+    """
+    warn: dict[str, Warnings] = {}
+    failed: dict[str, str] = {}
+    by_fps: dict[tuple[str, float], Policy] = {}
+    for label, make in policies:
+        mine: Warnings = {}
+        try:
+            for key, cell in cells.items():
+                policy = by_fps.get((label, cell.meta.fps))
+                if policy is None:
+                    policy = by_fps[(label, cell.meta.fps)] = make(cell.meta.fps)
+                mine[key] = run_policy(policy, cell, label)
+        except PolicyRunError as exc:
+            failed[label] = str(exc)
+            continue
+        except (ValueError, TypeError) as exc:
+            failed[label] = f"policy '{label}' could not be built: {exc}"
+            continue
+        warn[label] = mine
+    return warn, failed
+
+
+def first_warnings(warn: Mapping[str, Warnings], order: Sequence[str]) -> Warnings | None:
+    """The warnings of the first policy of ``order`` (None: none listed, or it failed)."""
+    return warn.get(order[0]) if order else None
