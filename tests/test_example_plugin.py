@@ -22,4 +22,8 @@ def test_example_loads_through_an_entry_point(host):
     assert info.cls is ttcbench_twopoint.TwoPoint and info.distribution == "ttcbench-twopoint"
 
 
-test_example_conformance = model_conformance(ttcbench_twopoint.TwoPoint, params={"gap": 3})
+# two sizes a few frames apart are the whole model: at a standstill the measurement noise
+# alone makes it forecast contacts, which the kit catches
+test_example_conformance = model_conformance(
+    ttcbench_twopoint.TwoPoint, params={"gap": 3},
+    expected_failures={"not_approaching": "two-point differencing: noise forecasts contacts"})

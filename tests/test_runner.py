@@ -123,3 +123,47 @@ def test_a_segmenter_that_finds_nothing_is_noted(host, tmp_path: Path):
     res = run(cfg, tmp_path, plots=False)
     assert any("segmenter 'saturated' detected nothing in any frame" in n for n in res.notes)
     assert "detected nothing" in " ".join(json.loads((tmp_path / "run.json").read_text())["notes"])
+
+
+def test_a_failing_policy_fails_only_its_rows(faulty_host, tmp_path: Path):
+    cfg = _config(faulty_host, ["inverse-line"],
+                  policies=["always", "policy-crashes", "maybe"])
+    run(cfg, tmp_path, plots=False)
+    with (tmp_path / "warnings.csv").open() as fh:
+        rows = {r["policy"]: r for r in csv.DictReader(fh)}
+    assert set(rows) == {"always", "policy-crashes", "maybe"}
+    assert rows["always"]["status"] == "ok"
+    assert int(rows["always"]["alarm_onsets"]) == 2  # one onset per sequence
+    assert "policy 'policy-crashes' on s0/saturated/inverse-line failed on frame 9" in \
+        rows["policy-crashes"]["status"]
+    assert "RuntimeError: policy boom" in rows["policy-crashes"]["status"]
+    assert "returned 'maybe' on frame 0; expected a bool" in rows["maybe"]["status"]
+    assert rows["maybe"]["false_alarms"] == ""  # no numbers for a failed policy
+    # the leaderboard's warning columns are the first policy's
+    with (tmp_path / "leaderboard.csv").open() as fh:
+        board = next(csv.DictReader(fh))
+    assert board["alarm_onsets"] == "2"
+
+
+def test_report_rebuilds_the_warnings_and_intervals(host, tmp_path: Path):
+    pytest.importorskip("ttcbench_policies")
+    run(_config(host, ["inverse-kalman"], segmenters=["color"],
+                policies=["threshold", {"probabilistic": {"p": 0.8}}]), tmp_path, plots=False)
+    names = ("warnings.csv", "warnings.md", "leaderboard.csv", "per_sequence.csv")
+    before = {n: (tmp_path / n).read_text() for n in names}
+    for name in names:
+        (tmp_path / name).unlink()
+    rebuild(tmp_path)
+    for name, text in before.items():
+        assert (tmp_path / name).read_text() == text, name
+    with (tmp_path / "predictions.csv").open() as fh:
+        rows = list(csv.DictReader(fh))
+    assert {"ttc_lo", "ttc_hi", "collision_frame_lo", "collision_frame_hi",
+            "interval_level"} <= set(rows[0])
+    his = [r["ttc_hi"] for r in rows if r["ttc_hi"]]
+    assert his and all(float(r["ttc_lo"]) <= float(r["ttc_frames_pred"]) <= float(r["ttc_hi"])
+                       for r in rows if r["ttc_lo"] and r["ttc_frames_pred"])
+    with (tmp_path / "leaderboard.csv").open() as fh:
+        board = next(csv.DictReader(fh))
+    assert 0.0 <= float(board["interval_coverage"]) <= 1.0
+    assert float(board["interval_level"]) == 0.9

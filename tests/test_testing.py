@@ -11,22 +11,27 @@ from ttcbench.testing import check_segmenter, check_size_model, size_model_check
 
 
 class GoodModel(SizeModel):
-    """Exact tau on the last two sizes of a constant-speed approach."""
+    """Tau of a line through the last 15 inverse sizes; no approach unless it is significant."""
 
     name = "good"
 
     def reset(self):
-        self.prev = math.nan
+        self.ys = []
         self.last = Estimate(size=math.nan, size_rate=math.nan, ttc_frames=math.nan)
 
     def update(self, z):
         s = z.size if z is not None and 1e-3 < z.size < 1e6 else math.nan
-        if math.isfinite(s) and math.isfinite(self.prev):
-            y0, y1 = 1 / self.prev, 1 / s
-            ttc = y1 / (y0 - y1) if y0 > y1 else math.inf
-            self.last = Estimate(size=s, size_rate=s - self.prev, ttc_frames=ttc)
         if math.isfinite(s):
-            self.prev = s
+            self.ys = [*self.ys, 1 / s][-15:]
+        if len(self.ys) >= 3:
+            t = np.arange(len(self.ys)) - (len(self.ys) - 1) / 2
+            y = np.asarray(self.ys)
+            slope = float(t @ y / (t @ t))
+            resid = y - y.mean() - slope * t
+            se = math.sqrt(float(resid @ resid) / max(len(y) - 2, 1) / float(t @ t))
+            y_now = float(y.mean() + slope * t[-1])
+            ttc = y_now / -slope if slope < -3 * se and y_now > 0 else math.inf
+            self.last = Estimate(size=1 / y_now, size_rate=-slope / y_now ** 2, ttc_frames=ttc)
         return self.last
 
     def forecast(self, steps):

@@ -119,6 +119,8 @@ def _describe(err: dict[str, Any], cls: type[pydantic.BaseModel], sections: bool
         bound = _CONSTRAINTS[kind].format(**{k: _num(v) for k, v in ctx.items()})
         return f"'{loc}' must be {bound} (got {got!r})"
     msg = str(err["msg"]).removeprefix("Value error, ")
+    if not full and kind == "value_error":  # a check across options: its message says it all
+        return msg
     return f"'{loc}': {msg[:1].lower()}{msg[1:]} (got {got!r})"
 
 

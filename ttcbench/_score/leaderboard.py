@@ -38,8 +38,9 @@ PER_SEQUENCE_KEYS = ("sequence", "segmenter", "model")
 MARKDOWN_COLUMNS = ("rank", "segmenter", "model", "rte_median_1_3s", "rte_median", "rte_p90",
                     "cf_err_median_2s", "convergence_frames", "filter_settle_frames",
                     "filter_convergence_frames",
-                    "invalid_rate", "missed_warnings",
-                    "false_alarms_per_min", "us_per_frame")
+                    "invalid_rate", "interval_coverage", "interval_width_median",
+                    "stopped_contact_frames", "missed_warnings", "false_alarms_per_min",
+                    "us_per_frame")
 
 
 def _units() -> dict[str, str]:

@@ -160,6 +160,28 @@ def _rte_vs_lead(plt: Any, cells: Cells, out: Path) -> None:
     plt.close(fig)
 
 
+def _calibration(plt: Any, cells: Cells, out: Path) -> None:
+    """Empirical against nominal coverage of each model's intervals, over all its cells."""
+    from ttcbench._score.coverage import CALIBRATION_LEVELS, interval_scores
+
+    fig, ax = plt.subplots(figsize=(5.5, 5))
+    ax.plot([0.4, 1.0], [0.4, 1.0], color="0.6", lw=1, ls="--", label="calibrated")
+    for model in dict.fromkeys(k.model for k in cells):
+        hits = [interval_scores(c).calibration for k, c in cells.items() if k.model == model]
+        stacked = np.concatenate(hits) if hits else np.empty((0, len(CALIBRATION_LEVELS)))
+        if len(stacked):
+            ax.plot(CALIBRATION_LEVELS, stacked.mean(axis=0), "-o", ms=3, label=model)
+    ax.set_xlabel("nominal coverage")
+    ax.set_ylabel("share of approaching frames covered")
+    ax.set_xlim(0.45, 1.0)
+    ax.set_ylim(0.0, 1.02)
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    _save(fig, out / "calibration.png")
+    plt.close(fig)
+
+
 def _leaderboard(plt: Any, board: Sequence[Mapping[str, Any]], metric: str, out: Path) -> None:
     rows = [r for r in board if isinstance(r.get(metric), float) and math.isfinite(r[metric])]
     fig, ax = plt.subplots(figsize=(8, 0.35 * max(len(rows), 1) + 1.2))
@@ -281,16 +303,19 @@ def sequence_plots(out_dir: Path, cells: Cells,
 
 def summary_plots(out_dir: Path, cells: Cells, board: Sequence[Mapping[str, Any]],
                   metric: str) -> list[Path]:
-    """The run's summary charts: error against lead time, the leaderboard."""
+    """The run's summary charts: error against lead time, calibration, the leaderboard."""
     out = out_dir / "plots"
     out.mkdir(parents=True, exist_ok=True)
+    made = [out / "rte_vs_lead.png", out / "leaderboard.png"]
     if cells:
-        _cached(out / "rte_vs_lead.png", _cells_key(cells),
-                lambda: _rte_vs_lead(_pyplot(), cells, out))
+        key = _cells_key(cells)
+        _cached(out / "rte_vs_lead.png", key, lambda: _rte_vs_lead(_pyplot(), cells, out))
+        _cached(out / "calibration.png", key, lambda: _calibration(_pyplot(), cells, out))
+        made.append(out / "calibration.png")
     shown = [(r["segmenter"], r["model"], r.get(metric)) for r in board]
     _cached(out / "leaderboard.png", _digest(metric, shown),
             lambda: _leaderboard(_pyplot(), board, metric, out))
-    return [out / "rte_vs_lead.png", out / "leaderboard.png"]
+    return made
 
 
 def plot_run(out_dir: Path, cells: Cells, board: Sequence[Mapping[str, Any]], metric: str,

@@ -38,7 +38,7 @@ def bind(cls: type, funcs: Sequence[Callable[..., None]], **kwargs: Any) -> list
     """Bind module-level ``check_*`` functions to a class and options, as named checks."""
     checks = []
     for func in funcs:
-        name = re.sub(r"^check_((model|segmenter|source)_)?", "", func.__name__)
+        name = re.sub(r"^check_((model|segmenter|source|policy)_)?", "", func.__name__)
         checks.append(guarded(cls, name, functools.partial(func, cls, **kwargs)))
     return checks
 

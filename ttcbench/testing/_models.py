@@ -14,12 +14,23 @@ from ttcbench._api.contract import check_estimate
 from ttcbench._api.interfaces import SizeModel
 from ttcbench._api.values import Camera, Estimate, Measurement
 from ttcbench.errors import PluginContractError
+from ttcbench.geometry import contact_from_path
 from ttcbench.testing._common import Check, bind, fail, registered_check
 
-__all__ = ["CAMERA", "check_model_builds_from_params", "check_model_deterministic",
-           "check_model_forecast_approaching", "check_model_interface_types",
-           "check_model_missing_and_non_finite", "check_model_noiseless_accuracy",
-           "check_model_pickles", "check_model_random_streams", "size_model_checks"]
+__all__ = [
+    "CAMERA",
+    "check_model_builds_from_params",
+    "check_model_deterministic",
+    "check_model_forecast_approaching",
+    "check_model_interface_types",
+    "check_model_intervals",
+    "check_model_missing_and_non_finite",
+    "check_model_noiseless_accuracy",
+    "check_model_not_approaching",
+    "check_model_pickles",
+    "check_model_random_streams",
+    "size_model_checks",
+]
 
 #: camera and scene of the model checks: a 0.3 m obstacle seen with f = 500 px at 30 fps,
 #: approached from 3 m at 0.01 m per frame (TTC 300 frames at frame 0)
@@ -150,10 +161,88 @@ def check_model_forecast_approaching(cls: type[SizeModel], *, params: Params,
                    "finite and increasing for an approaching obstacle")
 
 
+def _contact(model: SizeModel, est: Estimate, horizon: int) -> float:
+    """Frames to the contact the runner would record (inf: none within ``horizon``)."""
+    if not math.isfinite(est.ttc_frames):
+        return math.inf
+    c = est.contact_in if est.contact_in is not None else contact_from_path(
+        np.asarray(model.forecast(horizon), float), horizon)
+    return c if c <= horizon else math.inf
+
+
+def check_model_intervals(cls: type[SizeModel], *, params: Params,
+                          noiseless_params: Params) -> None:
+    """Intervals, when given, are informative and cover the truth at about their level.
+
+    On five noisy (1 px) constant-speed approaches with the default parameters, from frame 20
+    on: a frame with a finite
+    TTC has an interval with a finite lower end; the interval holds the true TTC on at least
+    ``level - 0.3`` of the frames (over-confident intervals are the harmful failure) and its
+    median relative width is below 1. A model without intervals passes.
+    """
+    hits = total = 0
+    widths, level = [], 0.9
+    for seed in range(5):
+        rng = np.random.default_rng(seed)
+        sizes, ttc = _truth_sizes(200)
+        ests = _stream(cls(CAMERA), sizes + rng.normal(0, 1, 200), cls, "intervals")
+        for k, est in enumerate(ests[20:], start=20):
+            if est.ttc_interval is None:
+                continue
+            lo, hi = est.ttc_interval
+            level = est.level
+            if math.isfinite(est.ttc_frames) and not math.isfinite(lo):
+                raise fail(cls, "intervals", f"frame {k}: TTC {est.ttc_frames:.1f} with "
+                           f"interval ({lo}, {hi})")
+            total += 1
+            hits += lo <= ttc[k] <= hi
+            widths.append((hi - lo) / ttc[k] if math.isfinite(hi) else math.inf)
+    if total == 0:
+        return
+    if hits / total < level - 0.3:
+        raise fail(cls, "intervals", f"coverage {hits / total:.2f} of the true TTC at "
+                   f"nominal {level:g} (< {level - 0.3:.2f}: over-confident)")
+    if not np.median(widths) < 1.0:
+        raise fail(cls, "intervals", f"median relative width {np.median(widths):.2f} >= 1: "
+                   "the interval says nothing")
+
+
+#: frames after a stop from which no contact may be forecast (1 s at the kit's 30 fps)
+STOP_BOUND = 30
+
+
+def check_model_not_approaching(cls: type[SizeModel], *, params: Params,
+                                noiseless_params: Params) -> None:
+    """After the robot stops, the model stops forecasting a contact within 1 s.
+
+    Five noisy (1 px) streams with the default parameters: 90 frames of a constant-speed
+    approach, then 90 frames of standing still. From 30 frames after the stop on, at most 10 %
+    of the frames may forecast a contact within the runner's default horizon (300 frames: a
+    noise-born TTC of several seconds), and none within 2 s.
+    """
+    sizes, _ = _truth_sizes(90)
+    still = np.full(90, sizes[-1])
+    for seed in range(5):
+        rng = np.random.default_rng(seed)
+        stream = np.r_[sizes, still] + rng.normal(0, 1, 180)
+        m = cls(CAMERA)
+        late = []
+        for k, z in enumerate(stream):
+            est = _stream(m, [z], cls, "not_approaching")[0]
+            if k >= 90 + STOP_BOUND:
+                late.append(_contact(m, est, 300))
+        soon = [c for c in late if c <= 2 * CAMERA.fps]
+        share = float(np.mean(np.isfinite(late)))
+        if soon or share > 0.1:
+            raise fail(cls, "not_approaching", f"seed {seed}: from {STOP_BOUND} frames after "
+                       f"the stop, {share:.0%} of the frames forecast a contact, "
+                       f"{len(soon)} within 2 s")
+
+
 _CHECKS = (check_model_builds_from_params, check_model_interface_types,
            check_model_deterministic, check_model_missing_and_non_finite,
            check_model_random_streams, check_model_noiseless_accuracy, check_model_pickles,
-           check_model_forecast_approaching)
+           check_model_forecast_approaching, check_model_intervals, check_model_not_approaching)
 
 
 def size_model_checks(cls: type[SizeModel], *, params: Params | None = None,

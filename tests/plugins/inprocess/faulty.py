@@ -1,10 +1,11 @@
-"""Faulty third-party models: one raises mid-sequence, one returns a negative TTC."""
+"""Faulty third-party plugins: models that raise or return a negative TTC, policies that raise
+or return a non-bool, and a policy that counts the frames it saw."""
 
 import math
 
 import numpy as np
 
-from ttcbench import Estimate, SizeModel, hookimpl
+from ttcbench import Estimate, Policy, SizeModel, hookimpl
 
 
 class Crashes(SizeModel):
@@ -37,3 +38,41 @@ class Negative(Crashes):
 @hookimpl
 def ttcbench_size_models():
     return [Crashes, Negative]
+
+
+class PolicyCrashes(Policy):
+    """Raises on its 10th frame."""
+
+    name = "policy-crashes"
+
+    def reset(self):
+        self.k = 0
+
+    def decide(self, est):
+        self.k += 1
+        if self.k == 10:
+            raise RuntimeError("policy boom")
+        return False
+
+
+class Maybe(Policy):
+    """Returns a string."""
+
+    name = "maybe"
+
+    def decide(self, est):
+        return "maybe"
+
+
+class Always(Policy):
+    """Warns on every frame with a TTC."""
+
+    name = "always"
+
+    def decide(self, est):
+        return bool(est.ttc_frames == est.ttc_frames)
+
+
+@hookimpl
+def ttcbench_policies():
+    return [PolicyCrashes, Maybe, Always]

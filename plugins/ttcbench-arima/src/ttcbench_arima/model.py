@@ -52,9 +52,10 @@ class ArimaModel(SizeModel):
     Default: y = f/S' (the inverse size, = Z/H: linear in time at constant closing speed) and
     order (0, 2, 1). Two differences make a linear trend the model's forecast: with d = 1 and
     no drift the forecast is a flat line that never reaches contact, and a drift term would be
-    fixed at fitting time; the MA(1) term smooths the measurement noise (an MA coefficient near
-    -1 is a deterministic trend plus white noise). Missing frames enter as nan (the state-space
-    Kalman filter skips them).
+    fixed at fitting time; the MA(1) term smooths the measurement noise: an MA coefficient near
+    -1 makes the slope, the closing speed, change only slowly (y is then a random walk about a
+    nearly fixed trend, which is also why its forecast intervals are wide). Missing frames
+    enter as nan (the state-space Kalman filter skips them).
 
     Cost: the model is fitted once ``min_frames`` valid frames exist, refitted every
     ``refit_every`` frames on the last ``fit_window`` frames starting from the previous

@@ -10,7 +10,7 @@ from __future__ import annotations
 import math
 from collections import deque
 
-from pydantic import Field
+from pydantic import Field, model_validator
 
 from ttcbench import Estimate, Params, Policy
 from ttcbench.intervals import prob_within, rate_belief
@@ -25,6 +25,17 @@ class ProbabilisticParams(Params):
 
     ttc_s: float = Field(2.0, gt=0, description="the horizon of the contact probability, s")
     p: float = Field(0.9, gt=0, lt=1, description="warn when P(contact within ttc_s) > p")
+    p_off: float = Field(0.5, gt=0, lt=1, description="a warning ends when the probability "
+                         "falls below this (<= p: a probability that hovers about p does not "
+                         "toggle it)")
+    always_s: float = Field(1.2, ge=0, description="below this TTC always warn, s")
+
+
+    @model_validator(mode="after")
+    def _ordered(self) -> ProbabilisticParams:
+        if self.p_off > self.p:
+            raise ValueError(f"'p_off' must be <= 'p' (got {self.p_off} > {self.p})")
+        return self
 
 
 class Probabilistic(Policy):
@@ -36,13 +47,20 @@ class Probabilistic(Policy):
     rule on the belief's centre; p = 0.9 warns only when the interval's upper end at 80 %
     two-sided coverage is within ``ttc_s``: wide intervals (a lost track, a model not yet
     settled, a robot that may be stopping) wait for evidence, and the 1 s a warning needs
-    before contact leaves room for that. Without an interval: the threshold rule on the
-    point estimate.
+    before contact leaves room for that. Below ``always_s`` (the 1 s lead a warning needs,
+    plus a margin) there is no time left to wait: a point TTC below it warns whatever the
+    interval, so an obstacle lost at close range (grown out of the image) is not missed.
+    A warning, once on, lasts while the probability stays above ``p_off``. Without an
+    interval: the threshold rule on the point estimate.
     """
 
     name = "probabilistic"
     Params = ProbabilisticParams
     params: ProbabilisticParams
+
+    def reset(self) -> None:
+        """Start switched off."""
+        self.on = False
 
     def probability(self, est: Estimate) -> float:
         """P(contact within ``ttc_s``) by the model's interval (nan without one)."""
@@ -56,10 +74,14 @@ class Probabilistic(Policy):
 
     def decide(self, est: Estimate) -> bool:
         """Warn when the probability exceeds ``p`` (no interval: TTC below ``ttc_s``)."""
+        t = time_s(est, "ttc", self.fps)
         prob = self.probability(est)
         if math.isnan(prob):
-            return time_s(est, "ttc", self.fps) < self.params.ttc_s
-        return prob > self.params.p
+            self.on = t < self.params.ttc_s
+        else:
+            self.on = (prob > (self.params.p_off if self.on else self.params.p)
+                       or t < self.params.always_s)
+        return self.on
 
 
 def tau_rate(est: Estimate) -> float:

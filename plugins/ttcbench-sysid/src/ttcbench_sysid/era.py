@@ -128,7 +128,7 @@ def identify(y: NDArray[np.float64], *, max_order: int, sv_factor: float,
     basis = _basis(t, n_chain, others)
     x0, *_ = np.linalg.lstsq(basis, y, rcond=None)
     to_last = np.linalg.matrix_power(a, w - 1)
-    cov, var = _state_cov(basis, y, x0, to_last)
+    cov, var = _state_cov(basis, y, np.asarray(x0, float), to_last)
     return StabilisedModel(a, c, to_last @ x0, r, poles, n_chain, tuple(others), cov, var)
 
 
