@@ -6,14 +6,15 @@ Units: S' in pixels, f in pixels, theta in radians, times in frames.
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from ttcbench._api.values import Estimate
 
-__all__ = ["angle_to_size", "contact_from_path", "inverse_size_estimate", "size_to_angle", "tau"]
+__all__ = ["IntervalsOf", "angle_to_size", "contact_from_path", "inverse_size_estimate",
+           "size_to_angle", "tau"]
 
 
 def size_to_angle(size_px: ArrayLike, focal_px: float) -> NDArray[np.float64]:
@@ -68,8 +69,16 @@ def contact_from_path(path: ArrayLike, horizon: int | None = None) -> float:
     return float(j + y0 / (y0 - y1))
 
 
+#: the intervals of an estimate from its TTC and contact: (ttc_interval, contact_interval)
+IntervalsOf = Callable[[float, float], tuple[tuple[float, float] | None,
+                                             tuple[float, float] | None]]
+
+
 def inverse_size_estimate(y: float, y_rate: float, focal_px: float,
-                          contact_in: Callable[[], float] | None = None) -> Estimate:
+                          contact_in: Callable[[], float] | None = None, *,
+                          intervals: IntervalsOf | None = None, level: float = 0.9,
+                          size_accel: float = math.nan,
+                          extra: Mapping[str, float] | None = None) -> Estimate:
     r"""The estimate of a model whose state is the inverse size y = f/S' and its rate.
 
     y = f/S' = Z/H (distance in obstacle sizes) falls linearly to 0 at constant closing
@@ -81,6 +90,9 @@ def inverse_size_estimate(y: float, y_rate: float, focal_px: float,
 
     At contact (:math:`y \le 0`: the model believes the obstacle is reached) every model gives
     size inf, rate inf, TTC 0 and contact 0; non-finite inputs give an all-nan estimate.
+    ``intervals(ttc, contact)``, when given, returns the predictive intervals at ``level``
+    (see :mod:`ttcbench.intervals`); ``size_accel`` and ``extra`` pass through. The estimate is
+    built once: this is every frame's path.
     """
     if not (math.isfinite(y) and math.isfinite(y_rate)):
         return Estimate(size=math.nan, size_rate=math.nan, ttc_frames=math.nan)
@@ -90,5 +102,7 @@ def inverse_size_estimate(y: float, y_rate: float, focal_px: float,
     contact = math.inf
     if math.isfinite(ttc):
         contact = contact_in() if contact_in is not None else ttc
+    ttc_iv, contact_iv = intervals(ttc, contact) if intervals is not None else (None, None)
     return Estimate(size=focal_px / y, size_rate=-focal_px * y_rate / (y * y), ttc_frames=ttc,
-                    contact_in=contact)
+                    contact_in=contact, ttc_interval=ttc_iv, contact_interval=contact_iv,
+                    level=level, size_accel=size_accel, extra=extra or {})

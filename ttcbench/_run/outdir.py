@@ -38,7 +38,8 @@ __all__ = ["OUTPUT_FILES", "OutputFolder", "first_difference"]
 #: what a run writes at the top of its folder (removed before a new run writes its own)
 OUTPUT_FILES = ("predictions.csv", "leaderboard.csv", "leaderboard.md", "per_sequence.csv",
                 "timings.csv", "run.json", "errors.log", "scenarios.md", "forecasts.md",
-                "segmenters.csv", "segmenters.md", "warnings.csv", "warnings.md", "report.html")
+                "segmenters.csv", "segmenters.md", "warnings.csv", "warnings.md",
+                "warnings_per_sequence.csv", "report.html")
 _FINGERPRINT = ".ttcbench-config.json"
 #: config sections that do not change what the cells hold
 _NOT_CONTENT = ("output", "run", "description")

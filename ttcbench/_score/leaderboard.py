@@ -13,22 +13,20 @@ from numpy.typing import NDArray
 from ttcbench._cell import Cell, CellKey, Cells
 from ttcbench._files import atomic_write_text, fmt, write_csv
 from ttcbench._score import metrics as _metrics
-from ttcbench._score.metrics import MetricsOptions, Scores, aggregate, metric, metric_names
+from ttcbench._score.metrics import MetricsOptions, aggregate, metric, metric_names
 
 __all__ = [
     "LEADERBOARD_KEYS",
     "MARKDOWN_COLUMNS",
     "PER_SEQUENCE_KEYS",
     "SEGMENTER_COLUMNS",
-    "WARNING_COLUMNS",
-    "WARNING_KEYS",
     "build_leaderboard",
     "build_per_sequence",
     "build_segmenter_table",
-    "build_warnings",
     "markdown",
     "rank",
     "tie_breaker",
+    "warn_of",
     "write_tables",
 ]
 
@@ -80,7 +78,7 @@ def rank(rows: list[dict[str, Any]], by: str, tie: str | None = None) -> list[di
 Warnings = Mapping[CellKey, NDArray[np.bool_]]
 
 
-def _warn_of(cells: Sequence[Cell], warn: Warnings | None) -> list[NDArray[np.bool_]] | None:
+def warn_of(cells: Sequence[Cell], warn: Warnings | None) -> list[NDArray[np.bool_]] | None:
     return None if warn is None else [warn[c.key] for c in cells]
 
 
@@ -102,7 +100,7 @@ def build_leaderboard(cells: Cells, options: MetricsOptions, segmenters: Sequenc
             if not mine and status == "ok":
                 continue
             rows.append({"segmenter": seg, "model": model, "sequences": len(mine),
-                         "status": status, **aggregate(mine, options, _warn_of(mine, warn))})
+                         "status": status, **aggregate(mine, options, warn_of(mine, warn))})
     ok = rank([r for r in rows if r["status"] == "ok"], options.rank_by)
     bad = [r for r in rows if r["status"] != "ok"]  # incomplete rows rank last
     for i, row in enumerate(bad, start=len(ok) + 1):
@@ -134,48 +132,7 @@ def build_per_sequence(cells: Cells, options: MetricsOptions,
                        warn: Warnings | None = None) -> list[dict[str, Any]]:
     """One row per cell (sequence x segmenter x model), in run order."""
     return [{"sequence": k.sequence, "segmenter": k.segmenter, "model": k.model,
-             **aggregate([c], options, _warn_of([c], warn))} for k, c in cells.items()]
-
-
-WARNING_KEYS = ("policy", "segmenter", "model", "sequences", "status")
-#: the warning metrics of a policy x segmenter x model
-WARNING_COLUMNS = ("missed_warnings", "warnings_required", "warn_lead_median_s",
-                   "warn_time_error_s", "false_alarms", "false_alarms_per_min", "alarm_onsets")
-
-
-def build_warnings(cells: Cells, options: MetricsOptions, segmenters: Sequence[str],
-                   models: Sequence[str], warn: Mapping[str, Warnings],
-                   policies: Sequence[str],
-                   failed: Mapping[str, str] | None = None) -> list[dict[str, Any]]:
-    """One row per policy x segmenter x model: the warning metrics over its sequences.
-
-    Rows are ordered by missed warnings, then false alarms, then longer lead time; a failed
-    policy's rows come last with its message as status.
-    """
-    rows: list[dict[str, Any]] = []
-    failed = failed or {}
-    for policy in policies:
-        for seg in segmenters:
-            for model in models:
-                mine = [c for k, c in cells.items() if k.segmenter == seg and k.model == model]
-                if not mine:
-                    continue
-                row: dict[str, Any] = {"policy": policy, "segmenter": seg, "model": model,
-                                       "sequences": len(mine),
-                                       "status": failed.get(policy, "ok")}
-                if policy in warn:
-                    scores = Scores(mine, options, [warn[policy][c.key] for c in mine])
-                    row.update({name: metric(name).compute(scores) for name in WARNING_COLUMNS})
-                rows.append(row)
-
-    def order(row: dict[str, Any]) -> tuple[float, ...]:
-        def num(key: str, sign: float = 1.0) -> float:
-            v = float(row.get(key, math.nan))
-            return math.inf if math.isnan(v) else sign * v
-        return (float(row["status"] != "ok"), num("missed_warnings"), num("false_alarms"),
-                num("warn_lead_median_s", -1.0))
-
-    return sorted(rows, key=order)
+             **aggregate([c], options, warn_of([c], warn))} for k, c in cells.items()]
 
 
 def _md_cell(col: str, v: Any) -> str:
@@ -203,9 +160,8 @@ def markdown(rows: Sequence[Mapping[str, Any]], columns: Sequence[str] = MARKDOW
 
 def write_tables(out_dir: Path, board: Sequence[Mapping[str, Any]],
                  per_sequence: Sequence[Mapping[str, Any]],
-                 segmenters: Sequence[Mapping[str, Any]] = (),
-                 warnings: Sequence[Mapping[str, Any]] = ()) -> None:
-    """Write leaderboard.csv/.md, per_sequence.csv, segmenters.csv/.md and warnings.csv/.md."""
+                 segmenters: Sequence[Mapping[str, Any]] = ()) -> None:
+    """Write leaderboard.csv/.md, per_sequence.csv and segmenters.csv/.md."""
     board_cols = (*LEADERBOARD_KEYS, *metric_names())
     seq_cols = (*PER_SEQUENCE_KEYS, *metric_names())
     write_csv(out_dir / "leaderboard.csv", board_cols,
@@ -218,8 +174,4 @@ def write_tables(out_dir: Path, board: Sequence[Mapping[str, Any]],
         write_csv(out_dir / "segmenters.csv", SEGMENTER_COLUMNS,
                   ([r.get(c) for c in SEGMENTER_COLUMNS] for r in segmenters))
         atomic_write_text(out_dir / "segmenters.md", markdown(segmenters, SEGMENTER_COLUMNS))
-    if warnings:
-        cols = (*WARNING_KEYS, *WARNING_COLUMNS)
-        write_csv(out_dir / "warnings.csv", cols, ([r.get(c) for c in cols] for r in warnings))
-        atomic_write_text(out_dir / "warnings.md", markdown(
-            warnings, ("policy", "segmenter", "model", *WARNING_COLUMNS)))
+

@@ -37,11 +37,15 @@ from ttcbench._score.leaderboard import (
     build_leaderboard,
     build_per_sequence,
     build_segmenter_table,
-    build_warnings,
     write_tables,
 )
 from ttcbench._score.metrics import MetricsOptions
 from ttcbench._score.policies import PolicyMaker, first_warnings, policy_warnings
+from ttcbench._score.warning_tables import (
+    build_warnings,
+    build_warnings_per_sequence,
+    write_warnings,
+)
 from ttcbench.errors import DataError, PluginError
 
 __all__ = ["SHORT_SEQUENCE_FRAMES", "forecasts_markdown", "rebuild", "scenarios_markdown",
@@ -78,10 +82,11 @@ def write_results(out_dir: Path, cells: Cells, options: MetricsOptions,
     first = first_warnings(warn, labels)
     board = build_leaderboard(cells, options, segmenters, models, failed, first)
     per_sequence = build_per_sequence(cells, options, first)
-    warning_rows = build_warnings(cells, options, segmenters, models, warn, labels,
-                                  policy_failed) if policies else []
-    write_tables(out_dir, board, per_sequence, build_segmenter_table(cells, options, segmenters),
-                 warning_rows)
+    write_tables(out_dir, board, per_sequence, build_segmenter_table(cells, options, segmenters))
+    if policies:
+        write_warnings(out_dir, build_warnings(cells, options, segmenters, models, warn, labels,
+                                               policy_failed),
+                       build_warnings_per_sequence(cells, options, warn, labels), labels)
     scenarios = scenarios_markdown(cells, per_sequence, options.rank_by)
     if scenarios:
         atomic_write_text(out_dir / "scenarios.md", scenarios)

@@ -46,8 +46,8 @@ class LinearKalmanModel(SizeModel, abc.ABC):
     """A linear Kalman filter on a transform of the size, observed directly each frame.
 
     Subclasses define the transform (:meth:`observe`), its measurement variance, the filter's
-    initial state, the process noise of each step, how the state maps back to an estimate and
-    its intervals (:meth:`intervals`, from the covariance scaled by the recent innovations,
+    initial state, the process noise of each step and how the state maps back to an estimate
+    with its intervals (from the covariance scaled by the recent innovations,
     :class:`ttcbench.intervals.InnovationWindow`). A missing, invalid or (by default)
     border-cut measurement means predict only.
     """
@@ -75,13 +75,9 @@ class LinearKalmanModel(SizeModel, abc.ABC):
         """The process noise covariance Q of the step from state ``x``."""
 
     @abc.abstractmethod
-    def estimate(self, x: NDArray[np.float64]) -> Estimate:
-        """Size, rate, TTC and contact of state ``x``."""
-
-    @abc.abstractmethod
-    def intervals(self, est: Estimate, x: NDArray[np.float64], P: NDArray[np.float64],
-                  scale: float) -> Estimate:
-        """``est`` with its predictive intervals from state ``x`` and covariance ``scale P``."""
+    def estimate(self, x: NDArray[np.float64], P: NDArray[np.float64],
+                 scale: float) -> Estimate:
+        """Size, rate, TTC, contact and their intervals of state ``x``, covariance ``scale P``."""
 
     def update(self, z: Measurement | None) -> Estimate:
         """One frame: predict, update if the measurement is usable, estimate."""
@@ -97,9 +93,8 @@ class LinearKalmanModel(SizeModel, abc.ABC):
                 zt, r = self.observe(size)
                 self.kf.update(np.array([[zt]]), R=np.array([[r]]))
                 self._innovations.push(float(self.kf.y[0, 0]), float(self.kf.S[0, 0]))
-        x = self.kf.x[:, 0].copy()
-        self._last = self.intervals(self.estimate(x), x, self.kf.P,
-                                    self._innovations.factor())
+        self._last = self.estimate(self.kf.x[:, 0].copy(), self.kf.P,
+                                   self._innovations.factor())
         return self._last
 
     def state_path(self, steps: int) -> NDArray[np.float64]:

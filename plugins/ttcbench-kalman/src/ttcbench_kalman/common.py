@@ -8,8 +8,10 @@ from collections import deque
 import numpy as np
 from numpy.typing import NDArray
 
-from ttcbench import Estimate
-from ttcbench.intervals import inverse_size_rate, rate_interval, with_intervals
+from ttcbench.geometry import IntervalsOf
+from ttcbench.intervals import inverse_size_rate, rate_interval
+
+Interval = tuple[float, float]
 
 __all__ = ["SlopeWindow", "contact_rate", "inverse_intervals",
            "size_accel"]
@@ -72,28 +74,27 @@ def contact_rate(y: float, v: float, a: float, c: float,
     return 1.0 / c, math.sqrt(max(var, 0.0))
 
 
-def inverse_intervals(est: Estimate, x: NDArray[np.float64], P: NDArray[np.float64],
-                      level: float, contact_in: float | None = None,
-                      accel: float | None = None, scale: float = 1.0) -> Estimate:
-    """``est`` with the TTC and contact intervals of a state on the inverse size.
+def inverse_intervals(x: NDArray[np.float64], P: NDArray[np.float64], level: float,
+                      scale: float = 1.0) -> IntervalsOf:
+    """The intervals of a state on the inverse size, for :func:`inverse_size_estimate`.
 
-    ``x`` = (y, y_rate[, y_accel]) and its covariance ``P`` times ``scale``; with an
-    acceleration the contact interval comes from :func:`contact_rate`, and a contact the
-    model does not expect (the robot stops short) keeps the TTC's lower end and 'never'.
-    ``accel`` sets the estimate's ``size_accel``.
+    ``x`` = (y, y_rate[, y_accel]) with covariance ``scale`` x ``P``: the TTC interval of the
+    rate r = -y_rate/y (delta method); with an acceleration the contact interval comes from
+    :func:`contact_rate`, and a contact the model does not expect (the robot stops short)
+    keeps the TTC's lower end and 'never'; without, the contact's is the TTC's.
     """
     xs, Ps = x.tolist(), P.tolist()
-    y, v = xs[0], xs[1]
-    root = math.sqrt(scale)
-    r, s = inverse_size_rate(y, v, Ps[0][0], Ps[0][1], Ps[1][1])
-    ttc_iv = rate_interval(r, s * root, level)
-    if ttc_iv is None:
-        return est if accel is None else with_intervals(est, None, None, level, accel)
-    contact_iv = ttc_iv
-    if len(xs) > 2 and contact_in is not None:
-        if math.isfinite(contact_in):
-            g, sg = contact_rate(y, v, xs[2], contact_in, Ps)
-            contact_iv = rate_interval(g, sg * root, level) or (ttc_iv[0], math.inf)
-        else:
-            contact_iv = (ttc_iv[0], math.inf)
-    return with_intervals(est, ttc_iv, contact_iv, level, accel)
+
+    def intervals(ttc: float, contact: float) -> tuple[Interval | None, Interval | None]:
+        y, v = xs[0], xs[1]
+        root = math.sqrt(scale)
+        r, s = inverse_size_rate(y, v, Ps[0][0], Ps[0][1], Ps[1][1])
+        ttc_iv = rate_interval(r, s * root, level)
+        if ttc_iv is None or len(xs) < 3:
+            return ttc_iv, ttc_iv
+        if not math.isfinite(contact):
+            return ttc_iv, (ttc_iv[0], math.inf)
+        g, sg = contact_rate(y, v, xs[2], contact, Ps)
+        return ttc_iv, rate_interval(g, sg * root, level) or (ttc_iv[0], math.inf)
+
+    return intervals

@@ -10,8 +10,8 @@ from numpy.typing import NDArray
 from pydantic import Field
 
 from ttcbench import Estimate, SizeModelParams
-from ttcbench.geometry import angle_to_size, size_to_angle
-from ttcbench.intervals import rate_interval, relative_rate, with_intervals
+from ttcbench.geometry import angle_to_size
+from ttcbench.intervals import rate_interval, relative_rate
 
 from .base import LinearKalmanModel, make_filter, white_noise_q
 
@@ -63,7 +63,8 @@ class CVKalman(LinearKalmanModel):
         """Angle and its variance."""
         f = self.camera.focal_px
         dtheta = 1.0 / (f * (1.0 + (size / (2.0 * f)) ** 2))
-        return float(size_to_angle(size, f)), (self.params.sigma_px * dtheta) ** 2
+        # geometry.size_to_angle on a float: math is 1 us cheaper than numpy
+        return 2.0 * math.atan(size / (2.0 * f)), (self.params.sigma_px * dtheta) ** 2
 
     def initial(self, z: float, r: float) -> KalmanFilter:
         """Start at the measured angle with an unknown rate (TTC of ~10 frames, 1 sigma)."""
@@ -77,26 +78,22 @@ class CVKalman(LinearKalmanModel):
         sigma = max(p.accel_scale * 2.0 * rate * rate / theta, p.accel_floor * theta)
         return white_noise_q(2, sigma * sigma)
 
-    def estimate(self, x: NDArray[np.float64]) -> Estimate:
-        """Size S' = 2f tan(theta/2), its rate, and tau = theta / theta_rate."""
+    def estimate(self, x: NDArray[np.float64], P: NDArray[np.float64],
+                 scale: float) -> Estimate:
+        """Size S' = 2f tan(theta/2), its rate, tau = theta / theta_rate and its interval."""
         theta, rate = float(x[0]), float(x[1])
         f = self.camera.focal_px
-        size = float(angle_to_size(theta, f))
-        size_rate = f * (1.0 + math.tan(theta / 2.0) ** 2) * rate
+        half = math.tan(theta / 2.0) if math.isfinite(theta) else math.nan
+        size = 2.0 * f * half  # geometry.angle_to_size on a float
+        size_rate = f * (1.0 + half * half) * rate
         if not (math.isfinite(theta) and math.isfinite(rate)) or theta <= 0:
             return Estimate(size=size, size_rate=size_rate, ttc_frames=math.nan)
         ttc = theta / rate if rate > 0 else math.inf
-        return Estimate(size=size, size_rate=size_rate, ttc_frames=ttc, contact_in=ttc)
-
-    def intervals(self, est: Estimate, x: NDArray[np.float64], P: NDArray[np.float64],
-                  scale: float) -> Estimate:
-        """TTC and contact intervals of r = theta_rate / theta."""
-        r, s = relative_rate(float(x[0]), float(x[1]), float(P[0, 0]), float(P[0, 1]),
-                             float(P[1, 1]))
+        Ps = P.tolist()
+        r, s = relative_rate(theta, rate, Ps[0][0], Ps[0][1], Ps[1][1])
         iv = rate_interval(r, s * math.sqrt(scale), self.params.interval_level)
-        if iv is None or math.isnan(est.ttc_frames):
-            return est
-        return with_intervals(est, iv, iv, self.params.interval_level)
+        return Estimate(size=size, size_rate=size_rate, ttc_frames=ttc, contact_in=ttc,
+                        ttc_interval=iv, contact_interval=iv, level=self.params.interval_level)
 
     def forecast(self, steps: int) -> NDArray[np.float64]:
         """S' along the constant-rate angle path (negative past theta = pi)."""

@@ -142,15 +142,15 @@ class ImmKalman(SizeModel):
     def _estimate(self) -> Estimate:
         assert self.bank is not None
         y, v, a = (float(c) for c in self.bank.x)
-        est = inverse_size_estimate(y, v, self.camera.focal_px, lambda: first_root(y, v, a))
         mu = self.bank.mu
         regime = int(np.argmax(mu))
-        extra: dict[str, float] = {"regime": float(regime), "regime_p": float(mu[regime])}
-        est = Estimate(size=est.size, size_rate=est.size_rate, ttc_frames=est.ttc_frames,
-                       contact_in=est.contact_in, extra=extra)
-        return inverse_intervals(est, self.bank.x, self.bank.P, self.params.interval_level,
-                                 est.contact_in, size_accel(y, v, a, self.camera.focal_px),
-                                 self._innovations.factor())
+        f, level = self.camera.focal_px, self.params.interval_level
+        return inverse_size_estimate(
+            y, v, f, lambda: first_root(y, v, a),
+            intervals=inverse_intervals(self.bank.x, self.bank.P, level,
+                                        self._innovations.factor()),
+            level=level, size_accel=size_accel(y, v, a, f),
+            extra={"regime": float(regime), "regime_p": float(mu[regime])})
 
     def forecast(self, steps: int) -> NDArray[np.float64]:
         """S' = f / y along the mixed state's constant-acceleration path."""

@@ -134,22 +134,19 @@ class InverseKalman(LinearKalmanModel):
                 self._nis.append(float(self.kf.y[0, 0]) ** 2 / s)
         return est
 
-    def estimate(self, x: NDArray[np.float64]) -> Estimate:
-        """Size f/y, its rate, tau = -y/y_rate and the contact of the motion model."""
+    def estimate(self, x: NDArray[np.float64], P: NDArray[np.float64],
+                 scale: float) -> Estimate:
+        """Size f/y, its rate, tau = -y/y_rate, the contact and their intervals."""
         y, v = float(x[0]), float(x[1])
         a = float(x[2]) if len(x) > 2 else 0.0
         if not math.isfinite(a):
             return Estimate(size=math.nan, size_rate=math.nan, ttc_frames=math.nan)
         contact = None if self.params.motion == "cv" else (lambda: first_root(y, v, a))
-        return inverse_size_estimate(y, v, self.camera.focal_px, contact)
-
-    def intervals(self, est: Estimate, x: NDArray[np.float64], P: NDArray[np.float64],
-                  scale: float) -> Estimate:
-        """TTC and contact intervals of the rate r = -y_rate/y (see the class docstring)."""
-        accel = (size_accel(float(x[0]), float(x[1]), float(x[2]), self.camera.focal_px)
-                 if len(x) > 2 else None)
-        return inverse_intervals(est, x, P, self.params.interval_level, est.contact_in, accel,
-                                 scale)
+        f = self.camera.focal_px
+        return inverse_size_estimate(
+            y, v, f, contact, intervals=inverse_intervals(x, P, self.params.interval_level, scale),
+            level=self.params.interval_level,
+            size_accel=size_accel(y, v, a, f) if len(x) > 2 else math.nan)
 
     def forecast(self, steps: int) -> NDArray[np.float64]:
         """S' = f / y along the model's noise-free path (negative past contact)."""

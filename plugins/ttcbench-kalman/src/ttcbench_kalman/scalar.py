@@ -9,7 +9,7 @@ from numpy.typing import NDArray
 from pydantic import Field
 
 from ttcbench import Estimate, Measurement, SizeModel, SizeModelParams
-from ttcbench.geometry import angle_to_size, size_to_angle, tau
+from ttcbench.geometry import tau
 from ttcbench.intervals import rate_interval
 
 from .common import SlopeWindow
@@ -98,9 +98,11 @@ class ScalarKalman(SizeModel):
         size = self.usable(z)
         if size is None:
             return self._coast()
-        theta2 = float(size_to_angle(size, self.camera.focal_px))
+        f = self.camera.focal_px
+        # geometry.size_to_angle and angle_to_size on floats: math is 1 us cheaper than numpy
+        theta2 = 2.0 * math.atan(size / (2.0 * f))
         self.update_theta(theta2, self._measurement_variance(size))
-        s_hat = float(angle_to_size(self.x, self.camera.focal_px))
+        s_hat = 2.0 * f * math.tan(self.x / 2.0)
         self._sizes.push(s_hat)
         centre, rate, lag = self._sizes.fit()
         # the fit gives size and rate at the window's centre, `lag` frames ago

@@ -1,0 +1,112 @@
+"""The warnings tables: each policy's warning metrics per segmenter x model and per sequence.
+
+``warnings.csv`` / ``warnings.md`` rank policy x segmenter x model rows by missed warnings,
+then false alarms, then lead time; ``warnings_per_sequence.csv`` has the same metrics per
+cell, and ``warnings.md`` ends with the warning onsets and missed warnings of each policy per
+scenario (summed over seeds, segmenters and models), where a policy shows what it is for.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping, Sequence
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ttcbench._cell import Cell, CellKey, Cells
+from ttcbench._files import atomic_write_text, write_csv
+from ttcbench._score.leaderboard import markdown
+from ttcbench._score.metrics import MetricsOptions, Scores, metric
+
+__all__ = ["WARNING_COLUMNS", "WARNING_KEYS", "build_warnings", "build_warnings_per_sequence",
+           "write_warnings"]
+
+Warnings = Mapping[CellKey, NDArray[np.bool_]]
+WARNING_KEYS = ("policy", "segmenter", "model", "sequences", "status")
+#: the warning metrics of a policy x segmenter x model
+WARNING_COLUMNS = ("missed_warnings", "warnings_required", "warn_lead_median_s",
+                   "warn_time_error_s", "false_alarms", "false_alarms_per_min", "alarm_onsets")
+_PER_SEQUENCE_KEYS = ("policy", "sequence", "scenario", "segmenter", "model")
+
+
+def _row(cells: Sequence[Cell], options: MetricsOptions, warn: Warnings | None,
+         **keys: Any) -> dict[str, Any]:
+    row: dict[str, Any] = dict(keys)
+    if warn is not None:
+        scores = Scores(cells, options, [warn[c.key] for c in cells])
+        row.update({name: metric(name).compute(scores) for name in WARNING_COLUMNS})
+    return row
+
+
+def build_warnings(cells: Cells, options: MetricsOptions, segmenters: Sequence[str],
+                   models: Sequence[str], warn: Mapping[str, Warnings],
+                   policies: Sequence[str],
+                   failed: Mapping[str, str] | None = None) -> list[dict[str, Any]]:
+    """One row per policy x segmenter x model: the warning metrics over its sequences.
+
+    Rows are ordered by missed warnings, then false alarms, then longer lead time; a failed
+    policy's rows come last with its message as status.
+    """
+    rows: list[dict[str, Any]] = []
+    failed = failed or {}
+    for policy in policies:
+        for seg in segmenters:
+            for model in models:
+                mine = [c for k, c in cells.items() if k.segmenter == seg and k.model == model]
+                if mine:
+                    rows.append(_row(mine, options, warn.get(policy), policy=policy,
+                                     segmenter=seg, model=model, sequences=len(mine),
+                                     status=failed.get(policy, "ok")))
+
+    def order(row: dict[str, Any]) -> tuple[float, ...]:
+        def num(key: str, sign: float = 1.0) -> float:
+            v = float(row.get(key, math.nan))
+            return math.inf if math.isnan(v) else sign * v
+        return (float(row["status"] != "ok"), num("missed_warnings"), num("false_alarms"),
+                num("warn_lead_median_s", -1.0))
+
+    return sorted(rows, key=order)
+
+
+def build_warnings_per_sequence(cells: Cells, options: MetricsOptions,
+                                warn: Mapping[str, Warnings],
+                                policies: Sequence[str]) -> list[dict[str, Any]]:
+    """One row per policy x cell (the policies that ran)."""
+    return [_row([c], options, warn[p], policy=p, sequence=k.sequence,
+                 scenario=c.meta.scenario, segmenter=k.segmenter, model=k.model)
+            for p in policies if p in warn for k, c in cells.items()]
+
+
+def _by_scenario(per_sequence: Sequence[Mapping[str, Any]], policies: Sequence[str]) -> str:
+    scenarios = list(dict.fromkeys(str(r["scenario"]) for r in per_sequence))
+    shown = [p for p in policies if any(r["policy"] == p for r in per_sequence)]
+    if not scenarios or not shown:
+        return ""
+    lines = ["Warning onsets [missed warnings] per scenario, summed over its seeds and every "
+             "segmenter x model (onsets on a scenario without contact are false alarms).", "",
+             "| scenario | " + " | ".join(shown) + " |", "|---|" + "---|" * len(shown)]
+    for scen in scenarios:
+        texts = []
+        for p in shown:
+            mine = [r for r in per_sequence if r["policy"] == p and r["scenario"] == scen]
+            onsets = int(sum(r["alarm_onsets"] for r in mine))
+            missed = int(sum(r["missed_warnings"] for r in mine))
+            texts.append(f"{onsets}" + (f" [{missed}]" if missed else ""))
+        lines.append(f"| {scen} | " + " | ".join(texts) + " |")
+    return "\n".join(lines) + "\n"
+
+
+def write_warnings(out_dir: Path, rows: Sequence[Mapping[str, Any]],
+                   per_sequence: Sequence[Mapping[str, Any]], policies: Sequence[str]) -> None:
+    """Write warnings.csv, warnings.md and warnings_per_sequence.csv."""
+    cols = (*WARNING_KEYS, *WARNING_COLUMNS)
+    write_csv(out_dir / "warnings.csv", cols, ([r.get(c) for c in cols] for r in rows))
+    seq_cols = (*_PER_SEQUENCE_KEYS, *WARNING_COLUMNS)
+    write_csv(out_dir / "warnings_per_sequence.csv", seq_cols,
+              ([r.get(c) for c in seq_cols] for r in per_sequence))
+    text = markdown(rows, ("policy", "segmenter", "model", *WARNING_COLUMNS))
+    scenarios = _by_scenario(per_sequence, policies)
+    atomic_write_text(out_dir / "warnings.md", text + ("\n" + scenarios if scenarios else ""))
