@@ -4,6 +4,8 @@ import math
 
 import numpy as np
 import pytest
+from hypothesis import given
+from hypothesis import strategies as st
 
 from ttcbench._cell import (
     COLLISION_FRAME_PRED,
@@ -249,3 +251,16 @@ def test_filter_settling_is_the_initial_transient():
     assert math.floor(lo) <= filter_settling(cell) <= math.ceil(hi)
     assert filter_convergence(cell) == math.inf
     assert filter_settling(_size_cell(true, measured, true * 1.2)) == math.inf
+
+
+@given(st.lists(st.one_of(st.floats(-1e3, 1e3), st.just(math.nan)), max_size=40))
+def test_running_median_is_the_centred_shrinking_window_median(values):
+    from ttcbench._score.frames import _running_median
+
+    x = np.asarray(values, float)
+    expected = np.full(x.size, nan)
+    for i in np.flatnonzero(np.isfinite(x)):
+        half = min(2, int(i), x.size - 1 - int(i))
+        window = x[i - half: i + half + 1]
+        expected[i] = np.median(window[np.isfinite(window)])
+    assert np.allclose(_running_median(x, 5), expected, equal_nan=True)

@@ -140,7 +140,8 @@ def _run_locked(config: RunConfig, folder: OutputFolder, done: Callable[[JobResu
     record = provenance(config, timings, versions or {}, workers)
     record["executor"] = {"kind": executor, "workers": workers, "resume": resume,
                           "cached_measurements": use_cache}
-    record["notes"] = notes
+    record["notes"] = notes + list(getattr(board, "notes", []))
+    record["ranked_by"] = getattr(board, "ranked_by", config.metrics.rank_by)
     write_json(out_dir / "run.json", record)
     return RunResult(out_dir, cells, board, timings, failures, notes)
 

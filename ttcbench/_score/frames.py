@@ -7,6 +7,7 @@ a table row. Definitions are in that module's docstring.
 from __future__ import annotations
 
 import math
+import warnings
 from collections.abc import Sequence
 
 import numpy as np
@@ -221,10 +222,18 @@ def _running_median(x: FloatArray, width: int) -> FloatArray:
     toward its past there.
     """
     out = np.full(x.size, np.nan)
-    for i in np.flatnonzero(np.isfinite(x)):
-        half = min(width // 2, int(i), x.size - 1 - int(i))
-        window = x[i - half: i + half + 1]
-        out[i] = np.median(window[np.isfinite(window)])
+    half = width // 2
+    if x.size > 2 * half:  # the interior at once: nan-aware medians of full windows
+        windows = np.lib.stride_tricks.sliding_window_view(x, 2 * half + 1)
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", RuntimeWarning)  # an all-nan window: nan
+            out[half: x.size - half] = np.nanmedian(windows, axis=1)
+    edges = [i for i in (*range(min(half, x.size)), *range(max(x.size - half, half), x.size))]
+    for i in edges:  # the shrinking windows at the ends
+        h = min(half, i, x.size - 1 - i)
+        window = x[i - h: i + h + 1]
+        out[i] = np.median(window[np.isfinite(window)]) if np.isfinite(window).any() else np.nan
+    out[~np.isfinite(x)] = np.nan
     return out
 
 

@@ -16,21 +16,29 @@ from ttcbench._score import metrics as _metrics
 from ttcbench._score.metrics import MetricsOptions, aggregate, metric, metric_names
 
 __all__ = [
+    "FALLBACK_RANK",
     "LEADERBOARD_KEYS",
     "MARKDOWN_COLUMNS",
     "PER_SEQUENCE_KEYS",
     "SEGMENTER_COLUMNS",
+    "Board",
+    "board_markdown",
     "build_leaderboard",
     "build_per_sequence",
     "build_segmenter_table",
+    "ci_columns",
     "markdown",
     "rank",
+    "ranking_metric",
     "tie_breaker",
     "warn_of",
     "write_tables",
 ]
 
-LEADERBOARD_KEYS = ("rank", "segmenter", "model", "sequences", "status")
+LEADERBOARD_KEYS = ("rank", "rank_range", "segmenter", "model", "sequences", "status",
+                    "p_worse_than_best")
+#: what ranks when the configured ranking metric says nothing (empty or equal for every row)
+FALLBACK_RANK = "rte_median"
 PER_SEQUENCE_KEYS = ("sequence", "segmenter", "model")
 #: the columns a person reads first
 MARKDOWN_COLUMNS = ("rank", "segmenter", "model", "rte_median_1_3s", "rte_median", "rte_p90",
@@ -82,15 +90,45 @@ def warn_of(cells: Sequence[Cell], warn: Warnings | None) -> list[NDArray[np.boo
     return None if warn is None else [warn[c.key] for c in cells]
 
 
+class Board(list[dict[str, Any]]):
+    """The leaderboard rows, best first, with ``ranked_by`` and the ``notes`` to report."""
+
+    ranked_by: str = ""
+    notes: list[str]
+
+
+def ranking_metric(rows: Sequence[Mapping[str, Any]], by: str) -> tuple[str, str | None]:
+    """The metric to rank ``rows`` by, and why it is not ``by`` (None when it is).
+
+    ``by`` says nothing when it is empty for every ok row (a bin no frame falls in: a drive
+    whose true TTC is 5-14 s has no frame in 1-3 s) or has the same value in every one of
+    two or more rows; then :data:`FALLBACK_RANK` ranks (the median over all frames).
+    """
+    values = [float(r.get(by, math.nan)) for r in rows if r.get("status", "ok") == "ok"]
+    finite = [v for v in values if not math.isnan(v)]
+    if not values or by == FALLBACK_RANK:
+        return by, None
+    if not finite:
+        why = f"is empty for every row ({metric(by).description}: no such frames)"
+    elif len(values) > 1 and len(finite) == len(values) and len(set(finite)) == 1:
+        why = f"is {finite[0]:g} for every row"
+    else:
+        return by, None
+    return FALLBACK_RANK, f"ranking metric '{by}' {why}; ranked by '{FALLBACK_RANK}' instead"
+
+
 def build_leaderboard(cells: Cells, options: MetricsOptions, segmenters: Sequence[str],
                       models: Sequence[str],
                       failed: Mapping[tuple[str, str], str] | None = None,
-                      warn: Warnings | None = None) -> list[dict[str, Any]]:
+                      warn: Warnings | None = None) -> Board:
     """One ranked row per segmenter x model, aggregated over all its sequences.
 
     ``warn``: the per-frame warnings of the policy the warning columns describe (default:
-    the baseline rule, :func:`~ttcbench._score.frames.ttc_warnings`).
+    the baseline rule, :func:`~ttcbench._score.frames.ttc_warnings`). The ok rows carry
+    bootstrap intervals and rank ranges (:mod:`ttcbench._score.bootstrap`).
     """
+    from ttcbench._score.bootstrap import add_confidence
+
     rows: list[dict[str, Any]] = []
     failed = failed or {}
     for seg in segmenters:
@@ -101,11 +139,20 @@ def build_leaderboard(cells: Cells, options: MetricsOptions, segmenters: Sequenc
                 continue
             rows.append({"segmenter": seg, "model": model, "sequences": len(mine),
                          "status": status, **aggregate(mine, options, warn_of(mine, warn))})
-    ok = rank([r for r in rows if r["status"] == "ok"], options.rank_by)
+    by, note = ranking_metric(rows, options.rank_by)
+    ok = rank([r for r in rows if r["status"] == "ok"], by)
     bad = [r for r in rows if r["status"] != "ok"]  # incomplete rows rank last
     for i, row in enumerate(bad, start=len(ok) + 1):
         row["rank"] = float(i)
-    return ok + bad
+        row["rank_range"] = str(i)
+    cells_of = {(r["segmenter"], r["model"]): [c for k, c in cells.items()
+                                               if (k.segmenter, k.model) ==
+                                               (r["segmenter"], r["model"])] for r in ok}
+    ci_note = add_confidence(ok, cells_of, by, options, warn)
+    board = Board(ok + bad)
+    board.ranked_by = by
+    board.notes = [n for n in (note, ci_note) if n]
+    return board
 
 
 #: the segmenter table: a measurement method on its own, over the sequences
@@ -140,6 +187,8 @@ def _md_cell(col: str, v: Any) -> str:
         return "never" if col.endswith("convergence_frames") else "inf"
     if isinstance(v, float) and math.isnan(v):
         return "-"
+    if isinstance(v, str):
+        return v
     if isinstance(v, float) and col not in _counts():
         return fmt(round(v, 3 if abs(v) < 100 else 0), 4)
     return fmt(v)
@@ -158,16 +207,47 @@ def markdown(rows: Sequence[Mapping[str, Any]], columns: Sequence[str] = MARKDOW
     return "\n".join(lines) + "\n"
 
 
+def ci_columns(ranked_by: str) -> tuple[str, ...]:
+    """The interval columns of ``leaderboard.csv``: ``<metric>_ci_lo``, ``<metric>_ci_hi``."""
+    from ttcbench._score.bootstrap import CI_METRICS
+
+    names = dict.fromkeys((ranked_by, *CI_METRICS))
+    return tuple(f"{n}_ci_{end}" for n in names for end in ("lo", "hi"))
+
+
+def board_markdown(board: Sequence[Mapping[str, Any]], ranked_by: str,
+                   notes: Sequence[str] = ()) -> str:
+    """``leaderboard.md``: rank ranges, the ranking metric with its interval, the main columns."""
+    columns = ("rank", "segmenter", "model", ranked_by,
+               *(c for c in MARKDOWN_COLUMNS[3:] if c != ranked_by))
+    rows = []
+    for r in board:
+        row = dict(r)
+        row["rank"] = r.get("rank_range") or fmt(r.get("rank"))
+        lo, hi = r.get(f"{ranked_by}_ci_lo"), r.get(f"{ranked_by}_ci_hi")
+        if isinstance(lo, float) and isinstance(hi, float) and math.isfinite(lo) \
+                and math.isfinite(hi):
+            row[ranked_by] = (f"{_md_cell(ranked_by, r.get(ranked_by))} "
+                              f"[{_md_cell(ranked_by, lo)}, {_md_cell(ranked_by, hi)}]")
+        rows.append(row)
+    foot = [f"Ranked by `{ranked_by}`; [lo, hi]: its bootstrap confidence interval over the "
+            "scenarios; a rank range (`1-3`) spans the places no significant difference "
+            "separates (see `leaderboard.csv` for every interval).", *notes]
+    return markdown(rows, columns) + "\n" + "\n".join(foot) + "\n"
+
+
 def write_tables(out_dir: Path, board: Sequence[Mapping[str, Any]],
                  per_sequence: Sequence[Mapping[str, Any]],
                  segmenters: Sequence[Mapping[str, Any]] = ()) -> None:
     """Write leaderboard.csv/.md, per_sequence.csv and segmenters.csv/.md."""
-    board_cols = (*LEADERBOARD_KEYS, *metric_names())
+    ranked_by = getattr(board, "ranked_by", "") or "rte_median_1_3s"
+    board_cols = (*LEADERBOARD_KEYS, *metric_names(), *ci_columns(ranked_by))
     seq_cols = (*PER_SEQUENCE_KEYS, *metric_names())
     write_csv(out_dir / "leaderboard.csv", board_cols,
               ([int(r["rank"]) if c == "rank" else r.get(c) for c in board_cols]
                for r in board))
-    atomic_write_text(out_dir / "leaderboard.md", markdown(board))
+    atomic_write_text(out_dir / "leaderboard.md",
+                      board_markdown(board, ranked_by, getattr(board, "notes", ())))
     write_csv(out_dir / "per_sequence.csv", seq_cols,
               ([r.get(c) for c in seq_cols] for r in per_sequence))
     if segmenters:

@@ -41,8 +41,6 @@ from __future__ import annotations
 import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
-from functools import cached_property
-from typing import Literal
 
 import numpy as np
 from numpy.typing import NDArray
@@ -51,28 +49,17 @@ from pydantic import Field, field_validator
 from ttcbench._api.params import Params
 from ttcbench._api.suggest import did_you_mean
 from ttcbench._cell import (
-    COLLISION_FRAME_PRED,
-    COLLISION_FRAME_TRUE,
-    DETECTED,
-    SIZE_MEAS,
-    SIZE_TRUE,
-    TTC_TRUE,
     Cell,
 )
-from ttcbench._score.coverage import IntervalScores, interval_scores
 from ttcbench._score.frames import (
     cell_frame_errors,
-    collision_errors,
     convergence,
-    filter_convergence,
-    filter_settling,
-    invalid_counts,
     median_inf,
     stat,
-    stopped_contact_frames,
     ttc_warnings,
     warning_events,
 )
+from ttcbench._score.scores import TTC_BINS_S, Scores
 
 __all__ = ["LEADS_S", "METRICS", "METRIC_NAMES", "TTC_BINS_S", "Metric", "MetricsOptions",
            "Scores", "aggregate", "cell_frame_errors", "convergence", "metric", "metric_names",
@@ -80,8 +67,7 @@ __all__ = ["LEADS_S", "METRICS", "METRIC_NAMES", "TTC_BINS_S", "Metric", "Metric
 
 FloatArray = NDArray[np.float64]
 
-#: true-TTC bins in seconds and collision lead times in seconds
-TTC_BINS_S: tuple[tuple[float, float], ...] = ((0, 1), (1, 3), (3, 6), (6, 20))
+#: collision lead times in seconds
 LEADS_S: tuple[float, ...] = (1.0, 2.0, 4.0)
 
 
@@ -95,6 +81,12 @@ class MetricsOptions(Params):
     warn_ttc_s: float = Field(2.0, gt=0, description="warn when the predicted TTC is below")
     warn_min_lead_s: float = Field(1.0, ge=0, description="a warning must come this early")
     rank_by: str = Field("rte_median_1_3s", description="leaderboard metric to rank by")
+    bootstrap_resamples: int = Field(1000, ge=0, le=100_000, description="bootstrap resamples "
+                                     "of the sequences for confidence intervals (0: none)")
+    bootstrap_seed: int = Field(0, ge=0, description="seed of the bootstrap (tables are "
+                                "reproducible)")
+    ci_level: float = Field(0.95, gt=0.5, lt=1, description="confidence of the intervals and "
+                            "of 'significantly better' in the rank ranges")
 
     @field_validator("rank_by")
     @classmethod
@@ -108,127 +100,6 @@ class MetricsOptions(Params):
 
 def _bin_name(lo: float, hi: float) -> str:
     return f"{lo:g}_{hi:g}s"
-
-
-class Scores:
-    """The cells of one table row and the options, with shared intermediate results.
-
-    Every property is computed once, on first use, from the cells' columns. ``warn`` holds
-    each cell's per-frame warnings by a policy (default: :func:`ttc_warnings`).
-    """
-
-    def __init__(self, cells: Sequence[Cell], options: MetricsOptions,
-                 warn: Sequence[NDArray[np.bool_]] | None = None) -> None:
-        self.cells, self.options = list(cells), options
-        self.warn = list(warn) if warn is not None else [
-            ttc_warnings(c, options.warn_ttc_s) for c in self.cells]
-
-    @cached_property
-    def rte(self) -> FloatArray:
-        """Per-frame RTE of every cell, concatenated (nan = not scored)."""
-        return np.concatenate([cell_frame_errors(c) for c in self.cells])
-
-    @cached_property
-    def true_ttc_s(self) -> FloatArray:
-        """True TTC in seconds, aligned with :attr:`rte`."""
-        return np.concatenate([c.seconds(c[TTC_TRUE]) for c in self.cells])
-
-    def rte_in_bin(self, lo: float, hi: float) -> FloatArray:
-        """RTE on frames whose true TTC is in [lo, hi) s (the last bin includes hi)."""
-        secs = self.true_ttc_s
-        sel = (secs >= lo) & ((secs < hi) if hi < TTC_BINS_S[-1][1] else (secs <= hi))
-        return np.where(sel, self.rte, np.nan)
-
-    def collision_errors(self, lead_s: float) -> FloatArray:
-        """|forecast - true| contact frame on frames at most ``lead_s`` before contact."""
-        return np.concatenate([collision_errors(c, lead_s) for c in self.cells])
-
-    @cached_property
-    def collision_abs_errors(self) -> FloatArray:
-        """|forecast - true| contact frame where both exist."""
-        parts = []
-        for c in self.cells:
-            pred, true = c[COLLISION_FRAME_PRED], c[COLLISION_FRAME_TRUE]
-            ok = np.isfinite(pred) & np.isfinite(true)
-            parts.append(np.abs(pred[ok] - true[ok]))
-        return np.concatenate(parts)
-
-    @cached_property
-    def convergence(self) -> list[float]:
-        """Convergence frames of each cell."""
-        return [convergence(c, self.options.convergence_rte) for c in self.cells]
-
-    @cached_property
-    def filter_convergence(self) -> list[float]:
-        """The paper's convergence measure of each cell (see :func:`filter_convergence`)."""
-        return [filter_convergence(c) for c in self.cells]
-
-    @cached_property
-    def filter_settling(self) -> list[float]:
-        """The initial transient of each cell (see :func:`filter_settling`)."""
-        return [filter_settling(c) for c in self.cells]
-
-    @cached_property
-    def invalid(self) -> tuple[int, int]:
-        """Invalid and scored approaching frames after the warm-up."""
-        counts = [invalid_counts(c, self.options.warmup_frames) for c in self.cells]
-        return sum(b for b, _ in counts), sum(t for _, t in counts)
-
-    @cached_property
-    def warnings(self) -> list[dict[str, float]]:
-        """Warning outcome of each cell."""
-        o = self.options
-        return [warning_events(c, w, o.warn_ttc_s, o.warn_min_lead_s)
-                for c, w in zip(self.cells, self.warn, strict=True)]
-
-    def warning_sum(self, key: str) -> float:
-        """A warning outcome summed over the cells."""
-        return float(sum(e[key] for e in self.warnings))
-
-    @cached_property
-    def intervals(self) -> list[IntervalScores]:
-        """Interval scores of each cell."""
-        return [interval_scores(c) for c in self.cells]
-
-    def interval_values(self, key: str, lo: float = 0.0, hi: float = math.inf) -> FloatArray:
-        """One interval score of every frame whose true TTC is in [lo, hi) s, as floats."""
-        parts = [np.asarray(getattr(i, key), float)[(i.true_s >= lo) & (i.true_s < hi)]
-                 for i in self.intervals]
-        return np.concatenate(parts) if parts else np.empty(0)
-
-    @cached_property
-    def standstill(self) -> list[float]:
-        """Frames of contact forecasts during the worst standstill of each cell."""
-        return [stopped_contact_frames(c) for c in self.cells]
-
-    @cached_property
-    def size_errors(self) -> FloatArray:
-        """|measured - true| / true apparent size on frames with a detection and a true size."""
-        parts = []
-        for c in self.cells:
-            meas, true = c[SIZE_MEAS], c[SIZE_TRUE]
-            ok = np.isfinite(meas) & np.isfinite(true) & (true > 0)
-            parts.append(np.abs(meas[ok] - true[ok]) / true[ok])
-        return np.concatenate(parts)
-
-    @cached_property
-    def detection(self) -> tuple[int, int]:
-        """Frames with a detection, of the frames whose true size is known (the obstacle shows)."""
-        hit = shown = 0
-        for c in self.cells:
-            known = np.isfinite(c[SIZE_TRUE]) & (c[SIZE_TRUE] > 0)
-            shown += int(known.sum())
-            hit += int((known & (c[DETECTED] > 0)).sum())
-        return hit, shown
-
-    def cost(self, part: Literal["seg", "model"]) -> float:
-        """Mean microseconds per frame over every timed frame of the cells."""
-        pairs = [(c.costs.seg_frames, c.costs.seg_us_mean) if part == "seg"
-                 else (c.costs.model_frames, c.costs.model_us_mean)
-                 for c in self.cells if c.costs is not None]
-        pairs = [(n, m) for n, m in pairs if n > 0 and math.isfinite(m)]
-        total = sum(n for n, _ in pairs)
-        return sum(n * m for n, m in pairs) / total if total else math.nan
 
 
 @dataclass(frozen=True)

@@ -81,6 +81,8 @@ def write_results(out_dir: Path, cells: Cells, options: MetricsOptions,
     labels = [label for label, _ in policies]
     first = first_warnings(warn, labels)
     board = build_leaderboard(cells, options, segmenters, models, failed, first)
+    for message in board.notes:
+        print(f"ttcbench: warning: {message}", file=sys.stderr)
     per_sequence = build_per_sequence(cells, options, first)
     write_tables(out_dir, board, per_sequence, build_segmenter_table(cells, options, segmenters))
     if policies:
