@@ -1,6 +1,8 @@
-"""The ``ttcbench`` command line: ``run``, ``report``, ``plugins``, ``synth``, ``bench``, ``data``.
+"""The ``ttcbench`` command line.
 
-Exit status: 0 success, 2 bad input (config, data, plugin), 130 interrupted. Errors print one
+Commands: ``run``, ``report``, ``leaderboard``, ``compare``, ``plugins``, ``synth``, ``bench``,
+``data``. Exit status: 0 success, 2 bad input (config, data, plugin), 130 interrupted; ``compare
+--fail-on-regression`` exits 1 on a significant regression. Errors print one
 line without a traceback unless ``--debug`` is given.
 """
 
@@ -62,7 +64,15 @@ def _parser() -> argparse.ArgumentParser:
     rep.add_argument("dir", type=Path, help="a run's output folder")
     rep.add_argument("--plots", choices=("all", "summary", "none"),
                      help="which plots (default: the run's output.plots)")
-    sub.add_parser("plugins", help="list installed segmenters, size models and sources")
+    board = sub.add_parser("leaderboard", help="merge runs made on the same suite into one board")
+    board.add_argument("runs", type=Path, nargs="+", metavar="RUN_DIR", help="run folders")
+    board.add_argument("--out", type=Path, required=True, help="folder of the merged board")
+    comp = sub.add_parser("compare", help="what improved and regressed from RUN_A to RUN_B")
+    comp.add_argument("run_a", type=Path, metavar="RUN_A", help="the reference run folder")
+    comp.add_argument("run_b", type=Path, metavar="RUN_B", help="the run compared with it")
+    comp.add_argument("--fail-on-regression", metavar="METRIC", action="append", default=[],
+                      help="exit 1 if METRIC got significantly worse in any cell (repeatable)")
+    sub.add_parser("plugins", help="list installed segmenters, size models, sources, policies")
     ben = sub.add_parser("bench", help="measure speed ratios on this machine, write bench.csv")
     ben.add_argument("--out", type=Path, default=Path("."), help="folder for bench.csv")
     ben.add_argument("--config", type=Path, default=Path("configs/paper.yaml"),
@@ -188,6 +198,37 @@ def _cmd_report(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_leaderboard(args: argparse.Namespace) -> int:
+    from ttcbench._score.leaderboard import board_markdown
+    from ttcbench._score.merge import merge_runs
+
+    board = merge_runs(args.runs, args.out)
+    print(board_markdown(board, getattr(board, "ranked_by", "")), end="")
+    print(f"wrote {args.out}/ (leaderboard, per-sequence, warnings, run.json, plots)")
+    return 0
+
+
+def _cmd_compare(args: argparse.Namespace) -> int:
+    from ttcbench._api.suggest import did_you_mean
+    from ttcbench._score.compare import compare_runs, format_changes
+    from ttcbench._score.metrics import metric_names
+    from ttcbench.errors import ConfigError
+
+    for name in args.fail_on_regression:
+        if name not in metric_names():
+            raise ConfigError(f"--fail-on-regression: unknown metric '{name}'"
+                              f"{did_you_mean(name, metric_names())}")
+    changes = compare_runs(args.run_a, args.run_b)
+    print(format_changes(changes, args.run_a, args.run_b), end="")
+    failing = {c.metric for c in changes if c.verdict == "regressed"}
+    unchecked = [m for m in args.fail_on_regression
+                 if not any(c.metric == m for c in changes)]
+    if unchecked:
+        print(f"ttcbench: note: --fail-on-regression {', '.join(unchecked)}: not among the "
+              "compared metrics", file=sys.stderr)
+    return 1 if failing & set(args.fail_on_regression) else 0
+
+
 def _cmd_synth(args: argparse.Namespace) -> int:
     from ttcbench._synth import synth
 
@@ -231,7 +272,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     args.strict_plugins = getattr(args, "strict_plugins", False)
     commands = {"plugins": lambda: _cmd_plugins(args.strict_plugins), "run": lambda: _cmd_run(args),
                 "report": lambda: _cmd_report(args), "bench": lambda: _cmd_bench(args),
-                "synth": lambda: _cmd_synth(args), "data": lambda: _cmd_data(args)}
+                "synth": lambda: _cmd_synth(args), "data": lambda: _cmd_data(args),
+                "leaderboard": lambda: _cmd_leaderboard(args),
+                "compare": lambda: _cmd_compare(args)}
     try:
         code = commands[args.command]()
         sys.stdout.flush()  # a closed pipe shows here, not at interpreter exit

@@ -5,6 +5,7 @@ from __future__ import annotations
 import platform
 import subprocess
 import sys
+from datetime import datetime, timezone
 from importlib import metadata
 from pathlib import Path
 from typing import Any
@@ -78,6 +79,7 @@ def _record(config: RunConfig, timings: dict[str, float], versions: dict[str, st
             workers: int) -> dict[str, Any]:
     return {
         "name": config.name,
+        "created": datetime.now(timezone.utc).isoformat(timespec="seconds"),
         "config": config.raw,
         "sequences": [{"name": s.name, **_spec(s.source_spec), "scenario": s.meta.scenario,
                        "seed": s.meta.seed, "fps": s.meta.fps,

@@ -32,7 +32,7 @@ from ttcbench._cell import Cell, CellKey
 from ttcbench._score.metrics import MetricsOptions, metric
 from ttcbench._score.scores import Scores
 
-__all__ = ["CI_METRICS", "add_confidence", "rank_ranges", "replicate_draws"]
+__all__ = ["CI_METRICS", "add_confidence", "rank_ranges", "replicate_draws", "replicates"]
 
 FloatArray = NDArray[np.float64]
 Warnings = Mapping[CellKey, NDArray[np.bool_]]
@@ -48,9 +48,10 @@ def replicate_draws(n_groups: int, resamples: int, seed: int) -> NDArray[np.int6
     return rng.integers(0, n_groups, size=(resamples, n_groups))
 
 
-def _replicates(cells: Sequence[Cell], groups: Sequence[str], draws: NDArray[np.int64],
+def replicates(cells: Sequence[Cell], groups: Sequence[str], draws: NDArray[np.int64],
                 names: Sequence[str], options: MetricsOptions,
                 warn: Warnings | None) -> dict[str, FloatArray]:
+    """Each metric of ``names`` on the cells of every drawn set of groups (nan: none drawn)."""
     by_group: dict[str, list[Cell]] = {g: [] for g in groups}
     for c in cells:
         by_group.setdefault(c.meta.scenario, []).append(c)
@@ -107,7 +108,7 @@ def add_confidence(rows: list[dict[str, Any]], cells_of: Mapping[tuple[str, str]
         return (f"one scenario ({groups[0] if groups else 'none'}): no confidence intervals "
                 "(the bootstrap resamples scenarios)")
     draws = replicate_draws(len(groups), options.bootstrap_resamples, options.bootstrap_seed)
-    reps = [_replicates(cells_of[(r["segmenter"], r["model"])], groups, draws, names, options,
+    reps = [replicates(cells_of[(r["segmenter"], r["model"])], groups, draws, names, options,
                         warn) for r in rows]
     q = (1.0 - options.ci_level) / 2.0
     for row, rep in zip(rows, reps, strict=True):

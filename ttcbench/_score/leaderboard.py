@@ -20,6 +20,7 @@ __all__ = [
     "LEADERBOARD_KEYS",
     "MARKDOWN_COLUMNS",
     "PER_SEQUENCE_KEYS",
+    "PROVENANCE_COLUMNS",
     "SEGMENTER_COLUMNS",
     "Board",
     "board_markdown",
@@ -37,6 +38,8 @@ __all__ = [
 
 LEADERBOARD_KEYS = ("rank", "rank_range", "segmenter", "model", "sequences", "status",
                     "p_worse_than_best")
+#: where a row of a merged board comes from (``ttcbench leaderboard``)
+PROVENANCE_COLUMNS = ("run", "created", "segmenter_distribution", "model_distribution")
 #: what ranks when the configured ranking metric says nothing (empty or equal for every row)
 FALLBACK_RANK = "rte_median"
 PER_SEQUENCE_KEYS = ("sequence", "segmenter", "model")
@@ -241,7 +244,8 @@ def write_tables(out_dir: Path, board: Sequence[Mapping[str, Any]],
                  segmenters: Sequence[Mapping[str, Any]] = ()) -> None:
     """Write leaderboard.csv/.md, per_sequence.csv and segmenters.csv/.md."""
     ranked_by = getattr(board, "ranked_by", "") or "rte_median_1_3s"
-    board_cols = (*LEADERBOARD_KEYS, *metric_names(), *ci_columns(ranked_by))
+    provenance = tuple(c for c in PROVENANCE_COLUMNS if any(c in r for r in board))
+    board_cols = (*LEADERBOARD_KEYS, *provenance, *metric_names(), *ci_columns(ranked_by))
     seq_cols = (*PER_SEQUENCE_KEYS, *metric_names())
     write_csv(out_dir / "leaderboard.csv", board_cols,
               ([int(r["rank"]) if c == "rank" else r.get(c) for c in board_cols]

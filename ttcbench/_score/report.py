@@ -7,28 +7,19 @@ for the metric options and the order of segmenters and models).
 
 from __future__ import annotations
 
-import json
 import math
 import sys
 from collections.abc import Mapping, Sequence
-from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
 import numpy as np
-import pydantic
 
-from ttcbench._api.params import format_validation_error
 from ttcbench._cell import (
     COLLISION_FRAME_PRED,
     COLLISION_FRAME_TRUE,
     FRAME,
-    Cell,
-    CellKey,
-    CellMeta,
     Cells,
-    read_predictions,
-    read_timings,
     write_predictions,
     write_timings,
 )
@@ -46,7 +37,7 @@ from ttcbench._score.warning_tables import (
     build_warnings_per_sequence,
     write_warnings,
 )
-from ttcbench.errors import DataError, PluginError
+from ttcbench.errors import DataError
 
 __all__ = ["SHORT_SEQUENCE_FRAMES", "forecasts_markdown", "rebuild", "scenarios_markdown",
            "write_results"]
@@ -59,12 +50,14 @@ def write_results(out_dir: Path, cells: Cells, options: MetricsOptions,
                   thumbnails: Mapping[str, Mapping[int, tuple[Any, float]]] | None = None,
                   sequences_drawn: bool = False,
                   policies: Sequence[tuple[str, PolicyMaker]] = (),
+                  provenance: Mapping[tuple[str, str], Mapping[str, Any]] | None = None,
                   ) -> list[dict[str, Any]]:
     """Write predictions, timings, leaderboard, per-sequence, segmenter, warning tables, plots.
 
     ``policies`` (label, maker) give the warnings table; the first one's warnings are the
     leaderboard's warning columns (without policies: the baseline rule). A policy that fails
-    is reported on stderr and in its rows' status.
+    is reported on stderr and in its rows' status. ``provenance`` adds columns to each
+    segmenter x model row (a merged board: the run, its date, the plugins' distributions).
 
     ``timings=False`` (``ttcbench report``) leaves ``predictions.csv`` and ``timings.csv`` as
     they are: they were read, and writing them again could only lose digits. ``thumbnails``
@@ -83,6 +76,8 @@ def write_results(out_dir: Path, cells: Cells, options: MetricsOptions,
     board = build_leaderboard(cells, options, segmenters, models, failed, first)
     for message in board.notes:
         print(f"ttcbench: warning: {message}", file=sys.stderr)
+    for row in board:
+        row.update((provenance or {}).get((row["segmenter"], row["model"]), {}))
     per_sequence = build_per_sequence(cells, options, first)
     write_tables(out_dir, board, per_sequence, build_segmenter_table(cells, options, segmenters))
     if policies:
@@ -171,30 +166,6 @@ def _number(value: Any) -> float:
         return math.nan
 
 
-def _meta_reader(record: Mapping[str, Any]) -> Any:
-    """Sequence metadata from ``run.json``: scenario and seed of each sequence."""
-    known = {s["name"]: s for s in record.get("sequences", []) if isinstance(s, dict)}
-    seeds = record.get("seeds", {})
-
-    def meta_of(sequence: str, fps: float) -> CellMeta:
-        info = known.get(sequence, {})
-        seed = info.get("seed", seeds.get(sequence))
-        return CellMeta(fps=fps, scenario=str(info.get("scenario", sequence)),
-                        seed=int(seed) if seed is not None else None)
-
-    return meta_of
-
-
-def _read_record(path: Path) -> dict[str, Any]:
-    try:
-        record = json.loads(path.read_text())
-    except (OSError, ValueError) as exc:
-        raise DataError(f"cannot read '{path}': {exc}") from None
-    if not isinstance(record, dict):
-        raise DataError(f"'{path}' is not a run record (expected a JSON object)")
-    return record
-
-
 def rebuild(out_dir: Path, *, plots: str | None = None) -> list[dict[str, Any]]:
     """Rebuild the tables and plots of ``out_dir`` from its predictions.
 
@@ -210,49 +181,11 @@ def rebuild(out_dir: Path, *, plots: str | None = None) -> list[dict[str, Any]]:
 
 
 def _rebuild(out_dir: Path, preds: Path, plots: str | None) -> list[dict[str, Any]]:
-    run_json = out_dir / "run.json"
-    record = _read_record(run_json) if run_json.is_file() else {}
-    cells: dict[CellKey, Cell] = read_predictions(preds, _meta_reader(record))
-    if not cells:
-        raise DataError(f"'{preds}' holds no predictions")
-    timings = out_dir / "timings.csv"
-    if timings.is_file():
-        costs = read_timings(timings)
-        cells = {k: replace(c, costs=costs.get(k)) for k, c in cells.items()}
-    try:
-        options = MetricsOptions.model_validate(record.get("metrics", {}))
-    except pydantic.ValidationError as exc:
-        raise DataError(f"{out_dir / 'run.json'}: metrics: "
-                        f"{format_validation_error(exc, MetricsOptions)}") from None
+    from ttcbench._score.runs import load_run, recorded_policies
+
+    loaded = load_run(out_dir)
     if plots is None:
-        plots = record.get("config", {}).get("output", {}).get("plots", "all")
-    segs = [s["label"] for s in record.get("segmenters", [])]
-    models = [m["label"] for m in record.get("models", [])]
-    segs = segs or list(dict.fromkeys(k.segmenter for k in cells))
-    models = models or list(dict.fromkeys(k.model for k in cells))
-    return write_results(out_dir, cells, options, segs, models, plots=plots or "all",
-                         timings=False, policies=_recorded_policies(record))
-
-
-def _recorded_policies(record: Mapping[str, Any]) -> list[tuple[str, PolicyMaker]]:
-    """The run's policies, rebuilt from ``run.json`` with the installed plugins."""
-    entries = [p for p in record.get("policies", []) if isinstance(p, dict)]
-    if not entries:
-        return []
-    from ttcbench._api.host import load_plugins
-    from ttcbench._run.resolve import plugin_spec
-    from ttcbench.errors import ConfigError
-
-    host = load_plugins()
-    out: list[tuple[str, PolicyMaker]] = []
-    for i, entry in enumerate(entries):
-        label = str(entry.get("label", entry.get("plugin")))
-        try:
-            spec = plugin_spec(host, "policy", str(entry.get("plugin")),
-                               dict(entry.get("params") or {}), f"run.json: policies[{i}]",
-                               label=label)
-        except (ConfigError, PluginError) as exc:
-            print(f"ttcbench: warning: policy '{label}' left out: {exc}", file=sys.stderr)
-            continue
-        out.append((label, spec.build))
-    return out
+        plots = loaded.record.get("config", {}).get("output", {}).get("plots", "all")
+    return write_results(out_dir, loaded.cells, loaded.options, loaded.segmenters,
+                         loaded.models, plots=plots or "all", timings=False,
+                         policies=recorded_policies(loaded.record))

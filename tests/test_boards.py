@@ -1,0 +1,96 @@
+"""``ttcbench leaderboard`` (merging runs of one suite) and ``ttcbench compare``, end to end."""
+
+from __future__ import annotations
+
+import csv
+import json
+from pathlib import Path
+
+import pytest
+
+from .conftest import run_cli, short_scene, write_config
+
+
+def _suite(models, **metrics):
+    return {"name": "suite", "segmenters": ["saturated"], "models": models,
+            "metrics": {"bootstrap_resamples": 200, **metrics},
+            "sequences": [{"name": f"sc{i}", "seeds": [1, 2],
+                           "synthetic": short_scene(frames=30, motion={"speed_mps": 0.4 + 0.1 * i})}
+                          for i in range(3)]}
+
+
+@pytest.fixture(scope="module")
+def runs(tmp_path_factory):
+    root = tmp_path_factory.mktemp("boards")
+    out = {}
+    for name, models in (("ref", ["inverse-line", "twopoint"]),
+                         ("plugin", ["inverse-line", {"twopoint": {"gap": 4}}]),
+                         ("same", ["inverse-line", "twopoint"])):
+        cfg = write_config(root / f"{name}.yaml", _suite(models))
+        res = run_cli("run", str(cfg), "--out", str(root / name), "--quiet", "--no-plots",
+                      "--workers", "1")
+        assert res.returncode == 0, res.stderr
+        out[name] = root / name
+    return root, out
+
+
+def _rows(path: Path):
+    with path.open() as fh:
+        return list(csv.DictReader(fh))
+
+
+def test_merge_keeps_provenance_and_tells_labels_apart(runs):
+    root, r = runs
+    res = run_cli("leaderboard", str(r["ref"]), str(r["plugin"]), "--out", str(root / "m"))
+    assert res.returncode == 0, res.stderr
+    rows = {row["model"]: row for row in _rows(root / "m" / "leaderboard.csv")}
+    # the plugin run's twopoint has other parameters: its label names the run
+    assert set(rows) == {"inverse-line", "twopoint", "twopoint[plugin]"}
+    assert rows["twopoint[plugin]"]["run"] == str(r["plugin"])
+    assert rows["inverse-line"]["run"] == str(r["ref"])  # the first run that has it
+    assert rows["twopoint"]["model_distribution"] == "ttcbench-twopoint 0.1.0"
+    assert rows["twopoint"]["created"]
+    record = json.loads((root / "m" / "run.json").read_text())
+    assert record["merged_from"] == [str(r["ref"]), str(r["plugin"])]
+    assert "also in" in res.stderr  # inverse-line of the plugin run was left out
+
+
+def test_merge_refuses_another_suite(runs, tmp_path: Path):
+    _, r = runs
+    other = _suite(["inverse-line"])
+    other["sequences"][1]["synthetic"]["motion"] = {"speed_mps": 0.9}
+    cfg = write_config(tmp_path / "other.yaml", other)
+    assert run_cli("run", str(cfg), "--out", str(tmp_path / "o"), "--quiet", "--no-plots",
+                   "--workers", "1").returncode == 0
+    res = run_cli("leaderboard", str(r["ref"]), str(tmp_path / "o"), "--out", str(tmp_path / "m"))
+    assert res.returncode == 2
+    assert "sequence 'sc1-s1' differs" in res.stderr and "not the same suite" in res.stderr
+    scored = write_config(tmp_path / "scored.yaml", _suite(["inverse-line"], warn_ttc_s=3.0))
+    assert run_cli("run", str(scored), "--out", str(tmp_path / "s"), "--quiet", "--no-plots",
+                   "--workers", "1").returncode == 0
+    res = run_cli("leaderboard", str(r["ref"]), str(tmp_path / "s"), "--out", str(tmp_path / "m2"))
+    assert res.returncode == 2 and "metrics.warn_ttc_s = 3.0" in res.stderr
+    assert not (tmp_path / "m2" / "leaderboard.csv").exists()
+
+
+def test_compare_finds_the_regression_and_fails_on_it(runs):
+    _, r = runs
+    same = run_cli("compare", str(r["ref"]), str(r["same"]), "--fail-on-regression",
+                   "rte_median")
+    assert same.returncode == 0, same.stderr
+    assert "Regressed (0)" in same.stdout and "Improved (0)" in same.stdout
+    # twopoint with gap 4 (the plugin run) is better than with gap 1 (the reference)
+    better = run_cli("compare", str(r["ref"]), str(r["plugin"]))
+    assert better.returncode == 0
+    improved = better.stdout.split("Improved")[1]
+    assert "| saturated | twopoint | rte_median |" in improved
+    assert "inverse-line" not in better.stdout.split("Within")[0]  # identical in both runs
+    worse = run_cli("compare", str(r["plugin"]), str(r["ref"]), "--fail-on-regression",
+                    "rte_median")
+    assert worse.returncode == 1
+    assert "| saturated | twopoint | rte_median |" in worse.stdout.split("Improved")[0]
+    # a regression in a metric not asked about does not fail
+    assert run_cli("compare", str(r["plugin"]), str(r["ref"]), "--fail-on-regression",
+                   "interval_coverage").returncode == 0
+    bad = run_cli("compare", str(r["ref"]), str(r["plugin"]), "--fail-on-regression", "rte_mdian")
+    assert bad.returncode == 2 and "did you mean 'rte_median'" in bad.stderr

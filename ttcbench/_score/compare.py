@@ -1,0 +1,121 @@
+"""``ttcbench compare RUN_A RUN_B``: what changed, cell by cell, and whether it is significant.
+
+For every segmenter x model both runs have, on the sequences both have (they must be the same
+sequences by content: :mod:`ttcbench._score.suite`), each metric of
+:data:`~ttcbench._score.bootstrap.CI_METRICS` (and the ranking metric) is computed for both runs
+on the same bootstrap draws of the scenarios (a paired bootstrap, fixed seed). A change is
+*improved* or *regressed* when B is better, or worse, than A in at least ``ci_level`` of the
+draws; otherwise it is within the noise. Warning metrics follow each run's first policy.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from ttcbench._cell import Cell
+from ttcbench._files import fmt
+from ttcbench._score.bootstrap import CI_METRICS, replicate_draws, replicates
+from ttcbench._score.metrics import metric
+from ttcbench._score.policies import Warnings, first_warnings, policy_warnings
+from ttcbench._score.runs import LoadedRun, load_run, recorded_policies
+from ttcbench._score.scores import Scores
+from ttcbench._score.suite import sequence_fingerprints
+from ttcbench.errors import DataError
+
+__all__ = ["Change", "compare_runs", "format_changes"]
+
+
+@dataclass(frozen=True)
+class Change:
+    """One metric of one segmenter x model, in run A and run B."""
+
+    segmenter: str
+    model: str
+    metric: str
+    a: float
+    b: float
+    p_worse: float
+    p_better: float
+    verdict: str  # "improved", "regressed" or "same"
+
+
+def _warn(run: LoadedRun) -> Warnings | None:
+    policies = recorded_policies(run.record)
+    warn, _ = policy_warnings(run.cells, policies[:1])
+    return first_warnings(warn, [p for p, _ in policies[:1]])
+
+
+def compare_runs(path_a: Path, path_b: Path) -> list[Change]:
+    """Every metric change from run A to run B (see the module docstring)."""
+    a, b = load_run(path_a), load_run(path_b)
+    fa, fb = sequence_fingerprints(a), sequence_fingerprints(b)
+    shared = sorted(set(fa) & set(fb))
+    if not shared:
+        raise DataError(f"'{path_a}' and '{path_b}' share no sequence")
+    for name in shared:
+        if fa[name] != fb[name]:
+            raise DataError(f"sequence '{name}' differs between '{path_a}' and '{path_b}' "
+                            "(source, parameters or ground truth): not comparable")
+    pairs = [(s, m) for s in a.segmenters for m in a.models
+             if any(k.segmenter == s and k.model == m for k in b.cells)]
+    if not pairs:
+        raise DataError(f"'{path_a}' and '{path_b}' share no segmenter x model")
+    options = a.options
+    names = list(dict.fromkeys((options.rank_by, *CI_METRICS)))
+    groups = list(dict.fromkeys(c.meta.scenario for k, c in a.cells.items()
+                                if k.sequence in shared))
+    draws = replicate_draws(len(groups), max(options.bootstrap_resamples, 1),
+                            options.bootstrap_seed)
+    warn_a, warn_b = _warn(a), _warn(b)
+    out = []
+    for seg, model in pairs:
+        ca = _cells(a, seg, model, shared)
+        cb = _cells(b, seg, model, shared)
+        if not ca or not cb:
+            continue
+        ra = replicates(ca, groups, draws, names, options, warn_a)
+        rb = replicates(cb, groups, draws, names, options, warn_b)
+        sa = Scores(ca, options, None if warn_a is None else [warn_a[c.key] for c in ca])
+        sb = Scores(cb, options, None if warn_b is None else [warn_b[c.key] for c in cb])
+        for name in names:
+            out.append(_change(seg, model, name, metric(name).compute(sa),
+                               metric(name).compute(sb), ra[name], rb[name], options.ci_level))
+    return out
+
+
+def _cells(run: LoadedRun, seg: str, model: str, shared: list[str]) -> list[Cell]:
+    return [c for k, c in run.cells.items()
+            if k.segmenter == seg and k.model == model and k.sequence in shared]
+
+
+def _change(seg: str, model: str, name: str, va: float, vb: float, ra: np.ndarray,
+            rb: np.ndarray, level: float) -> Change:
+    sign = -1.0 if metric(name).higher_is_better else 1.0
+    ok = ~(np.isnan(ra) | np.isnan(rb))
+    if not ok.any() or math.isnan(va) or math.isnan(vb):
+        return Change(seg, model, name, va, vb, math.nan, math.nan, "same")
+    d = sign * (rb[ok] - ra[ok])
+    p_worse, p_better = float(np.mean(d > 0)), float(np.mean(d < 0))
+    verdict = ("regressed" if p_worse >= level and sign * (vb - va) > 0 else
+               "improved" if p_better >= level and sign * (vb - va) < 0 else "same")
+    return Change(seg, model, name, va, vb, p_worse, p_better, verdict)
+
+
+def format_changes(changes: list[Change], a: Path, b: Path) -> str:
+    """The improved and regressed changes as Markdown tables, and a count of the rest."""
+    lines = [f"Comparing '{b}' against '{a}' (paired bootstrap over scenarios)."]
+    for verdict in ("regressed", "improved"):
+        mine = [c for c in changes if c.verdict == verdict]
+        lines += ["", f"{verdict.capitalize()} ({len(mine)}):"]
+        if mine:
+            lines += ["", "| segmenter | model | metric | A | B | P(worse) |",
+                      "|---|---|---|---|---|---|"]
+            lines += [f"| {c.segmenter} | {c.model} | {c.metric} | {fmt(c.a, 4) or '-'} | "
+                      f"{fmt(c.b, 4) or '-'} | {c.p_worse:.3f} |" for c in mine]
+    same = sum(c.verdict == "same" for c in changes)
+    lines += ["", f"Within the noise: {same} of {len(changes)} metric values."]
+    return "\n".join(lines) + "\n"

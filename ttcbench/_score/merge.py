@@ -1,0 +1,123 @@
+"""``ttcbench leaderboard RUN_DIR... --out DIR``: one board from runs made on the same suite.
+
+This is how a plugin package submits its numbers: run the reference suite's config with the
+plugin (and, if wanted, a few reference rows), then merge that run with the reference run.
+The runs must be on the same suite (:func:`ttcbench._score.suite.check_same_suite`). A
+segmenter x model row that two runs both have, with the same plugins and parameters, is taken
+from the first run that has it; a label that means other parameters (or another plugin) in a
+later run is suffixed with that run's folder name (``inverse-kalman[my-run]``). Every row
+keeps where it came from: the run folder, its date and the distributions (with versions) of
+its segmenter and model.
+"""
+
+from __future__ import annotations
+
+import sys
+from collections.abc import Sequence
+from dataclasses import replace
+from pathlib import Path
+from typing import Any
+
+from ttcbench._cell import Cell, CellKey
+from ttcbench._files import write_json
+from ttcbench._score.report import write_results
+from ttcbench._score.runs import LoadedRun, load_run, recorded_policies
+from ttcbench._score.suite import check_same_suite
+from ttcbench.errors import DataError
+
+__all__ = ["merge_runs"]
+
+
+def _dists(run: LoadedRun, kind: str) -> dict[str, str]:
+    return {str(e.get("label")): f"{e.get('distribution')} {e.get('version')}"
+            for e in run.record.get(kind, []) if isinstance(e, dict)}
+
+
+def _specs(run: LoadedRun, kind: str) -> dict[str, Any]:
+    return {str(e.get("label")): (e.get("plugin"), e.get("params"))
+            for e in run.record.get(kind, []) if isinstance(e, dict)}
+
+
+def _relabel(runs: Sequence[LoadedRun]) -> list[LoadedRun]:
+    """Runs whose labels mean one plugin and parameters across all of them."""
+    seen: dict[tuple[str, str], Any] = {}
+    out = []
+    for run in runs:
+        rename: dict[tuple[str, str], str] = {}
+        for kind in ("segmenters", "models"):
+            for label, spec in _specs(run, kind).items():
+                if seen.setdefault((kind, label), spec) != spec:
+                    rename[(kind, label)] = f"{label}[{run.path.name}]"
+        if not rename:
+            out.append(run)
+            continue
+        def new(kind: str, label: str, rename: dict[tuple[str, str], str] = rename) -> str:
+            return rename.get((kind, label), label)
+        cells = {}
+        for key, cell in run.cells.items():
+            k = CellKey(key.sequence, new("segmenters", key.segmenter), new("models", key.model))
+            cells[k] = replace(cell, key=k)
+        record = dict(run.record)
+        for kind in ("segmenters", "models"):
+            record[kind] = [{**e, "label": new(kind, str(e.get("label")))}
+                            for e in run.record.get(kind, []) if isinstance(e, dict)]
+        out.append(LoadedRun(run.path, record, cells, run.options,
+                             [new("segmenters", s) for s in run.segmenters],
+                             [new("models", m) for m in run.models]))
+    return out
+
+
+def merge_runs(paths: Sequence[Path], out: Path) -> list[dict[str, Any]]:
+    """Merge the runs in ``paths`` into ``out``; returns the merged leaderboard."""
+    if not paths:
+        raise DataError("no run folders to merge")
+    if any(Path(p).resolve() == out.resolve() for p in paths):
+        raise DataError(f"--out '{out}' is one of the runs being merged")
+    runs = [load_run(Path(p)) for p in paths]
+    for other in runs[1:]:
+        check_same_suite(runs[0], other)
+    runs = _relabel(runs)
+    cells: dict[CellKey, Cell] = {}
+    owner: dict[tuple[str, str], LoadedRun] = {}
+    provenance: dict[tuple[str, str], dict[str, Any]] = {}
+    segs: list[str] = []
+    models: list[str] = []
+    for run in runs:
+        seg_d, model_d = _dists(run, "segmenters"), _dists(run, "models")
+        skipped = set()
+        for key, cell in run.cells.items():
+            pair = (key.segmenter, key.model)
+            if owner.setdefault(pair, run) is not run:
+                skipped.add(pair)
+                continue
+            cells[key] = cell
+            provenance[pair] = {"run": str(run.path), "created": run.record.get("created", ""),
+                                "segmenter_distribution": seg_d.get(key.segmenter, ""),
+                                "model_distribution": model_d.get(key.model, "")}
+        segs += [s for s in run.segmenters if s not in segs]
+        models += [m for m in run.models if m not in models]
+        for seg, model in sorted(skipped):
+            print(f"ttcbench: note: {seg} / {model} of '{run.path}' is also in "
+                  f"'{owner[(seg, model)].path}': kept that one", file=sys.stderr)
+    out.mkdir(parents=True, exist_ok=True)
+    base = runs[0]
+    board = write_results(out, cells, base.options, segs, models, plots="summary",
+                          policies=recorded_policies(base.record), provenance=provenance)
+    write_json(out / "run.json", {
+        "name": base.record.get("name", "merged"), "merged_from": [str(r.path) for r in runs],
+        "sequences": base.record.get("sequences", []),
+        "segmenters": _entries(runs, "segmenters", segs),
+        "models": _entries(runs, "models", models),
+        "policies": base.record.get("policies", []), "metrics": base.options.model_dump(
+            mode="json"), "ranked_by": getattr(board, "ranked_by", base.options.rank_by),
+        "notes": list(getattr(board, "notes", []))})
+    return board
+
+
+def _entries(runs: Sequence[LoadedRun], kind: str, labels: Sequence[str]) -> list[Any]:
+    found: dict[str, Any] = {}
+    for run in runs:
+        for e in run.record.get(kind, []):
+            if isinstance(e, dict):
+                found.setdefault(str(e.get("label")), e)
+    return [found.get(label, {"label": label}) for label in labels]
