@@ -22,6 +22,7 @@ from ttcbench._run.outdir import OutputFolder
 from ttcbench._run.provenance import provenance
 from ttcbench._run.resolve import RunConfig
 from ttcbench._run.store import clean_partial_files
+from ttcbench._score.html import write_report_html
 from ttcbench._score.plots import figure_stem, filter_stem
 from ttcbench._score.report import write_results
 from ttcbench.errors import ConfigError
@@ -143,6 +144,7 @@ def _run_locked(config: RunConfig, folder: OutputFolder, done: Callable[[JobResu
     record["notes"] = notes + list(getattr(board, "notes", []))
     record["ranked_by"] = getattr(board, "ranked_by", config.metrics.rank_by)
     write_json(out_dir / "run.json", record)
+    write_report_html(out_dir, record)
     return RunResult(out_dir, cells, board, timings, failures, notes)
 
 

@@ -20,6 +20,7 @@ from typing import Any
 
 from ttcbench._cell import Cell, CellKey
 from ttcbench._files import write_json
+from ttcbench._score.html import write_report_html
 from ttcbench._score.report import write_results
 from ttcbench._score.runs import LoadedRun, load_run, recorded_policies
 from ttcbench._score.suite import check_same_suite
@@ -103,14 +104,16 @@ def merge_runs(paths: Sequence[Path], out: Path) -> list[dict[str, Any]]:
     base = runs[0]
     board = write_results(out, cells, base.options, segs, models, plots="summary",
                           policies=recorded_policies(base.record), provenance=provenance)
-    write_json(out / "run.json", {
+    record = {
         "name": base.record.get("name", "merged"), "merged_from": [str(r.path) for r in runs],
         "sequences": base.record.get("sequences", []),
         "segmenters": _entries(runs, "segmenters", segs),
         "models": _entries(runs, "models", models),
         "policies": base.record.get("policies", []), "metrics": base.options.model_dump(
             mode="json"), "ranked_by": getattr(board, "ranked_by", base.options.rank_by),
-        "notes": list(getattr(board, "notes", []))})
+        "notes": list(getattr(board, "notes", []))}
+    write_json(out / "run.json", record)
+    write_report_html(out, record)
     return board
 
 

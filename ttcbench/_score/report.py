@@ -181,11 +181,14 @@ def rebuild(out_dir: Path, *, plots: str | None = None) -> list[dict[str, Any]]:
 
 
 def _rebuild(out_dir: Path, preds: Path, plots: str | None) -> list[dict[str, Any]]:
+    from ttcbench._score.html import write_report_html
     from ttcbench._score.runs import load_run, recorded_policies
 
     loaded = load_run(out_dir)
     if plots is None:
         plots = loaded.record.get("config", {}).get("output", {}).get("plots", "all")
-    return write_results(out_dir, loaded.cells, loaded.options, loaded.segmenters,
-                         loaded.models, plots=plots or "all", timings=False,
-                         policies=recorded_policies(loaded.record))
+    board = write_results(out_dir, loaded.cells, loaded.options, loaded.segmenters,
+                          loaded.models, plots=plots or "all", timings=False,
+                          policies=recorded_policies(loaded.record))
+    write_report_html(out_dir, loaded.record)
+    return board
