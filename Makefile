@@ -10,13 +10,19 @@ STAMP  := $(VENV)/.installed
 
 CORE_VENV := .venv-core
 
-.PHONY: install demo results test test-core lint typecheck clean
+.PHONY: install demo results test test-core lint typecheck clean dist
 
 $(BIN)/python:
 	$(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --upgrade pip
 
+# the distributions' names before they became robot-ttcbench*: an older .venv drops them, or
+# every plugin would be registered twice
+LEGACY_DISTS := ttcbench ttcbench-arima ttcbench-kalman ttcbench-policies ttcbench-recorded \
+	ttcbench-segmenters ttcbench-sysid
+
 $(STAMP): $(BIN)/python pyproject.toml $(PLUGINS)
+	@$(BIN)/pip uninstall --quiet --yes $(LEGACY_DISTS) >/dev/null 2>&1 || true
 	$(BIN)/pip install --quiet -e ".[dev]" $(addprefix -e ,$(PLUGIN_DIRS))
 	touch $(STAMP)
 
@@ -42,6 +48,13 @@ demo: install
 results:
 	$(MAKE) demo DEMO_OUT=results
 
+# sdists and wheels of the core and every plugin in dist/, checked as PyPI would
+dist: install
+	rm -rf dist
+	$(BIN)/python -m build --sdist --wheel --outdir dist .
+	for d in $(PLUGIN_DIRS); do $(BIN)/python -m build --sdist --wheel --outdir dist $$d || exit 1; done
+	$(BIN)/twine check --strict dist/*
+
 lint: install
 	$(BIN)/ruff check ttcbench plugins tests
 
@@ -55,11 +68,13 @@ test: lint typecheck test-core
 $(CORE_VENV)/.installed: pyproject.toml
 	$(PYTHON) -m venv $(CORE_VENV)
 	$(CORE_VENV)/bin/python -m pip install --quiet --upgrade pip
+	@$(CORE_VENV)/bin/pip uninstall --quiet --yes $(LEGACY_DISTS) >/dev/null 2>&1 || true
 	$(CORE_VENV)/bin/pip install --quiet -e ".[testing]" "setuptools>=77"
 	touch $@
 
 test-core: $(CORE_VENV)/.installed
-	$(CORE_VENV)/bin/python -m pytest -q -p no:cacheprovider tests --ignore=tests/integration
+	$(CORE_VENV)/bin/python -m pytest -q -p no:cacheprovider tests --ignore=tests/integration \
+		--ignore=tests/test_dist.py
 
 clean:
 	rm -rf $(VENV) $(CORE_VENV) .pytest_cache .mypy_cache .ruff_cache

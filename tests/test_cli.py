@@ -22,7 +22,8 @@ def test_plugins_lists_every_installed_plugin():
     assert out.returncode == 0, out.stderr
     for name, dist in [("saturated", "ttcbench-reference"), ("inverse-line", "ttcbench-reference"),
                        ("twopoint", "ttcbench-twopoint"),
-                       ("synthetic", "ttcbench"), ("folder", "ttcbench"), ("video", "ttcbench")]:
+                       ("synthetic", "robot-ttcbench"), ("folder", "robot-ttcbench"),
+                       ("video", "robot-ttcbench")]:
         assert any(line.split()[:2] == [name, dist] for line in out.stdout.splitlines()), name
 
 

@@ -17,7 +17,7 @@ def test_plugins_come_from_their_distributions(host):
     assert got[("segmenter", "saturated")] == "ttcbench-reference"
     assert got[("model", "inverse-line")] == "ttcbench-reference"
     for src in ("synthetic", "folder", "video"):
-        assert got[("source", src)] == "ttcbench"
+        assert got[("source", src)] == "robot-ttcbench"
     assert not host.failures
 
 

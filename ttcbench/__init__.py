@@ -37,7 +37,7 @@ from ttcbench.errors import (
 )
 
 try:
-    __version__ = version("ttcbench")
+    __version__ = version("robot-ttcbench")  # the distribution's name
 except PackageNotFoundError:  # pragma: no cover - running from a source tree
     __version__ = "0+unknown"
 

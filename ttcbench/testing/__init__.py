@@ -13,7 +13,8 @@ Each check is also a function of its own (``check_model_deterministic(cls, param
 noiseless_params=...)`` and so on), and :func:`check_size_model`, :func:`check_segmenter`,
 :func:`check_source` and :func:`check_policy` run them all outside pytest (raising
 ``AssertionError`` naming the check and the plugin). The checks use the same contract
-functions as the runner. Needs ``pytest`` and ``hypothesis`` (``pip install ttcbench[testing]``).
+functions as the runner. Needs ``pytest`` and ``hypothesis``
+(``pip install robot-ttcbench[testing]``).
 """
 
 from __future__ import annotations
