@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import functools
 import math
 from collections import deque
 
@@ -31,21 +32,27 @@ class SlopeWindow:
 
         The line estimates value and slope at the window's centre, ``lag = (m - 1) / 2``
         frames before the newest value; all nan with fewer than 2 values. Sets
-        ``residual_var``, the residuals' variance (nan with fewer than 3 values).
+        ``residual_var``, the residuals' variance (nan with fewer than 3 values), and ``tt``,
+        the sum of the squared centred times.
         """
         m = len(self.values)
         self.residual_var = math.nan
         if m < 2:
             return math.nan, math.nan, math.nan
-        t = np.arange(m) - (m - 1) / 2.0
-        v = np.asarray(self.values)
-        tt = float(t @ t)
+        t, tt = _centred_times(m)
+        v = np.fromiter(self.values, float, m)
         mean, slope = float(v.mean()), float(t @ v) / tt
         if m > 2:  # the residual sum of squares of a line fit, from sums
             rss = float(v @ v) - m * mean * mean - slope * slope * tt
             self.residual_var = max(rss, 0.0) / (m - 2)
         self.tt = tt
         return mean, slope, (m - 1) / 2.0
+
+
+@functools.lru_cache(maxsize=64)
+def _centred_times(m: int) -> tuple[NDArray[np.float64], float]:
+    t = np.arange(m, dtype=np.float64) - (m - 1) / 2.0
+    return t, float(t @ t)
 
 
 def size_accel(y: float, v: float, a: float, focal_px: float) -> float:
