@@ -264,3 +264,11 @@ def test_running_median_is_the_centred_shrinking_window_median(values):
         window = x[i - half: i + half + 1]
         expected[i] = np.median(window[np.isfinite(window)])
     assert np.allclose(_running_median(x, 5), expected, equal_nan=True)
+
+
+def test_stat_keeps_infinite_values_infinite():
+    from ttcbench._score.frames import stat
+
+    assert stat(np.array([1.0, inf, inf]), 50) == inf
+    assert stat(np.array([1.0, 2.0, inf, nan]), 50) == 2.0
+    assert math.isnan(stat(np.array([nan]), 50))

@@ -29,6 +29,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ttcbench._cell import Cell, CellKey
+from ttcbench._score.frames import stat
 from ttcbench._score.metrics import MetricsOptions, metric
 from ttcbench._score.scores import Scores
 
@@ -49,24 +50,30 @@ def replicate_draws(n_groups: int, resamples: int, seed: int) -> NDArray[np.int6
 
 
 def replicates(cells: Sequence[Cell], groups: Sequence[str], draws: NDArray[np.int64],
-                names: Sequence[str], options: MetricsOptions,
-                warn: Warnings | None) -> dict[str, FloatArray]:
-    """Each metric of ``names`` on the cells of every drawn set of groups (nan: none drawn)."""
+               names: Sequence[str], options: MetricsOptions,
+               warn: Warnings | None) -> dict[str, FloatArray]:
+    """Each metric of ``names`` on the cells of every drawn set of groups (nan: none drawn).
+
+    A draw is a multiset of groups, so draws that differ only in order score alike: each
+    distinct multiset is scored once (with two scenarios there are three of them).
+    """
     by_group: dict[str, list[Cell]] = {g: [] for g in groups}
     for c in cells:
         by_group.setdefault(c.meta.scenario, []).append(c)
     members = [by_group[g] for g in groups]
     cache: dict[tuple[str, int], Any] = {}
-    out = {name: np.full(len(draws), np.nan) for name in names}
-    for b, draw in enumerate(draws):
+    unique, inverse = np.unique(np.sort(draws, axis=1), axis=0, return_inverse=True)
+    values = {name: np.full(len(unique), np.nan) for name in names}
+    for u, draw in enumerate(unique):
         chosen = [c for i in draw for c in members[i]]
         if not chosen:
             continue
         scores = Scores(chosen, options, None if warn is None else [warn[c.key] for c in chosen],
                         cache)
         for name in names:
-            out[name][b] = metric(name).compute(scores)
-    return out
+            values[name][u] = metric(name).compute(scores)
+    index = np.asarray(inverse).reshape(-1)
+    return {name: v[index] for name, v in values.items()}
 
 
 def _better(a: FloatArray, b: FloatArray, sign: float) -> float:
@@ -113,9 +120,8 @@ def add_confidence(rows: list[dict[str, Any]], cells_of: Mapping[tuple[str, str]
     q = (1.0 - options.ci_level) / 2.0
     for row, rep in zip(rows, reps, strict=True):
         for name in names:
-            finite = rep[name][~np.isnan(rep[name])]
-            lo, hi = (np.quantile(finite, [q, 1.0 - q]) if finite.size else (math.nan, math.nan))
-            row[f"{name}_ci_lo"], row[f"{name}_ci_hi"] = float(lo), float(hi)
+            row[f"{name}_ci_lo"] = stat(rep[name], 100.0 * q)
+            row[f"{name}_ci_hi"] = stat(rep[name], 100.0 * (1.0 - q))
     sign = -1.0 if metric(by).higher_is_better else 1.0
     best = reps[0][by]
     for row, rep in zip(rows, reps, strict=True):

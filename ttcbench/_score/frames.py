@@ -176,9 +176,17 @@ def stopped_contact_frames(cell: Cell) -> float:
     return worst
 
 
+#: stands in for an infinite value in a percentile (inf - inf would make it nan)
+_HUGE = 1e300
+
+
 def stat(values: FloatArray, q: float) -> float:
+    """The ``q`` percentile of the values that are not nan; inf stays inf (never, no bound)."""
     values = values[~np.isnan(values)]
-    return float(np.percentile(values, q)) if values.size else math.nan
+    if not values.size:
+        return math.nan
+    out = float(np.percentile(np.clip(values, -_HUGE, _HUGE), q))
+    return math.copysign(math.inf, out) if abs(out) >= _HUGE else out
 
 
 def median_inf(values: Sequence[float]) -> float:
