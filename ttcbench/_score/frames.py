@@ -185,6 +185,8 @@ def stat(values: FloatArray, q: float) -> float:
     values = values[~np.isnan(values)]
     if not values.size:
         return math.nan
+    if not np.isinf(values).any():
+        return float(np.percentile(values, q))
     out = float(np.percentile(np.clip(values, -_HUGE, _HUGE), q))
     return math.copysign(math.inf, out) if abs(out) >= _HUGE else out
 
