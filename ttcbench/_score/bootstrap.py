@@ -28,15 +28,15 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from ttcbench._cell import Cell, CellKey
+from ttcbench._cell import Cell
 from ttcbench._score.frames import stat
 from ttcbench._score.metrics import MetricsOptions, metric
+from ttcbench._score.policies import Warnings
 from ttcbench._score.scores import Scores
 
 __all__ = ["CI_METRICS", "add_confidence", "rank_ranges", "replicate_draws", "replicates"]
 
 FloatArray = NDArray[np.float64]
-Warnings = Mapping[CellKey, NDArray[np.bool_]]
 
 #: metrics that get a confidence interval besides the ranking metric
 CI_METRICS = ("rte_median", "rte_p90", "rte_median_1_3s", "cf_err_median_2s", "invalid_rate",

@@ -10,10 +10,11 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from ttcbench._cell import Cell, CellKey, Cells
+from ttcbench._cell import Cell, Cells
 from ttcbench._files import atomic_write_text, fmt, write_csv
 from ttcbench._score import metrics as _metrics
 from ttcbench._score.metrics import MetricsOptions, aggregate, metric, metric_names
+from ttcbench._score.policies import Warnings
 
 __all__ = [
     "FALLBACK_RANK",
@@ -86,7 +87,6 @@ def rank(rows: list[dict[str, Any]], by: str, tie: str | None = None) -> list[di
     return ordered
 
 
-Warnings = Mapping[CellKey, NDArray[np.bool_]]
 
 
 def warn_of(cells: Sequence[Cell], warn: Warnings | None) -> list[NDArray[np.bool_]] | None:

@@ -40,6 +40,7 @@ from ttcbench._cell import (
 __all__ = [
     "PolicyMaker",
     "PolicyRunError",
+    "Warnings",
     "estimates",
     "first_warnings",
     "policy_warnings",
@@ -48,7 +49,8 @@ __all__ = [
 
 #: builds a policy for a sequence's frame rate
 PolicyMaker = Callable[[float], Policy]
-Warnings = dict[CellKey, NDArray[np.bool_]]
+#: each cell's per-frame warnings by one policy
+Warnings = Mapping[CellKey, NDArray[np.bool_]]
 
 
 class PolicyRunError(Exception):
@@ -110,7 +112,7 @@ def policy_warnings(cells: Cells, policies: Sequence[tuple[str, PolicyMaker]]
     failed: dict[str, str] = {}
     by_fps: dict[tuple[str, float], Policy] = {}
     for label, make in policies:
-        mine: Warnings = {}
+        mine: dict[CellKey, NDArray[np.bool_]] = {}
         try:
             for key, cell in cells.items():
                 policy = by_fps.get((label, cell.meta.fps))

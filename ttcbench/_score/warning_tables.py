@@ -13,18 +13,15 @@ from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
-import numpy as np
-from numpy.typing import NDArray
-
-from ttcbench._cell import Cell, CellKey, Cells
+from ttcbench._cell import Cell, Cells
 from ttcbench._files import atomic_write_text, write_csv
 from ttcbench._score.leaderboard import markdown
 from ttcbench._score.metrics import MetricsOptions, Scores, metric
+from ttcbench._score.policies import Warnings
 
 __all__ = ["WARNING_COLUMNS", "WARNING_KEYS", "build_warnings", "build_warnings_per_sequence",
            "write_warnings"]
 
-Warnings = Mapping[CellKey, NDArray[np.bool_]]
 WARNING_KEYS = ("policy", "segmenter", "model", "sequences", "status")
 #: the warning metrics of a policy x segmenter x model
 WARNING_COLUMNS = ("missed_warnings", "warnings_required", "warn_lead_median_s",
