@@ -21,8 +21,9 @@ def _stream(speeds, z0=4.0, noise=0.5, seed=0):
 
 def test_transition_matrix_rows_are_distributions():
     m = transition_matrix(0.95)
-    assert m.shape == (3, 3) and np.allclose(m.sum(axis=1), 1.0)
-    assert np.allclose(np.diag(m), 0.95) and m[0, 1] == pytest.approx(0.025)
+    assert m.shape == (4, 4) and np.allclose(m.sum(axis=1), 1.0)
+    assert np.allclose(np.diag(m), 0.95) and m[0, 1] == pytest.approx(0.05 / 3)
+    assert transition_matrix(0.9, 3)[2, 0] == pytest.approx(0.05)
 
 
 def _mode_probabilities(speeds, noise=0.2):
@@ -39,10 +40,11 @@ def test_regimes_follow_the_motion():
     const, est = _mode_probabilities(np.full(120, 0.01))
     # every regime fits a constant speed; the steady one best
     assert est.extra["regime"] == 0.0 and est.extra["regime_p"] == pytest.approx(const[-1, 0])
-    assert const[30:, 0].mean() > const[30:, 2].mean()
+    assert const[30:, 0].mean() > const[30:, 1:].max(axis=1).mean()
     braking, _ = _mode_probabilities(np.concatenate(
         [np.full(40, 0.02), np.linspace(0.02, 0.002, 40), np.full(40, 0.002)]))
-    assert braking[40:80, 2].mean() > const[40:80, 2].mean()  # more belief in accelerating
+    # more belief in the constant-acceleration regimes
+    assert braking[40:80, 2:].sum(axis=1).mean() > const[40:80, 2:].sum(axis=1).mean()
 
 
 @pytest.mark.parametrize("seed", [0, 1, 2])
@@ -102,7 +104,7 @@ def test_mixing_follows_filterpy_imm_estimator_step_by_step():
                   np.array([[1, 1, 0.5], [0, 1, 1], [0, 0, 1]])]).astype(float)
     Q = np.stack([np.diag(q) for q in ([1e-4, 1e-4, 1e-12], [1e-2, 1e-2, 1e-12],
                                         [1e-4, 1e-4, 1e-3])])
-    M, mu0, r = transition_matrix(0.9), np.array([0.5, 0.3, 0.2]), 0.04
+    M, mu0, r = transition_matrix(0.9, 3), np.array([0.5, 0.3, 0.2]), 0.04
     x0, P0 = np.array([10.0, -0.1, 0.0]), np.diag([0.04, 0.01, 1e-4])
     filters = []
     for f, q in zip(F, Q, strict=True):
@@ -124,6 +126,6 @@ def test_mixing_follows_filterpy_imm_estimator_step_by_step():
 
 def test_a_frame_without_measurement_keeps_the_predicted_regime_probabilities():
     bank = ImmBank(x=np.zeros((3, 1)), P=np.ones((3, 1, 1)), F=np.ones((3, 1, 1)),
-                   M=transition_matrix(0.8), mu=np.array([1.0, 0.0, 0.0]))
+                   M=transition_matrix(0.8, 3), mu=np.array([1.0, 0.0, 0.0]))
     bank.step(np.zeros((3, 1, 1)), None, 1.0)
     assert np.allclose(bank.mu, [0.8, 0.1, 0.1]) and np.isclose(bank.mu.sum(), 1.0)

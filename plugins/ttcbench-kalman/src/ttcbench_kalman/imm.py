@@ -19,28 +19,31 @@ from .mixing import ImmBank
 __all__ = ["ImmKalman", "ImmParams", "stay_probability", "transition_matrix"]
 
 #: the regimes, in the order of the mode probabilities
-REGIMES = ("steady", "agile", "accelerating")
+REGIMES = ("steady", "agile", "accelerating", "manoeuvring")
 _F_CV = np.array([[1.0, 1.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 0.0]])
 _F_CA = np.array([[1.0, 1.0, 0.5], [0.0, 1.0, 1.0], [0.0, 0.0, 1.0]])
-_F = np.stack([_F_CV, _F_CV, _F_CA])
-_G = np.array([[0.5, 1.0, 0.0], [0.5, 1.0, 0.0], [0.5, 1.0, 1.0]])
+_CA = np.array([False, False, True, True])
+_F = np.where(_CA[:, None, None], _F_CA, _F_CV)
+# the noise enters as a speed increment (cv) or an acceleration increment (ca)
+_G = np.where(_CA[:, None], [0.5, 1.0, 1.0], [0.5, 1.0, 0.0])
 _GG = _G[:, :, None] * _G[:, None, :]
 # keeps the zeroed acceleration of the cv regimes from making P singular
 _EPS = np.diag([0.0, 0.0, 1e-12])
-_MU0 = np.array([0.6, 0.2, 0.2])
+_MU0 = np.full(len(REGIMES), 1.0 / len(REGIMES))
 
 
 class ImmParams(SizeModelParams):
     """Options of ``imm``."""
 
     sigma_px: float = Field(1.0, gt=0, description="measurement noise std of S', px")
-    steady: float = Field(0.03, ge=0, description="steady regime: std of the closing-speed "
-                          "change over one second, fraction of the speed")
+    steady: float = Field(0.03, ge=0, description="steady regimes: std of the closing-speed "
+                          "change (cv) or of the acceleration change (ca) over one second, "
+                          "fraction of the speed (per second)")
     agile: float = Field(0.3, ge=0, description="agile regime: the same, for a platform "
                          "changing speed by tens of percent within a second or two")
-    jerk: float = Field(0.5, ge=0, description="accelerating regime: std of the change of "
+    jerk: float = Field(0.5, ge=0, description="manoeuvring regime: std of the change of "
                         "acceleration over one second, fraction of the speed per second")
-    regime_s: float = Field(2.0, gt=0, description="mean time a regime lasts, s")
+    regime_s: float = Field(5.0, gt=0, description="mean time a regime lasts, s")
     floor: float = Field(1e-5, ge=0, description="least process std, fraction of y per frame "
                          "(only for a nearly static scene: above it the regimes' noise rules)")
 
@@ -53,9 +56,8 @@ def stay_probability(regime_s: float, fps: float) -> float:
     return 1.0 - 1.0 / max(regime_s * fps, 2.0)
 
 
-def transition_matrix(stay: float) -> NDArray[np.float64]:
-    """Regime transitions: stay with ``stay``, else move to either other regime alike."""
-    n = len(REGIMES)
+def transition_matrix(stay: float, n: int = len(REGIMES)) -> NDArray[np.float64]:
+    """Transitions among ``n`` regimes: stay with ``stay``, else move to any other alike."""
     m = np.full((n, n), (1.0 - stay) / (n - 1))
     np.fill_diagonal(m, stay)
     return m
@@ -65,7 +67,7 @@ class ImmKalman(SizeModel):
     r"""Interacting multiple model on the inverse size y = f/S'.
 
     State :math:`x = [y, \dot y, \ddot y]` (units of the obstacle size and frames), shared by
-    three Kalman filters, the regimes:
+    four Kalman filters, the regimes:
 
     - *steady*: constant velocity (:math:`F` keeps y and :math:`\dot y`, zeroes
       :math:`\ddot y`), white acceleration: the closing speed random-walks by a fraction
@@ -74,22 +76,25 @@ class ImmKalman(SizeModel):
     - *agile*: the same model with ``agile`` (a speed that keeps changing by tens of percent
       within a second or two);
     - *accelerating*: constant acceleration, white jerk: the acceleration random-walks by
-      ``jerk`` x the speed per second per square-root second, a per-frame std of
-      ``jerk`` :math:`|\dot y| / fps^{3/2}` (braking, speeding up).
+      ``steady`` x the speed per second per square-root second, a per-frame std of
+      ``steady`` :math:`|\dot y| / fps^{3/2}` (steady braking or speeding up);
+    - *manoeuvring*: the same model with ``jerk`` (braking that sets in or lets go).
 
     The options are physical (seconds), so one default serves 10 Hz drives and 30 fps robots
     alike. Every std is at least ``floor`` x y. Measurement: y with :math:`R = (\sigma_{px} f /
     S'^2)^2`. Regime transitions (:func:`transition_matrix`): a regime lasts ``regime_s`` on
-    average (stay with :func:`stay_probability`, 0.983 per frame at 30 fps for 2 s), else move
-    to either other regime. Each frame the IMM mixes the filters by their regime probabilities,
-    predicts and updates each, and reweights the regimes by their measurement likelihoods
-    (:class:`~ttcbench_kalman.mixing.ImmBank`: the recursion of filterpy's ``IMMEstimator`` on
-    stacked arrays; a frame without a measurement keeps the predicted regime probabilities).
+    average (stay with :func:`stay_probability`, 0.9933 per frame at 30 fps for 5 s: a
+    platform cruises, brakes or speeds up for seconds, not frames), else move to any other
+    regime alike; the regimes start equally likely. Each frame the IMM mixes the filters by
+    their regime probabilities, predicts and updates each, and reweights the regimes by their
+    measurement likelihoods (:class:`~ttcbench_kalman.mixing.ImmBank`: the recursion of
+    filterpy's ``IMMEstimator`` on stacked arrays; a frame without a measurement keeps the
+    predicted regime probabilities).
 
     TTC from the mixed state: :math:`\tau = -y/\dot y` frames (inf when not approaching);
     contact: the first root of :math:`y + \dot y t + \ddot y t^2/2`. The most probable regime
-    and its probability are reported as ``regime`` (0 steady, 1 agile, 2 accelerating) and
-    ``regime_p``.
+    and its probability are reported as ``regime`` (0 steady, 1 agile, 2 accelerating,
+    3 manoeuvring) and ``regime_p``.
 
     Intervals: from the mixed state and covariance as in ``inverse-kalman`` (the rate
     :math:`r = -\dot y/y` by the delta method, the contact from the root's derivative), the
@@ -99,7 +104,7 @@ class ImmKalman(SizeModel):
     name = "imm"
     Params = ImmParams
     params: ImmParams
-    bench_fps_target = 300.0  # three filters, vectorised: its <= 200 us are a bench item
+    bench_fps_target = 300.0  # four filters, vectorised: its <= 200 us are a bench item
 
     def reset(self) -> None:
         """Forget all data."""
@@ -108,19 +113,21 @@ class ImmKalman(SizeModel):
         self._last = Estimate(size=math.nan, size_rate=math.nan, ttc_frames=math.nan)
 
     def _start(self, y: float, r: float) -> ImmBank:
-        x = np.tile([y, 0.0, 0.0], (3, 1))
-        P = np.tile(np.diag([r, (y / 10.0) ** 2, (y / 100.0) ** 2]), (3, 1, 1))
-        stay = stay_probability(self.params.regime_s, self.camera.fps)
+        n = len(REGIMES)
+        x = np.tile([y, 0.0, 0.0], (n, 1))
+        P = np.tile(np.diag([r, (y / 10.0) ** 2, (y / 100.0) ** 2]), (n, 1, 1))
+        p, root = self.params, math.sqrt(self.camera.fps)
+        # per-frame stds per unit of |dy/dt|: a speed step is std/sqrt(fps), an acceleration
+        # step (in 1/frame) std/fps^(3/2)
+        self._per_frame = np.array([p.steady / root, p.agile / root,
+                                    p.steady / root ** 3, p.jerk / root ** 3])
+        stay = stay_probability(p.regime_s, self.camera.fps)
         return ImmBank(x=x, P=P, F=_F, M=transition_matrix(stay), mu=_MU0)
 
     def process_noise(self, x: NDArray[np.float64]) -> NDArray[np.float64]:
-        """Each regime's Q (3, 3, 3) around the mixed state ``x``: std scale x |dy/dt|."""
-        p = self.params
+        """Each regime's Q (4, 3, 3) around the mixed state ``x``: std scale x |dy/dt|."""
         y, v = abs(float(x[0])), abs(float(x[1]))
-        least = p.floor * y
-        root = math.sqrt(self.camera.fps)
-        per_frame = np.array([p.steady / root, p.agile / root, p.jerk / root ** 3])
-        sigmas = np.maximum(per_frame * v, least)
+        sigmas = np.maximum(self._per_frame * v, self.params.floor * y)
         q: NDArray[np.float64] = (sigmas * sigmas)[:, None, None] * _GG + _EPS
         return q
 
