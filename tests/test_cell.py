@@ -1,15 +1,19 @@
 """The cell module: columns by origin, predictions.csv round trip, and the one-place rule."""
 
 import csv
+import io
 from importlib import metadata
 from pathlib import Path
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from ttcbench import _cell
 from ttcbench._api.host import load_plugins
 from ttcbench._cell import COLUMNS, Column, read_predictions, write_predictions
+from ttcbench._files import fmt
 from ttcbench._run.resolve import parse_config
 from ttcbench._run.runner import run
 from ttcbench._score import metrics
@@ -73,3 +77,28 @@ def test_reading_a_bad_predictions_file_names_line_and_column(tmp_path: Path):
 
     with pytest.raises(DataError, match=r"predictions.csv:2: detected: expected a number"):
         read_predictions(path)
+
+
+_VALUES = st.one_of(
+    st.floats(allow_nan=True, allow_infinity=True, width=64),
+    st.integers(-10**16, 10**16).map(float),
+    st.sampled_from([0.0, -0.0, 1e15, -1e15, 1e15 - 1, 0.5, 1e-300]))
+
+
+@settings(max_examples=60, deadline=None)
+@given(data=st.data(), n=st.integers(1, 12), fps=st.sampled_from([30.0, 9.9987, 25, 1e-3]),
+       name=st.sampled_from(["a", "x,y", 'say "hi"', "inverse-kalman(motion=ca)"]))
+def test_predictions_are_written_as_the_per_value_rule_writes_them(data, n, fps, name):
+    """The column-wise writer gives the bytes of csv.writer over fmt(v, None) per value."""
+    columns = {c.name: (np.arange(n, dtype=float) if c.integer else
+                        np.array(data.draw(st.lists(_VALUES, min_size=n, max_size=n))))
+               for c in COLUMNS}
+    cell = _cell.Cell(_cell.CellKey(name, "seg", "m"), _cell.CellMeta(fps=fps, scenario=name),
+                      columns)
+    buf = io.StringIO()
+    w = csv.writer(buf, lineterminator="\n")
+    for k in range(n):
+        values = [int(cell[c][k]) if c.integer else cell[c][k] for c in COLUMNS]
+        w.writerow([fmt(v, None) for v in [*cell.key, values[0], cell[_cell.FRAME][k] / fps,
+                                           fps, *values[1:]]])
+    assert _cell.prediction_lines(cell) == buf.getvalue()

@@ -25,7 +25,7 @@ from typing import Any, Literal, NamedTuple
 import numpy as np
 from numpy.typing import NDArray
 
-from ttcbench._files import write_csv
+from ttcbench._files import atomic_write_text, csv_field, lossless_column, write_csv
 from ttcbench.errors import DataError
 
 __all__ = [
@@ -287,21 +287,21 @@ class Cell:
 Cells = Mapping[CellKey, Cell]
 
 
-def _rows(cells: Iterable[Cell]) -> Iterable[list[Any]]:
-    for cell in cells:
-        arrays = [cell[c] for c in COLUMNS]
-        ints = [c.integer for c in COLUMNS]
-        frames = cell[FRAME]
-        for k in range(len(cell)):
-            values = [int(a[k]) if i else a[k] for a, i in zip(arrays, ints, strict=True)]
-            yield [*cell.key, values[0], frames[k] / cell.meta.fps, cell.meta.fps, *values[1:]]
-
-
+def prediction_lines(cell: Cell) -> str:
+    """The rows of ``cell`` in ``predictions.csv``, each ending in a newline."""
+    key = ",".join(csv_field(part) for part in cell.key)
+    fps = float(cell.meta.fps)
+    frames = cell[FRAME]
+    columns = [lossless_column(frames, integer=True),
+               lossless_column(frames / fps), lossless_column(np.full(len(cell), fps))]
+    columns += [lossless_column(cell[c], integer=c.integer) for c in COLUMNS[1:]]
+    return "".join(f"{key},{','.join(row)}\n" for row in zip(*columns, strict=True))
 
 
 def write_predictions(path: Path, cells: Iterable[Cell]) -> None:
     """Write ``predictions.csv`` (lossless floats, one row per cell and frame)."""
-    write_csv(path, prediction_header(), _rows(cells), digits=None)
+    header = ",".join(csv_field(name) for name in prediction_header())
+    atomic_write_text(path, header + "\n" + "".join(prediction_lines(c) for c in cells))
 
 
 def _number(text: str | None, where: str) -> float:

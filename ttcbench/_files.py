@@ -19,7 +19,8 @@ from typing import Any, BinaryIO
 
 import numpy as np
 
-__all__ = ["TMP_SUFFIX", "atomic_write", "atomic_write_text", "fmt", "write_csv", "write_json"]
+__all__ = ["TMP_SUFFIX", "atomic_write", "atomic_write_text", "csv_field", "fmt", "lossless_column",
+           "write_csv", "write_json"]
 
 #: suffix of the temporary files that atomic writes rename into place
 TMP_SUFFIX = ".partial"
@@ -82,6 +83,32 @@ def fmt(value: Any, digits: int | None = 6) -> str:
             return str(int(v))
         return repr(v) if digits is None else f"{v:.{digits}g}"
     return str(value)
+
+
+def lossless_column(values: np.ndarray[Any, Any], integer: bool = False) -> list[str]:
+    """``fmt(v, None)`` of every value of a numeric column, computed column-wise.
+
+    ``integer``: the column holds whole numbers (written as ``int(v)``, which truncates).
+    """
+    if integer:
+        return [str(v) for v in np.asarray(values).astype(np.int64).tolist()]
+    a = np.asarray(values, dtype=float)
+    out = list(map(repr, a.tolist()))
+    with np.errstate(invalid="ignore"):
+        whole = np.isfinite(a) & (a == np.trunc(a)) & (np.abs(a) < 1e15)
+    for i, v in zip(np.flatnonzero(whole).tolist(), a[whole].astype(np.int64).tolist(),
+                    strict=True):
+        out[i] = str(v)
+    for i in np.flatnonzero(np.isnan(a)).tolist():
+        out[i] = ""
+    return out
+
+
+def csv_field(text: str) -> str:
+    """``text`` as one CSV field (quoted as the csv module quotes it)."""
+    buf = io.StringIO()
+    csv.writer(buf, lineterminator="").writerow([text])
+    return buf.getvalue()
 
 
 def write_csv(path: Path, columns: Sequence[str], rows: Iterable[Sequence[Any]],

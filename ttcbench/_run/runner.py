@@ -112,8 +112,8 @@ def _run_locked(config: RunConfig, folder: OutputFolder, done: Callable[[JobResu
                    cells_dir=out_dir / "cells", resume=resume,
                    cell_timeout_s=None if limit == "none" else limit,
                    plots_dir=out_dir if in_jobs else None)
-    results = execute(jobs, workers, done, executor=executor, address=dask_address,
-                      on_frames=on_frames)
+    results = execute(jobs, workers, _warming(done) if plots else done, executor=executor,
+                      address=dask_address, on_frames=on_frames)
     cells: dict[CellKey, Cell] = {}
     failures: list[CellFailure] = []
     notes: list[str] = []
@@ -146,6 +146,20 @@ def _run_locked(config: RunConfig, folder: OutputFolder, done: Callable[[JobResu
     write_json(out_dir / "run.json", record)
     write_report_html(out_dir, record)
     return RunResult(out_dir, cells, board, timings, failures, notes)
+
+
+def _warming(done: Callable[[JobResult], None]) -> Callable[[JobResult], None]:
+    """``done``, and after the first job, matplotlib's import (the rest may still be running)."""
+    pending = [True]
+
+    def on_done(result: JobResult) -> None:
+        done(result)
+        if pending:
+            pending.clear()
+            from ttcbench._score.plots import warm_up
+
+            warm_up()
+    return on_done
 
 
 def _figure_stems(config: RunConfig, cells: dict[CellKey, Cell]) -> set[str]:

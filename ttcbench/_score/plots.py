@@ -43,7 +43,7 @@ from ttcbench._score.frames import cell_frame_errors
 FloatArray = NDArray[np.float64]
 
 __all__ = ["figure_stem", "filter_figure", "filter_stem", "plot_run", "sequence_plots",
-           "summary_plots"]
+           "summary_plots", "warm_up"]
 _INSET_FRAMES = 30
 
 
@@ -54,6 +54,11 @@ def _pyplot() -> Any:
     import matplotlib.pyplot as plt
 
     return plt
+
+
+def warm_up() -> None:
+    """Import matplotlib now (half a second), while the pool's workers still compute cells."""
+    _pyplot()
 
 
 def _safe(name: str) -> str:
@@ -155,7 +160,7 @@ def _rte_vs_lead(plt: Any, cells: Cells, out: Path) -> None:
     ax.set_yscale("log")
     ax.grid(alpha=0.3)
     ax.legend(fontsize=7, ncol=2)
-    fig.tight_layout()
+    fig.subplots_adjust(left=0.1, right=0.98, bottom=0.12, top=0.97)  # fixed: tight_layout costs another draw
     _save(fig, out / "rte_vs_lead.png")
     plt.close(fig)
 
@@ -177,21 +182,28 @@ def _calibration(plt: Any, cells: Cells, out: Path) -> None:
     ax.set_ylim(0.0, 1.02)
     ax.grid(alpha=0.3)
     ax.legend(fontsize=7)
-    fig.tight_layout()
+    fig.subplots_adjust(left=0.14, right=0.97, bottom=0.11, top=0.97)
     _save(fig, out / "calibration.png")
     plt.close(fig)
 
 
 def _leaderboard(plt: Any, board: Sequence[Mapping[str, Any]], metric: str, out: Path) -> None:
     rows = [r for r in board if isinstance(r.get(metric), float) and math.isfinite(r[metric])]
-    fig, ax = plt.subplots(figsize=(8, 0.35 * max(len(rows), 1) + 1.2))
+    height = 0.35 * max(len(rows), 1) + 1.2
+    fig, ax = plt.subplots(figsize=(8, height))
     labels = [f"{r['segmenter']} / {r['model']}" for r in rows]
+    # room for the longest label at 8 pt (about 0.075 in a character), not tight_layout's
+    # extra draw
+    left = min(0.1 + 0.075 * max(map(len, labels), default=0) / 8, 0.7)
+    fig.subplots_adjust(left=left, right=0.97, bottom=0.7 / height, top=1 - 0.2 / height)
     ax.barh(range(len(rows)), [float(r[metric]) for r in rows], color="C0")
     ax.set_yticks(range(len(rows)), labels, fontsize=8)
     ax.invert_yaxis()
     ax.set_xlabel(metric)
+    positive = [float(r[metric]) for r in rows if float(r[metric]) > 0]
+    if positive and max(positive) > 100 * min(positive):  # one failure would flatten the rest
+        ax.set_xscale("log")
     ax.grid(axis="x", alpha=0.3)
-    fig.tight_layout()
     _save(fig, out / "leaderboard.png")
     plt.close(fig)
 
