@@ -24,8 +24,11 @@ def white_noise_q(dim: int, var: float) -> NDArray[np.float64]:
     dim 2 (acceleration): var [[1/4, 1/2], [1/2, 1]]; dim 3 (jerk):
     var [[1/4, 1/2, 1/2], [1/2, 1, 1], [1/2, 1, 1]], as filterpy's Q_discrete_white_noise.
     """
-    g = np.array([0.5, 1.0]) if dim == 2 else np.array([0.5, 1.0, 1.0])
-    return var * np.outer(g, g)
+    return var * _UNIT_Q[dim]
+
+
+_UNIT_Q = {n: np.outer(g, g) for n, g in ((2, np.array([0.5, 1.0])),
+                                          (3, np.array([0.5, 1.0, 1.0])))}
 
 
 def make_filter(F: NDArray[np.float64], x0: NDArray[np.float64],
