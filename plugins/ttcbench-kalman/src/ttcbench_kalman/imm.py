@@ -43,7 +43,7 @@ class ImmParams(SizeModelParams):
                          "changing speed by tens of percent within a second or two")
     jerk: float = Field(0.5, ge=0, description="manoeuvring regime: std of the change of "
                         "acceleration over one second, fraction of the speed per second")
-    regime_s: float = Field(5.0, gt=0, description="mean time a regime lasts, s")
+    regime_s: float = Field(2.0, gt=0, description="mean time a regime lasts, s")
     floor: float = Field(1e-5, ge=0, description="least process std, fraction of y per frame "
                          "(only for a nearly static scene: above it the regimes' noise rules)")
 
@@ -83,7 +83,7 @@ class ImmKalman(SizeModel):
     The options are physical (seconds), so one default serves 10 Hz drives and 30 fps robots
     alike. Every std is at least ``floor`` x y. Measurement: y with :math:`R = (\sigma_{px} f /
     S'^2)^2`. Regime transitions (:func:`transition_matrix`): a regime lasts ``regime_s`` on
-    average (stay with :func:`stay_probability`, 0.9933 per frame at 30 fps for 5 s: a
+    average (stay with :func:`stay_probability`, 0.983 per frame at 30 fps for 2 s: a
     platform cruises, brakes or speeds up for seconds, not frames), else move to any other
     regime alike; the regimes start equally likely. Each frame the IMM mixes the filters by
     their regime probabilities, predicts and updates each, and reweights the regimes by their
