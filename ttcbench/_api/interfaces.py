@@ -201,6 +201,14 @@ class Source(Plugin, abc.ABC):
         """
         return []
 
+    def missing_frames(self) -> int:
+        """How many of the frames :meth:`frames` yields as None are gaps the source knows of.
+
+        A recording with no image at a frame of its grid (told in :meth:`notes`); the runner
+        reports only the other unreadable frames, so a gap is not counted twice.
+        """
+        return 0
+
     def fingerprint(self) -> dict[str, Any]:
         """Describe the sequence's content for cache keys (parameters plus file facts)."""
         return {"source": self.name, "params": self.get_params()}

@@ -17,7 +17,7 @@ from typing import Any
 from ttcbench._cell import Cell, CellKey
 from ttcbench._files import atomic_write_text, write_json
 from ttcbench._run.executors import execute
-from ttcbench._run.jobs import CellFailure, JobResult, jobs_of
+from ttcbench._run.jobs import CellFailure, JobResult, all_stored, jobs_of
 from ttcbench._run.outdir import OutputFolder
 from ttcbench._run.provenance import provenance
 from ttcbench._run.resolve import RunConfig
@@ -112,7 +112,10 @@ def _run_locked(config: RunConfig, folder: OutputFolder, done: Callable[[JobResu
                    cells_dir=out_dir / "cells", resume=resume,
                    cell_timeout_s=None if limit == "none" else limit,
                    plots_dir=out_dir if in_jobs else None)
-    results = execute(jobs, workers, _warming(done) if plots else done, executor=executor,
+    # matplotlib's import can overlap the pool's work; a rerun that only loads cells may
+    # draw nothing (figures are cached by content)
+    warm = plots and workers > 1 and not all(all_stored(job) for job in jobs)
+    results = execute(jobs, workers, _warming(done) if warm else done, executor=executor,
                       address=dask_address, on_frames=on_frames)
     cells: dict[CellKey, Cell] = {}
     failures: list[CellFailure] = []

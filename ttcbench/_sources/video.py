@@ -101,6 +101,10 @@ class VideoSource(Source):
         finally:
             cap.release()
 
+    def missing_frames(self) -> int:
+        """The gaps of the frame grid (see :meth:`notes`)."""
+        return self.grid.gaps
+
     def notes(self) -> list[str]:
         """Gaps and duplicates in the presentation timestamps."""
         return self.grid.notes()

@@ -61,6 +61,7 @@ def test_a_benchmark_runs_on_a_drive_and_a_bag(recordings, tmp_path):
     assert res.returncode == 0, res.stderr
     print(res.stdout)  # the leaderboard, for the record
     assert "note: sequence 'kitti-generated': 1 of 41 frames missing" in res.stderr
+    assert "unreadable" not in res.stderr  # the gap is told once, by the source
     rows = list(csv.DictReader((tmp_path / "out" / "per_sequence.csv").open()))
     assert {r["sequence"] for r in rows} == {"kitti-generated", "bag-generated"}
     best = {s: min(float(r["rte_median"]) for r in rows if r["sequence"] == s)

@@ -187,6 +187,10 @@ class KittiSource(Source):
                 d[k] = self.lead.distance_m[slot]
         return truth_of(d, self.grid.fps, self.params)
 
+    def missing_frames(self) -> int:
+        """The gaps of the frame grid (see :meth:`notes`)."""
+        return self.grid.gaps
+
     def notes(self) -> list[str]:
         """Gaps and dropped images, and the scans that gave no ground truth."""
         out = self.grid.notes()

@@ -208,6 +208,10 @@ class RosbagSource(Source):
         dist = interpolate_distance(t, d, frames_s, self.params.max_gap_s)
         return truth_of(dist, self.grid.fps, self.params)
 
+    def missing_frames(self) -> int:
+        """The gaps of the frame grid (see :meth:`notes`)."""
+        return self.grid.gaps
+
     def notes(self) -> list[str]:
         """Gaps and dropped images on the frame grid."""
         return self.grid.notes()
