@@ -13,10 +13,10 @@ from ttcbench import Estimate, Measurement, SizeModel, SizeModelParams
 from ttcbench.geometry import contact_from_path, inverse_size_estimate
 from ttcbench.intervals import (
     InnovationWindow,
-    inverse_size_rate,
     rate_interval,
     relative_rate,
     with_intervals,
+    z_score,
 )
 
 from .statespace import StateSpaceFilter
@@ -46,6 +46,12 @@ class ArimaParams(SizeModelParams):
         return order
 
 
+def _first_step(hit: NDArray[np.bool_]) -> float:
+    """Frames until the first True of ``hit`` (step 1 is the next frame), inf if none."""
+    idx = np.flatnonzero(hit)
+    return float(idx[0] + 1) if idx.size else math.inf
+
+
 class ArimaModel(SizeModel):
     r"""ARIMA(p, d, q) on a transform y of the apparent size, updated online (statsmodels).
 
@@ -68,14 +74,19 @@ class ArimaModel(SizeModel):
     others (inf when not approaching). Contact: the first step at which the forecast path of
     1/S' reaches 0 (inverse transform: computed here; others: searched by the runner).
 
-    Intervals: the level and rate are linear in the fitted state-space model's predicted
-    state a, :math:`(y, \dot y) = J a` with :math:`J = [2Z - ZT;\; ZT - Z]`, so their
-    covariance is :math:`J P J^T` (P the state covariance of the model as fitted by maximum
-    likelihood: what statsmodels' forecast intervals are made of), scaled by the mean NIS of
-    the last 30 one-step prediction errors (at least 1: covariance matching); the expansion rate
-    :math:`r = -\dot y/y` (inverse) or :math:`\dot y/y` (size, angle) gets its std by the delta
-    method and the TTC interval is :math:`1/(r \pm z\sigma_r)`. The forecast is a linear
-    trend, so the contact interval is the TTC's (widened to hold the path's own contact).
+    Intervals (at ``interval_level``, z its two-sided normal quantile): with the inverse
+    transform, from the forecast intervals of y themselves (statsmodels' ``get_forecast``
+    bands): the forecast :math:`\hat y_h` of y = f/S' and its variance
+    :math:`V_h = Z T^{h-1} P (Z T^{h-1})^T + \sum_{i<h-1} Z T^i RQR (Z T^i)^T + H` (P the
+    predicted state covariance of the model fitted by maximum likelihood), scaled by the mean
+    NIS of the last 30 one-step prediction errors (at least 1: covariance matching). Contact
+    is plausible from the first h with :math:`\hat y_h - z\sqrt{V_h} \le 0` and all but
+    certain from the first h with :math:`\hat y_h + z\sqrt{V_h} \le 0` (inf if none within
+    1024 frames): that is the interval, for the TTC and the contact alike (the forecast is a
+    linear trend). For y growing with the size (size, angle), the level and rate
+    :math:`(y, \dot y) = J a`, :math:`J = [2Z - ZT;\; ZT - Z]`, have covariance
+    :math:`J P J^T`, and the expansion rate :math:`r = \dot y/y` its std by the delta method:
+    the TTC interval is :math:`1/(r \pm z\sigma_r)`.
     """
 
     name = "arima"
@@ -156,18 +167,36 @@ class ArimaModel(SizeModel):
         return self._with_interval(est, y_now, rate)
 
     def _with_interval(self, est: Estimate, y_now: float, rate: float) -> Estimate:
-        assert self._filter is not None
-        cov = self._filter.level_rate_cov()
-        moments = (inverse_size_rate if self.params.transform == "inverse" else relative_rate)
-        r, s = moments(y_now, rate, cov[0, 0], cov[0, 1], cov[1, 1])
-        iv = rate_interval(r, s * math.sqrt(self._innovations.factor()),
-                           self.params.interval_level)
-        if iv is None or math.isnan(est.ttc_frames):
+        if math.isnan(est.ttc_frames):
             return est
+        level = self.params.interval_level
+        iv: tuple[float, float] | None
+        if self.params.transform == "inverse":
+            iv = self._band_interval(est.ttc_frames)
+        else:
+            assert self._filter is not None
+            cov = self._filter.level_rate_cov()
+            r, s = relative_rate(y_now, rate, cov[0, 0], cov[0, 1], cov[1, 1])
+            iv = rate_interval(r, s * math.sqrt(self._innovations.factor()), level)
+            if iv is None:
+                return est
         c = est.contact_in
         contact_iv = iv if c is None or math.isnan(c) else (min(iv[0], c), max(iv[1], c))
-        return with_intervals(est, iv, contact_iv, self.params.interval_level)
+        return with_intervals(est, iv, contact_iv, level)
 
+    def _band_interval(self, ttc: float) -> tuple[float, float]:
+        """Frames until the forecast band of y = f/S' reaches 0: its lower edge, its upper edge.
+
+        Where the lower edge of the band at ``interval_level`` reaches 0, contact has become
+        plausible; where the upper edge does, it is all but certain (inf: not within 1024
+        frames). Widened to hold the point TTC.
+        """
+        assert self._filter is not None
+        z = z_score(self.params.interval_level)
+        mean = self._path(_CONTACT_STEPS)
+        sd = np.sqrt(self._filter.forecast_variance(_CONTACT_STEPS) * self._innovations.factor())
+        lo, hi = (_first_step(mean + sign * z * sd <= 0.0) for sign in (-1.0, 1.0))
+        return min(lo, ttc), max(hi, ttc)
     def _direct_estimate(self, y_now: float, rate: float) -> Estimate:
         kind, f = self.params.transform, self.camera.focal_px
         if not (math.isfinite(y_now) and math.isfinite(rate)):
