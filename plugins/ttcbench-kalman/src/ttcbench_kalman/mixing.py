@@ -42,8 +42,9 @@ class ImmBank:
     2. mixed initial conditions :math:`x^0_j = \sum_i \omega_{ij} x_i`,
        :math:`P^0_j = \sum_i \omega_{ij} (P_i + (x_i - x^0_j)(x_i - x^0_j)^T)`;
     3. prediction :math:`x_j = F_j x^0_j`, :math:`P_j = F_j P^0_j F_j^T + Q_j`;
-    4. update with :math:`H = [1, 0, ...]` (Joseph form): innovation
-       :math:`\nu_j = z - x_{j,0}`, :math:`S_j = P_{j,00} + r`, :math:`K_j = P_j H^T / S_j`;
+    4. update with :math:`H = [1, 0, ...]`: innovation
+       :math:`\nu_j = z - x_{j,0}`, :math:`S_j = P_{j,00} + r`, :math:`K_j = P_j H^T / S_j`,
+       :math:`P_j \leftarrow P_j - S_j K_j K_j^T`;
        likelihood :math:`L_j = N(\nu_j; 0, S_j)`; :math:`\mu_j \propto \bar c_j L_j`.
        Without a measurement the regimes keep their predicted probabilities,
        :math:`\mu = \bar c`;
@@ -62,7 +63,6 @@ class ImmBank:
         self.M = np.asarray(M, dtype=float)
         self.mu = np.array(mu, dtype=float)
         self.innovation = self.innovation_var = math.nan
-        self._eye = np.broadcast_to(np.eye(self.xs.shape[1]), self.Ps.shape).copy()
         self.x, self.P = self._combine()
 
     @staticmethod
@@ -100,9 +100,9 @@ class ImmBank:
         self.innovation = z - mean
         self.innovation_var = float(cbar @ (S + (self.xs[:, 0] - mean) ** 2))
         self.xs = self.xs + K * nu[:, None]
-        A = self._eye.copy()
-        A[:, :, 0] -= K
-        self.Ps = A @ self.Ps @ A.transpose(0, 2, 1) + r * K[:, :, None] * K[:, None, :]
+        # the optimal gain's P - S K K^T (equal to the Joseph form, symmetric by construction,
+        # a fraction of its cost)
+        self.Ps = self.Ps - S[:, None, None] * K[:, :, None] * K[:, None, :]
         loglik = -0.5 * (np.log(2.0 * math.pi * S) + nu * nu / S)
         w = cbar * np.exp(loglik - loglik.max())
         self.mu = w / w.sum()
