@@ -74,38 +74,12 @@ def test_own_kalman_step_matches_statsmodels_extend():
         assert filt.forecast(20) == pytest.approx(res.forecast(20), rel=1e-9)
 
 
-def test_forecast_variance_is_statsmodels_forecast_variance():
-    import warnings
-
-    from statsmodels.tsa.arima.model import ARIMA
-
-    from ttcbench_arima.statespace import StateSpaceFilter
-
-    rng = np.random.default_rng(2)
-    y = np.linspace(10, 4, 80) + rng.normal(0, 0.05, 80)
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore")
-        for order in ((0, 2, 1), (1, 2, 1)):
-            res = ARIMA(y, order=order).fit()
-            filt = StateSpaceFilter.from_results(res)
-            ref = res.get_forecast(60)
-            assert filt.forecast(60) == pytest.approx(ref.predicted_mean, rel=1e-9)
-            assert filt.forecast_variance(60) == pytest.approx(ref.var_pred_mean, rel=1e-7)
-
-
-def test_interval_runs_between_the_frames_where_the_forecast_band_reaches_contact():
-    import warnings
-
-    from statsmodels.tsa.arima.model import ARIMA
-
-    model = ArimaModel(CAM, refit_every=1000)  # fitted once, at min_frames: one model
-    est = _run(model, frames=15)
-    lo, hi = est.ttc_interval
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore")
-        res = ARIMA(np.asarray(model._history), order=(0, 2, 1)).fit()
-    band = res.get_forecast(1024).conf_int(alpha=0.1)  # the 90 % band of y = f/S'
-    first = [int(np.flatnonzero(edge <= 0)[0]) + 1 if (edge <= 0).any() else math.inf
-             for edge in (band[:, 0], band[:, 1])]
-    assert (lo, hi) == (min(first[0], est.ttc_frames), max(first[1], est.ttc_frames))
-    assert lo < est.ttc_frames < hi and est.level == 0.9
+def test_the_trend_memory_bounds_the_ma_coefficient():
+    """On a steady approach maximum likelihood finds theta near -1; it is held at the bound."""
+    held = ArimaModel(CAM)
+    _run(held, frames=60)
+    free = ArimaModel(CAM, trend_memory_s=1e6)
+    _run(free, frames=60)
+    theta = {m: m._params[0] for m in (held, free)}  # (ma.L1, sigma2)
+    assert theta[held] == pytest.approx(-(1 - 1 / (30 * 0.33)))
+    assert theta[free] < theta[held]

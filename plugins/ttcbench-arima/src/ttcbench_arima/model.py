@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 import warnings
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -13,10 +14,10 @@ from ttcbench import Estimate, Measurement, SizeModel, SizeModelParams
 from ttcbench.geometry import contact_from_path, inverse_size_estimate
 from ttcbench.intervals import (
     InnovationWindow,
+    inverse_size_rate,
     rate_interval,
     relative_rate,
     with_intervals,
-    z_score,
 )
 
 from .statespace import StateSpaceFilter
@@ -36,7 +37,10 @@ class ArimaParams(SizeModelParams):
     min_frames: int = Field(15, ge=5, description="valid frames before the first fit")
     refit_every: int = Field(30, ge=1, description="frames between refits (1 = naive)")
     fit_window: int = Field(150, ge=10, description="most recent frames used by a refit")
-    warm_start: bool = Field(True, description="start each refit from the last parameters")
+    warm_start: bool = Field(True, description="start each refit from the last fit's optimum")
+    trend_memory_s: float = Field(
+        0.33, gt=0, description="orders (p, 2, 1): longest memory of the trend (the closing "
+        "speed), s; the MA coefficient is held >= -(1 - 1/(fps x trend_memory_s))")
 
     @field_validator("order")
     @classmethod
@@ -46,22 +50,21 @@ class ArimaParams(SizeModelParams):
         return order
 
 
-def _first_step(hit: NDArray[np.bool_]) -> float:
-    """Frames until the first True of ``hit`` (step 1 is the next frame), inf if none."""
-    idx = np.flatnonzero(hit)
-    return float(idx[0] + 1) if idx.size else math.inf
-
-
 class ArimaModel(SizeModel):
     r"""ARIMA(p, d, q) on a transform y of the apparent size, updated online (statsmodels).
 
     Default: y = f/S' (the inverse size, = Z/H: linear in time at constant closing speed) and
     order (0, 2, 1). Two differences make a linear trend the model's forecast: with d = 1 and
     no drift the forecast is a flat line that never reaches contact, and a drift term would be
-    fixed at fitting time; the MA(1) term smooths the measurement noise: an MA coefficient near
-    -1 makes the slope, the closing speed, change only slowly (y is then a random walk about a
-    nearly fixed trend, which is also why its forecast intervals are wide). Missing frames
-    enter as nan (the state-space Kalman filter skips them).
+    fixed at fitting time; the MA(1) term smooths the measurement noise. Its coefficient
+    :math:`\theta` sets how fast the slope, the closing speed, follows the data: the one-step
+    forecast is :math:`\hat y_{t+1} = y_t + b_t` with :math:`b_t = b_{t-1} + (1 + \theta)
+    e_t` (e the forecast error, frames). On a steady approach maximum likelihood finds
+    :math:`\theta` near -1, a trend frozen for good (after a stop such a model forecast a
+    contact for a whole second), so :math:`\theta` is held at or above
+    :math:`-(1 - 1/(fps \cdot m))`, m = ``trend_memory_s`` (0.33 s: -0.9 at 30 fps; a robot
+    braking hard stops within half a second); the other fitted parameters are kept and the
+    model refiltered. Missing frames enter as nan (the state-space Kalman filter skips them).
 
     Cost: the model is fitted once ``min_frames`` valid frames exist, refitted every
     ``refit_every`` frames on the last ``fit_window`` frames starting from the previous
@@ -74,19 +77,14 @@ class ArimaModel(SizeModel):
     others (inf when not approaching). Contact: the first step at which the forecast path of
     1/S' reaches 0 (inverse transform: computed here; others: searched by the runner).
 
-    Intervals (at ``interval_level``, z its two-sided normal quantile): with the inverse
-    transform, from the forecast intervals of y themselves (statsmodels' ``get_forecast``
-    bands): the forecast :math:`\hat y_h` of y = f/S' and its variance
-    :math:`V_h = Z T^{h-1} P (Z T^{h-1})^T + \sum_{i<h-1} Z T^i RQR (Z T^i)^T + H` (P the
-    predicted state covariance of the model fitted by maximum likelihood), scaled by the mean
-    NIS of the last 30 one-step prediction errors (at least 1: covariance matching). Contact
-    is plausible from the first h with :math:`\hat y_h - z\sqrt{V_h} \le 0` and all but
-    certain from the first h with :math:`\hat y_h + z\sqrt{V_h} \le 0` (inf if none within
-    1024 frames): that is the interval, for the TTC and the contact alike (the forecast is a
-    linear trend). For y growing with the size (size, angle), the level and rate
-    :math:`(y, \dot y) = J a`, :math:`J = [2Z - ZT;\; ZT - Z]`, have covariance
-    :math:`J P J^T`, and the expansion rate :math:`r = \dot y/y` its std by the delta method:
-    the TTC interval is :math:`1/(r \pm z\sigma_r)`.
+    Intervals: the level and rate are linear in the fitted state-space model's predicted
+    state a, :math:`(y, \dot y) = J a` with :math:`J = [2Z - ZT;\; ZT - Z]`, so their
+    covariance is :math:`J P J^T` (P the state covariance of the model as fitted by maximum
+    likelihood: what statsmodels' forecast intervals are made of), scaled by the mean NIS of
+    the last 30 one-step prediction errors (at least 1: covariance matching); the expansion rate
+    :math:`r = -\dot y/y` (inverse) or :math:`\dot y/y` (size, angle) gets its std by the delta
+    method and the TTC interval is :math:`1/(r \pm z\sigma_r)`. The forecast is a linear
+    trend, so the contact interval is the TTC's (widened to hold the path's own contact).
     """
 
     name = "arima"
@@ -99,7 +97,8 @@ class ArimaModel(SizeModel):
 
         self._history: list[float] = []
         self._filter: StateSpaceFilter | None = None
-        self._params: NDArray[np.float64] | None = None
+        self._params: NDArray[np.float64] | None = None  # the model's, after the hold
+        self._start: NDArray[np.float64] | None = None  # the likelihood's optimum
         self._since_fit = 0
         self._innovations = InnovationWindow()
         self._last = Estimate(size=math.nan, size_rate=math.nan, ttc_frames=math.nan)
@@ -114,16 +113,43 @@ class ArimaModel(SizeModel):
         from statsmodels.tsa.arima.model import ARIMA
 
         data = np.asarray(self._history[-self.params.fit_window:])
-        start = self._params if self.params.warm_start else None
+        start = self._start if self.params.warm_start else None
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")
             try:
-                results = ARIMA(data, order=self.params.order).fit(start_params=start)
+                model = ARIMA(data, order=self.params.order)
+                # cov_type none: the parameters' own covariance (a numerical Hessian) is unused
+                results = model.fit(start_params=start, cov_type="none")
+                # the next refit starts from the likelihood's own optimum (near it: few steps)
+                fitted = np.asarray(results.params)
+                held = self._held_ma(results)
+                if held is not None:
+                    results = model.filter(held, cov_type="none")
             except (ValueError, np.linalg.LinAlgError):
                 return  # keep the previous model; a later refit may succeed
-        self._params = np.asarray(results.params)
+        self._start, self._params = fitted, np.asarray(results.params)
         self._filter = StateSpaceFilter.from_results(results)
         self._since_fit = 0
+
+    def _held_ma(self, results: Any) -> NDArray[np.float64] | None:
+        """The fitted parameters with the MA(1) coefficient raised to its bound, if below it.
+
+        With d = 2 and q = 1 the slope (the closing speed) is updated by a gain 1 + theta per
+        frame: theta near -1 (what maximum likelihood finds on a steady approach) freezes it
+        for good. Holding theta >= -(1 - 1/(fps m)) keeps the memory of the trend within
+        m = ``trend_memory_s``.
+        """
+        _, d, q = self.params.order
+        names = list(results.model.param_names)
+        if d != 2 or q != 1 or "ma.L1" not in names:
+            return None
+        least = -max(0.0, 1.0 - 1.0 / (self.camera.fps * self.params.trend_memory_s))
+        params = np.array(results.params, float)
+        i = names.index("ma.L1")
+        if params[i] >= least:
+            return None
+        params[i] = least
+        return params
 
     def _advance(self, y: float) -> None:
         n_valid = int(np.isfinite(self._history).sum())
@@ -167,36 +193,18 @@ class ArimaModel(SizeModel):
         return self._with_interval(est, y_now, rate)
 
     def _with_interval(self, est: Estimate, y_now: float, rate: float) -> Estimate:
-        if math.isnan(est.ttc_frames):
+        assert self._filter is not None
+        cov = self._filter.level_rate_cov()
+        moments = (inverse_size_rate if self.params.transform == "inverse" else relative_rate)
+        r, s = moments(y_now, rate, cov[0, 0], cov[0, 1], cov[1, 1])
+        iv = rate_interval(r, s * math.sqrt(self._innovations.factor()),
+                           self.params.interval_level)
+        if iv is None or math.isnan(est.ttc_frames):
             return est
-        level = self.params.interval_level
-        iv: tuple[float, float] | None
-        if self.params.transform == "inverse":
-            iv = self._band_interval(est.ttc_frames)
-        else:
-            assert self._filter is not None
-            cov = self._filter.level_rate_cov()
-            r, s = relative_rate(y_now, rate, cov[0, 0], cov[0, 1], cov[1, 1])
-            iv = rate_interval(r, s * math.sqrt(self._innovations.factor()), level)
-            if iv is None:
-                return est
         c = est.contact_in
         contact_iv = iv if c is None or math.isnan(c) else (min(iv[0], c), max(iv[1], c))
-        return with_intervals(est, iv, contact_iv, level)
+        return with_intervals(est, iv, contact_iv, self.params.interval_level)
 
-    def _band_interval(self, ttc: float) -> tuple[float, float]:
-        """Frames until the forecast band of y = f/S' reaches 0: its lower edge, its upper edge.
-
-        Where the lower edge of the band at ``interval_level`` reaches 0, contact has become
-        plausible; where the upper edge does, it is all but certain (inf: not within 1024
-        frames). Widened to hold the point TTC.
-        """
-        assert self._filter is not None
-        z = z_score(self.params.interval_level)
-        mean = self._path(_CONTACT_STEPS)
-        sd = np.sqrt(self._filter.forecast_variance(_CONTACT_STEPS) * self._innovations.factor())
-        lo, hi = (_first_step(mean + sign * z * sd <= 0.0) for sign in (-1.0, 1.0))
-        return min(lo, ttc), max(hi, ttc)
     def _direct_estimate(self, y_now: float, rate: float) -> Estimate:
         kind, f = self.params.transform, self.camera.focal_px
         if not (math.isfinite(y_now) and math.isfinite(rate)):

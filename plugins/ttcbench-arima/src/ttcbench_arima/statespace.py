@@ -34,7 +34,6 @@ class StateSpaceFilter:
     c: NDArray[np.float64]
     d: float
     _rows: NDArray[np.float64] = field(init=False, repr=False)
-    _noise: NDArray[np.float64] | None = field(init=False, repr=False, default=None)
 
     def __post_init__(self) -> None:
         # Z T^j for j = 0..N-1, so that a forecast is one matrix-vector product
@@ -85,20 +84,6 @@ class StateSpaceFilter:
         zt = self._rows[1]
         J = np.stack([2.0 * self.Z - zt, zt - self.Z])
         return np.asarray(J @ self.P @ J.T, float)
-
-    def forecast_variance(self, steps: int) -> NDArray[np.float64]:
-        r"""Variance of the forecast of y for the next ``steps`` <= 1024 frames.
-
-        :math:`V_h = Z T^{h-1} P (Z T^{h-1})^T + \sum_{i < h-1} Z T^i RQR (Z T^i)^T + H`: what
-        statsmodels' forecast intervals are made of. The sum depends on the fitted model only
-        and is computed once.
-        """
-        if self._noise is None:
-            q = np.einsum("ij,jk,ik->i", self._rows, self.RQR, self._rows)
-            self._noise = np.concatenate([[0.0], np.cumsum(q)[:-1]]) + self.H
-        rows = self._rows[:steps]
-        return np.asarray(np.einsum("ij,jk,ik->i", rows, self.P, rows) + self._noise[:steps],
-                          float)
 
     def forecast(self, steps: int) -> NDArray[np.float64]:
         """Expected y for the next ``steps`` frames."""
