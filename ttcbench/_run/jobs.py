@@ -203,8 +203,8 @@ def run_job(job: SequenceJob, on_frame: Callable[[int], None] | None = None) -> 
     t0 = time.perf_counter()
     series = _measure(job, wanted, seg_keys, out, on_frame) if wanted else {}
     # the source's own gaps are in its notes
-    lost = max((ser.unreadable for ser in series.values()), default=0) - \
-        job.source.missing_frames()
+    lost = (max((ser.unreadable for ser in series.values()), default=0)
+            - job.source.missing_frames())
     if lost > 0:
         out.notes.append(f"sequence '{job.sequence}': {lost} of {len(job.source)} frames "
                          "unreadable or of another size (treated as missing measurements)")
