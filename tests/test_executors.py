@@ -35,3 +35,18 @@ def test_dask_local_cluster_matches_serial(config, serial, tmp_path: Path):
     pytest.importorskip("dask.distributed")
     run(config, tmp_path, plots=False, use_cache=False, workers=2, executor="dask")
     assert (tmp_path / "predictions.csv").read_bytes() == serial
+
+
+def test_while_pooled_runs_once_after_the_first_pooled_job(config, tmp_path: Path):
+    from ttcbench._run.executors import execute
+    from ttcbench._run.jobs import jobs_of
+
+    jobs = jobs_of(config, cells_dir=tmp_path / "cells")
+    order: list[str] = []
+    execute(jobs, 2, lambda res: order.append(res.sequence),
+            while_pooled=lambda: order.append("pooled"))
+    assert order.count("pooled") == 1 and order.index("pooled") == 1 and len(order) == 4
+    order.clear()
+    execute(jobs, 1, lambda res: order.append(res.sequence),
+            while_pooled=lambda: order.append("pooled"))
+    assert "pooled" not in order and len(order) == 3  # in this process: nothing to overlap

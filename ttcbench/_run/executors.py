@@ -56,12 +56,14 @@ def _single_threaded_children() -> Iterator[None]:
 def execute(jobs: Sequence[SequenceJob], workers: int,
             on_done: Callable[[JobResult], None] | None = None, *,
             executor: str = "process", address: str | None = None,
-            on_frames: Callable[[str, int], None] | None = None) -> list[JobResult]:
+            on_frames: Callable[[str, int], None] | None = None,
+            while_pooled: Callable[[], None] | None = None) -> list[JobResult]:
     """Run ``jobs`` and return their results in job order.
 
     ``executor="process"``: ``workers`` processes (1 = in this process); ``"dask"``: on the
     Dask cluster at ``address``, or on a local cluster of ``workers`` single-threaded
-    worker processes when none is given.
+    worker processes when none is given. ``while_pooled`` is called once, after the pool's
+    first finished job, while the others may still run (work this process can overlap).
     """
     if executor == "dask":
         return _execute_dask(jobs, workers, on_done, address)
@@ -75,9 +77,25 @@ def execute(jobs: Sequence[SequenceJob], workers: int,
         # separate interpreters, not fork: a forked child inherits the locks of OpenCV's
         # and BLAS's threads and can deadlock on them
         with WorkerPool(min(workers, len(rest))) as pool:
-            done.update(zip(rest, pool.run([jobs[i] for i in rest], on_done, on_frames),
+            done.update(zip(rest, pool.run([jobs[i] for i in rest],
+                                           _then_once(on_done, while_pooled), on_frames),
                             strict=True))
     return [done[i] for i in range(len(jobs))]
+
+
+def _then_once(on_done: Callable[[JobResult], None] | None,
+               after: Callable[[], None] | None) -> Callable[[JobResult], None] | None:
+    """``on_done``, followed the first time by ``after``."""
+    if after is None:
+        return on_done
+    pending = [after]
+
+    def call(result: JobResult) -> None:
+        if on_done is not None:
+            on_done(result)
+        if pending:
+            pending.pop()()
+    return call
 
 
 def _serial(jobs: Sequence[SequenceJob], on_done: Callable[[JobResult], None] | None,

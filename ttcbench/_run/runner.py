@@ -17,7 +17,7 @@ from typing import Any
 from ttcbench._cell import Cell, CellKey
 from ttcbench._files import atomic_write_text, write_json
 from ttcbench._run.executors import execute
-from ttcbench._run.jobs import CellFailure, JobResult, all_stored, jobs_of
+from ttcbench._run.jobs import CellFailure, JobResult, jobs_of
 from ttcbench._run.outdir import OutputFolder
 from ttcbench._run.provenance import provenance
 from ttcbench._run.resolve import RunConfig
@@ -112,11 +112,10 @@ def _run_locked(config: RunConfig, folder: OutputFolder, done: Callable[[JobResu
                    cells_dir=out_dir / "cells", resume=resume,
                    cell_timeout_s=None if limit == "none" else limit,
                    plots_dir=out_dir if in_jobs else None)
-    # matplotlib's import can overlap the pool's work; a rerun that only loads cells may
-    # draw nothing (figures are cached by content)
-    warm = plots and workers > 1 and not all(all_stored(job) for job in jobs)
-    results = execute(jobs, workers, _warming(done) if warm else done, executor=executor,
-                      address=dask_address, on_frames=on_frames)
+    # matplotlib's import overlaps the pool's work (a rerun that only loads cells never
+    # pools, and may draw nothing: figures are cached by content)
+    results = execute(jobs, workers, done, executor=executor, address=dask_address,
+                      on_frames=on_frames, while_pooled=_warm_up if plots else None)
     cells: dict[CellKey, Cell] = {}
     failures: list[CellFailure] = []
     notes: list[str] = []
@@ -151,18 +150,10 @@ def _run_locked(config: RunConfig, folder: OutputFolder, done: Callable[[JobResu
     return RunResult(out_dir, cells, board, timings, failures, notes)
 
 
-def _warming(done: Callable[[JobResult], None]) -> Callable[[JobResult], None]:
-    """``done``, and after the first job, matplotlib's import (the rest may still be running)."""
-    pending = [True]
+def _warm_up() -> None:
+    from ttcbench._score.plots import warm_up
 
-    def on_done(result: JobResult) -> None:
-        done(result)
-        if pending:
-            pending.clear()
-            from ttcbench._score.plots import warm_up
-
-            warm_up()
-    return on_done
+    warm_up()
 
 
 def _figure_stems(config: RunConfig, cells: dict[CellKey, Cell]) -> set[str]:
