@@ -159,6 +159,17 @@ sequences:
       motion: {speed_mps: 0.4, phases: [{start_s: 1.0, accel_mps2: -0.8},
                                         {start_s: 2.0, accel_mps2: 0.5},
                                         {start_s: 2.8, accel_mps2: 0.0}]}
+  # the same stop and go 0.7 m nearer (from 1.8 m): the robot drives off again 1.1 m short,
+  # so the 1-3 s before contact hold the recovery from the speed change (stop-and-go scores
+  # only its last 0.6 s, 1.6 s after it)
+  - name: stop-and-go-near
+    seeds: [1, 2, 3]
+    synthetic:
+      <<: *scene
+      obstacle: {<<: *cylinder, distance_m: 1.8}
+      motion: {speed_mps: 0.4, phases: [{start_s: 1.0, accel_mps2: -0.8},
+                                        {start_s: 2.0, accel_mps2: 0.5},
+                                        {start_s: 2.8, accel_mps2: 0.0}]}
   # a replayed speed profile (configs/profiles/odometry-example.csv, time_s, speed_mps): 0.5
   # m/s slowing to 0.3 around 2 s, then up to 0.6 m/s
   - name: odometry
@@ -188,4 +199,4 @@ policies:
   - stop-aware: {}
 output:
   dir: ../results/hard
-  plots: summary   # 33 sequences: the summary charts only (`ttcbench report DIR --plots all` for all)
+  plots: summary   # 60 sequences: the summary charts only (`ttcbench report DIR --plots all` for all)

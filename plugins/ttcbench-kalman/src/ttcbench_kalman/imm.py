@@ -15,6 +15,7 @@ from ttcbench.intervals import InnovationWindow
 from .common import inverse_intervals, size_accel
 from .inverse import first_root
 from .mixing import ImmBank
+from .noise import NoiseEstimate
 
 __all__ = ["ImmKalman", "ImmParams", "stay_probability", "transition_matrix"]
 
@@ -36,13 +37,16 @@ class ImmParams(SizeModelParams):
     """Options of ``imm``."""
 
     sigma_px: float = Field(1.0, gt=0, description="measurement noise std of S', px")
-    steady: float = Field(0.03, ge=0, description="steady regimes: std of the closing-speed "
+    steady: float = Field(0.01, ge=0, description="steady regimes: std of the closing-speed "
                           "change (cv) or of the acceleration change (ca) over one second, "
-                          "fraction of the speed (per second)")
+                          "fraction of the speed (per second): a speed-controlled cruise")
     agile: float = Field(0.3, ge=0, description="agile regime: the same, for a platform "
                          "changing speed by tens of percent within a second or two")
     jerk: float = Field(0.5, ge=0, description="manoeuvring regime: std of the change of "
                         "acceleration over one second, fraction of the speed per second")
+    learn_noise: bool = Field(False, description="learn the measurement noise from the "
+                              "measurements' own scatter, sigma_px its prior (a segmenter of "
+                              "unknown noise)")
     regime_s: float = Field(2.0, gt=0, description="mean time a regime lasts, s")
     floor: float = Field(1e-5, ge=0, description="least process std, fraction of y per frame "
                          "(only for a nearly static scene: above it the regimes' noise rules)")
@@ -82,12 +86,16 @@ class ImmKalman(SizeModel):
 
     The options are physical (seconds), so one default serves 10 Hz drives and 30 fps robots
     alike. Every std is at least ``floor`` x y. Measurement: y with :math:`R = (\sigma_{px} f /
-    S'^2)^2`. Regime transitions (:func:`transition_matrix`): a regime lasts ``regime_s`` on
-    average (stay with :func:`stay_probability`, 0.983 per frame at 30 fps for 2 s: a
-    platform cruises, brakes or speeds up for seconds, not frames), else move to any other
-    regime alike; the regimes start equally likely. Each frame the IMM mixes the filters by
-    their regime probabilities, predicts and updates each, and reweights the regimes by their
-    measurement likelihoods (:class:`~ttcbench_kalman.mixing.ImmBank`: the recursion of
+    S'^2)^2`; with ``learn_noise`` :math:`\sigma_{px}` is learnt from the measurements' scatter
+    about a local quadratic of y (:class:`~ttcbench_kalman.noise.NoiseEstimate`, windows of
+    0.5 s, forgetting time 3 s, ``sigma_px`` the prior with a weight of 1 s).
+
+    Regime transitions (:func:`transition_matrix`): a regime lasts ``regime_s`` on average
+    (stay with :func:`stay_probability`, 0.983 per frame at 30 fps for 2 s: a platform
+    cruises, brakes or speeds up for seconds, not frames), else move to any other regime alike;
+    the regimes start equally likely. Each frame the IMM mixes the filters by their regime
+    probabilities, predicts and updates each, and reweights the regimes by their measurement
+    likelihoods (:class:`~ttcbench_kalman.mixing.ImmBank`: the recursion of
     filterpy's ``IMMEstimator`` on stacked arrays; a frame without a measurement keeps the
     predicted regime probabilities).
 
@@ -110,6 +118,9 @@ class ImmKalman(SizeModel):
         """Forget all data."""
         self.bank: ImmBank | None = None
         self._innovations = InnovationWindow()
+        fps = self.camera.fps
+        self._noise = NoiseEstimate(self.params.sigma_px, window=max(round(0.5 * fps), 7),
+                                    memory=3.0 * fps, prior_weight=fps)
         self._last = Estimate(size=math.nan, size_rate=math.nan, ttc_frames=math.nan)
 
     def _start(self, y: float, r: float) -> ImmBank:
@@ -131,11 +142,22 @@ class ImmKalman(SizeModel):
         q: NDArray[np.float64] = (sigmas * sigmas)[:, None, None] * _GG + _EPS
         return q
 
+    def noise_std(self, size: float | None) -> float:
+        """The measurement noise std of S' (px) for this frame's usable ``size`` (or None).
+
+        ``sigma_px``; with ``learn_noise`` the estimate after ``size``.
+        """
+        if not self.params.learn_noise:
+            return self.params.sigma_px
+        self._noise.push(size, self.camera.focal_px)
+        return self._noise.sigma
+
     def update(self, z: Measurement | None) -> Estimate:
         """One frame: mix, predict, update with a usable measurement, estimate."""
         size = self.usable(z)
         f = self.camera.focal_px
-        r = math.nan if size is None else (self.params.sigma_px * f / (size * size)) ** 2
+        sigma = self.noise_std(size)  # every frame: a gap breaks the noise window's run
+        r = math.nan if size is None else (sigma * f / (size * size)) ** 2
         if self.bank is None:
             if size is None:
                 return self._last
