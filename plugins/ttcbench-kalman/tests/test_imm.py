@@ -24,6 +24,16 @@ def test_transition_matrix_rows_are_distributions():
     assert m.shape == (4, 4) and np.allclose(m.sum(axis=1), 1.0)
     assert np.allclose(np.diag(m), 0.95) and m[0, 1] == pytest.approx(0.05 / 3)
     assert transition_matrix(0.9, 3)[2, 0] == pytest.approx(0.05)
+    per = transition_matrix([0.99, 0.9, 0.99, 0.9])
+    assert np.allclose(per.sum(axis=1), 1.0) and np.allclose(np.diag(per), [0.99, 0.9, 0.99, 0.9])
+    assert per[1, 0] == pytest.approx(0.1 / 3) and per[0, 1] == pytest.approx(0.01 / 3)
+
+
+def test_the_held_regimes_last_longer_than_the_changes():
+    model = ImmKalman(CAM, hold_s=5.0, regime_s=2.0)
+    model.update(Measurement(size=50.0))
+    stays = np.diag(model.bank.M)
+    assert stays == pytest.approx([1 - 1 / 150, 1 - 1 / 60, 1 - 1 / 150, 1 - 1 / 60])
 
 
 def _mode_probabilities(speeds, noise=0.2):

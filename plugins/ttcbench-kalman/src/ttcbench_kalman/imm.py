@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 
 import numpy as np
 from numpy.typing import NDArray
@@ -24,6 +25,8 @@ REGIMES = ("steady", "agile", "accelerating", "manoeuvring")
 _F_CV = np.array([[1.0, 1.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 0.0]])
 _F_CA = np.array([[1.0, 1.0, 0.5], [0.0, 1.0, 1.0], [0.0, 0.0, 1.0]])
 _CA = np.array([False, False, True, True])
+# the regimes a platform holds for long (a cruise, a steady braking), against the changes
+_HELD = (True, False, True, False)
 _F = np.where(_CA[:, None, None], _F_CA, _F_CV)
 # the noise enters as a speed increment (cv) or an acceleration increment (ca)
 _G = np.where(_CA[:, None], [0.5, 1.0, 1.0], [0.5, 1.0, 0.0])
@@ -47,7 +50,10 @@ class ImmParams(SizeModelParams):
     learn_noise: bool = Field(False, description="learn the measurement noise from the "
                               "measurements' own scatter, sigma_px its prior (a segmenter of "
                               "unknown noise)")
-    regime_s: float = Field(2.0, gt=0, description="mean time a regime lasts, s")
+    hold_s: float = Field(5.0, gt=0, description="mean time a held regime lasts (the steady "
+                          "cruise, a steady braking or speeding up), s")
+    regime_s: float = Field(2.0, gt=0, description="mean time a changing regime lasts "
+                            "(agile, manoeuvring), s")
     floor: float = Field(1e-5, ge=0, description="least process std, fraction of y per frame "
                          "(only for a nearly static scene: above it the regimes' noise rules)")
 
@@ -60,10 +66,15 @@ def stay_probability(regime_s: float, fps: float) -> float:
     return 1.0 - 1.0 / max(regime_s * fps, 2.0)
 
 
-def transition_matrix(stay: float, n: int = len(REGIMES)) -> NDArray[np.float64]:
-    """Transitions among ``n`` regimes: stay with ``stay``, else move to any other alike."""
-    m = np.full((n, n), (1.0 - stay) / (n - 1))
-    np.fill_diagonal(m, stay)
+def transition_matrix(stay: float | Sequence[float],
+                      n: int = len(REGIMES)) -> NDArray[np.float64]:
+    """Transitions among ``n`` regimes: stay, else move to any other alike.
+
+    ``stay`` is the probability of staying, one for every regime or one per regime.
+    """
+    stays = np.broadcast_to(np.asarray(stay, dtype=float), (n,))
+    m = np.repeat(((1.0 - stays) / (n - 1))[:, None], n, axis=1)
+    np.fill_diagonal(m, stays)
     return m
 
 
@@ -90,9 +101,11 @@ class ImmKalman(SizeModel):
     about a local quadratic of y (:class:`~ttcbench_kalman.noise.NoiseEstimate`, windows of
     0.5 s, forgetting time 3 s, ``sigma_px`` the prior with a weight of 1 s).
 
-    Regime transitions (:func:`transition_matrix`): a regime lasts ``regime_s`` on average
-    (stay with :func:`stay_probability`, 0.983 per frame at 30 fps for 2 s: a platform
-    cruises, brakes or speeds up for seconds, not frames), else move to any other regime alike;
+    Regime transitions (:func:`transition_matrix`): the held regimes (steady, accelerating)
+    last ``hold_s`` on average, the changing ones (agile, manoeuvring) ``regime_s`` (stay
+    with :func:`stay_probability`: 0.993 and 0.983 per frame at 30 fps for 5 s and 2 s: a
+    platform cruises or brakes for seconds, longer than it takes to change its speed), else
+    move to any other regime alike;
     the regimes start equally likely. Each frame the IMM mixes the filters by their regime
     probabilities, predicts and updates each, and reweights the regimes by their measurement
     likelihoods (:class:`~ttcbench_kalman.mixing.ImmBank`: the recursion of
@@ -132,7 +145,8 @@ class ImmKalman(SizeModel):
         # step (in 1/frame) std/fps^(3/2)
         self._per_frame = np.array([p.steady / root, p.agile / root,
                                     p.steady / root ** 3, p.jerk / root ** 3])
-        stay = stay_probability(p.regime_s, self.camera.fps)
+        stay = [stay_probability(p.hold_s if held else p.regime_s, self.camera.fps)
+                for held in _HELD]
         return ImmBank(x=x, P=P, F=_F, M=transition_matrix(stay), mu=_MU0)
 
     def process_noise(self, x: NDArray[np.float64]) -> NDArray[np.float64]:
