@@ -99,18 +99,18 @@ class ImmKalman(SizeModel):
     alike. Every std is at least ``floor`` x y. Measurement: y with :math:`R = (\sigma_{px} f /
     S'^2)^2`; with ``learn_noise`` :math:`\sigma_{px}` is learnt from the measurements' scatter
     about a local quadratic of y (:class:`~ttcbench_kalman.noise.NoiseEstimate`, windows of
-    0.5 s, forgetting time 3 s, ``sigma_px`` the prior with a weight of 1 s).
+    0.5 s and at least 7 frames, forgetting time 3 s, ``sigma_px`` the prior with a weight of
+    1 s).
 
     Regime transitions (:func:`transition_matrix`): the held regimes (steady, accelerating)
     last ``hold_s`` on average, the changing ones (agile, manoeuvring) ``regime_s`` (stay
     with :func:`stay_probability`: 0.993 and 0.983 per frame at 30 fps for 5 s and 2 s: a
     platform cruises or brakes for seconds, longer than it takes to change its speed), else
-    move to any other regime alike;
-    the regimes start equally likely. Each frame the IMM mixes the filters by their regime
-    probabilities, predicts and updates each, and reweights the regimes by their measurement
-    likelihoods (:class:`~ttcbench_kalman.mixing.ImmBank`: the recursion of
-    filterpy's ``IMMEstimator`` on stacked arrays; a frame without a measurement keeps the
-    predicted regime probabilities).
+    move to any other regime alike; the regimes start equally likely. Each frame the IMM
+    mixes the filters by their regime probabilities, predicts and updates each, and reweights
+    the regimes by their measurement likelihoods (:class:`~ttcbench_kalman.mixing.ImmBank`:
+    the recursion of filterpy's ``IMMEstimator`` on stacked arrays; a frame without a
+    measurement keeps the predicted regime probabilities).
 
     TTC from the mixed state: :math:`\tau = -y/\dot y` frames (inf when not approaching);
     contact: the first root of :math:`y + \dot y t + \ddot y t^2/2`. The most probable regime

@@ -42,7 +42,8 @@ class NoiseEstimate:
 
     def __init__(self, sigma0: float, *, window: int, memory: float, prior_weight: float,
                  least: float = 0.1, most: float = 50.0) -> None:
-        self._sizes: deque[float] = deque(maxlen=max(window, 5))
+        self._window = max(window, 5)
+        self._sizes: deque[float] = deque(maxlen=self._window)
         self._var = sigma0 * sigma0
         self._weight = prior_weight
         self._forget = 1.0 - 1.0 / max(memory, 1.0)
@@ -61,7 +62,7 @@ class NoiseEstimate:
             return
         self._sizes.append(size)
         m = len(self._sizes)
-        if m < self._sizes.maxlen:  # type: ignore[operator]
+        if m < self._window:
             return
         s = np.fromiter(self._sizes, float, m)
         resid = _residual_projector(m) @ (focal_px / s)
