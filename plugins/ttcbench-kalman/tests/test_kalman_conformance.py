@@ -14,6 +14,7 @@ test_imm = model_conformance(ImmKalman, params={"regime_s": 1.0},
 test_inverse_adaptive = model_conformance(InverseKalman, params={"adaptive": True},
                                           noiseless_params={"sigma_px": 0.01,
                                                             "adaptive": True})
-test_imm_learnt_noise = model_conformance(ImmKalman, params={"learn_noise": True},
+test_imm_learnt_noise = model_conformance(ImmKalman, params={"noise": "learnt"},
                                           noiseless_params={"sigma_px": 0.01,
-                                                            "learn_noise": True})
+                                                            "noise": "learnt"})
+test_imm_fixed_noise = model_conformance(ImmKalman, params={"noise": "fixed"})

@@ -66,12 +66,14 @@ def test_the_estimate_stays_within_its_bounds():
     assert est.sigma == 3.0
 
 
-def test_imm_learns_the_noise_only_when_asked():
-    sizes = _sizes(300, 0.4)
-    cam = Camera(focal_px=F, fps=30.0)
-    fixed, learnt = ImmKalman(cam), ImmKalman(cam, learn_noise=True)
+@pytest.mark.parametrize(("noise", "true_std", "expected"), [
+    ("fixed", 0.4, 1.0), ("fixed", 3.0, 1.0),
+    ("learnt", 0.4, 0.4), ("learnt", 3.0, 3.0),
+    ("at-least", 0.4, 1.0), ("at-least", 3.0, 3.0),
+])
+def test_imm_takes_the_noise_as_told(noise, true_std, expected):
+    sizes = _sizes(300, true_std)
+    model = ImmKalman(Camera(focal_px=F, fps=30.0), noise=noise)
     for s in sizes:
-        fixed.update(Measurement(size=float(s)))
-        learnt.update(Measurement(size=float(s)))
-    assert fixed.noise_std(None) == 1.0
-    assert learnt.noise_std(float(sizes[-1])) == pytest.approx(0.4, rel=0.3)
+        model.update(Measurement(size=float(s)))
+    assert model.noise_std(float(sizes[-1])) == pytest.approx(expected, rel=0.3)

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
+from typing import Literal
 
 import numpy as np
 from numpy.typing import NDArray
@@ -39,7 +40,8 @@ _MU0 = np.full(len(REGIMES), 1.0 / len(REGIMES))
 class ImmParams(SizeModelParams):
     """Options of ``imm``."""
 
-    sigma_px: float = Field(1.0, gt=0, description="measurement noise std of S', px")
+    sigma_px: float = Field(1.0, gt=0, description="measurement noise std of S', px (the "
+                            "least, by default)")
     steady: float = Field(0.01, ge=0, description="steady regimes: std of the closing-speed "
                           "change (cv) or of the acceleration change (ca) over one second, "
                           "fraction of the speed (per second): a speed-controlled cruise")
@@ -47,9 +49,9 @@ class ImmParams(SizeModelParams):
                          "changing speed by tens of percent within a second or two")
     jerk: float = Field(0.5, ge=0, description="manoeuvring regime: std of the change of "
                         "acceleration over one second, fraction of the speed per second")
-    learn_noise: bool = Field(False, description="learn the measurement noise from the "
-                              "measurements' own scatter, sigma_px its prior (a segmenter of "
-                              "unknown noise)")
+    noise: Literal["at-least", "learnt", "fixed"] = Field(
+        "at-least", description="measurement noise: learnt from the measurements' scatter but "
+        "at least sigma_px (at-least), learnt with sigma_px its prior (learnt), or sigma_px")
     hold_s: float = Field(5.0, gt=0, description="mean time a held regime lasts (the steady "
                           "cruise, a steady braking or speeding up), s")
     regime_s: float = Field(2.0, gt=0, description="mean time a changing regime lasts "
@@ -97,10 +99,12 @@ class ImmKalman(SizeModel):
 
     The options are physical (seconds), so one default serves 10 Hz drives and 30 fps robots
     alike. Every std is at least ``floor`` x y. Measurement: y with :math:`R = (\sigma_{px} f /
-    S'^2)^2`; with ``learn_noise`` :math:`\sigma_{px}` is learnt from the measurements' scatter
-    about a local quadratic of y (:class:`~ttcbench_kalman.noise.NoiseEstimate`, windows of
-    0.5 s and at least 7 frames, forgetting time 3 s, ``sigma_px`` the prior with a weight of
-    1 s).
+    S'^2)^2`, :math:`\sigma` learnt from the measurements' scatter about a local quadratic of
+    y (:class:`~ttcbench_kalman.noise.NoiseEstimate`, windows of 0.5 s and at least 7 frames,
+    forgetting time 3 s, ``sigma_px`` the prior with a weight of 1 s) and by default at least
+    ``sigma_px`` (``noise: at-least``: a box edge is quantised to pixels and blurs, so a
+    smaller scatter is not trusted; a segmenter that scatters more, on real video, is taken
+    at its scatter). ``noise: learnt`` drops the bound, ``fixed`` uses ``sigma_px``.
 
     Regime transitions (:func:`transition_matrix`): the held regimes (steady, accelerating)
     last ``hold_s`` on average, the changing ones (agile, manoeuvring) ``regime_s`` (stay
@@ -157,14 +161,13 @@ class ImmKalman(SizeModel):
         return q
 
     def noise_std(self, size: float | None) -> float:
-        """The measurement noise std of S' (px) for this frame's usable ``size`` (or None).
-
-        ``sigma_px``; with ``learn_noise`` the estimate after ``size``.
-        """
-        if not self.params.learn_noise:
-            return self.params.sigma_px
+        """The measurement noise std of S' (px) after this frame's usable ``size`` (or None)."""
+        p = self.params
+        if p.noise == "fixed":
+            return p.sigma_px
         self._noise.push(size, self.camera.focal_px)
-        return self._noise.sigma
+        learnt = self._noise.sigma
+        return max(learnt, p.sigma_px) if p.noise == "at-least" else learnt
 
     def update(self, z: Measurement | None) -> Estimate:
         """One frame: mix, predict, update with a usable measurement, estimate."""
