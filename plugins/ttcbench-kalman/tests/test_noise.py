@@ -76,4 +76,4 @@ def test_imm_takes_the_noise_as_told(noise, true_std, expected):
     model = ImmKalman(Camera(focal_px=F, fps=30.0), noise=noise)
     for s in sizes:
         model.update(Measurement(size=float(s)))
-    assert model.noise_std(float(sizes[-1])) == pytest.approx(expected, rel=0.3)
+    assert model.noise_std() == pytest.approx(expected, rel=0.3)

@@ -160,12 +160,11 @@ class ImmKalman(SizeModel):
         q: NDArray[np.float64] = (sigmas * sigmas)[:, None, None] * _GG + _EPS
         return q
 
-    def noise_std(self, size: float | None) -> float:
-        """The measurement noise std of S' (px) after this frame's usable ``size`` (or None)."""
+    def noise_std(self) -> float:
+        """The measurement noise std of S' (px) the filter uses now (see ``noise``)."""
         p = self.params
         if p.noise == "fixed":
             return p.sigma_px
-        self._noise.push(size, self.camera.focal_px)
         learnt = self._noise.sigma
         return max(learnt, p.sigma_px) if p.noise == "at-least" else learnt
 
@@ -173,8 +172,9 @@ class ImmKalman(SizeModel):
         """One frame: mix, predict, update with a usable measurement, estimate."""
         size = self.usable(z)
         f = self.camera.focal_px
-        sigma = self.noise_std(size)  # every frame: a gap breaks the noise window's run
-        r = math.nan if size is None else (sigma * f / (size * size)) ** 2
+        if self.params.noise != "fixed":
+            self._noise.push(size, f)  # every frame: a gap breaks the window's run
+        r = math.nan if size is None else (self.noise_std() * f / (size * size)) ** 2
         if self.bank is None:
             if size is None:
                 return self._last

@@ -17,7 +17,8 @@ class NoiseEstimate:
 
     A size model assumes a measurement noise :math:`\sigma` of S'; the right value depends on
     the segmenter, the footage and the distance, and no default fits them all (the colour
-    mask of a rendered scene scatters by ~0.4 px, a key-point scale on real video by several).
+    mask of the hard suite's rendered scenes scatters by 0.33-0.45 px; other segmenters and
+    other footage scatter differently).
     This learns it from the data: over a sliding window of ``window`` consecutive frames the
     inverse size :math:`y = f/S'` is fitted by a quadratic in time (exact for a constant
     closing acceleration, so the motion does not leak into the residuals); the residuals,
