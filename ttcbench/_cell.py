@@ -100,7 +100,7 @@ class Column:
     unit: str
     description: str
     origin: Origin
-    get: Callable[[Any], float] | None = None
+    get: Callable[[Any], Any] | None = None
     integer: bool = False
 
     def value(self, obj: Any) -> float:
@@ -167,6 +167,14 @@ DISTANCE_TRUE = Column("distance_m_true", "m", "true distance to the nearest sur
                        get=lambda gt: gt.distance_m)
 SIZE_TRUE = Column("size_px_true", "px", "true apparent size", "truth",
                    get=lambda gt: gt.size_px)
+def _true_box(i: int) -> Callable[[Any], FloatArray]:
+    return lambda gt: np.asarray(gt.box, float)[:, i]
+
+
+BOX_X_TRUE = Column("box_x_true", "px", "true box, left edge", "truth", get=_true_box(0))
+BOX_Y_TRUE = Column("box_y_true", "px", "true box, top edge", "truth", get=_true_box(1))
+BOX_W_TRUE = Column("box_w_true", "px", "true box width", "truth", get=_true_box(2))
+BOX_H_TRUE = Column("box_h_true", "px", "true box height", "truth", get=_true_box(3))
 BBOX_X = Column("bbox_x", "px", "detected box, left edge", "detection", get=_bbox(0))
 BBOX_Y = Column("bbox_y", "px", "detected box, top edge", "detection", get=_bbox(1))
 BBOX_W = Column("bbox_w", "px", "detected box width", "detection", get=_bbox(2))
@@ -181,6 +189,7 @@ COLUMNS: tuple[Column, ...] = (
     COLLISION_FRAME_PRED, TTC_TRUE, COLLISION_FRAME_TRUE, DISTANCE_TRUE, SIZE_TRUE,
     BBOX_X, BBOX_Y, BBOX_W, BBOX_H, REGIME, REGIME_P, SIZE_ACCEL, TTC_LO, TTC_HI,
     COLLISION_FRAME_LO, COLLISION_FRAME_HI, INTERVAL_LEVEL,
+    BOX_X_TRUE, BOX_Y_TRUE, BOX_W_TRUE, BOX_H_TRUE,
 )
 #: the columns a ``predictions.csv`` must have (later ones are blank when absent)
 _REQUIRED = COLUMNS[:12]

@@ -97,6 +97,15 @@ class Segmenter(Plugin, abc.ABC):
     def reset(self) -> None:
         """Forget any state kept from earlier frames."""
 
+    def extent(self) -> Literal["height", "width"]:
+        """The obstacle's extent that ``Detection.size`` measures: ``height`` or ``width``.
+
+        Where the ground truth has the obstacle's box, the runner scores the size against
+        the same extent of that box. Default: the ``dimension`` parameter when the segmenter
+        has one, else ``height``.
+        """
+        return "width" if getattr(self.params, "dimension", "height") == "width" else "height"
+
     @abc.abstractmethod
     def segment(self, frame: NDArray[np.uint8]) -> Detection | None:
         """Return the obstacle's detection in a BGR uint8 frame, or None if not found."""

@@ -165,19 +165,31 @@ class GroundTruth:
         Distance from the camera to the obstacle's nearest surface in metres, nan if unknown.
     size_px : ndarray
         The true apparent size in pixels, nan if unknown.
+    box : ndarray
+        The obstacle's true image box per frame, shape (n, 4) as ``(x, y, w, h)`` pixels (a row
+        of nan where unknown), for instance the projection of its lidar points. Where a row is
+        known, a segmenter's size is scored against the box's extent that the segmenter
+        measures (:meth:`~ttcbench.Segmenter.extent`), and its box by the overlap (IoU).
     """
 
     ttc_frames: FloatArray
     collision_frame: FloatArray
     distance_m: FloatArray = field(default_factory=lambda: np.empty(0))
     size_px: FloatArray = field(default_factory=lambda: np.empty(0))
+    box: FloatArray = field(default_factory=lambda: np.empty((0, 4)))
 
     def __post_init__(self) -> None:
         n = len(self.ttc_frames)
         for key in ("distance_m", "size_px"):
             if len(getattr(self, key)) == 0:
                 object.__setattr__(self, key, np.full(n, np.nan))
-        for key in ("collision_frame", "distance_m", "size_px"):
+        if len(self.box) == 0:
+            object.__setattr__(self, "box", np.full((n, 4), np.nan))
+        box = np.asarray(self.box, float)
+        if box.ndim != 2 or box.shape[1] != 4:
+            raise ValueError(f"ground truth 'box' must have shape (n, 4) (got {box.shape})")
+        object.__setattr__(self, "box", box)
+        for key in ("collision_frame", "distance_m", "size_px", "box"):
             if len(getattr(self, key)) != n:
                 raise ValueError(f"ground truth '{key}' has {len(getattr(self, key))} rows, "
                                  f"expected {n}")

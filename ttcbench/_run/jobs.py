@@ -26,6 +26,7 @@ from ttcbench._run.pipeline import (
     run_model,
     segment_sequence,
     truth_columns,
+    truth_for,
 )
 from ttcbench._run.resolve import PluginSpec, RunConfig
 from ttcbench._run.store import (
@@ -109,7 +110,8 @@ def jobs_of(config: RunConfig, *, cache_dir: Path | None = None, cells_dir: Path
 
 def _cell(key: CellKey, meta: CellMeta, series: MeasurementSeries, res: ModelSeries,
           truth: dict[str, NDArray[np.float64]]) -> Cell:
-    data = {**series.frame_columns(), **series.columns, **res.columns, **truth}
+    data = {**series.frame_columns(), **series.columns, **res.columns,
+            **truth_for(truth, series.extent)}
     return Cell(key, meta, data, Costs.of(series.seg_us, res.model_us))
 
 

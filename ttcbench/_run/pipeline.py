@@ -20,12 +20,15 @@ from ttcbench._api.contract import check_detection, check_estimate, check_ground
 from ttcbench._api.interfaces import Segmenter, SizeModel, Source
 from ttcbench._api.values import Measurement
 from ttcbench._cell import (
+    BOX_H_TRUE,
+    BOX_W_TRUE,
     COLLISION_FRAME_HI,
     COLLISION_FRAME_LO,
     COLLISION_FRAME_PRED,
     DETECTED,
     FRAME,
     SIZE_MEAS,
+    SIZE_TRUE,
     TOUCHES_BORDER,
     columns_of,
 )
@@ -33,7 +36,7 @@ from ttcbench._run.deadline import Budget
 from ttcbench.geometry import contact_from_path
 
 __all__ = ["THUMB_WIDTH", "MeasurementSeries", "ModelSeries", "SegmenterError", "run_model",
-           "segment_sequence", "thumbnail_frames", "truth_columns"]
+           "segment_sequence", "thumbnail_frames", "truth_columns", "truth_for"]
 
 FloatArray = NDArray[np.float64]
 
@@ -45,6 +48,8 @@ class MeasurementSeries:
     columns: dict[str, FloatArray]
     seg_us: FloatArray
     unreadable: int = 0
+    #: the obstacle's extent the sizes measure (:meth:`Segmenter.extent`)
+    extent: str = "height"
 
     def __len__(self) -> int:
         return len(self.seg_us)
@@ -147,9 +152,18 @@ def segment_sequence(source: Source, segmenters: list[Segmenter],
             if det is not None:
                 for c in cols:
                     out[i].columns[c.name][k] = c.value(det)
-    for series in out:
+    for series, seg in zip(out, segmenters, strict=True):
         series.unreadable = unreadable
+        series.extent = _extent_of(seg)
     return out
+
+
+def _extent_of(seg: Segmenter) -> str:
+    try:
+        extent = seg.extent()
+    except Exception:  # a plugin's own override that fails: its sizes are heights
+        return "height"
+    return extent if extent in ("height", "width") else "height"
 
 
 def _contact_in(model: SizeModel, contact_in: float | None, horizon: int) -> float:
@@ -194,3 +208,19 @@ def truth_columns(source: Source) -> dict[str, FloatArray]:
     gt = check_ground_truth(source.ground_truth(), n, source.name)
     return {c.name: (np.full(n, np.nan) if gt is None else c.series(gt))
             for c in columns_of("truth")}
+
+
+def truth_for(truth: dict[str, FloatArray], extent: str) -> dict[str, FloatArray]:
+    """The truth columns of one segmenter's cells: its true size from the true box.
+
+    Where the ground truth has the obstacle's box, the true size is the box's ``extent``
+    (``width`` or ``height``, what the segmenter measures); elsewhere the source's own
+    ``size_px``.
+    """
+    if not truth:
+        return truth
+    side = truth[(BOX_W_TRUE if extent == "width" else BOX_H_TRUE).name]
+    known = np.isfinite(side)
+    if not known.any():
+        return truth
+    return {**truth, SIZE_TRUE.name: np.where(known, side, truth[SIZE_TRUE.name])}

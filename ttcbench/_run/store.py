@@ -31,7 +31,7 @@ __all__ = ["FORMAT", "cell_key", "clean_partial_files", "load_arrays", "load_cel
            "load_series", "save_arrays", "save_cell", "save_series", "segmentation_key"]
 
 #: bump when the stored layout or the meaning of a measurement changes
-FORMAT = 4
+FORMAT = 5
 
 
 def _digest(payload: dict[str, Any]) -> str:
@@ -86,17 +86,18 @@ def save_series(root: Path, key: str, series: MeasurementSeries) -> None:
     """Store a measurement series under ``root``."""
     save_arrays(root / f"seg-{key}.npz", {
         **series.columns, "_seg_us": series.seg_us,
-        "_unreadable": np.array([series.unreadable])})
+        "_unreadable": np.array([series.unreadable]), "_extent": np.array([series.extent])})
 
 
 def load_series(root: Path, key: str) -> MeasurementSeries | None:
     """A cached measurement series, or None (absent, unreadable or of another layout)."""
     data = load_arrays(root / f"seg-{key}.npz")
     names = [c.name for c in columns_of("detection")]
-    if data is None or not all(n in data for n in (*names, "_seg_us", "_unreadable")):
+    if data is None or not all(n in data for n in (*names, "_seg_us", "_unreadable",
+                                                    "_extent")):
         return None
     return MeasurementSeries({n: data[n] for n in names}, data["_seg_us"],
-                             int(data["_unreadable"][0]))
+                             int(data["_unreadable"][0]), str(data["_extent"][0]))
 
 
 def save_cell(root: Path, key: str, cell: Cell) -> None:

@@ -160,7 +160,8 @@ def build_leaderboard(cells: Cells, options: MetricsOptions, segmenters: Sequenc
 
 #: the segmenter table: a measurement method on its own, over the sequences
 SEGMENTER_COLUMNS = ("segmenter", "sequences", "detection_rate", "size_err_median",
-                     "size_err_p90", "seg_us_per_frame")
+                     "size_err_p90", "size_err_scaled_median", "iou_median", "iou50_rate",
+                     "seg_us_per_frame")
 
 
 def build_segmenter_table(cells: Cells, options: MetricsOptions,

@@ -81,6 +81,9 @@ class MetricsOptions(Params):
     warn_ttc_s: float = Field(2.0, gt=0, description="warn when the predicted TTC is below")
     warn_min_lead_s: float = Field(1.0, ge=0, description="a warning must come this early")
     rank_by: str = Field("rte_median_1_3s", description="leaderboard metric to rank by")
+    rte_range_s: tuple[float, float] = Field(
+        (2.0, 14.0), description="true-TTC range of rte_median_range, s: the horizon a "
+        "vehicle plans over, without the frames where a near stop drives the TTC to infinity")
     bootstrap_resamples: int = Field(1000, ge=0, le=100_000, description="bootstrap resamples "
                                      "of the sequences for confidence intervals (0: none)")
     bootstrap_seed: int = Field(0, ge=0, description="seed of the bootstrap (tables are "
@@ -96,6 +99,14 @@ class MetricsOptions(Params):
             raise ValueError(f"unknown metric '{name}'{did_you_mean(name, names)}; "
                              f"expected one of: {', '.join(names)}")
         return name
+
+    @field_validator("rte_range_s")
+    @classmethod
+    def _ordered(cls, lim: tuple[float, float]) -> tuple[float, float]:
+        if not 0 <= lim[0] < lim[1]:
+            raise ValueError(f"'rte_range_s' must be [low, high] with 0 <= low < high "
+                             f"(got {list(lim)})")
+        return lim
 
 
 def _bin_name(lo: float, hi: float) -> str:
@@ -192,6 +203,9 @@ METRICS: tuple[Metric, ...] = (
     Metric("rte_p90", "ratio", "90th percentile over approaching frames",
            lambda s: stat(s.rte, 90)),
     *_rte_bin_metrics(),
+    Metric("rte_median_range", "ratio", "median over frames with true TTC within the "
+           "options' rte_range_s (default 2-14 s)",
+           lambda s: stat(s.rte_in_bin(*s.options.rte_range_s), 50)),
     *_collision_metrics(),
     Metric("collision_frame_mae", "frames", "mean over frames with a true and forecast contact",
            lambda s: _mean(s.collision_abs_errors)),
@@ -240,6 +254,15 @@ METRICS: tuple[Metric, ...] = (
            lambda s: stat(s.size_errors, 50)),
     Metric("size_err_p90", "ratio", "90th percentile of the relative size error",
            lambda s: stat(s.size_errors, 90)),
+    Metric("size_err_scaled_median", "ratio", "median relative size error after the best "
+           "constant factor per sequence (what a TTC sees; the size error of a relative "
+           "segmenter)", lambda s: stat(s.size_errors_scaled, 50)),
+    Metric("iou_median", "ratio", "median IoU of the detected box with the true box (frames "
+           "with a true box; a miss counts 0)", lambda s: stat(s.ious, 50),
+           higher_is_better=True),
+    Metric("iou50_rate", "ratio", "share of frames with a true box whose detection overlaps "
+           "it by IoU >= 0.5", lambda s: _mean((s.ious >= 0.5).astype(float)),
+           higher_is_better=True),
     Metric("detection_rate", "ratio", "frames detected, of those whose true size is known",
            _detection_rate, higher_is_better=True),
     Metric("seg_us_per_frame", "us", "mean over frames", lambda s: s.cost("seg")),

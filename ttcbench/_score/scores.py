@@ -11,6 +11,14 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ttcbench._cell import (
+    BBOX_H,
+    BBOX_W,
+    BBOX_X,
+    BBOX_Y,
+    BOX_H_TRUE,
+    BOX_W_TRUE,
+    BOX_X_TRUE,
+    BOX_Y_TRUE,
     COLLISION_FRAME_PRED,
     COLLISION_FRAME_TRUE,
     DETECTED,
@@ -35,7 +43,7 @@ from ttcbench._score.frames import (
 if TYPE_CHECKING:
     from ttcbench._score.metrics import MetricsOptions
 
-__all__ = ["TTC_BINS_S", "Scores"]
+__all__ = ["TTC_BINS_S", "Scores", "box_ious", "scaled_size_errors"]
 
 FloatArray = NDArray[np.float64]
 
@@ -163,6 +171,18 @@ class Scores:
         return np.concatenate(parts)
 
     @cached_property
+    def size_errors_scaled(self) -> FloatArray:
+        """Relative size errors after each cell's best constant factor (see :func:`scaled_size_errors`)."""
+        parts = self._each("size_errors_scaled", scaled_size_errors)
+        return np.concatenate(parts) if parts else np.empty(0)
+
+    @cached_property
+    def ious(self) -> FloatArray:
+        """IoU of the detected box with the true box on frames with a true box (0: missed)."""
+        parts = self._each("ious", box_ious)
+        return np.concatenate(parts) if parts else np.empty(0)
+
+    @cached_property
     def detection(self) -> tuple[int, int]:
         """Frames with a detection, of the frames whose true size is known (the obstacle shows)."""
         hit = shown = 0
@@ -180,3 +200,35 @@ class Scores:
         pairs = [(n, m) for n, m in pairs if n > 0 and math.isfinite(m)]
         total = sum(n for n, _ in pairs)
         return sum(n * m for n, m in pairs) / total if total else math.nan
+
+
+def scaled_size_errors(cell: Cell) -> FloatArray:
+    """|c S'_meas - S'_true| / S'_true with c the median of S'_true / S'_meas over the cell.
+
+    A constant factor between measured and true size changes no TTC (tau = S / dS/dt); this
+    error is what remains, the only size error of a segmenter whose size is relative
+    (feature scale times the first box). Frames with a detection and a true size.
+    """
+    meas, true = cell[SIZE_MEAS], cell[SIZE_TRUE]
+    ok = np.isfinite(meas) & np.isfinite(true) & (true > 0) & (meas > 0)
+    if not ok.any():
+        return np.empty(0)
+    c = float(np.median(true[ok] / meas[ok]))
+    return np.asarray(np.abs(c * meas[ok] - true[ok]) / true[ok], float)
+
+
+def box_ious(cell: Cell) -> FloatArray:
+    """Intersection over union of the detected and the true box, on frames with a true box.
+
+    A frame without a detection counts 0 (the obstacle was there and not found).
+    """
+    tx, ty, tw, th = (cell[c] for c in (BOX_X_TRUE, BOX_Y_TRUE, BOX_W_TRUE, BOX_H_TRUE))
+    known = np.isfinite(tx) & np.isfinite(tw) & (tw > 0) & (th > 0)
+    dx, dy, dw, dh = (cell[c][known] for c in (BBOX_X, BBOX_Y, BBOX_W, BBOX_H))
+    tx, ty, tw, th = tx[known], ty[known], tw[known], th[known]
+    with np.errstate(invalid="ignore"):
+        iw = np.clip(np.minimum(dx + dw, tx + tw) - np.maximum(dx, tx), 0, None)
+        ih = np.clip(np.minimum(dy + dh, ty + th) - np.maximum(dy, ty), 0, None)
+        inter = iw * ih
+        iou = inter / (dw * dh + tw * th - inter)
+    return np.asarray(np.where(np.isfinite(iou), iou, 0.0), float)

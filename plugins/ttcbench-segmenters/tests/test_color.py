@@ -48,10 +48,24 @@ def test_roi_restricts_search_and_nothing_found_is_none():
     # track: false keeps to the ROI; tracking searches around it (the obstacle's first box)
     assert ColorSegmenter(Target(color="red", roi=(60, 60, 40, 40)), track=False
                           ).segment(frame) is None
-    near = ColorSegmenter(Target(color="red", roi=(25, 25, 20, 20))).segment(frame)
+    # a track never starts on a region mostly outside the ROI, even within the search margin
+    assert ColorSegmenter(Target(color="red", roi=(25, 25, 20, 20))).segment(frame) is None
+    near = ColorSegmenter(Target(color="red", roi=(8, 8, 30, 30))).segment(frame)
     assert near is not None and near.bbox == (10, 10, 20, 20)
     det = ColorSegmenter(Target(color="red")).segment(frame)
     assert det.bbox == (10, 10, 20, 20)
+
+
+def test_acquisition_keeps_to_the_roi_beside_a_larger_region():
+    # a big red region (a truck in the next lane) within the search margin, a small one (a
+    # tail lamp) inside the ROI: the track starts on the small one, and stays there
+    frame = np.full((120, 200, 3), 200, np.uint8)
+    frame[20:100, 10:70] = (30, 30, 220)
+    frame[50:60, 110:120] = (30, 30, 220)
+    seg = ColorSegmenter(Target(color="red", roi=(95, 35, 40, 40)))
+    for _ in range(5):
+        det = seg.segment(frame)
+        assert det is not None and det.bbox == (110, 50, 10, 10)
 
 
 def test_border_flag():

@@ -40,10 +40,15 @@ def test_acquisition_prefers_whole_regions_near_the_centre():
     t = Tracker(_params(), Box(280, 200, 80, 80))
     region = t.search_region((480, 640))
     assert region.w > 80  # the start box is searched around
-    centre, side, cut = Box(300, 220, 30, 30), Box(220, 150, 60, 60), Box(0, 200, 400, 30)
-    # the side box is 4x larger but 0.46 region sizes off centre: weight 0.18 x 3600 < 900
-    assert t.choose([side, centre, cut], [3600, 900, 12000], region, [False, False, True]) == 1
-    assert t.choose([cut], [12000], region, [True]) == 0  # only when nothing else
+    centre, side, cut = Box(300, 220, 30, 30), Box(270, 190, 60, 60), Box(270, 250, 100, 30)
+    # a border-cut region only when no whole one is there
+    assert t.choose([centre, cut], [900, 3000], region, [False, True]) == 0
+    assert t.choose([cut], [3000], region, [True]) == 0  # only when nothing else
+    assert t.choose([side], [3600], region) == 0
+    # mostly outside the start box (a larger region beside the obstacle): never a start
+    outside = Box(200, 150, 100, 100)  # 20 x 80 of its 100 x 100 inside
+    assert t.choose([outside], [10000], region) is None
+    assert t.choose([outside, centre], [10000, 900], region) == 1
 
 
 def test_coasting_then_reacquisition():

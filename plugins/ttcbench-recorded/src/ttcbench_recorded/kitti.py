@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from collections.abc import Iterator
-from dataclasses import dataclass
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
@@ -17,13 +17,12 @@ from ttcbench.timing import FrameGrid, frame_grid
 
 from .images import read_image
 from .kitti_files import read_calibration, read_scan, read_timestamps
+from .lidar import ClusterOptions, image_box, lead_obstacle
 from .truthparams import TruthParams, resolve, truth_of
 
 __all__ = ["KittiParams", "KittiSource", "LeadDistance"]
 
 Array = NDArray[np.float64]
-#: the ROI takes the lane points up to this height (velodyne z, m): a truck's rear, not trees
-_ROI_TOP_M = 2.0
 
 
 class KittiParams(TruthParams):
@@ -42,6 +41,14 @@ class KittiParams(TruthParams):
     min_points: int = Field(20, ge=1, description="fewer points in the box: no ground truth")
     scan_fraction: float = Field(0.8, gt=0, le=1, description="a scan with fewer points than "
                                  "this fraction of its neighbours' median is bad")
+    top_m: float = Field(2.0, description="the obstacle's points up to this height, velodyne z, "
+                         "m (a truck's rear, not trees)")
+    depth_m: float = Field(5.0, gt=0, description="the obstacle's points within this depth "
+                           "behind its nearest surface, m (a car's length)")
+    link_m: float = Field(0.35, gt=0, description="points closer than this belong to one "
+                          "obstacle, m (below the gap between two cars)")
+    outlier_m: float = Field(1.0, gt=0, description="a distance this far plus 10 % off the "
+                             "line through its neighbours' is a bad scan, m")
 
     @model_validator(mode="after")
     def _ordered(self) -> KittiParams:
@@ -49,17 +56,27 @@ class KittiParams(TruthParams):
             lo, hi = getattr(self, key)
             if not lo < hi:
                 raise ValueError(f"'{key}' must be [low, high] with low < high (got {[lo, hi]})")
+        if not self.top_m > self.height_m[0]:
+            raise ValueError(f"'top_m' must be above height_m's low end (got {self.top_m})")
         return self
+
+    def cluster(self) -> ClusterOptions:
+        """The lane band and clustering options of :func:`lead_obstacle`."""
+        return ClusterOptions(self.forward_m, self.lateral_m, self.height_m, self.percentile,
+                              self.min_points, top=self.top_m, depth_m=self.depth_m,
+                              link_m=self.link_m)
 
 
 @dataclass
 class LeadDistance:
-    """Per recorded scan: the lead obstacle's distance (nan: none) and why some are missing."""
+    """Per recorded scan: the lead obstacle's distance and image box (nan: none), and why."""
 
     distance_m: Array
+    box: Array
     bad_scans: list[int]
     sparse: list[int]
     missing: list[int]
+    outliers: list[int] = field(default_factory=list)
 
 
 def _bad_scans(counts: Array, fraction: float, half: int = 5) -> list[int]:
@@ -73,18 +90,42 @@ def _bad_scans(counts: Array, fraction: float, half: int = 5) -> list[int]:
     return bad
 
 
+def _outliers(d: Array, tolerance_m: float, half: int = 3) -> list[int]:
+    """Distances far off the line through their neighbours' (``half`` on each side).
+
+    A frame is an outlier where the neighbours agree with their own least-squares line (each
+    within a quarter of the tolerance) and the frame is off it by more than ``tolerance_m``
+    plus 10 % of the distance: a corrupt scan, not a new obstacle cutting in (that changes
+    the neighbours too).
+    """
+    out = []
+    k = np.arange(d.size)
+    for i in np.flatnonzero(np.isfinite(d)):
+        near = k[max(i - half, 0): i + half + 1]
+        near = near[(near != i) & np.isfinite(d[near])]
+        if near.size < 4:
+            continue
+        coef = np.polyfit(near - i, d[near], 1)
+        spread = np.abs(np.polyval(coef, near - i) - d[near]).max()
+        tol = tolerance_m + 0.1 * abs(coef[1])
+        if spread <= tol / 4 and abs(d[i] - coef[1]) > tol:
+            out.append(int(i))
+    return out
+
+
 class KittiSource(Source):
     """A KITTI raw drive (``..._sync`` folder), ground truth of the lead obstacle from the lidar.
 
     Camera: focal length from ``P_rect_0X``, nominal rate from the image timestamps (gaps are
-    missing frames, see :mod:`ttcbench.timing`). Ground truth: in every scan, the points inside
-    the ego-lane box (velodyne coordinates) are moved into the rectified camera frame; the
-    ``percentile`` of their forward coordinate is the distance from the camera to the lead
-    obstacle's nearest surface. A scan with far fewer points than its neighbours (truncated)
-    or with fewer than ``min_points`` in the box gives no distance (never a jump). Closing
-    speed, TTC and contact follow :mod:`ttcbench.truth`. The target's ROI is the first
-    measured obstacle's box: its lane points from the box's bottom up to 2 m above the sensor
-    and within 1 m behind its nearest surface, projected into the image.
+    missing frames, see :mod:`ttcbench.timing`). Ground truth (:mod:`ttcbench_recorded.lidar`):
+    in every scan, the ``percentile`` of the ego-lane box points' depth in the rectified
+    camera frame is the distance from the camera to the lead obstacle's nearest surface; the
+    obstacle is the lidar cluster at that surface, and its projection is the true image box
+    per frame (the runner scores each segmenter's size against the box's width or height and
+    its box by IoU). A scan with far fewer points than its neighbours (truncated), with fewer
+    than ``min_points`` in the box, or whose distance lies far off the line through its
+    neighbours' (a corrupt scan) gives no truth (never a jump). Closing speed, TTC and
+    contact follow :mod:`ttcbench.truth`. The target's ROI is the first true box.
     """
 
     name = "kitti"
@@ -113,53 +154,44 @@ class KittiSource(Source):
         h, w = first.shape[:2] if first is not None else (0, 0)
         self._camera = Camera(focal_px=self.calib.focal_px, fps=self.grid.fps, width=w,
                               height=h)
-        self.lead = self._lead_distance()
-        self._target = Target(roi=self._first_box(w, h))
-
-    def _box_points(self, scan: NDArray[np.float32], top_m: float | None = None) -> Array:
-        """Lane-box points in the camera frame (up to ``top_m`` instead of the box's top)."""
-        p = self.params
-        x, y, z = scan[:, 0], scan[:, 1], scan[:, 2]
-        top = p.height_m[1] if top_m is None else top_m
-        inside = ((x >= p.forward_m[0]) & (x <= p.forward_m[1]) & (np.abs(y) <= p.lateral_m)
-                  & (z >= p.height_m[0]) & (z <= top))
-        return self.calib.to_camera(scan[inside, :3].astype(float))
+        self.lead = self._lead_distance(w, h)
+        self._target = Target(roi=self._first_box())
 
     def _scan_path(self, image: Path) -> Path:
         return self.drive / "velodyne_points" / "data" / f"{image.stem}.bin"
 
-    def _lead_distance(self) -> LeadDistance:
+    def _lead_distance(self, width: int, height: int) -> LeadDistance:
         n = len(self.images)
         scans = [read_scan(self._scan_path(f)) for f in self.images]
         counts = np.array([0 if s is None else len(s) for s in scans], float)
         missing = [i for i, s in enumerate(scans) if s is None]
         bad = [i for i in _bad_scans(counts, self.params.scan_fraction) if i not in missing]
-        dist, sparse = np.full(n, np.nan), []
+        dist, box, sparse = np.full(n, np.nan), np.full((n, 4), np.nan), []
+        options = self.params.cluster()
         for i, scan in enumerate(scans):
             if scan is None or i in bad:
                 continue
-            cam = self._box_points(scan)
-            if len(cam) < self.params.min_points:
+            lead = lead_obstacle(scan, self.calib.to_camera, options)
+            if lead is None:
                 sparse.append(i)
                 continue
-            dist[i] = float(np.percentile(cam[:, 2], self.params.percentile))
-        return LeadDistance(dist, bad, sparse, missing)
+            dist[i] = lead.distance_m
+            found = image_box(lead.points, self.calib.project, width, height)
+            if found is not None:
+                box[i] = found
+        outliers = _outliers(dist, self.params.outlier_m)
+        dist[outliers] = np.nan
+        box[outliers] = np.nan
+        return LeadDistance(dist, box, bad, sparse, missing, outliers)
 
-    def _first_box(self, w: int, h: int) -> tuple[int, int, int, int] | None:
-        ok = np.flatnonzero(np.isfinite(self.lead.distance_m))
-        if ok.size == 0 or w == 0:
+    def _first_box(self) -> tuple[int, int, int, int] | None:
+        ok = np.flatnonzero(np.isfinite(self.lead.box[:, 0]))
+        if ok.size == 0:
             return None
-        i = int(ok[0])
-        scan = read_scan(self._scan_path(self.images[i]))
-        assert scan is not None
-        cam = self._box_points(scan, top_m=_ROI_TOP_M)  # the whole obstacle, not the band
-        cam = cam[(cam[:, 2] > 0.5) & (cam[:, 2] <= self.lead.distance_m[i] + 1.0)]
-        uv = self.calib.project(cam)
-        x0, y0 = np.clip(uv.min(axis=0), 0, [w - 1, h - 1])
-        x1, y1 = np.clip(uv.max(axis=0), 0, [w - 1, h - 1])
-        if x1 - x0 < 2 or y1 - y0 < 2:
+        x, y, w, h = self.lead.box[int(ok[0])]
+        if w < 2 or h < 2:
             return None
-        return int(x0), int(y0), int(x1 - x0) + 1, int(y1 - y0) + 1
+        return int(x), int(y), int(round(w)), int(round(h))
 
     @property
     def camera(self) -> Camera:
@@ -181,11 +213,12 @@ class KittiSource(Source):
 
     def ground_truth(self) -> GroundTruth:
         """Distance per frame from the lidar, speed and TTC derived (see the class doc)."""
-        d = np.full(len(self.grid), np.nan)
+        d, box = np.full(len(self.grid), np.nan), np.full((len(self.grid), 4), np.nan)
         for k, slot in enumerate(self.grid.slots):
             if slot is not None:
-                d[k] = self.lead.distance_m[slot]
-        return truth_of(d, self.grid.fps, self.params)
+                d[k], box[k] = self.lead.distance_m[slot], self.lead.box[slot]
+        gt = truth_of(d, self.grid.fps, self.params)
+        return replace(gt, box=box)
 
     def missing_frames(self) -> int:
         """The gaps of the frame grid (see :meth:`notes`)."""
@@ -202,6 +235,10 @@ class KittiSource(Source):
             out.append(f"{len(lead.bad_scans)} of {n} velodyne scans truncated (fewer than "
                        f"{self.params.scan_fraction:.0%} of their neighbours' points): no "
                        f"ground truth there (first: {self.images[lead.bad_scans[0]].stem})")
+        if lead.outliers:
+            out.append(f"{len(lead.outliers)} of {n} velodyne scans with a distance far off "
+                       f"their neighbours' (corrupt): no ground truth there (first: "
+                       f"{self.images[lead.outliers[0]].stem})")
         if lead.sparse:
             out.append(f"{len(lead.sparse)} of {n} scans with fewer than "
                        f"{self.params.min_points} points in the lane box: no ground truth")

@@ -30,8 +30,6 @@ class ExpansionParams(RelativeParams):
     rekey_scale: float = Field(0.05, gt=0, lt=1, description="|log scale| since the key "
                                "frame after which the current frame becomes the key (the "
                                "flow is local: keys are kept close)")
-    inset: float = Field(0.1, ge=0, lt=0.5, description="fit the flow on the box less this "
-                         "fraction of its size on each side (its outline mixes in background)")
 
 
 class ExpansionSegmenter(RelativeScaleSegmenter):
@@ -76,8 +74,7 @@ class ExpansionSegmenter(RelativeScaleSegmenter):
         a = np.ascontiguousarray(prev[y0:y1, x0:x1])
         b = np.ascontiguousarray(cur[y0:y1, x0:x1])
         flow = np.asarray(self._flow.calc(a, b, None), np.float32)  # type: ignore[call-overload]
-        inner = box.grown(-self.params.inset, 0.0) if self.params.inset > 0 else box
-        bx0, by0, bx1, by1 = inner.window(cur.shape)
+        bx0, by0, bx1, by1 = self.inner(box).window(cur.shape)
         st = self.params.step_px
         ys, xs = np.mgrid[by0:by1:st, bx0:bx1:st]
         if ys.size < 16:

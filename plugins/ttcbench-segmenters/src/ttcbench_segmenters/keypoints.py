@@ -98,7 +98,7 @@ class KeypointsSegmenter(RelativeScaleSegmenter):
              search: Box) -> Similarity | None:
         """The similarity of the box between ``prev`` and ``cur`` from matched keypoints."""
         p = self.params
-        ka, da = self._features(prev, box.window(prev.shape))
+        ka, da = self._features(prev, self.inner(box).window(prev.shape))
         kb, db = self._features(cur, self.region(cur.shape, search))
         if da is None or db is None or len(ka) < p.min_matches or len(kb) < 2:
             return None

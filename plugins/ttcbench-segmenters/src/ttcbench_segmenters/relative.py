@@ -50,6 +50,9 @@ class RelativeParams(Params):
                                "after which the current frame becomes the key")
     dimension: Dimension = Field("height", description="reported size: box height, width or "
                                  "sqrt_area (all scale alike)")
+    inset: float = Field(0.1, ge=0, lt=0.5, description="measure the scale on the box less "
+                         "this fraction of its size on each side (its outline mixes in "
+                         "background, whose scale is not the obstacle's)")
 
 
 class Similarity:
@@ -155,6 +158,10 @@ class RelativeScaleSegmenter(Segmenter, abc.ABC):
         return Detection(bbox=(float(x0), float(y0), float(x1 - x0), float(y1 - y0)),
                          area=float((x1 - x0) * (y1 - y0)), size=self.size,
                          touches_border=False)
+
+    def inner(self, box: Box) -> Box:
+        """The box less ``inset`` of its size on each side: the part that is the obstacle."""
+        return box.grown(-self.params.inset, 0.0) if self.params.inset > 0 else box
 
     def region(self, shape: tuple[int, ...], box: Box) -> tuple[int, int, int, int]:
         """The box grown by the margin, clipped: where the next frame is searched."""

@@ -12,8 +12,10 @@ geometrically while TTC is long). Each frame:
 3. **associate**: candidates must overlap the prediction (IoU >= ``gate_iou``) and keep its
    scale (|log area ratio| <= ``gate_scale``); the best IoU wins, then the smallest scale
    change. Without a track, the largest candidate weighted by its closeness to the centre of
-   the search region wins;
-   A region touching the image border is chosen only when no other is found;
+   the search region wins, among those lying mostly (at least half their area) inside the
+   start region: ``target.roi`` says where the obstacle is, so a track never starts on
+   something beside it (a red truck in the next lane). A region touching the image border
+   is chosen only when no other is found;
 4. **coast** through up to ``max_coast`` frames without an associated candidate (the
    prediction moves on), then drop the track and search the initial region again
    (re-acquisition).
@@ -119,6 +121,10 @@ class Tracker:
 
     def reset(self) -> None:
         """Forget the track."""
+        self._drop()
+        self.start = self.initial
+
+    def _drop(self) -> None:
         self.state: tuple[float, float, float, float] | None = None  # cx, cy, log w, log h
         self.rate = (0.0, 0.0, 0.0, 0.0)
         self.misses = 0
@@ -142,10 +148,10 @@ class Tracker:
         pred = self.predicted() if self.params.track else None
         if pred is not None:
             return pred.grown(self.params.search_margin, self.params.min_search_px)
-        if self.initial is not None:  # the obstacle's box at the start: look around it
+        if self.start is not None:  # the obstacle's box at the start: look around it
             if not self.params.track:
-                return self.initial
-            return self.initial.grown(self.params.search_margin, self.params.min_search_px)
+                return self.start
+            return self.start.grown(self.params.search_margin, self.params.min_search_px)
         return Box(0.0, 0.0, float(shape[1]), float(shape[0]))
 
     def choose(self, boxes: Sequence[Box], areas: Sequence[float], region: Box,
@@ -162,9 +168,10 @@ class Tracker:
         if pred is None:
             cut = cut if cut is not None else [False] * len(boxes)
             weights = [a * centred_weight(b, region, self.params.centre_sigma)
-                       * (_CUT_WEIGHT if c else 1.0)
+                       * (_CUT_WEIGHT if c else 1.0) * self._inside_start(b)
                        for b, a, c in zip(boxes, areas, cut, strict=True)]
-            return max(range(len(boxes)), key=weights.__getitem__)
+            best = max(range(len(boxes)), key=weights.__getitem__)
+            return best if weights[best] > 0 else None
         best: tuple[float, float, int] | None = None
         for i, b in enumerate(boxes):
             iou = b.iou(pred)
@@ -175,6 +182,15 @@ class Tracker:
                 best = (iou, -scale, i)
         return None if best is None else best[2]
 
+    def _inside_start(self, box: Box) -> float:
+        """1 when at least half of ``box`` lies inside the start region (or there is none)."""
+        if self.start is None or box.area <= 0:
+            return 1.0
+        s = self.start
+        iw = max(0.0, min(box.x + box.w, s.x + s.w) - max(box.x, s.x))
+        ih = max(0.0, min(box.y + box.h, s.y + s.h) - max(box.y, s.y))
+        return 1.0 if iw * ih >= 0.5 * box.area else 0.0
+
     def update(self, box: Box | None) -> None:
         """Advance one frame with the associated box (None: a miss, coast)."""
         if not self.params.track:
@@ -183,7 +199,7 @@ class Tracker:
             if self.state is not None:
                 self.misses += 1
                 if self.misses > self.params.max_coast:
-                    self.reset()
+                    self._drop()
             return
         cx, cy = box.centre
         obs = (cx, cy, math.log(max(box.w, 1e-3)), math.log(max(box.h, 1e-3)))
