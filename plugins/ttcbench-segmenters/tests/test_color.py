@@ -60,12 +60,37 @@ def test_acquisition_keeps_to_the_roi_beside_a_larger_region():
     # a big red region (a truck in the next lane) within the search margin, a small one (a
     # tail lamp) inside the ROI: the track starts on the small one, and stays there
     frame = np.full((120, 200, 3), 200, np.uint8)
-    frame[20:100, 10:70] = (30, 30, 220)
+    frame[20:100, 60:100] = (30, 30, 220)  # within the search margin of the ROI
     frame[50:60, 110:120] = (30, 30, 220)
-    seg = ColorSegmenter(Target(color="red", roi=(95, 35, 40, 40)))
+    seg = ColorSegmenter(Target(color="red", roi=(106, 46, 18, 18)))
     for _ in range(5):
         det = seg.segment(frame)
         assert det is not None and det.bbox == (110, 50, 10, 10)
+
+
+def test_lamp_pair_spans_the_obstacle_and_measures_the_separation():
+    # a grey car's rear (the ROI) with two red lamps: auto picks the pair; the size is the
+    # lamps' centroid distance, the box the ROI's shape at the pair's scale
+    def frame_at(scale: float) -> np.ndarray:
+        img = np.full((200, 300, 3), 120, np.uint8)
+        cx, cy, half, lamp = 150, 100, 40 * scale, round(6 * scale)
+        for x in (cx - half, cx + half):
+            img[int(cy - lamp): int(cy + lamp), int(x - lamp): int(x + lamp)] = (30, 30, 220)
+        return img
+
+    roi = (100, 70, 100, 60)
+    seg = ColorSegmenter(Target(color="red", roi=roi))
+    sizes = []
+    for k in range(6):
+        scale = 1.0 + 0.03 * k
+        det = seg.segment(frame_at(scale))
+        assert det is not None
+        sizes.append(det.size)
+        x, y, w, h = det.bbox
+        assert w / h == pytest.approx(100 / 60, rel=0.05)
+        assert x + w / 2 == pytest.approx(150, abs=1.5)
+    assert seg.extent() == "width"
+    assert np.allclose(np.array(sizes) / sizes[0], 1.0 + 0.03 * np.arange(6), atol=0.02)
 
 
 def test_border_flag():
@@ -103,7 +128,7 @@ def test_union_spans_two_tail_lamps_and_largest_keeps_one():
 
 
 def test_an_established_track_is_not_stolen_by_a_larger_region():
-    target = Target(color="red", roi=(80, 40, 40, 40))
+    target = Target(color="red", roi=(92, 57, 16, 16))
     seg = ColorSegmenter(target)
     for k in range(10):  # a red square near the centre, growing slowly
         frame = np.full((200, 300, 3), 180, np.uint8)

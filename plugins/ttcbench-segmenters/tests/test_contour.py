@@ -56,7 +56,9 @@ def _two_blobs():
 
 def test_roi_and_tracking_choose_the_region():
     frame = _two_blobs()
-    assert ContourSegmenter(Target(roi=(0, 50, 100, 100))).segment(frame).bbox[0] == 20
+    assert ContourSegmenter(Target(roi=(10, 70, 60, 60))).segment(frame).bbox[0] == 20
+    # an ROI far larger than any region in it frames no region: no start
+    assert ContourSegmenter(Target(roi=(0, 0, 150, 200))).segment(frame) is None
     seg = ContourSegmenter()
     first = seg.segment(frame)
     assert first.bbox[0] == 200  # the largest, near the centre

@@ -37,18 +37,20 @@ def test_gates_reject_far_and_fast_growing_candidates():
 
 
 def test_acquisition_prefers_whole_regions_near_the_centre():
-    t = Tracker(_params(), Box(280, 200, 80, 80))
+    t = Tracker(_params(), Box(290, 210, 60, 60))
     region = t.search_region((480, 640))
-    assert region.w > 80  # the start box is searched around
-    centre, side, cut = Box(300, 220, 30, 30), Box(270, 190, 60, 60), Box(270, 250, 100, 30)
+    assert region.w > 60  # the start box is searched around
+    centre, side, cut = Box(300, 220, 30, 30), Box(285, 205, 60, 60), Box(295, 240, 60, 25)
     # a border-cut region only when no whole one is there
-    assert t.choose([centre, cut], [900, 3000], region, [False, True]) == 0
-    assert t.choose([cut], [3000], region, [True]) == 0  # only when nothing else
+    assert t.choose([centre, cut], [900, 1500], region, [False, True]) == 0
+    assert t.choose([cut], [1500], region, [True]) == 0  # only when nothing else
     assert t.choose([side], [3600], region) == 0
     # mostly outside the start box (a larger region beside the obstacle): never a start
-    outside = Box(200, 150, 100, 100)  # 20 x 80 of its 100 x 100 inside
+    outside = Box(200, 150, 100, 100)  # 10 x 40 of its 100 x 100 inside
     assert t.choose([outside], [10000], region) is None
     assert t.choose([outside, centre], [10000, 900], region) == 1
+    # inside, but far smaller than the start box: a detail of the scene, not the obstacle
+    assert t.choose([Box(300, 220, 10, 10)], [100], region) is None
 
 
 def test_coasting_then_reacquisition():

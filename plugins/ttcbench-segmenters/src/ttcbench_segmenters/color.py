@@ -11,6 +11,7 @@ from pydantic import Field, field_validator
 
 from ttcbench import ParamError, Params, Target
 
+from .lamps import PairGeometry, lamp_pairs
 from .regions import Dimension, clean_mask, size_of
 from .tracked import Candidate, TrackedSegmenter, touches_image_border
 from .tracking import Box, TrackingParams
@@ -57,9 +58,13 @@ class ColorParams(TrackingParams):
     open_px: int = Field(3, ge=0, le=31, description="opening kernel (removes specks), 0 = off")
     close_px: int = Field(3, ge=0, le=31, description="closing kernel (fills holes), 0 = off")
     min_area_px: int = Field(12, ge=1, description="smaller regions count as no detection")
-    regions: Literal["tracked", "largest", "union"] = Field(
-        "tracked", description="the region that continues the track, the largest region, or "
-        "the union of every region in the search window (an obstacle of several coloured parts)")
+    regions: Literal["auto", "tracked", "largest", "union", "pair"] = Field(
+        "auto", description="the region that continues the track, the largest region, the "
+        "union of every region in the search window, a pair of like regions side by side (a "
+        "car's tail lamps), or auto: pair where the colour covers little of target.roi, "
+        "else tracked")
+    part_fraction: float = Field(0.25, gt=0, le=1, description="auto: the colour covering "
+                                 "less of target.roi than this marks parts of the obstacle")
 
     @field_validator("color")
     @classmethod
@@ -94,10 +99,14 @@ class ColorSegmenter(TrackedSegmenter):
     opening and closing (the paper, Sec. 3.1). ``regions``: ``tracked`` (default) takes the
     8-connected region that continues the track (at acquisition: the largest, weighted toward
     the centre of ``target.roi`` or the image), ``largest`` the largest region in the window,
-    ``union`` all target-coloured regions together (two tail lamps give a car's width). The
-    size is the region's ``height`` (the paper's S', default) or ``width`` as a sub-pixel
-    typical line extent (see :func:`~ttcbench_segmenters.regions.robust_extent`), or
-    ``sqrt_area``.
+    ``union`` all target-coloured regions together, ``pair`` two like regions side by side
+    (:mod:`ttcbench_segmenters.lamps`: a car's tail lamps; the size is the distance between
+    their centroids, a width, and the box the obstacle's, kept in proportion to the pair as
+    ``target.roi`` was at the start). ``auto`` (default) decides at the start: ``pair`` when
+    ``target.roi`` is given and the colour covers less than ``part_fraction`` of it (the
+    colour marks parts of a larger obstacle), else ``tracked``. The size is the region's
+    ``height`` (the paper's S', default) or ``width`` as a sub-pixel typical line extent (see
+    :func:`~ttcbench_segmenters.regions.robust_extent`), or ``sqrt_area``.
     """
 
     name = "color"
@@ -109,6 +118,29 @@ class ColorSegmenter(TrackedSegmenter):
         color = self.params.color if self.params.color is not None else self.target.color
         bounds = _resolve_ranges(color)
         self._ranges = [(np.array(lo, np.uint8), np.array(hi, np.uint8)) for lo, hi in bounds]
+
+    def reset(self) -> None:
+        """Forget the track and the region mode ``auto`` chose."""
+        super().reset()
+        self._mode: str | None = None if self.params.regions == "auto" else self.params.regions
+        self._pair: PairGeometry | None = None
+
+    def extent(self) -> Literal["height", "width"]:
+        """A pair's size is a width (the lamps' separation); else the ``dimension``."""
+        if self._mode == "pair":
+            return "width"
+        return "width" if self.params.dimension == "width" else "height"
+
+    def _choose_mode(self, frame: NDArray[np.uint8]) -> str:
+        roi = self.target.roi
+        if roi is None:
+            return "tracked"
+        x, y, w, h = (int(v) for v in roi)
+        crop = frame[max(y, 0):max(y + h, 0), max(x, 0):max(x + w, 0)]
+        if crop.size == 0:
+            return "tracked"
+        covered = float(np.count_nonzero(self._mask(crop))) / (crop.shape[0] * crop.shape[1])
+        return "pair" if covered < self.params.part_fraction else "tracked"
 
     def _mask(self, crop: NDArray[np.uint8]) -> NDArray[np.uint8]:
         hsv = cv2.cvtColor(crop, cv2.COLOR_BGR2HSV)
@@ -122,12 +154,16 @@ class ColorSegmenter(TrackedSegmenter):
         """The target-coloured regions of the window (one, their union, with ``union``)."""
         x0, y0, x1, y1 = window
         offset, shape = (x0, y0), frame.shape
+        if self._mode is None:
+            self._mode = self._choose_mode(frame)
         mask = self._mask(frame[y0:y1, x0:x1])
-        n, labels, stats, _ = cv2.connectedComponentsWithStats(mask, connectivity=8)
+        n, labels, stats, cents = cv2.connectedComponentsWithStats(mask, connectivity=8)
         keep = [i for i in range(1, n) if stats[i, cv2.CC_STAT_AREA] >= self.params.min_area_px]
-        if self.params.regions == "union":
+        if self._mode == "pair":
+            return self._pairs(stats[keep], cents[keep], offset, shape)
+        if self._mode == "union":
             return [self._candidate(np.isin(labels, keep), offset, shape)] if keep else []
-        if self.params.regions == "largest" and keep:
+        if self._mode == "largest" and keep:
             keep = [max(keep, key=lambda i: stats[i, cv2.CC_STAT_AREA])]
         return [self._candidate(labels == i, offset, shape) for i in keep]
 
@@ -141,3 +177,27 @@ class ColorSegmenter(TrackedSegmenter):
         gx, gy = x + offset[0], y + offset[1]
         return Candidate(Box(float(gx), float(gy), float(w), float(h)), area, size,
                          touches_image_border(gx, gy, w, h, shape))
+
+    def _pairs(self, stats: NDArray[np.int32], cents: NDArray[np.float64],
+               offset: tuple[int, int], shape: tuple[int, ...]) -> list[Candidate]:
+        """Lamp pairs as candidates: the obstacle's box in proportion to the pair."""
+        found = lamp_pairs(stats, cents, offset)
+        if self._pair is None:  # the start: the widest pair inside the ROI fixes the geometry
+            roi = self.target.roi
+            if roi is None or not found:
+                return []
+            x, y, w, h = (float(v) for v in roi)
+            inside = [p for p in found if x <= p.left and p.right <= x + w
+                      and y <= p.cy <= y + h]
+            if not inside:
+                return []
+            first = max(inside, key=lambda p: p.separation)
+            self._pair = PairGeometry.of(first, Box(x, y, w, h))
+            found = [first]
+        out = []
+        for p in found:
+            box = self._pair.box(p)
+            cut = touches_image_border(int(p.left), int(p.top), int(p.right - p.left),
+                                       int(p.bottom - p.top), shape)
+            out.append(Candidate(box, box.area, p.separation, cut))
+        return out

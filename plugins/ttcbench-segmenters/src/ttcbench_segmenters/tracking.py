@@ -13,8 +13,9 @@ geometrically while TTC is long). Each frame:
    scale (|log area ratio| <= ``gate_scale``); the best IoU wins, then the smallest scale
    change. Without a track, the largest candidate weighted by its closeness to the centre of
    the search region wins, among those lying mostly (at least half their area) inside the
-   start region: ``target.roi`` says where the obstacle is, so a track never starts on
-   something beside it (a red truck in the next lane). A region touching the image border
+   start region and at least ``min_roi_fraction`` of its area: ``target.roi`` says where
+   the obstacle is and how large, so a track never starts on something beside it (a red
+   truck in the next lane) or on a detail of it (a lamp, a shadow under a grey car). A region touching the image border
    is chosen only when no other is found;
 4. **coast** through up to ``max_coast`` frames without an associated candidate (the
    prediction moves on), then drop the track and search the initial region again
@@ -99,6 +100,9 @@ class TrackingParams(Params):
     max_coast: int = Field(15, ge=0, description="frames a track survives without a match")
     centre_sigma: float = Field(0.35, gt=0, description="acquisition: preference for the "
                                 "centre of the search region (fraction of its size)")
+    min_roi_fraction: float = Field(0.2, ge=0, le=1, description="acquisition: a region "
+                                    "smaller than this share of target.roi's area is a part "
+                                    "of the scene, not the obstacle the ROI frames")
 
 
 def centred_weight(box: Box, region: Box, sigma: float) -> float:
@@ -183,10 +187,16 @@ class Tracker:
         return None if best is None else best[2]
 
     def _inside_start(self, box: Box) -> float:
-        """1 when at least half of ``box`` lies inside the start region (or there is none)."""
-        if self.start is None or box.area <= 0:
+        """1 when ``box`` may start the track in the start region (always without one).
+
+        At least half of ``box`` inside the region, and ``box`` at least
+        ``min_roi_fraction`` of the region's area.
+        """
+        if self.start is None:
             return 1.0
         s = self.start
+        if box.area <= 0 or box.area < self.params.min_roi_fraction * s.area:
+            return 0.0
         iw = max(0.0, min(box.x + box.w, s.x + s.w) - max(box.x, s.x))
         ih = max(0.0, min(box.y + box.h, s.y + s.h) - max(box.y, s.y))
         return 1.0 if iw * ih >= 0.5 * box.area else 0.0
