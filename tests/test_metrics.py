@@ -272,3 +272,65 @@ def test_stat_keeps_infinite_values_infinite():
     assert stat(np.array([1.0, inf, inf]), 50) == inf
     assert stat(np.array([1.0, 2.0, inf, nan]), 50) == 2.0
     assert math.isnan(stat(np.array([nan]), 50))
+
+
+def _box_cell(det_boxes, true_boxes):
+    from ttcbench._cell import (
+        BBOX_H, BBOX_W, BBOX_X, BBOX_Y, BOX_H_TRUE, BOX_W_TRUE, BOX_X_TRUE, BOX_Y_TRUE,
+    )
+
+    n = len(true_boxes)
+    cell = _cell(pred=np.full(n, 5.0), true=np.full(n, 5.0))
+    for cols, boxes in (((BBOX_X, BBOX_Y, BBOX_W, BBOX_H), det_boxes),
+                        ((BOX_X_TRUE, BOX_Y_TRUE, BOX_W_TRUE, BOX_H_TRUE), true_boxes)):
+        arr = np.array([(nan,) * 4 if b is None else b for b in boxes], float)
+        for i, c in enumerate(cols):
+            cell.data[c.name] = arr[:, i]
+    return cell
+
+
+def test_iou_of_detected_and_true_boxes_a_miss_counts_zero():
+    from ttcbench._score.scores import box_ious
+
+    cell = _box_cell([(0, 0, 10, 10), (5, 0, 10, 10), None, (0, 0, 10, 10)],
+                     [(0, 0, 10, 10), (0, 0, 10, 10), (0, 0, 10, 10), None])
+    assert box_ious(cell) == pytest.approx([1.0, 50 / 150, 0.0])  # the 4th has no truth
+    stats = aggregate([cell], _opts())
+    assert stats["iou_median"] == pytest.approx(1 / 3)
+    assert stats["iou50_rate"] == pytest.approx(1 / 3)
+
+
+@given(st.floats(0.05, 20.0), st.floats(-0.2, 0.2))
+def test_scaled_size_error_ignores_a_constant_factor(factor, bias):
+    from ttcbench._score.scores import scaled_size_errors
+
+    true = np.linspace(100.0, 200.0, 20)
+    cell = _size_cell(true, factor * true, true)
+    assert np.allclose(scaled_size_errors(cell), 0.0, atol=1e-9)
+    # a growth wrong by ``bias`` over the sequence is seen whatever the factor: the factor
+    # fits the middle, the ends are off by about half the bias
+    wrong = factor * true * (1 + bias * np.linspace(0, 1, 20))
+    errs = scaled_size_errors(_size_cell(true, wrong, true))
+    assert 0.4 * abs(bias) - 1e-9 <= errs.max() <= 0.6 * abs(bias) + 1e-9
+
+
+def test_rte_median_range_uses_the_configured_true_ttc_range():
+    true = np.array([1.0, 3.0, 5.0, 10.0, 16.0])  # seconds at fps 1
+    pred = true * np.array([2.0, 1.1, 1.2, 1.3, 3.0])
+    cell = _cell(pred, true)
+    assert aggregate([cell], _opts())["rte_median_range"] == pytest.approx(0.2)
+    assert aggregate([cell], _opts(rte_range_s=(0, 4)))["rte_median_range"] == pytest.approx(
+        0.55)
+    with pytest.raises(ValueError, match="rte_range_s"):
+        _opts(rte_range_s=(5, 2))
+
+
+def test_the_true_size_follows_the_extent_the_segmenter_measures():
+    from ttcbench._cell import BOX_H_TRUE, BOX_W_TRUE, SIZE_TRUE
+    from ttcbench._run.pipeline import truth_for
+
+    truth = {SIZE_TRUE.name: np.array([7.0, 7.0, 7.0]),
+             BOX_W_TRUE.name: np.array([100.0, nan, 120.0]),
+             BOX_H_TRUE.name: np.array([50.0, nan, 60.0])}
+    assert truth_for(truth, "width")[SIZE_TRUE.name] == pytest.approx([100.0, 7.0, 120.0])
+    assert truth_for(truth, "height")[SIZE_TRUE.name] == pytest.approx([50.0, 7.0, 60.0])

@@ -139,3 +139,19 @@ def test_a_frame_without_measurement_keeps_the_predicted_regime_probabilities():
                    M=transition_matrix(0.8, 3), mu=np.array([1.0, 0.0, 0.0]))
     bank.step(np.zeros((3, 1, 1)), None, 1.0)
     assert np.allclose(bank.mu, [0.8, 0.1, 0.1]) and np.isclose(bank.mu.sum(), 1.0)
+
+
+def test_accel_lets_a_slow_approach_change_speed():
+    """10 Hz, 8 m behind a car closing at 0.6 m/s that speeds up to 0.9 m/s over 2 s."""
+    cam = Camera(focal_px=720.0, fps=10.0)
+    v = np.concatenate([np.full(20, 0.6), np.linspace(0.6, 0.9, 20), np.full(20, 0.9)]) / 10
+    z = 8.0 - np.concatenate([[0.0], np.cumsum(v[:-1])])
+    sizes = 720 * 1.7 / z
+    true = z / v
+    late = np.arange(len(z)) >= 40  # after the change
+    errors = {}
+    for accel in (0.0, 0.1):
+        model = ImmKalman(cam, accel=accel)
+        ttc = np.array([model.update(Measurement(size=s)).ttc_frames for s in sizes])
+        errors[accel] = np.median(np.abs(ttc[late] - true[late]) / true[late])
+    assert errors[0.1] < 0.7 * errors[0.0], errors

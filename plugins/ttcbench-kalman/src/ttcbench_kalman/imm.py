@@ -58,6 +58,10 @@ class ImmParams(SizeModelParams):
                             "(agile, manoeuvring), s")
     floor: float = Field(1e-5, ge=0, description="least process std, fraction of y per frame "
                          "(only for a nearly static scene: above it the regimes' noise rules)")
+    accel: float = Field(0.0, ge=0, description="least closing acceleration every regime "
+                         "allows: std of the speed change over one second, fraction of the "
+                         "distance per second (1/s^2); a platform's braking is bounded in "
+                         "m/s^2, not in proportion to its speed (0: off)")
 
 
 def stay_probability(regime_s: float, fps: float) -> float:
@@ -98,7 +102,14 @@ class ImmKalman(SizeModel):
     - *manoeuvring*: the same model with ``jerk`` (braking that sets in or lets go).
 
     The options are physical (seconds), so one default serves 10 Hz drives and 30 fps robots
-    alike. Every std is at least ``floor`` x y. Measurement: y with :math:`R = (\sigma_{px} f /
+    alike. With ``accel`` > 0 every regime's std is at least ``accel`` :math:`y / fps^{3/2}`:
+    white acceleration whose speed change over one second has std ``accel`` x the distance
+    (y). A platform's acceleration is bounded in m/s², not as a share of its speed: a car
+    creeping at 0.6 m/s 8 m behind another brakes or speeds up by 0.5-1 m/s² (about 0.1 of
+    the distance per s²); with noise relative to the speed alone, a slow approach is taken as
+    unable to change and the forecast lags. It is off by default: at 0.1 it costs the
+    rendered constant-speed scenes at 30 fps (their cruise is exact) more than it gains on a
+    real drive (see the README's real-data section). Every std is also at least ``floor`` x y. Measurement: y with :math:`R = (\sigma_{px} f /
     S'^2)^2`, :math:`\sigma` learnt from the measurements' scatter about a local quadratic of
     y (:class:`~ttcbench_kalman.noise.NoiseEstimate`, windows of 0.5 s and at least 7 frames,
     forgetting time 3 s, ``sigma_px`` the prior with a weight of 1 s) and by default at least
@@ -149,6 +160,8 @@ class ImmKalman(SizeModel):
         # step (in 1/frame) std/fps^(3/2)
         self._per_frame = np.array([p.steady / root, p.agile / root,
                                     p.steady / root ** 3, p.jerk / root ** 3])
+        # the least speed increment per frame, per unit of y (white acceleration accel y)
+        self._least = max(p.floor, p.accel / root ** 3)
         stay = [stay_probability(p.hold_s if held else p.regime_s, self.camera.fps)
                 for held in _HELD]
         return ImmBank(x=x, P=P, F=_F, M=transition_matrix(stay), mu=_MU0)
@@ -156,7 +169,7 @@ class ImmKalman(SizeModel):
     def process_noise(self, x: NDArray[np.float64]) -> NDArray[np.float64]:
         """Each regime's Q (4, 3, 3) around the mixed state ``x``: std scale x |dy/dt|."""
         y, v = abs(float(x[0])), abs(float(x[1]))
-        sigmas = np.maximum(self._per_frame * v, self.params.floor * y)
+        sigmas = np.maximum(self._per_frame * v, self._least * y)
         q: NDArray[np.float64] = (sigmas * sigmas)[:, None, None] * _GG + _EPS
         return q
 
