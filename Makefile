@@ -1,4 +1,4 @@
-# ttcbench: `make demo` sets up .venv, installs the core and every plugin, runs the benchmark
+# ttcbench: `make demo` sets up .venv, installs the core and every plugin, runs the benchmarks
 # into out/ (`make results`: into results/, the committed reference);
 # `make test` installs what it needs, then lints, type-checks and runs the tests.
 PYTHON ?= python3
@@ -41,6 +41,9 @@ demo: install
 	@if [ -f "$(DATA)/real/byu_can/gt.csv" ]; then \
 		$(BIN)/ttcbench run configs/real.yaml --out $(DEMO_OUT)/real; \
 	else echo "skipping configs/real.yaml: no real data under $(DATA) (set TTCBENCH_DATA)"; fi
+	@if [ -d "$(DATA)/real/kitti_sfnd/2011_09_26" ]; then \
+		$(BIN)/ttcbench run configs/kitti-sample.yaml --out $(DEMO_OUT)/kitti-sample; \
+	else echo "skipping configs/kitti-sample.yaml: no KITTI sample under $(DATA)/real"; fi
 	@if $(BIN)/ttcbench data path $(KITTI_DRIVES) >/dev/null 2>&1; then \
 		$(BIN)/ttcbench run configs/kitti.yaml --out $(DEMO_OUT)/kitti --quiet; \
 	else echo "skipping configs/kitti.yaml: fetch the drives with: $(BIN)/ttcbench data fetch $(KITTI_DRIVES)"; fi

@@ -276,7 +276,14 @@ def test_stat_keeps_infinite_values_infinite():
 
 def _box_cell(det_boxes, true_boxes):
     from ttcbench._cell import (
-        BBOX_H, BBOX_W, BBOX_X, BBOX_Y, BOX_H_TRUE, BOX_W_TRUE, BOX_X_TRUE, BOX_Y_TRUE,
+        BBOX_H,
+        BBOX_W,
+        BBOX_X,
+        BBOX_Y,
+        BOX_H_TRUE,
+        BOX_W_TRUE,
+        BOX_X_TRUE,
+        BOX_Y_TRUE,
     )
 
     n = len(true_boxes)

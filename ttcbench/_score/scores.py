@@ -172,7 +172,10 @@ class Scores:
 
     @cached_property
     def size_errors_scaled(self) -> FloatArray:
-        """Relative size errors after each cell's best constant factor (see :func:`scaled_size_errors`)."""
+        """Relative size errors after each cell's best constant factor.
+
+        See :func:`scaled_size_errors`.
+        """
         parts = self._each("size_errors_scaled", scaled_size_errors)
         return np.concatenate(parts) if parts else np.empty(0)
 

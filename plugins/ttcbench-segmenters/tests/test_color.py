@@ -86,7 +86,7 @@ def test_lamp_pair_spans_the_obstacle_and_measures_the_separation():
         det = seg.segment(frame_at(scale))
         assert det is not None
         sizes.append(det.size)
-        x, y, w, h = det.bbox
+        x, _, w, h = det.bbox
         assert w / h == pytest.approx(100 / 60, rel=0.05)
         assert x + w / 2 == pytest.approx(150, abs=1.5)
     assert seg.extent() == "width"

@@ -109,9 +109,11 @@ class ImmKalman(SizeModel):
     the distance per s²); with noise relative to the speed alone, a slow approach is taken as
     unable to change and the forecast lags. It is off by default: at 0.1 it costs the
     rendered constant-speed scenes at 30 fps (their cruise is exact) more than it gains on a
-    real drive (see the README's real-data section). Every std is also at least ``floor`` x y. Measurement: y with :math:`R = (\sigma_{px} f /
-    S'^2)^2`, :math:`\sigma` learnt from the measurements' scatter about a local quadratic of
-    y (:class:`~ttcbench_kalman.noise.NoiseEstimate`, windows of 0.5 s and at least 7 frames,
+    real drive (see the README's real-data section). Every std is also at least ``floor`` x y.
+
+    Measurement: y with :math:`R = (\sigma_{px} f / S'^2)^2`, :math:`\sigma` learnt from
+    the measurements' scatter about a local quadratic of y
+    (:class:`~ttcbench_kalman.noise.NoiseEstimate`, windows of 0.5 s and at least 7 frames,
     forgetting time 3 s, ``sigma_px`` the prior with a weight of 1 s) and by default at least
     ``sigma_px`` (``noise: at-least``: a box edge is quantised to pixels and blurs, so a
     smaller scatter is not trusted; a segmenter that scatters more, on real video, is taken

@@ -191,7 +191,7 @@ class KittiSource(Source):
         x, y, w, h = self.lead.box[int(ok[0])]
         if w < 2 or h < 2:
             return None
-        return int(x), int(y), int(round(w)), int(round(h))
+        return int(x), int(y), round(w), round(h)
 
     @property
     def camera(self) -> Camera:

@@ -160,7 +160,8 @@ class ColorSegmenter(TrackedSegmenter):
         n, labels, stats, cents = cv2.connectedComponentsWithStats(mask, connectivity=8)
         keep = [i for i in range(1, n) if stats[i, cv2.CC_STAT_AREA] >= self.params.min_area_px]
         if self._mode == "pair":
-            return self._pairs(stats[keep], cents[keep], offset, shape)
+            return self._pairs(np.asarray(stats[keep], np.int32),
+                               np.asarray(cents[keep], np.float64), offset, shape)
         if self._mode == "union":
             return [self._candidate(np.isin(labels, keep), offset, shape)] if keep else []
         if self._mode == "largest" and keep:

@@ -15,8 +15,8 @@ geometrically while TTC is long). Each frame:
    the search region wins, among those lying mostly (at least half their area) inside the
    start region and at least ``min_roi_fraction`` of its area: ``target.roi`` says where
    the obstacle is and how large, so a track never starts on something beside it (a red
-   truck in the next lane) or on a detail of it (a lamp, a shadow under a grey car). A region touching the image border
-   is chosen only when no other is found;
+   truck in the next lane) or on a detail of it (a lamp, a shadow under a grey car). A
+   region touching the image border is chosen only when no other is found;
 4. **coast** through up to ``max_coast`` frames without an associated candidate (the
    prediction moves on), then drop the track and search the initial region again
    (re-acquisition).
@@ -174,8 +174,8 @@ class Tracker:
             weights = [a * centred_weight(b, region, self.params.centre_sigma)
                        * (_CUT_WEIGHT if c else 1.0) * self._inside_start(b)
                        for b, a, c in zip(boxes, areas, cut, strict=True)]
-            best = max(range(len(boxes)), key=weights.__getitem__)
-            return best if weights[best] > 0 else None
+            start = max(range(len(boxes)), key=weights.__getitem__)
+            return start if weights[start] > 0 else None
         best: tuple[float, float, int] | None = None
         for i, b in enumerate(boxes):
             iou = b.iou(pred)
