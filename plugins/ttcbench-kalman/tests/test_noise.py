@@ -73,7 +73,14 @@ def test_the_estimate_stays_within_its_bounds():
 ])
 def test_imm_takes_the_noise_as_told(noise, true_std, expected):
     sizes = _sizes(300, true_std)
-    model = ImmKalman(Camera(focal_px=F, fps=30.0), noise=noise)
+    model = ImmKalman(Camera(focal_px=F, fps=30.0), noise=noise, sigma_px=1.0)
     for s in sizes:
         model.update(Measurement(size=float(s)))
     assert model.noise_std() == pytest.approx(expected, rel=0.3)
+
+
+def test_imm_default_least_noise_is_the_quantisation_of_two_edges():
+    model = ImmKalman(Camera(focal_px=F, fps=30.0))
+    for s in _sizes(300, 0.1):
+        model.update(Measurement(size=float(s)))
+    assert model.noise_std() == pytest.approx((2 / 12) ** 0.5, abs=0.01)

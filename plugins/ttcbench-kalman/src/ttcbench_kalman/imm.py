@@ -40,8 +40,8 @@ _MU0 = np.full(len(REGIMES), 1.0 / len(REGIMES))
 class ImmParams(SizeModelParams):
     """Options of ``imm``."""
 
-    sigma_px: float = Field(1.0, gt=0, description="measurement noise std of S', px (the "
-                            "least, by default)")
+    sigma_px: float = Field(0.41, gt=0, description="measurement noise std of S', px (the "
+                            "least, by default: two box edges each quantised to a pixel)")
     steady: float = Field(0.01, ge=0, description="steady regimes: std of the closing-speed "
                           "change (cv) or of the acceleration change (ca) over one second, "
                           "fraction of the speed (per second): a speed-controlled cruise")
@@ -115,9 +115,15 @@ class ImmKalman(SizeModel):
     the measurements' scatter about a local quadratic of y
     (:class:`~ttcbench_kalman.noise.NoiseEstimate`, windows of 0.5 s and at least 7 frames,
     forgetting time 3 s, ``sigma_px`` the prior with a weight of 1 s) and by default at least
-    ``sigma_px`` (``noise: at-least``: a box edge is quantised to pixels and blurs, so a
-    smaller scatter is not trusted; a segmenter that scatters more, on real video, is taken
-    at its scatter). ``noise: learnt`` drops the bound, ``fixed`` uses ``sigma_px``.
+    ``sigma_px`` (``noise: at-least``). The default 0.41 px is the quantisation limit of an
+    extent between two pixel-accurate edges: each edge's rounding error is uniform over a
+    pixel (variance 1/12), the extent's std :math:`\sqrt{2/12}`; a smaller scatter is not
+    trusted (a sub-pixel average can look smoother than the edges it averages), and a
+    segmenter that scatters more, on real video, is taken at its scatter. Measured: 1 px
+    instead cost `expansion / imm` 0.146 against 0.113 and `keypoints / imm` 0.275 against
+    0.133 on the real KITTI drive (true TTC 2-14 s), 0.140 against 0.095 fed the exact size of
+    the car at the lidar distance, for 0.0064 against 0.0071 on the hard suite's `color /
+    imm` (1-3 s). ``noise: learnt`` drops the bound, ``fixed`` uses ``sigma_px``.
 
     Regime transitions (:func:`transition_matrix`): the held regimes (steady, accelerating)
     last ``hold_s`` on average, the changing ones (agile, manoeuvring) ``regime_s`` (stay

@@ -68,6 +68,9 @@ class KeypointsSegmenter(RelativeScaleSegmenter):
     def reset(self) -> None:
         """Forget the previous frame and its keypoints."""
         super().reset()
+        # (reference frame id and window, its features, the frame itself: kept alive so
+        # that its id is not reused)
+        self._key_cache: tuple[Any, tuple[NDArray[np.float32], Any], Any] | None = None
         self._detect = _detector(self.params)
         norm = cv2.NORM_HAMMING if self.params.detector in ("orb", "akaze") else cv2.NORM_L2
         self._matcher = cv2.BFMatcher(norm)
@@ -76,6 +79,7 @@ class KeypointsSegmenter(RelativeScaleSegmenter):
         state = self.__dict__.copy()  # OpenCV objects do not pickle: rebuilt on load
         state.pop("_detect", None)
         state.pop("_matcher", None)
+        state["_key_cache"] = None
         return state
 
     def __setstate__(self, state: dict[str, Any]) -> None:
@@ -84,21 +88,30 @@ class KeypointsSegmenter(RelativeScaleSegmenter):
         norm = cv2.NORM_HAMMING if self.params.detector in ("orb", "akaze") else cv2.NORM_L2
         self._matcher = cv2.BFMatcher(norm)
 
-    def _features(self, grey: NDArray[np.uint8],
-                  window: tuple[int, int, int, int]) -> tuple[list[Any], Any]:
+    def _features(self, grey: NDArray[np.uint8], window: tuple[int, int, int, int]
+                  ) -> tuple[NDArray[np.float32], Any]:
+        """Keypoint positions (image pixels) and descriptors inside ``window``."""
         x0, y0, x1, y1 = window
         if x1 - x0 < 16 or y1 - y0 < 16:
-            return [], None
+            return np.empty((0, 2), np.float32), None
         mask = np.zeros(grey.shape, np.uint8)
         mask[y0:y1, x0:x1] = 255
         kps, des = self._detect.detectAndCompute(grey, mask)
-        return list(kps), des
+        return np.array([k.pt for k in kps], np.float32).reshape(-1, 2), des
+
+    def _key_features(self, prev: NDArray[np.uint8], window: tuple[int, int, int, int]
+                      ) -> tuple[NDArray[np.float32], Any]:
+        """The reference frame's features, computed once per reference frame and window."""
+        tag = (id(prev), window)
+        if self._key_cache is None or self._key_cache[0] != tag:
+            self._key_cache = (tag, self._features(prev, window), prev)
+        return self._key_cache[1]
 
     def step(self, prev: NDArray[np.uint8], cur: NDArray[np.uint8], box: Box,
              search: Box) -> Similarity | None:
         """The similarity of the box between ``prev`` and ``cur`` from matched keypoints."""
         p = self.params
-        ka, da = self._features(prev, self.inner(box).window(prev.shape))
+        ka, da = self._key_features(prev, self.inner(box).window(prev.shape))
         kb, db = self._features(cur, self.region(cur.shape, search))
         if da is None or db is None or len(ka) < p.min_matches or len(kb) < 2:
             return None
@@ -106,8 +119,8 @@ class KeypointsSegmenter(RelativeScaleSegmenter):
         good = [m[0] for m in pairs if len(m) == 2 and m[0].distance < p.ratio * m[1].distance]
         if len(good) < p.min_matches:
             return None
-        a = np.array([ka[m.queryIdx].pt for m in good], np.float32)
-        b = np.array([kb[m.trainIdx].pt for m in good], np.float32)
+        a = ka[[m.queryIdx for m in good]]
+        b = kb[[m.trainIdx for m in good]]
         if p.scale_method == "median_ratio":
             s = _median_ratio(a, b)
             if not math.isfinite(s) or s <= 0:
