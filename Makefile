@@ -30,6 +30,7 @@ install: $(STAMP)
 
 KITTI_DRIVES := kitti-2011_09_26_drive_0001 kitti-2011_09_26_drive_0005
 DATA ?= $(if $(TTCBENCH_DATA),$(TTCBENCH_DATA),../shared/data)
+KITTI_SAMPLE := $(DATA)/real/kitti_sfnd/2011_09_26/2011_09_26_drive_0000_sync
 
 # `make demo` writes into out/ (not versioned), so that running it leaves the tree as it was;
 # `make results` runs the same into results/, the committed reference results
@@ -41,9 +42,15 @@ demo: install
 	@if [ -f "$(DATA)/real/byu_can/gt.csv" ]; then \
 		$(BIN)/ttcbench run configs/real.yaml --out $(DEMO_OUT)/real; \
 	else echo "skipping configs/real.yaml: no real data under $(DATA) (set TTCBENCH_DATA)"; fi
-	@if [ -d "$(DATA)/real/kitti_sfnd/2011_09_26" ]; then \
-		$(BIN)/ttcbench run configs/kitti-sample.yaml --out $(DEMO_OUT)/kitti-sample; \
-	else echo "skipping configs/kitti-sample.yaml: no KITTI sample under $(DATA)/real"; fi
+	$(BIN)/ttcbench run configs/real-camera.yaml --out $(DEMO_OUT)/real-camera --quiet
+	@if [ -d "$(KITTI_SAMPLE)" ]; then \
+		$(BIN)/ttcbench run configs/kitti-sample.yaml --out $(DEMO_OUT)/kitti-sample && \
+		$(BIN)/python -m ttcbench_recorded.profile "$(KITTI_SAMPLE)" \
+			"$$($(BIN)/python -c 'from ttcbench._run.schema import data_cache_dir as d; print(d())')/profiles/kitti-sfnd.csv" && \
+		$(BIN)/ttcbench run configs/kitti-replay.yaml --out $(DEMO_OUT)/kitti-replay --quiet; \
+	else echo "skipping configs/kitti-sample.yaml, kitti-replay.yaml: no KITTI sample under $(DATA)/real"; fi
+	$(BIN)/ttcbench recommend $(DEMO_OUT)/paper $(DEMO_OUT)/hard $(DEMO_OUT)/real-camera \
+		$(if $(wildcard $(KITTI_SAMPLE)),$(DEMO_OUT)/kitti-sample) --out $(DEMO_OUT)/recommendation.md
 	@if $(BIN)/ttcbench data path $(KITTI_DRIVES) >/dev/null 2>&1; then \
 		$(BIN)/ttcbench run configs/kitti.yaml --out $(DEMO_OUT)/kitti --quiet; \
 	else echo "skipping configs/kitti.yaml: fetch the drives with: $(BIN)/ttcbench data fetch $(KITTI_DRIVES)"; fi

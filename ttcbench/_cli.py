@@ -72,6 +72,9 @@ def _parser() -> argparse.ArgumentParser:
     comp.add_argument("run_b", type=Path, metavar="RUN_B", help="the run compared with it")
     comp.add_argument("--fail-on-regression", metavar="METRIC", action="append", default=[],
                       help="exit 1 if METRIC got significantly worse in any cell (repeatable)")
+    rec = sub.add_parser("recommend", help="the pair whose rank holds up over several suites")
+    rec.add_argument("runs", type=Path, nargs="+", metavar="RUN_DIR", help="finished runs")
+    rec.add_argument("--out", type=Path, help="also write this markdown file")
     sub.add_parser("plugins", help="list installed segmenters, size models, sources, policies")
     ben = sub.add_parser("bench", help="measure speed ratios on this machine, write bench.csv")
     ben.add_argument("--out", type=Path, default=Path("."), help="folder for bench.csv")
@@ -229,6 +232,18 @@ def _cmd_compare(args: argparse.Namespace) -> int:
     return 1 if failing & set(args.fail_on_regression) else 0
 
 
+def _cmd_recommend(args: argparse.Namespace) -> int:
+    from ttcbench._files import atomic_write_text
+    from ttcbench._score.recommend import read_board, recommend, recommendation_markdown
+
+    boards = [read_board(run) for run in args.runs]
+    text = recommendation_markdown(boards, recommend(boards))
+    if args.out is not None:
+        atomic_write_text(args.out, text)
+    print(text, end="")
+    return 0
+
+
 def _cmd_synth(args: argparse.Namespace) -> int:
     from ttcbench._synth import synth
 
@@ -274,7 +289,8 @@ def main(argv: Sequence[str] | None = None) -> int:
                 "report": lambda: _cmd_report(args), "bench": lambda: _cmd_bench(args),
                 "synth": lambda: _cmd_synth(args), "data": lambda: _cmd_data(args),
                 "leaderboard": lambda: _cmd_leaderboard(args),
-                "compare": lambda: _cmd_compare(args)}
+                "compare": lambda: _cmd_compare(args),
+                "recommend": lambda: _cmd_recommend(args)}
     try:
         code = commands[args.command]()
         sys.stdout.flush()  # a closed pipe shows here, not at interpreter exit

@@ -5,14 +5,18 @@ background wall, obstacle and optional distractor is shaded. An optional occlude
 object passing by) is drawn in front of everything. The obstacle is intersected exactly (see
 :mod:`ttcbench._sources.shapes`) inside its projected bounding box only, and shaded by a
 Lambertian model with one light from the upper left. Disturbances, all drawn from one seeded
-generator per frame so that any frame can be rendered alone: camera height and pitch jitter
-(an uneven floor), a global light gain (flicker and drift), Gaussian sensor noise.
+generator per frame so that any frame can be rendered alone: camera height, pitch and yaw
+jitter (an uneven floor, a hand-held or flying camera), a global light gain (flicker and
+drift) and an auto-exposure that steps now and then, a motion streak of camera shake,
+Gaussian sensor noise, JPEG compression (in that order, as in a camera: optics and exposure,
+then the sensor, then the encoder).
 """
 
 from __future__ import annotations
 
 import math
 
+import cv2
 import numpy as np
 from numpy.typing import NDArray
 
@@ -72,7 +76,9 @@ class Renderer:
         # camera frame (x right, y down, z forward) to world axes (X right, Y up, Z forward)
         dirs = np.stack([uu, -vv, np.ones_like(uu)], axis=-1).reshape(-1, 3)
         self._dirs = dirs.astype(np.float32)
-        self._wall_z = ob.distance_m + (0.0 if ob.shape == "wall" else scene.wall_distance_m)
+        behind = {"wall": 0.0, "door": 0.04}.get(ob.shape, scene.wall_distance_m)
+        self._wall_z = ob.distance_m + behind
+        self._exposure = _exposure_gains(scene)
         self._wall_print = ob.shape == "wall" and ob.texture == "print"
 
     def _pose(self, k: int, rng: np.random.Generator) -> tuple[NDArray[np.float64], float]:
@@ -82,11 +88,14 @@ class Renderer:
         pitch = math.radians(noise.pitch_deg * rng.standard_normal())
         return np.array([0.0, max(height, 0.01), travelled]), pitch
 
-    def _yaw(self, k: int) -> float:
-        """The slow yaw sweep (radians, positive: the view turns right)."""
+    def _yaw(self, k: int, rng: np.random.Generator | None = None) -> float:
+        """The slow yaw sweep plus the frame's jitter (radians, positive: the view turns right)."""
         n = self.scene.noise
-        return math.radians(n.sway_deg) * math.sin(2 * math.pi * k / self.scene.fps
-                                                   / n.sway_period_s)
+        sweep = math.radians(n.sway_deg) * math.sin(2 * math.pi * k / self.scene.fps
+                                                    / n.sway_period_s)
+        if rng is None or n.yaw_deg == 0:
+            return sweep
+        return sweep + math.radians(n.yaw_deg * rng.standard_normal())
 
     def _directions(self, pitch: float, yaw: float = 0.0) -> NDArray[np.float32]:
         d = self._dirs
@@ -188,7 +197,7 @@ class Renderer:
         scene = self.scene
         rng = np.random.default_rng([scene.seed, k])
         o, pitch = self._pose(k, rng)
-        yaw = self._yaw(k)
+        yaw = self._yaw(k, rng)
         d = self._directions(pitch, yaw)
         img = self._background(o, d)
         self._obstacles(img, o, d, pitch, yaw)
@@ -196,8 +205,52 @@ class Renderer:
         noise = scene.noise
         gain = (1.0 + noise.light_drift * k / max(scene.frames - 1, 1)) * (
             1.0 + noise.light_flicker * rng.standard_normal())
-        img *= np.float32(max(gain, 0.05))
+        img *= np.float32(max(gain * self._exposure[k], 0.05))
         out = img.reshape(scene.height, scene.width, 3)
+        if noise.blur_px > 0:
+            out = _shake_blur(out, abs(noise.blur_px * rng.standard_normal()),
+                              rng.uniform(0, math.pi))
         if noise.sensor_std > 0:
             out += rng.standard_normal(out.shape, dtype=np.float32) * np.float32(noise.sensor_std)
-        return np.clip(np.rint(out), 0, 255).astype(np.uint8)
+        frame = np.clip(np.rint(out), 0, 255).astype(np.uint8)
+        return frame if noise.jpeg_quality is None else _jpeg(frame, noise.jpeg_quality)
+
+
+def _exposure_gains(scene: SceneParams) -> NDArray[np.float64]:
+    """Per-frame gain of an auto-exposure that steps now and then (1 without steps).
+
+    Steps come as a Poisson process with mean interval ``exposure_every_s``, each multiplying
+    the gain by exp(N(0, ``exposure_step``)): a camera re-metering a changing scene.
+    """
+    n = scene.noise
+    gains = np.ones(scene.frames)
+    if n.exposure_step <= 0:
+        return gains
+    rng = np.random.default_rng([scene.seed, 7919])
+    p_step = 1.0 - math.exp(-1.0 / (n.exposure_every_s * scene.fps))
+    steps = np.where(rng.random(scene.frames) < p_step,
+                     rng.normal(0.0, n.exposure_step, scene.frames), 0.0)
+    steps[0] = 0.0
+    return np.exp(np.cumsum(steps))
+
+
+def _shake_blur(img: NDArray[np.float32], length: float, angle: float) -> NDArray[np.float32]:
+    """A linear motion streak of ``length`` px at ``angle`` (a shaking camera's exposure)."""
+    if length < 0.5:
+        return img
+    size = int(math.ceil(length)) | 1
+    kernel = np.zeros((size, size), np.float32)
+    c, half = size // 2, length / 2
+    for t in np.linspace(-half, half, 4 * size):
+        kernel[int(round(c + t * math.sin(angle))), int(round(c + t * math.cos(angle)))] = 1.0
+    kernel /= kernel.sum()
+    return np.asarray(cv2.filter2D(img, -1, kernel, borderType=cv2.BORDER_REPLICATE),
+                      np.float32)
+
+
+def _jpeg(frame: NDArray[np.uint8], quality: int) -> NDArray[np.uint8]:
+    """The frame through JPEG compression at ``quality`` (blocks, ringing, chroma loss)."""
+    ok, buf = cv2.imencode(".jpg", frame, [cv2.IMWRITE_JPEG_QUALITY, quality])
+    if not ok:
+        return frame
+    return np.asarray(cv2.imdecode(buf, cv2.IMREAD_COLOR), np.uint8)

@@ -46,14 +46,16 @@ COLORS_BGR: dict[str, tuple[int, int, int]] = {
     "green": (60, 215, 70),
     "blue": (205, 90, 40),
     "yellow": (40, 205, 220),
+    "brown": (45, 85, 130),
+    "white": (205, 208, 210),
 }
 
 
 class ObstacleParams(Params):
     """The obstacle: shape, colour, size (m) and placement."""
 
-    shape: Literal["cylinder", "sphere", "box", "car", "wall"] = "cylinder"
-    color: Literal["red", "green", "blue", "yellow", "grey"] = "red"
+    shape: Literal["cylinder", "sphere", "box", "car", "wall", "door"] = "cylinder"
+    color: Literal["red", "green", "blue", "yellow", "grey", "brown", "white"] = "red"
     texture: Literal["none", "print"] = Field("none", description="print: a printed pattern")
     distance_m: float = Field(2.8, gt=0, description="nearest surface's depth at frame 0")
     lateral_m: float = Field(0.0, description="offset of the obstacle from the path (m)")
@@ -67,6 +69,10 @@ class ObstacleParams(Params):
         """The renderable parts and their colour names (a car: body and two lamps)."""
         if self.shape == "wall":
             return []
+        if self.shape == "door":  # the leaf, and its white frame 2 cm behind it
+            frame = Box(self.lateral_m, self.distance_m + 0.02, self.width_m + 0.16,
+                        self.height_m + 0.08, 0.02)
+            return [(self.shape_at_origin(), self.color), (frame, "white")]
         if self.shape != "car":
             return [(self.shape_at_origin(), self.color)]
         lamp_w, lamp_h = 0.16 * self.width_m, 0.12 * self.height_m
@@ -79,8 +85,11 @@ class ObstacleParams(Params):
     def shape_at_origin(self) -> Shape:
         """The obstacle as a renderable shape in the world frame (robot starts at Z = 0).
 
-        A car is its body; a wall a box of 100 m wide from the floor to 10 m.
+        A car is its body; a wall a box of 100 m wide from the floor to 10 m; a door its leaf
+        (``width_m`` x ``height_m``, 4 cm thick), standing in a plain wall 4 cm behind its face.
         """
+        if self.shape == "door":
+            return Box(self.lateral_m, self.distance_m, self.width_m, self.height_m, 0.04)
         if self.shape == "wall":
             return Box(self.lateral_m, self.distance_m, 100.0, 10.0, 0.1)
         if self.shape == "car":
@@ -187,6 +196,15 @@ class NoiseParams(Params):
                             "sweep: the obstacle drifts sideways in the image")
     sway_period_s: float = Field(4.0, gt=0, description="period of the yaw sweep")
     drop_rate: float = Field(0.0, ge=0, le=1, description="share of frames lost (None)")
+    yaw_deg: float = Field(0.0, ge=0, le=10, description="std of camera yaw jitter per frame "
+                           "(a hand-held or flying camera)")
+    blur_px: float = Field(0.0, ge=0, le=50, description="motion blur of camera shake: each "
+                           "frame a streak of |N(0, blur_px)| px in a random direction")
+    exposure_step: float = Field(0.0, ge=0, le=1, description="auto-exposure: std of the "
+                                 "log-gain step the camera takes now and then")
+    exposure_every_s: float = Field(2.0, gt=0, description="mean time between exposure steps")
+    jpeg_quality: int | None = Field(None, ge=5, le=100, description="JPEG compression of "
+                                     "every frame at this quality (None: none)")
 
 
 class SceneParams(Params):

@@ -1,0 +1,52 @@
+"""ttcbench recommend: the pair whose rank holds up over several finished runs."""
+
+import csv
+import json
+from pathlib import Path
+
+import pytest
+
+from ttcbench._cli import main
+from ttcbench._score.recommend import read_board, recommend
+
+
+def _run(folder: Path, name: str, rows: list[tuple[str, str, float, str]]) -> Path:
+    folder.mkdir()
+    (folder / "run.json").write_text(json.dumps({"name": name, "ranked_by": "rte_median"}))
+    with (folder / "leaderboard.csv").open("w", newline="") as fh:
+        w = csv.writer(fh)
+        w.writerow(["rank", "segmenter", "model", "status", "rte_median"])
+        for i, (seg, model, v, status) in enumerate(sorted(rows, key=lambda r: r[2]), 1):
+            w.writerow([i, seg, model, status, v])
+    return folder
+
+
+def test_the_mean_rank_over_the_common_pairs_wins(tmp_path, capsys):
+    a = _run(tmp_path / "a", "rendered", [("c", "x", 0.01, "ok"), ("c", "y", 0.02, "ok"),
+                                          ("k", "x", 0.03, "ok"), ("only-a", "x", 0.0, "ok")])
+    b = _run(tmp_path / "b", "real", [("c", "x", 0.5, "ok"), ("c", "y", 0.1, "ok"),
+                                      ("k", "x", 0.2, "ok")])
+    c = _run(tmp_path / "c", "drive", [("c", "x", 0.3, "ok"), ("c", "y", 0.2, "ok"),
+                                       ("k", "x", 0.1, "failed on 1 of 2 sequences")])
+    rows = recommend([read_board(p) for p in (a, b, c)])
+    # only-a is not everywhere, k/x failed somewhere; c/y: ranks 2, 1, 1 beats c/x: 1, 2, 2
+    assert [(s.segmenter, s.model, s.ranks) for s in rows] == [("c", "y", (2, 1, 1)),
+                                                               ("c", "x", (1, 2, 2))]
+    out = tmp_path / "rec.md"
+    assert main(["recommend", str(a), str(b), str(c), "--out", str(out)]) == 0
+    assert "| 1 | c | y | 1.33 |" in capsys.readouterr().out
+    assert "rendered: rank (rte_median)" in out.read_text()
+
+
+def test_a_folder_that_is_not_a_finished_run_is_one_line_exit_2(tmp_path, capsys):
+    (tmp_path / "empty").mkdir()
+    assert main(["recommend", str(tmp_path / "empty")]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "not a finished run" in err
+
+
+def test_a_run_json_without_the_ranking_metric_is_refused(tmp_path):
+    run = _run(tmp_path / "a", "x", [("c", "x", 0.1, "ok")])
+    (run / "run.json").write_text(json.dumps({"name": "x", "ranked_by": "nope"}))
+    with pytest.raises(Exception, match="names no ranking metric"):
+        read_board(run)

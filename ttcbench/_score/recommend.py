@@ -1,0 +1,103 @@
+"""One recommendation over several suites: the pair whose rank holds up everywhere.
+
+A pair (segmenter x model) that wins one suite may fail another (rendered scenes against a
+real drive). ``ttcbench recommend RUN ...`` reads each finished run's ``leaderboard.csv`` and
+``run.json``, keeps the pairs every run has (by label, ``ok`` in all), ranks them within each
+run by that run's own ranking metric (``ranked_by``: the order of its leaderboard), and orders
+them by the **mean of those ranks**, ties broken by the worst rank. The first row is the
+recommendation for footage of unknown kind; the table shows each run's rank and metric so that
+a reader sees where a pair is weak.
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+from pathlib import Path
+
+from ttcbench.errors import DataError
+
+__all__ = ["Standing", "SuiteBoard", "read_board", "recommend", "recommendation_markdown"]
+
+
+@dataclass(frozen=True)
+class SuiteBoard:
+    """One run's ranking: its name, ranking metric and each pair's metric value in order."""
+
+    name: str
+    ranked_by: str
+    order: list[tuple[str, str]]
+    value: dict[tuple[str, str], float]
+
+
+@dataclass(frozen=True)
+class Standing:
+    """A pair's ranks (among the common pairs) and metric values in every suite."""
+
+    segmenter: str
+    model: str
+    ranks: tuple[int, ...]
+    values: tuple[float, ...]
+
+    @property
+    def mean_rank(self) -> float:
+        """The mean of the per-suite ranks."""
+        return sum(self.ranks) / len(self.ranks)
+
+
+def _number(text: str | None) -> float:
+    try:
+        return float(text) if text not in (None, "") else math.nan
+    except ValueError:
+        return math.nan
+
+
+def read_board(run: Path) -> SuiteBoard:
+    """A finished run's board (``leaderboard.csv`` in rank order, ``run.json``'s ranking)."""
+    try:
+        record = json.loads((run / "run.json").read_text())
+        with (run / "leaderboard.csv").open(newline="") as fh:
+            rows = list(csv.DictReader(fh))
+    except (OSError, ValueError) as exc:
+        raise DataError(f"{run}: not a finished run ({exc})") from None
+    by = record.get("ranked_by") if isinstance(record, dict) else None
+    if not isinstance(by, str) or not rows or by not in rows[0]:
+        raise DataError(f"{run}: run.json names no ranking metric of its leaderboard")
+    ok = [r for r in rows if r.get("status") == "ok"]
+    order = [(r["segmenter"], r["model"]) for r in ok]
+    return SuiteBoard(str(record.get("name") or run.name), by, order,
+                      {(r["segmenter"], r["model"]): _number(r.get(by)) for r in ok})
+
+
+def recommend(boards: Sequence[SuiteBoard]) -> list[Standing]:
+    """The pairs every board ranks, best mean rank first (see the module docstring)."""
+    if not boards:
+        return []
+    common = set(boards[0].order).intersection(*(set(b.order) for b in boards[1:]))
+    out = []
+    for pair in common:
+        ranks = tuple(1 + [p for p in b.order if p in common].index(pair) for b in boards)
+        out.append(Standing(pair[0], pair[1], ranks, tuple(b.value[pair] for b in boards)))
+    return sorted(out, key=lambda s: (s.mean_rank, max(s.ranks), s.segmenter, s.model))
+
+
+def _fmt(v: float) -> str:
+    return "-" if math.isnan(v) else f"{v:.3g}"
+
+
+def recommendation_markdown(boards: Sequence[SuiteBoard], rows: Sequence[Standing]) -> str:
+    """The table: mean rank, then each suite's rank and ranking metric."""
+    head = ["rank", "segmenter", "model", "mean rank",
+            *(f"{b.name}: rank ({b.ranked_by})" for b in boards)]
+    lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+    for i, s in enumerate(rows, 1):
+        cells = [str(i), s.segmenter, s.model, f"{s.mean_rank:.2f}",
+                 *(f"{r} ({_fmt(v)})" for r, v in zip(s.ranks, s.values, strict=True))]
+        lines.append("| " + " | ".join(cells) + " |")
+    n = len(rows)
+    note = (f"\n{n} pairs that every run ranks; each run's rank is among them, by its own "
+            "ranking metric; ordered by the mean rank (ties: the worst rank).\n")
+    return "\n".join(lines) + "\n" + note
