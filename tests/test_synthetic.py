@@ -124,3 +124,59 @@ def test_swinging_speed_and_profile_scenes(tmp_path):
     (tmp_path / "bad.csv").write_text("time_s,speed_mps\n0,fast\n")
     with pytest.raises(DataError, match=r"bad\.csv:2: time_s and speed_mps must be numbers"):
         SyntheticSource(base_dir=tmp_path, frames=10, motion={"profile": "bad.csv"})
+
+
+def _scene(**noise):
+    return SceneParams(frames=30, fps=5, width=160, height=120, focal_px=150,
+                       camera_height_m=0.5, seed=3,
+                       obstacle={"shape": "door", "color": "brown", "width_m": 0.9,
+                                 "height_m": 2.0, "distance_m": 4.0},
+                       motion={"speed_mps": 0.5}, noise=noise)
+
+
+def test_jpeg_compression_is_lossy_and_deterministic():
+    clean, jpeg = Renderer(_scene()).render(5), Renderer(_scene(jpeg_quality=30)).render(5)
+    assert jpeg.shape == clean.shape and not np.array_equal(jpeg, clean)
+    assert np.abs(jpeg.astype(int) - clean).mean() < 8  # compression, not a new image
+    assert np.array_equal(jpeg, Renderer(_scene(jpeg_quality=30)).render(5))
+
+
+def test_shake_blur_softens_the_edges():
+    def edge_energy(img):
+        g = img.astype(float).mean(axis=2)
+        return np.abs(np.diff(g, axis=1)).sum() + np.abs(np.diff(g, axis=0)).sum()
+
+    sharp = np.mean([edge_energy(Renderer(_scene()).render(k)) for k in range(5)])
+    blurred = np.mean([edge_energy(Renderer(_scene(blur_px=4.0)).render(k)) for k in range(5)])
+    assert blurred < 0.9 * sharp
+
+
+def test_exposure_steps_are_piecewise_constant_gains():
+    from ttcbench._sources.render import _exposure_gains
+
+    gains = _exposure_gains(_scene(exposure_step=0.2, exposure_every_s=1.0).model_copy(
+        update={"frames": 500}))
+    steps = np.flatnonzero(np.abs(np.diff(np.log(gains))) > 0)
+    assert gains[0] == 1.0 and 50 <= steps.size <= 150  # about one a second at 5 fps
+    assert np.allclose(_exposure_gains(_scene()), 1.0)
+
+
+def test_yaw_jitter_moves_the_obstacle_sideways():
+    def centre_x(img):
+        brown = (img[:, :, 2] > img[:, :, 0] + 40) & (img[:, :, 1] < 120)
+        return np.nonzero(brown)[1].mean()
+
+    still = [centre_x(Renderer(_scene()).render(k)) for k in range(8)]
+    shaken = [centre_x(Renderer(_scene(yaw_deg=3.0)).render(k)) for k in range(8)]
+    assert np.std(still) < 0.5 < np.std(shaken)
+
+
+def test_a_door_stands_in_its_wall_and_is_the_nearest_surface():
+    scene = _scene()
+    gt = scene.ground_truth()
+    assert gt.distance_m[0] == pytest.approx(4.0)
+    assert gt.size_px[0] == pytest.approx(150 * 2.0 / 4.0, rel=0.05)  # the leaf's height
+    img = Renderer(scene).render(0)
+    row = img[60].astype(int)
+    brown = np.flatnonzero((row[:, 2] > row[:, 0] + 40) & (row[:, 1] < 120))
+    assert brown.size == pytest.approx(150 * 0.9 / 4.0, abs=3)  # the leaf's width

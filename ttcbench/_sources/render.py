@@ -231,18 +231,18 @@ def _exposure_gains(scene: SceneParams) -> NDArray[np.float64]:
     steps = np.where(rng.random(scene.frames) < p_step,
                      rng.normal(0.0, n.exposure_step, scene.frames), 0.0)
     steps[0] = 0.0
-    return np.exp(np.cumsum(steps))
+    return np.asarray(np.exp(np.cumsum(steps)), float)
 
 
 def _shake_blur(img: NDArray[np.float32], length: float, angle: float) -> NDArray[np.float32]:
     """A linear motion streak of ``length`` px at ``angle`` (a shaking camera's exposure)."""
     if length < 0.5:
         return img
-    size = int(math.ceil(length)) | 1
+    size = math.ceil(length) | 1
     kernel = np.zeros((size, size), np.float32)
     c, half = size // 2, length / 2
     for t in np.linspace(-half, half, 4 * size):
-        kernel[int(round(c + t * math.sin(angle))), int(round(c + t * math.cos(angle)))] = 1.0
+        kernel[round(c + t * math.sin(angle)), round(c + t * math.cos(angle))] = 1.0
     kernel /= kernel.sum()
     return np.asarray(cv2.filter2D(img, -1, kernel, borderType=cv2.BORDER_REPLICATE),
                       np.float32)
