@@ -94,3 +94,31 @@ def test_compare_finds_the_regression_and_fails_on_it(runs):
                    "interval_coverage").returncode == 0
     bad = run_cli("compare", str(r["ref"]), str(r["plugin"]), "--fail-on-regression", "rte_mdian")
     assert bad.returncode == 2 and "did you mean 'rte_median'" in bad.stderr
+
+
+def _without(run: Path, dest: Path, model: str, sequences: set[str] | None) -> Path:
+    """A copy of ``run`` whose ``model`` failed on ``sequences`` (None: on every one)."""
+    import shutil
+
+    shutil.copytree(run, dest)
+    rows = _rows(run / "predictions.csv")
+    keep = [r for r in rows if not (r["model"] == model and (
+        sequences is None or r["sequence"] in sequences))]
+    with (dest / "predictions.csv").open("w", newline="") as fh:
+        w = csv.DictWriter(fh, fieldnames=list(rows[0]))
+        w.writeheader()
+        w.writerows(keep)
+    return dest
+
+
+@pytest.mark.parametrize("lost", [{"sc1-s1"}, None])
+def test_compare_counts_a_pair_that_lost_sequences_as_a_regression(runs, tmp_path, lost):
+    _, r = runs
+    broken = _without(r["same"], tmp_path / "broken", "twopoint", lost)
+    res = run_cli("compare", str(r["ref"]), str(broken), "--fail-on-regression", "rte_median")
+    assert res.returncode == 1, res.stdout
+    regressed = res.stdout.split("Improved")[0]
+    n = 1 if lost else 6
+    assert "| saturated | twopoint | rte_median |" in regressed
+    assert f"failed on {n} sequence" in regressed
+    assert "inverse-line" not in regressed

@@ -6,6 +6,10 @@ sequences by content: :mod:`ttcbench._score.suite`), each metric of
 on the same bootstrap draws of the scenarios (a paired bootstrap, fixed seed). A change is
 *improved* or *regressed* when B is better, or worse, than A in at least ``ci_level`` of the
 draws; otherwise it is within the noise. Warning metrics follow each run's first policy.
+
+A pair that B runs but that failed on some of the shared sequences it has in A (a crash, a
+time-out) has **regressed on every metric**, whatever its numbers on the rest: a plugin that
+crashes must not pass a CI gate by being compared only where it survived.
 """
 
 from __future__ import annotations
@@ -41,6 +45,8 @@ class Change:
     p_worse: float
     p_better: float
     verdict: str  # "improved", "regressed" or "same"
+    #: shared sequences the pair has in A but not in B (its cells failed there)
+    lost: int = 0
 
 
 def _warn(run: LoadedRun) -> Warnings | None:
@@ -61,7 +67,7 @@ def compare_runs(path_a: Path, path_b: Path) -> list[Change]:
             raise DataError(f"sequence '{name}' differs between '{path_a}' and '{path_b}' "
                             "(source, parameters or ground truth): not comparable")
     pairs = [(s, m) for s in a.segmenters for m in a.models
-             if any(k.segmenter == s and k.model == m for k in b.cells)]
+             if s in b.segmenters and m in b.models]
     if not pairs:
         raise DataError(f"'{path_a}' and '{path_b}' share no segmenter x model")
     options = a.options
@@ -75,7 +81,13 @@ def compare_runs(path_a: Path, path_b: Path) -> list[Change]:
     for seg, model in pairs:
         ca = _cells(a, seg, model, shared)
         cb = _cells(b, seg, model, shared)
-        if not ca or not cb:
+        if not ca:
+            continue
+        lost = len({c.key.sequence for c in ca} - {c.key.sequence for c in cb})
+        if lost:
+            sa = Scores(ca, options, None if warn_a is None else [warn_a[c.key] for c in ca])
+            out += [Change(seg, model, name, metric(name).compute(sa), math.nan, 1.0, 0.0,
+                           "regressed", lost) for name in names]
             continue
         ra = replicates(ca, groups, draws, names, options, warn_a)
         rb = replicates(cb, groups, draws, names, options, warn_b)
@@ -105,6 +117,12 @@ def _change(seg: str, model: str, name: str, va: float, vb: float, ra: np.ndarra
     return Change(seg, model, name, va, vb, p_worse, p_better, verdict)
 
 
+def _b(c: Change) -> str:
+    if c.lost:
+        return f"failed on {c.lost} sequence{'s' if c.lost > 1 else ''}"
+    return fmt(c.b, 4) or "-"
+
+
 def format_changes(changes: list[Change], a: Path, b: Path) -> str:
     """The improved and regressed changes as Markdown tables, and a count of the rest."""
     lines = [f"Comparing '{b}' against '{a}' (paired bootstrap over scenarios)."]
@@ -115,7 +133,7 @@ def format_changes(changes: list[Change], a: Path, b: Path) -> str:
             lines += ["", "| segmenter | model | metric | A | B | P(worse) |",
                       "|---|---|---|---|---|---|"]
             lines += [f"| {c.segmenter} | {c.model} | {c.metric} | {fmt(c.a, 4) or '-'} | "
-                      f"{fmt(c.b, 4) or '-'} | {c.p_worse:.3f} |" for c in mine]
+                      f"{_b(c)} | {c.p_worse:.3f} |" for c in mine]
     same = sum(c.verdict == "same" for c in changes)
     lines += ["", f"Within the noise: {same} of {len(changes)} metric values."]
     return "\n".join(lines) + "\n"

@@ -154,7 +154,7 @@ def image_message(store, ros1: bool, t: float, img: np.ndarray, encoding: str):
 
 def write_bag(path: Path, *, ros1: bool, compressed: bool = False, encoding: str = "bgr8",
               n: int = 30, gap_after: int | None = 12, duplicate: int | None = 20,
-              storage: str = "sqlite3") -> list[float]:
+              storage: str = "sqlite3", malformed: tuple[int, ...] = ()) -> list[float]:
     """A bag with ``/cam/image_raw`` (or ``.../compressed``), ``/cam/camera_info`` and
     ``/range`` (10 Hz camera, 20 Hz range), the plate approaching; returns the image times."""
     from rosbags.typesys import Stores, get_typestore
@@ -209,6 +209,8 @@ def write_bag(path: Path, *, ros1: bool, compressed: bool = False, encoding: str
                            data=np.frombuffer(cv2.imencode(".png", img)[1], np.uint8).copy())
             else:
                 msg = image_message(store, ros1, t, img, encoding)
+                if i in malformed:  # a payload shorter than its declared size
+                    msg.data = msg.data[: len(msg.data) // 2].copy()
             writer.write(c_img, int(t * 1e9), ser(msg, img_type))
             times.append(t)
             if duplicate is not None and i == duplicate:

@@ -52,6 +52,15 @@ def test_frames_times_and_truth_read_back(bag):
     assert np.isnan(gt.collision_frame).all()
 
 
+def test_a_malformed_image_message_is_a_missing_frame_with_a_note(tmp_path):
+    _, params = _bag(tmp_path, "b", ros1=False, n=6, gap_after=None, duplicate=None,
+                     malformed=(2, 4))
+    src = RosbagSource(**params)
+    frames = list(src.frames())
+    assert [f is None for f in frames] == [False, False, True, False, True, False]
+    assert any("2 of 6 image messages" in n and "malformed" in n for n in src.notes())
+
+
 @pytest.mark.parametrize("encoding", ["rgb8", "mono8", "mono16", "bayer_rggb8"])
 def test_raw_encodings_decode_to_the_same_picture(tmp_path, encoding):
     _, params = _bag(tmp_path, "b", ros1=False, encoding=encoding, n=3, gap_after=None,

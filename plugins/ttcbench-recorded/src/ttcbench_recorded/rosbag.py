@@ -16,7 +16,7 @@ from ttcbench.errors import DataError
 from ttcbench.timing import FrameGrid, frame_grid
 
 from . import bagio
-from .images import decode_compressed, decode_raw
+from .images import ENCODINGS, decode_compressed, decode_raw
 from .truthparams import TruthParams, resolve, truth_of
 
 __all__ = ["RosbagParams", "RosbagSource", "interpolate_distance"]
@@ -90,6 +90,7 @@ class RosbagSource(Source):
         super().__init__(base_dir, **params)
         p = self.params
         self.path = resolve(self.base_dir, p.path)
+        self.corrupt = 0  # malformed image messages seen by the last frames()
         with bagio.open_bag(self.path) as reader:
             self.types = bagio.topic_types(reader)
             self._check_topic(p.topic, (bagio.IMAGE, bagio.COMPRESSED))
@@ -121,15 +122,26 @@ class RosbagSource(Source):
                             f"{' or '.join(kinds)}")
 
     def _decode(self, msg: Any) -> NDArray[np.uint8] | None:
+        """The message's image; None (counted in ``corrupt``) for a malformed one.
+
+        An encoding the reader does not support is the topic's, not one message's: an error.
+        A payload that does not hold its declared size, a bad step, an absurd size or an
+        undecodable compressed image is one lost frame.
+        """
+        compressed = self.types[self.params.topic] == bagio.COMPRESSED
+        if not compressed and getattr(msg, "encoding", None) not in ENCODINGS:
+            raise DataError(f"rosbag source: image encoding '{getattr(msg, 'encoding', '?')}' "
+                            f"of topic '{self.params.topic}' is not supported (supported: "
+                            f"{', '.join(ENCODINGS)})")
         try:
-            if self.types[self.params.topic] == bagio.COMPRESSED:
-                return decode_compressed(msg.data)
-            return decode_raw(msg.encoding, msg.height, msg.width, msg.step, msg.data,
-                              bool(msg.is_bigendian))
-        except DataError:
-            raise
+            img = (decode_compressed(msg.data) if compressed else
+                   decode_raw(msg.encoding, msg.height, msg.width, msg.step, msg.data,
+                              bool(msg.is_bigendian)))
         except Exception:  # a malformed message is a missing frame
-            return None
+            img = None
+        if img is None:
+            self.corrupt += 1
+        return img
 
     def _focal(self, reader: Any) -> float:
         p = self.params
@@ -192,6 +204,7 @@ class RosbagSource(Source):
 
     def frames(self) -> Iterator[NDArray[np.uint8] | None]:
         """Stream the image topic onto the nominal grid (None in gaps, for corrupt images)."""
+        self.corrupt = 0
         with bagio.open_bag(self.path) as reader:
             stream = (msg for _, msg in bagio.messages(reader, self.params.topic, self.path))
             for msg in self.grid.place(stream):
@@ -213,8 +226,13 @@ class RosbagSource(Source):
         return self.grid.gaps
 
     def notes(self) -> list[str]:
-        """Gaps and dropped images on the frame grid."""
-        return self.grid.notes()
+        """Gaps and dropped images on the frame grid, and the malformed image messages."""
+        out = self.grid.notes()
+        if self.corrupt:
+            out.append(f"{self.corrupt} of {len(self.grid)} image messages of topic "
+                       f"'{self.params.topic}' malformed (too short, a bad step or size, "
+                       "undecodable): missing frames")
+        return out
 
     def fingerprint(self) -> dict[str, Any]:
         """Parameters plus the size and mtime of the bag's files."""
