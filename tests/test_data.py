@@ -146,3 +146,29 @@ def test_prepare_errors(tmp_path, args, message):
     res = run_cli(*args, cwd=tmp_path)
     assert res.returncode == 2 and message in res.stderr, res.stderr
     assert not (tmp_path / "o").exists()
+
+
+_BOMB = "a: &a [x, x, x, x, x, x, x, x, x, x]\n" + "".join(
+    f"{c}: &{c} [*{p}, *{p}, *{p}, *{p}, *{p}, *{p}, *{p}, *{p}, *{p}, *{p}]\n"
+    for p, c in zip("abcdef", "bcdefg", strict=True))
+
+
+@pytest.mark.parametrize("content", [_BOMB.encode(), b"\x00\xff\xfe binary", b"a: [1, 2"])
+def test_a_bad_registry_file_is_one_short_line_exit_2(tmp_path, monkeypatch, content):
+    path = tmp_path / "registry.yaml"
+    path.write_bytes(content)
+    monkeypatch.setenv("TTCBENCH_REGISTRY", str(path))
+    res = run_cli("data", "list")
+    assert res.returncode == 2, res.stderr
+    assert res.stderr.count("\n") == 1 and len(res.stderr) < 400
+    assert str(path) in res.stderr
+
+
+def test_a_camera_file_alias_bomb_is_one_short_line(tmp_path):
+    from ttcbench.errors import DataError
+
+    (tmp_path / "camera.yaml").write_text(_BOMB)
+    write_sequence(SyntheticSource(frames=2, width=32, height=24), tmp_path / "imgs")
+    with pytest.raises(DataError, match="expands to more than") as err:
+        FolderSource(tmp_path, path="imgs", camera_file="camera.yaml")
+    assert len(str(err.value)) < 400

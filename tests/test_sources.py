@@ -133,3 +133,12 @@ def test_video_round_trip(tmp_path: Path):
     (tmp_path / "junk.avi").write_bytes(b"not a video" * 20)
     with pytest.raises(DataError, match=r"cannot open|no decodable frames"):
         VideoSource(base_dir=tmp_path, path="junk.avi", focal_px=100)
+
+
+def test_a_ground_truth_csv_with_a_utf8_bom_is_read(tmp_path):
+    from ttcbench._sources.gtcsv import read_ground_truth
+
+    path = tmp_path / "gt.csv"
+    path.write_bytes("\ufeffframe,ttc_frames\n0,10\n1,9\n".encode())
+    gt = read_ground_truth(path, 2)
+    assert list(gt.ttc_frames) == [10.0, 9.0]

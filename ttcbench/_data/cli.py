@@ -7,8 +7,7 @@ import os
 from pathlib import Path
 from typing import Any
 
-import yaml
-
+from ttcbench._yaml import load_yaml
 from ttcbench.errors import ConfigError, DataError
 
 __all__ = ["add_data_parser", "cmd_data"]
@@ -97,7 +96,7 @@ def _params(pairs: list[str]) -> dict[str, Any]:
         key, sep, value = pair.partition("=")
         if not sep or not key:
             raise ConfigError(f"'--param' must be KEY=VALUE (got {pair!r})")
-        out[key] = yaml.safe_load(value) if value else None
+        out[key] = load_yaml(value, f"--param {key}", ConfigError) if value else None
     return out
 
 

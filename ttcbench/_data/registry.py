@@ -12,10 +12,10 @@ from pathlib import Path
 from typing import Literal
 
 import pydantic
-import yaml
 from pydantic import BaseModel, ConfigDict, Field
 
 from ttcbench._api.params import format_validation_error
+from ttcbench._yaml import load_yaml
 from ttcbench.errors import ConfigError
 
 __all__ = ["DataFile", "Dataset", "cache_dir", "load_registry"]
@@ -61,10 +61,7 @@ def cache_dir(override: Path | None = None) -> Path:
 
 
 def _read(text: str, where: str) -> dict[str, Dataset]:
-    try:
-        doc = yaml.safe_load(text) or {}
-    except yaml.YAMLError as exc:
-        raise ConfigError(f"{where}: not valid YAML: {exc}") from None
+    doc = load_yaml(text, where, ConfigError) or {}
     if not isinstance(doc, dict):
         raise ConfigError(f"{where}: a registry is a mapping of dataset names to entries")
     out = {}
@@ -86,7 +83,11 @@ def load_registry(extra: list[Path] | None = None) -> dict[str, Dataset]:
     env = [Path(p) for p in os.environ.get("TTCBENCH_REGISTRY", "").split(os.pathsep) if p]
     for path in [*env, *(extra or [])]:
         try:
-            out.update(_read(path.read_text(), str(path)))
+            text = path.read_text(encoding="utf-8-sig")
+        except UnicodeDecodeError as exc:
+            raise ConfigError(f"registry '{path}' is not UTF-8 text ({exc.reason} at byte "
+                              f"{exc.start})") from None
         except OSError as exc:
             raise ConfigError(f"cannot read registry '{path}': {exc.strerror or exc}") from None
+        out.update(_read(text, str(path)))
     return out

@@ -13,8 +13,6 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Generic, TypeVar
 
-import yaml
-
 from ttcbench._api.contract import build_plugin
 from ttcbench._api.host import PluginHost
 from ttcbench._api.interfaces import Plugin, Policy, Segmenter, SizeModel, Source
@@ -32,6 +30,7 @@ from ttcbench._run.schema import (
     validate_document,
 )
 from ttcbench._score.metrics import MetricsOptions
+from ttcbench._yaml import MAX_NODES, load_yaml
 from ttcbench.errors import ConfigError, DataError, PluginError
 
 __all__ = ["PluginSpec", "RunConfig", "SequenceSpec", "load_config", "parse_config", "plugin_spec",
@@ -97,39 +96,7 @@ class RunConfig:
 
 
 #: a config larger than this, or expanding (through YAML aliases) to more nodes, is refused
-MAX_CONFIG_BYTES, MAX_CONFIG_NODES = 10_000_000, 1_000_000
-
-
-class _StrictLoader(yaml.SafeLoader):
-    """The safe loader, refusing duplicate keys (a second ``models:`` silently won before)."""
-
-    def construct_mapping(self, node: yaml.MappingNode, deep: bool = False) -> dict[Any, Any]:
-        seen: set[Any] = set()
-        for key_node, _ in node.value:
-            if key_node.tag == "tag:yaml.org,2002:merge":
-                continue
-            key = self.construct_object(key_node, deep=deep)
-            if isinstance(key, (str, int, float, bool)) and key in seen:
-                mark = key_node.start_mark
-                raise ConfigError(f"{mark.name}:{mark.line + 1}:{mark.column + 1}: duplicate key "
-                                  f"{key!r} (each key may appear once in a mapping)")
-            if isinstance(key, (str, int, float, bool)):
-                seen.add(key)
-        return super().construct_mapping(node, deep=deep)
-
-
-def _expanded_size(node: yaml.Node, memo: dict[int, int]) -> int:
-    """Nodes of the document once every alias is expanded (counted on the shared graph)."""
-    if id(node) in memo:
-        return memo[id(node)]
-    memo[id(node)] = 1  # a recursive alias counts once instead of looping
-    total = 1
-    if isinstance(node, yaml.SequenceNode):
-        total += sum(_expanded_size(n, memo) for n in node.value)
-    elif isinstance(node, yaml.MappingNode):
-        total += sum(_expanded_size(k, memo) + _expanded_size(v, memo) for k, v in node.value)
-    memo[id(node)] = min(total, MAX_CONFIG_NODES + 1)
-    return memo[id(node)]
+MAX_CONFIG_BYTES, MAX_CONFIG_NODES = 10_000_000, MAX_NODES
 
 
 def read_yaml(path: Path) -> Any:
@@ -148,26 +115,7 @@ def read_yaml(path: Path) -> Any:
                           f"{exc.start})") from None
     except OSError as exc:
         raise ConfigError(f"cannot read config '{path}': {exc.strerror or exc}") from None
-    loader: _StrictLoader | None = None
-    try:
-        loader = _StrictLoader(text)
-        loader.name = str(path)
-        node = loader.get_single_node()
-        if node is not None and _expanded_size(node, {}) > MAX_CONFIG_NODES:
-            raise ConfigError(f"{path}: the document expands to more than {MAX_CONFIG_NODES} "
-                              "values through YAML aliases; refusing it")
-        return None if node is None else loader.construct_document(node)
-    except yaml.MarkedYAMLError as exc:
-        mark = exc.problem_mark or exc.context_mark
-        where = f"{path}:{mark.line + 1}:{mark.column + 1}" if mark else str(path)
-        raise ConfigError(f"{where}: YAML syntax error: {exc.problem or exc}") from None
-    except yaml.YAMLError as exc:
-        raise ConfigError(f"{path}: YAML error: {exc}") from None
-    except RecursionError:
-        raise ConfigError(f"{path}: the document is nested too deeply") from None
-    finally:
-        if loader is not None:
-            loader.dispose()
+    return load_yaml(text, str(path), ConfigError)
 
 
 def load_config(path: str | Path, host: PluginHost) -> RunConfig:

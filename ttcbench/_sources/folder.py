@@ -9,7 +9,6 @@ from pathlib import Path
 from typing import Annotated, Any
 
 import numpy as np
-import yaml
 from numpy.typing import NDArray
 from pydantic import AfterValidator, Field
 
@@ -18,6 +17,7 @@ from ttcbench._api.params import Params
 from ttcbench._api.values import Camera, GroundTruth, Target
 from ttcbench._sources.gtcsv import read_ground_truth
 from ttcbench._sources.imageio import natural_key, read_bgr8
+from ttcbench._yaml import clip, load_yaml
 from ttcbench.errors import DataError
 
 __all__ = ["FolderSource"]
@@ -88,10 +88,11 @@ class FolderSource(Source):
         if p.camera_file:
             cam_path = _resolve(self.base_dir, p.camera_file)
             try:
-                extra = yaml.safe_load(cam_path.read_text()) or {}
-            except (OSError, yaml.YAMLError) as exc:
+                text = cam_path.read_text(encoding="utf-8-sig")
+            except (OSError, UnicodeDecodeError) as exc:
                 raise DataError(f"folder source: cannot read camera file '{cam_path}': "
-                                f"{exc}") from None
+                                f"{clip(str(exc))}") from None
+            extra = load_yaml(text, f"camera file '{cam_path}'", DataError) or {}
             if not isinstance(extra, dict):
                 raise DataError(f"folder source: camera file '{cam_path}' must be a mapping "
                                 f"with fx and fps (got {type(extra).__name__})")

@@ -44,7 +44,7 @@ def read_ground_truth(path: Path, n_frames: int) -> GroundTruth:
 
 
 def _read(path: Path, n_frames: int) -> GroundTruth:
-    with path.open(newline="", encoding="utf-8") as fh:
+    with path.open(newline="", encoding="utf-8-sig") as fh:
         reader = csv.DictReader(fh)
         fields = reader.fieldnames or []
         missing = [c for c in ("frame", "ttc_frames") if c not in fields]

@@ -1,5 +1,6 @@
 import math
 
+import cv2
 import numpy as np
 import pytest
 
@@ -157,3 +158,17 @@ def test_roi_edge_is_not_the_image_border():
     frame[20:60, 20:60] = (30, 30, 220)
     det = ColorSegmenter(Target(color="red", roi=(30, 30, 20, 20)), track=False).segment(frame)
     assert det is not None and not det.touches_border
+
+
+def test_a_lamp_in_pieces_is_one_lamp_of_the_pair():
+    from ttcbench_segmenters.lamps import lamp_pairs
+
+    img = np.full((120, 240, 3), 120, np.uint8)
+    img[50:62, 40:52] = (30, 30, 220)  # the left lamp, whole
+    img[50:55, 180:192] = (30, 30, 220)  # the right lamp, split by a bright line
+    img[57:62, 180:192] = (30, 30, 220)
+    mask = ColorSegmenter(Target(color="red"), open_px=0, close_px=0)._mask(img)
+    n, _, stats, cents = cv2.connectedComponentsWithStats(mask, connectivity=8)
+    pairs = lamp_pairs(stats[1:n], cents[1:n], (0, 0))
+    assert len(pairs) == 1
+    assert pairs[0].separation == pytest.approx(140.0, abs=0.6)

@@ -179,7 +179,7 @@ class RosbagSource(Source):
         assert self.params.distance_csv
         path = resolve(self.base_dir, self.params.distance_csv)
         try:
-            with path.open(newline="") as fh:
+            with path.open(newline="", encoding="utf-8-sig") as fh:
                 rows = list(csv.DictReader(fh))
         except OSError as exc:
             raise DataError(f"rosbag source: cannot read '{path}': {exc.strerror}") from None

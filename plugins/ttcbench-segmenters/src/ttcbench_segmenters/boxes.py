@@ -83,7 +83,7 @@ def _is_number(text: str) -> bool:
 def read_boxes(path: Path, fmt: str = "auto") -> Rows:
     """Boxes by 0-based frame: ``[(id, box, conf), ...]``; errors name the file and line."""
     try:
-        text = path.read_text()
+        text = path.read_text(encoding="utf-8-sig")
     except (OSError, UnicodeDecodeError) as exc:
         raise ParamError(f"cannot read detections '{path}': {exc}") from None
     lines = [ln for ln in text.splitlines() if ln.strip()]

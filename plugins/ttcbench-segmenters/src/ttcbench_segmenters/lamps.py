@@ -20,7 +20,7 @@ from numpy.typing import NDArray
 
 from .tracking import Box
 
-__all__ = ["LampPair", "PairGeometry", "lamp_pairs"]
+__all__ = ["LampPair", "PairGeometry", "lamp_pairs", "merge_fragments"]
 
 #: the two lamps' areas differ by at most this factor (a lamp seen at an angle, a partial one)
 _AREA_RATIO = 3.0
@@ -64,13 +64,55 @@ class PairGeometry:
         return Box(pair.cx + self.dx * s, pair.cy + self.dy * s, self.w * s, self.h * s)
 
 
+def merge_fragments(stats: NDArray[np.int32], cents: NDArray[np.float64]
+                    ) -> tuple[NDArray[np.int32], NDArray[np.float64]]:
+    """Regions that lie within half their size of each other as one (a lamp in pieces).
+
+    A lit lamp's saturated core, a printed or dirty lens, a reflection split one lamp into
+    fragments; a pair is two lamps apart by more than twice their width, so fragments this
+    close are parts of one. The merged region's box is the union, its centroid the
+    area-weighted mean.
+    """
+    n = len(stats)
+    group = list(range(n))
+
+    def root(i: int) -> int:
+        while group[i] != i:
+            group[i] = group[group[i]]
+            i = group[i]
+        return i
+
+    x, y = stats[:, cv2.CC_STAT_LEFT], stats[:, cv2.CC_STAT_TOP]
+    w, h = stats[:, cv2.CC_STAT_WIDTH], stats[:, cv2.CC_STAT_HEIGHT]
+    for i in range(n):
+        for j in range(i + 1, n):
+            reach = max(w[i], h[i], w[j], h[j]) / 2
+            if (x[j] <= x[i] + w[i] + reach and x[i] <= x[j] + w[j] + reach
+                    and y[j] <= y[i] + h[i] + reach and y[i] <= y[j] + h[j] + reach):
+                group[root(j)] = root(i)
+    roots = sorted({root(i) for i in range(n)})
+    out_s = np.zeros((len(roots), 5), np.int32)
+    out_c = np.zeros((len(roots), 2), np.float64)
+    for k, r in enumerate(roots):
+        members = [i for i in range(n) if root(i) == r]
+        x0, y0 = min(x[m] for m in members), min(y[m] for m in members)
+        x1 = max(x[m] + w[m] for m in members)
+        y1 = max(y[m] + h[m] for m in members)
+        area = stats[members, cv2.CC_STAT_AREA].astype(float)
+        out_s[k] = (x0, y0, x1 - x0, y1 - y0, int(area.sum()))
+        out_c[k] = (area[:, None] * cents[members]).sum(axis=0) / area.sum()
+    return out_s, out_c
+
+
 def lamp_pairs(stats: NDArray[np.int32], cents: NDArray[np.float64],
                offset: tuple[int, int]) -> list[LampPair]:
     """Every pair of like regions side by side among ``cv2.connectedComponentsWithStats``'s.
 
     ``stats`` and ``cents`` are the rows of the kept regions (window coordinates, moved to the
-    image by ``offset``).
+    image by ``offset``); fragments are merged first (:func:`merge_fragments`).
     """
+    if len(stats) > 1:
+        stats, cents = merge_fragments(stats, cents)
     out = []
     ox, oy = offset
     for i in range(len(stats)):
