@@ -247,6 +247,14 @@ def test_failing_plugins_leave_a_complete_leaderboard_for_the_rest(fault_env, tm
     with (out / "predictions.csv").open() as fh:
         models = {r["model"] for r in csv.DictReader(fh)}
     assert models == {"inverse-line", "twopoint"}
+    # rebuilding or merging the run keeps the failed rows' status (never 'ok')
+    assert _cli(fault_env, "report", str(out)).returncode == 0
+    merged = tmp_path / "merged"
+    assert _cli(fault_env, "leaderboard", str(out), "--out", str(merged)).returncode == 0
+    for folder in (out, merged):
+        with (folder / "leaderboard.csv").open() as fh:
+            again = {(r["segmenter"], r["model"]): r["status"] for r in csv.DictReader(fh)}
+        assert again == {k: r["status"] for k, r in board.items()}, folder
 
 
 def test_unreadable_and_odd_sized_frames_are_missing_not_fatal(tmp_path: Path, capsys):

@@ -127,10 +127,11 @@ def _run_locked(config: RunConfig, folder: OutputFolder, done: Callable[[JobResu
     drawn = plots and config.output.plots == "all"
     folder.clear_stale(_figure_stems(config, cells) if drawn else None)
     _write_errors(out_dir / "errors.log", failures)
+    failed = _failed_status(failures, len(config.sequences))
     board = write_results(out_dir, cells, config.metrics, [s.label for s in config.segmenters],
                           [m.label for m in config.models],
                           plots=config.output.plots if plots else "none",
-                          failed=_failed_status(failures, len(config.sequences)),
+                          failed=failed,
                           thumbnails={r.sequence: r.thumbnails for r in results
                                       if r.thumbnails}, sequences_drawn=in_jobs,
                           policies=[(p.label, p.build) for p in config.policies])
@@ -145,6 +146,9 @@ def _run_locked(config: RunConfig, folder: OutputFolder, done: Callable[[JobResu
                           "cached_measurements": use_cache}
     record["notes"] = notes + list(getattr(board, "notes", []))
     record["ranked_by"] = getattr(board, "ranked_by", config.metrics.rank_by)
+    # the status of the pairs with failed cells: `report` and `leaderboard` keep it
+    record["failed"] = [{"segmenter": seg, "model": model, "status": status}
+                        for (seg, model), status in failed.items()]
     write_json(out_dir / "run.json", record)
     write_report_html(out_dir, record)
     return RunResult(out_dir, cells, board, timings, failures, notes)

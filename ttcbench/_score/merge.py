@@ -22,7 +22,7 @@ from ttcbench._cell import Cell, CellKey
 from ttcbench._files import write_json
 from ttcbench._score.html import write_report_html
 from ttcbench._score.report import write_results
-from ttcbench._score.runs import LoadedRun, load_run, recorded_policies
+from ttcbench._score.runs import LoadedRun, load_run, recorded_failures, recorded_policies
 from ttcbench._score.suite import check_same_suite
 from ttcbench.errors import DataError
 
@@ -62,6 +62,9 @@ def _relabel(runs: Sequence[LoadedRun]) -> list[LoadedRun]:
         for kind in ("segmenters", "models"):
             record[kind] = [{**e, "label": new(kind, str(e.get("label")))}
                             for e in run.record.get(kind, []) if isinstance(e, dict)]
+        record["failed"] = [{"segmenter": new("segmenters", seg), "model": new("models", model),
+                             "status": status}
+                            for (seg, model), status in recorded_failures(run.record).items()]
         out.append(LoadedRun(run.path, record, cells, run.options,
                              [new("segmenters", s) for s in run.segmenters],
                              [new("models", m) for m in run.models]))
@@ -83,7 +86,11 @@ def merge_runs(paths: Sequence[Path], out: Path) -> list[dict[str, Any]]:
     provenance: dict[tuple[str, str], dict[str, Any]] = {}
     segs: list[str] = []
     models: list[str] = []
+    failed: dict[tuple[str, str], str] = {}
     for run in runs:
+        for pair, status in recorded_failures(run.record).items():
+            if owner.get(pair, run) is run:  # a pair of another run keeps its own status
+                failed.setdefault(pair, status)
         seg_d, model_d = _dists(run, "segmenters"), _dists(run, "models")
         skipped = set()
         for key, cell in run.cells.items():
@@ -103,7 +110,8 @@ def merge_runs(paths: Sequence[Path], out: Path) -> list[dict[str, Any]]:
     out.mkdir(parents=True, exist_ok=True)
     base = runs[0]
     board = write_results(out, cells, base.options, segs, models, plots="summary",
-                          policies=recorded_policies(base.record), provenance=provenance)
+                          failed=failed, policies=recorded_policies(base.record),
+                          provenance=provenance)
     record = {
         "name": base.record.get("name", "merged"), "merged_from": [str(r.path) for r in runs],
         "sequences": base.record.get("sequences", []),
@@ -111,7 +119,9 @@ def merge_runs(paths: Sequence[Path], out: Path) -> list[dict[str, Any]]:
         "models": _entries(runs, "models", models),
         "policies": base.record.get("policies", []), "metrics": base.options.model_dump(
             mode="json"), "ranked_by": getattr(board, "ranked_by", base.options.rank_by),
-        "notes": list(getattr(board, "notes", []))}
+        "notes": list(getattr(board, "notes", [])),
+        "failed": [{"segmenter": seg, "model": model, "status": status}
+                   for (seg, model), status in failed.items()]}
     write_json(out / "run.json", record)
     write_report_html(out, record)
     return board

@@ -182,13 +182,14 @@ def rebuild(out_dir: Path, *, plots: str | None = None) -> list[dict[str, Any]]:
 
 def _rebuild(out_dir: Path, preds: Path, plots: str | None) -> list[dict[str, Any]]:
     from ttcbench._score.html import write_report_html
-    from ttcbench._score.runs import load_run, recorded_policies
+    from ttcbench._score.runs import load_run, recorded_failures, recorded_policies
 
     loaded = load_run(out_dir)
     if plots is None:
         plots = loaded.record.get("config", {}).get("output", {}).get("plots", "all")
     board = write_results(out_dir, loaded.cells, loaded.options, loaded.segmenters,
                           loaded.models, plots=plots or "all", timings=False,
+                          failed=recorded_failures(loaded.record),
                           policies=recorded_policies(loaded.record))
     write_report_html(out_dir, loaded.record)
     return board

@@ -82,6 +82,20 @@ def load_run(out_dir: Path) -> LoadedRun:
                      models or list(dict.fromkeys(k.model for k in cells)))
 
 
+def recorded_failures(record: Mapping[str, Any]) -> dict[tuple[str, str], str]:
+    """The leaderboard status of each segmenter x model whose cells failed in the run.
+
+    ``run.json``'s ``failed`` entries (``segmenter``, ``model``, ``status``); malformed
+    entries are skipped.
+    """
+    out: dict[tuple[str, str], str] = {}
+    for entry in record.get("failed", []) or []:
+        if isinstance(entry, dict) and all(isinstance(entry.get(k), str)
+                                           for k in ("segmenter", "model", "status")):
+            out[(entry["segmenter"], entry["model"])] = entry["status"]
+    return out
+
+
 def recorded_policies(record: Mapping[str, Any]) -> list[tuple[str, PolicyMaker]]:
     """The run's policies, rebuilt from ``run.json`` with the installed plugins."""
     entries = [p for p in record.get("policies", []) if isinstance(p, dict)]
