@@ -172,3 +172,20 @@ def test_a_camera_file_alias_bomb_is_one_short_line(tmp_path):
     with pytest.raises(DataError, match="expands to more than") as err:
         FolderSource(tmp_path, path="imgs", camera_file="camera.yaml")
     assert len(str(err.value)) < 400
+
+
+def test_a_killed_fetch_leaves_nothing_the_next_list_does_not_remove(registry, tmp_path):
+    import subprocess
+    import sys
+
+    registry.mkdir(parents=True, exist_ok=True)
+    dead = subprocess.run([sys.executable, "-c", "import os; print(os.getpid())"],
+                          capture_output=True, text=True, check=True).stdout.strip()
+    stale = registry / ".good.abc123.partial"
+    (stale / "downloads").mkdir(parents=True)
+    (stale / "pid").write_text(dead)
+    running = registry / ".good.def456.partial"
+    running.mkdir()
+    (running / "pid").write_text(str(__import__("os").getpid()))  # this process: alive
+    assert run_cli("data", "list").returncode == 0
+    assert not stale.exists() and running.exists()

@@ -54,10 +54,11 @@ def _dataset(args: argparse.Namespace, name: str) -> Any:
 
 
 def _list(args: argparse.Namespace) -> int:
-    from ttcbench._data.fetch import fetched_path
+    from ttcbench._data.fetch import clean_stale_partials, fetched_path
     from ttcbench._data.registry import cache_dir
 
     cache, reg = cache_dir(args.cache_dir), _registry(args)
+    clean_stale_partials(cache)
     width = max((len(n) for n in reg), default=0)
     for name, ds in reg.items():
         status = "fetched" if fetched_path(ds, cache) else "-"

@@ -4,7 +4,8 @@ Layout of the cache::
 
     CACHE/NAME/...             the unpacked dataset, complete (it has .ttcbench-fetched)
     CACHE/pins.json            SHA-256 recorded at the first fetch of files without one
-    CACHE/.NAME.*.partial/     a fetch in progress (removed whatever ends it)
+    CACHE/.NAME.*.partial/     a fetch in progress (removed when it ends; one that was killed
+                               is removed by the next fetch or `data list`: its pid is gone)
 
 A dataset folder is renamed into place only once every file has been downloaded, verified and
 unpacked, so a checksum mismatch, a truncated transfer or an interrupt leaves the cache as it
@@ -16,10 +17,12 @@ from __future__ import annotations
 import contextlib
 import hashlib
 import json
+import os
 import shutil
 import sys
 import tarfile
 import tempfile
+import time
 import zipfile
 from datetime import datetime, timezone
 from pathlib import Path
@@ -29,7 +32,7 @@ from ttcbench._data.registry import DataFile, Dataset
 from ttcbench._files import atomic_write_text
 from ttcbench.errors import DataError
 
-__all__ = ["MARKER", "fetch", "fetched_path"]
+__all__ = ["MARKER", "clean_stale_partials", "fetch", "fetched_path"]
 
 MARKER = ".ttcbench-fetched"
 
@@ -121,13 +124,51 @@ def _read_pins(cache: Path) -> dict[str, str]:
     return pins if isinstance(pins, dict) else {}
 
 
+def _alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:  # another user's process: alive
+        return True
+    return True
+
+
+def clean_stale_partials(cache: Path) -> int:
+    """Remove the ``.*.partial`` folders of fetches whose process is gone; return the count.
+
+    A fetch ended by SIGKILL (or SIGTERM, whose default handler runs no ``finally``) leaves
+    its folder; each holds the pid of its fetch (``pid``), so the next fetch or ``data
+    list`` removes it once that process is gone, and never a fetch still running.
+    """
+    removed = 0
+    if not cache.is_dir():
+        return 0
+    for folder in cache.glob(".*.partial"):
+        try:
+            pid = int((folder / "pid").read_text().strip())
+        except (OSError, ValueError):
+            pid = -1  # no pid yet: written right after the folder; older than a minute is dead
+            with contextlib.suppress(OSError):
+                if time.time() - folder.stat().st_mtime < 60:
+                    continue
+        if pid > 0 and _alive(pid):
+            continue
+        with contextlib.suppress(OSError):
+            shutil.rmtree(folder)
+            removed += 1
+    return removed
+
+
 def fetch(ds: Dataset, cache: Path, say: Any = print) -> tuple[Path, bool]:
     """Fetch ``ds`` into ``cache``; return its config folder and whether it was downloaded."""
     done = fetched_path(ds, cache)
     if done is not None:
         return done, False
     cache.mkdir(parents=True, exist_ok=True)
+    clean_stale_partials(cache)
     work = Path(tempfile.mkdtemp(prefix=f".{ds.name}.", suffix=".partial", dir=cache))
+    (work / "pid").write_text(str(os.getpid()))
     try:
         pins, record = _read_pins(cache), []
         tree = work / "tree"
