@@ -2,6 +2,8 @@ import csv
 import math
 from pathlib import Path
 
+import pytest
+
 from ttcbench._cell import prediction_header
 
 from .conftest import run_cli, short_scene, write_config
@@ -130,3 +132,19 @@ def test_filter_figures_are_drawn_for_the_configured_pairs(tmp_path: Path):
                   str(tmp_path / "o2"), "--quiet")
     assert bad.returncode == 2
     assert "output.filter_figures[0].model: 'nope' is not a configured model label" in bad.stderr
+
+
+@pytest.mark.parametrize("value", ["1e308", "86401", "0", "-1", "inf", "soon"])
+def test_a_cell_timeout_out_of_range_is_one_line_exit_2(tmp_path: Path, value):
+    cfg = write_config(tmp_path / "c.yaml", {
+        "name": "t", "sequences": [{"name": "s", "synthetic": short_scene(frames=10)}],
+        "segmenters": ["saturated"], "models": ["inverse-line"]})
+    res = run_cli("run", str(cfg), "--out", str(tmp_path / "out"), "--cell-timeout", value)
+    assert res.returncode == 2 and "--cell-timeout" in res.stderr
+    assert "internal error" not in res.stderr and not (tmp_path / "out").exists()
+    doc = {"name": "t", "sequences": [{"name": "s", "synthetic": short_scene(frames=10)}],
+           "segmenters": ["saturated"], "models": ["inverse-line"],
+           "run": {"cell_timeout_s": 1e308}}
+    res = run_cli("run", str(write_config(tmp_path / "d.yaml", doc)), "--out",
+                  str(tmp_path / "out2"))
+    assert res.returncode == 2 and "cell_timeout_s" in res.stderr

@@ -94,14 +94,17 @@ def _parser() -> argparse.ArgumentParser:
 
 
 def _timeout(text: str) -> float | str:
+    from ttcbench._run.schema import MAX_CELL_TIMEOUT_S
+
     if text in ("auto", "none"):
         return text
     try:
         value = float(text)
     except ValueError:
         value = float("nan")
-    if not value > 0 or value == float("inf"):
-        raise argparse.ArgumentTypeError(f"must be seconds > 0, 'auto' or 'none' (got {text!r})")
+    if not 0 < value <= MAX_CELL_TIMEOUT_S:
+        raise argparse.ArgumentTypeError(f"must be seconds in (0, {MAX_CELL_TIMEOUT_S:g}] (a "
+                                         f"day), 'auto' or 'none' (got {text!r})")
     return value
 
 

@@ -97,6 +97,10 @@ class OutputOptions(Params):
         "over measured, the noisiest window, the first 30 frames), with plots: all")
 
 
+#: a limit longer than a day is no limit a timer can hold (and no plugin needs it)
+MAX_CELL_TIMEOUT_S = 86_400.0
+
+
 class RunOptions(Params):
     """How cells are run."""
 
@@ -107,8 +111,9 @@ class RunOptions(Params):
     @field_validator("cell_timeout_s")
     @classmethod
     def _positive(cls, value: Any) -> Any:
-        if isinstance(value, float) and not value > 0:
-            raise ValueError(f"'cell_timeout_s' must be > 0, 'auto' or 'none' (got {value:g})")
+        if isinstance(value, float) and not 0 < value <= MAX_CELL_TIMEOUT_S:
+            raise ValueError(f"'cell_timeout_s' must be in (0, {MAX_CELL_TIMEOUT_S:g}] s, "
+                             f"'auto' or 'none' (got {value:g})")
         return value
 
 
