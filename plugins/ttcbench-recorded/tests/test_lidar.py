@@ -68,3 +68,12 @@ def test_a_corrupt_distance_is_an_outlier_a_cut_in_is_not():
     cut_in[15:] -= 4.0  # a car cuts in: the neighbours change too
     assert _outliers(cut_in, 1.0) == []
     assert _outliers(d, 1.0) == []
+
+
+def test_no_point_above_the_road_within_the_top_is_a_distance_without_a_box():
+    from dataclasses import replace
+
+    plate = np.array([(8.0, y, -1.0, 0.0) for y in np.arange(-0.8, 0.8, 0.02)], np.float32)
+    lead = lead_obstacle(plate, _identity_camera, replace(OPT, top=-1.3))
+    assert lead is not None and lead.distance_m == pytest.approx(8.0)
+    assert len(lead.points) == 0 and image_box(lead.points, _project, 1242, 375) is None

@@ -107,6 +107,16 @@ def test_distance_csv_on_the_first_frame_clock(tmp_path):
     assert not math.isnan(gt.ttc_frames[5])
 
 
+@pytest.mark.parametrize(("rows", "message"), [
+    ("0.0,5\n0.1\n", ":3: the row lacks"), ("0.0,5\n0.1,far\n", ":3: not a number")])
+def test_a_bad_distance_csv_row_is_one_data_error_naming_the_line(tmp_path, rows, message):
+    _, params = _bag(tmp_path, "b", ros1=False, n=3, gap_after=None, duplicate=None)
+    csv = tmp_path / "d.csv"
+    csv.write_text("time_s,distance_m\n" + rows)
+    with pytest.raises(DataError, match=message):
+        RosbagSource(**{**params, "range_topic": None, "distance_csv": str(csv)})
+
+
 _SHORT = Path(tempfile.mkdtemp(prefix="ttcbench-bag-"))
 _, _PARAMS = _bag(_SHORT, "short", ros1=False, n=8, gap_after=3, duplicate=None)
 test_conformance = source_conformance(RosbagSource, params=_PARAMS)

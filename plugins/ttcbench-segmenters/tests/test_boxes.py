@@ -56,6 +56,8 @@ def test_border_boxes_are_flagged(tmp_path: Path):
     ("frame,x,y,w,h\n-1,1,1,5,5\n", ":2: column 'frame' must be a whole number >= 0"),
     ("frame,x,y,w,h\n0,1,1,-5,5\n", ":2: columns 'w' and 'h' must be > 0"),
     ("1,1,1,1\n", ":1: a MOT line needs at least 6 columns"),
+    ("frame,x,y,w,h\n0,1,1,5\n", ":2: column 'h' is missing"),
+    ("\ufeffframe,x,y,w,h\n0,1,1,5\n", ":2: column 'h' is missing"),  # a BOM is read
     ("", "no boxes in the file"),
 ])
 def test_bad_files_exit_2_naming_file_and_line(tmp_path: Path, capsys, text, message):

@@ -84,8 +84,12 @@ def lead_obstacle(scan: NDArray[np.float32], to_camera: Transform,
             & (z <= opt.top) & (depth >= distance - opt.link_m)
             & (depth <= distance + opt.depth_m))
     idx = np.flatnonzero(near)
+    if idx.size == 0:  # options that leave no point above the road (top below the band)
+        return LeadObstacle(distance, np.empty((0, 3)))
     labels = _components(xyz[idx], opt.link_m)
     surface = band[idx] & (depth[idx] <= distance + opt.link_m)
+    if not surface.any():
+        return LeadObstacle(distance, np.empty((0, 3)))
     votes = np.bincount(labels[surface], minlength=int(labels.max()) + 1)
     mine = idx[labels == int(np.argmax(votes))]
     return LeadObstacle(distance, cam[mine])

@@ -181,17 +181,23 @@ class RosbagSource(Source):
         try:
             with path.open(newline="", encoding="utf-8-sig") as fh:
                 rows = list(csv.DictReader(fh))
-        except OSError as exc:
-            raise DataError(f"rosbag source: cannot read '{path}': {exc.strerror}") from None
+        except (OSError, UnicodeDecodeError) as exc:
+            raise DataError(f"rosbag source: cannot read '{path}': "
+                            f"{getattr(exc, 'strerror', None) or exc}") from None
         key = next((k for k in ("time", "time_s") if rows and k in rows[0]), None)
         if key is None or "distance_m" not in rows[0]:
             raise DataError(f"{path}: expected columns 'time' (or 'time_s') and 'distance_m'")
-        try:
-            t = np.array([float(r[key]) for r in rows])
-            d = np.array([float(r["distance_m"]) if r["distance_m"].strip() else math.nan
-                          for r in rows])
-        except ValueError as exc:
-            raise DataError(f"{path}: not a number: {exc}") from None
+        t, d = np.empty(len(rows)), np.empty(len(rows))
+        for i, r in enumerate(rows):
+            line = i + 2
+            if r.get(key) in (None, "") or r.get("distance_m") is None:
+                raise DataError(f"{path}:{line}: the row lacks '{key}' or 'distance_m' (a "
+                                "short row?)")
+            try:
+                t[i] = float(r[key])
+                d[i] = float(r["distance_m"]) if r["distance_m"].strip() else math.nan
+            except ValueError as exc:
+                raise DataError(f"{path}:{line}: not a number: {exc}") from None
         return t, d + self.params.range_offset_m
 
     @property

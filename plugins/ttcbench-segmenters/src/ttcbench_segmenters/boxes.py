@@ -47,7 +47,9 @@ class BoxesParams(TrackingParams):
     dimension: Dimension = Field("height", description="measured size: height, width, sqrt_area")
 
 
-def _number(text: str, path: Path, line: int, column: str) -> float:
+def _number(text: str | None, path: Path, line: int, column: str) -> float:
+    if text is None or not text.strip():
+        raise ParamError(f"{path}:{line}: column '{column}' is missing (a short row?)")
     try:
         value = float(text)
     except ValueError:
