@@ -43,8 +43,9 @@ class KittiParams(TruthParams):
                                  "this fraction of its neighbours' median is bad")
     top_m: float = Field(2.0, description="the obstacle's points up to this height, velodyne z, "
                          "m (a truck's rear, not trees)")
-    depth_m: float = Field(5.0, gt=0, description="the obstacle's points within this depth "
-                           "behind its nearest surface, m (a car's length)")
+    depth_m: float = Field(1.0, gt=0, description="the obstacle's points within this depth "
+                           "behind its nearest surface, m: the surface facing the camera, whose "
+                           "apparent size grows as its distance shrinks")
     link_m: float = Field(0.35, gt=0, description="points closer than this belong to one "
                           "obstacle, m (below the gap between two cars)")
     outlier_m: float = Field(1.0, gt=0, description="a distance this far plus 10 % off the "

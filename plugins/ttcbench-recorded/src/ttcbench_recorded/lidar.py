@@ -7,7 +7,12 @@ forward):
   band above the road, below a car's roof). The obstacle's **distance** is the ``percentile``
   of their camera-frame depth: the nearest surface, robust to a few stray returns.
 - **obstacle cluster**: the points above the road (``z >= height[0]``, up to ``top``) within
-  ``depth_m`` behind that surface and ``search_lateral`` of the lane's centre, grouped into
+  ``depth_m`` (1 m) behind that surface and ``search_lateral`` of the lane's centre: the
+  obstacle's surface that faces the camera, the part whose growth gives the TTC of the
+  nearest surface (a car's roof and sides, metres further back, grow more slowly: on the
+  shared KITTI drive the box height of the whole car grew 1.53x, of its rear metre 1.58x,
+  while the distance shrank 1.89x; the width, 1.76x, is the same for both). The points
+  are grouped into
   connected components whose points lie within ``link_m`` of one another (single linkage, a
   k-d tree); the obstacle is the component holding most of the lane-band points at the
   nearest surface. A truck next to the lane or a car further ahead is another component as
@@ -45,7 +50,7 @@ class ClusterOptions:
     min_points: int
     top: float = 2.0
     search_lateral: float = 4.0
-    depth_m: float = 5.0
+    depth_m: float = 1.0
     link_m: float = 0.35
 
 
