@@ -59,3 +59,25 @@ def test_place_streams_recorded_items_onto_the_grid():
     assert placed == ["a", "b", "c", None, None, "d", "e"]
     assert len(placed) == len(grid)
     assert list(grid.place(["a", "b"])) == ["a", "b"]  # a shorter stream ends early
+
+
+@settings(max_examples=300, deadline=None)
+@given(st.integers(20, 400), st.sampled_from([5.0, 10.0, 15.0, 30.0]),
+       st.floats(0.0, 0.25), st.floats(0.0, 0.05), st.integers(0, 2**32 - 1))
+def test_jittery_timestamps_land_in_their_own_frames(n, fps, jitter, gap_rate, seed):
+    """A real camera's stamps: +-jitter of a period around the nominal grid, some frames lost.
+
+    Every image must land in its own frame whether the rate is given or inferred (jitter of
+    +-20 ms at 10 Hz misplaced 9 of 200 such recordings before the grid counted frames
+    step by step).
+    """
+    rng = np.random.default_rng(seed)
+    frames = np.flatnonzero(rng.random(n) >= gap_rate)
+    frames = frames[frames >= frames[0]] - frames[0]
+    if frames.size < 3:
+        return
+    times = 1000.0 + (frames + rng.uniform(-jitter, jitter, frames.size)) / fps
+    for given_fps in (fps, None):
+        grid = frame_grid(times, given_fps)
+        placed = [k for k, slot in enumerate(grid.slots) if slot is not None]
+        assert placed == frames.tolist() and grid.duplicates == 0

@@ -153,8 +153,15 @@ def frame_grid(times_s: Sequence[float] | NDArray[np.float64], fps: float | None
 
 def _fit_grid(times: NDArray[np.float64], fps: float, fit_rate: bool
               ) -> tuple[NDArray[np.int64], float, float]:
-    """Frame of every image, time of frame 0 and the rate, on a grid fitted to ``times``."""
-    slot_of = np.rint((times - times[0]) * fps).astype(np.int64)
+    """Frame of every image, time of frame 0 and the rate, on a grid fitted to ``times``.
+
+    The first assignment counts frames step by step (each step's length in periods, rounded):
+    a rate that is slightly off (the median of jittery steps) then cannot drift images into
+    the wrong frame over a long recording, as one global rounding would. The grid is then
+    fitted to the assignment and the images placed on it.
+    """
+    steps = np.maximum(np.rint(np.diff(times) * fps), 0).astype(np.int64)
+    slot_of = np.concatenate([[0], np.cumsum(steps)])
     offset = float(times[0])
     for _ in range(3):
         # the first image of each frame only: duplicates would bias the fit
