@@ -36,7 +36,8 @@ def _chromium(browser: str, *args: str) -> subprocess.CompletedProcess[str]:
 def report(tmp_path_factory) -> Path:
     root = tmp_path_factory.mktemp("html")
     cfg = write_config(root / "c.yaml", {
-        "name": "html", "segmenters": ["saturated"], "models": ["inverse-line", "twopoint"],
+        "name": "html", "description": "three short <scenes> & a check",
+        "segmenters": ["saturated"], "models": ["inverse-line", "twopoint"],
         "sequences": [{"name": f"s{i}", "synthetic": short_scene(seed=i, frames=30)}
                       for i in range(3)]})
     res = run_cli("run", str(cfg), "--out", str(root / "out"), "--quiet", "--workers", "1")
@@ -49,6 +50,8 @@ def test_report_is_self_contained(report: Path):
     assert not re.search(r'(src|href)="https?://', text)  # viewable without network access
     assert text.count("data:image/png;base64,") >= 3  # the plots are embedded
     assert "<h2>s0</h2>" in text and "Provenance" in text
+    # the config's description, escaped
+    assert "three short &lt;scenes&gt; &amp; a check" in text
 
 
 def test_report_renders_every_leaderboard_row_in_chromium(report: Path, tmp_path: Path):

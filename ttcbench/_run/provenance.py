@@ -79,6 +79,7 @@ def _record(config: RunConfig, timings: dict[str, float], versions: dict[str, st
             workers: int) -> dict[str, Any]:
     return {
         "name": config.name,
+        "description": config.raw.get("description") or "",
         "created": datetime.now(timezone.utc).isoformat(timespec="seconds"),
         "config": config.raw,
         "sequences": [{"name": s.name, **_spec(s.source_spec), "scenario": s.meta.scenario,

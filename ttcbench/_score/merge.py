@@ -114,6 +114,7 @@ def merge_runs(paths: Sequence[Path], out: Path) -> list[dict[str, Any]]:
                           provenance=provenance)
     record = {
         "name": base.record.get("name", "merged"), "merged_from": [str(r.path) for r in runs],
+        "description": base.record.get("description", ""),
         "sequences": base.record.get("sequences", []),
         "segmenters": _entries(runs, "segmenters", segs),
         "models": _entries(runs, "models", models),
