@@ -144,3 +144,16 @@ def test_bad_input_after_the_folder_was_made_leaves_nothing_and_loses_nothing(tm
     assert (used / ".ttcbench-config.json").read_text() == before
     with OutputFolder(used) as folder:  # and --resume of the old config still works
         folder.begin({"name": "old"}, resume=True)
+
+
+def test_a_run_without_plots_leaves_no_summary_plot_of_an_earlier_run(tmp_path: Path):
+    cfg = write_config(tmp_path / "c.yaml", {
+        "name": "p", "sequences": [{"name": "s", "synthetic": short_scene(frames=20)}],
+        "segmenters": ["saturated"], "models": ["inverse-line"],
+        "output": {"plots": "summary"}})
+    out = tmp_path / "out"
+    assert run_cli("run", str(cfg), "--out", str(out), "--quiet").returncode == 0
+    assert (out / "plots" / "leaderboard.png").is_file()
+    assert run_cli("run", str(cfg), "--out", str(out), "--quiet", "--no-plots").returncode == 0
+    assert not list((out / "plots").glob("*.png"))
+    assert "data:image/png;base64," not in (out / "report.html").read_text()

@@ -138,11 +138,12 @@ class OutputFolder:
         atomic_write_text(self.path / _FINGERPRINT, json.dumps(mine, indent=1, sort_keys=True,
                                                                default=str))
 
-    def clear_stale(self, figures: set[str] | None) -> None:
+    def clear_stale(self, figures: set[str] | None, summary: bool = True) -> None:
         """Remove an earlier run's tables and records, and the figures not in ``figures``.
 
         ``figures``: the file-name stems of this run's sequence figures (None: no sequence
-        figures, as with ``plots: summary`` or ``none``).
+        figures, as with ``plots: summary`` or ``none``); without ``summary`` (``plots:
+        none``) the summary figures go too, so that report.html embeds none of another run.
         """
         for name in OUTPUT_FILES:
             with contextlib.suppress(FileNotFoundError):
@@ -153,6 +154,8 @@ class OutputFolder:
         for path in plots.iterdir():
             stem = path.name.lstrip(".").removesuffix(".key")  # .NAME.png.key: a cache stamp
             stem = stem.removesuffix(".png").removesuffix(".jpg")
-            if "__" in stem and (figures is None or stem not in figures):
+            sequence_figure = "__" in stem
+            if (sequence_figure and (figures is None or stem not in figures)) or (
+                    not sequence_figure and not summary):
                 with contextlib.suppress(OSError):
                     path.unlink()

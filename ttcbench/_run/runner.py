@@ -125,7 +125,8 @@ def _run_locked(config: RunConfig, folder: OutputFolder, done: Callable[[JobResu
         notes += res.notes
     t_cells = time.perf_counter()
     drawn = plots and config.output.plots == "all"
-    folder.clear_stale(_figure_stems(config, cells) if drawn else None)
+    folder.clear_stale(_figure_stems(config, cells) if drawn else None,
+                       summary=plots and config.output.plots != "none")
     _write_errors(out_dir / "errors.log", failures)
     failed = _failed_status(failures, len(config.sequences))
     board = write_results(out_dir, cells, config.metrics, [s.label for s in config.segmenters],
