@@ -122,3 +122,24 @@ def test_compare_counts_a_pair_that_lost_sequences_as_a_regression(runs, tmp_pat
     assert "| saturated | twopoint | rte_median |" in regressed
     assert f"failed on {n} sequence" in regressed
     assert "inverse-line" not in regressed
+
+
+def test_leaderboard_refuses_to_write_into_a_run_or_a_locked_folder(runs, tmp_path):
+    import fcntl
+    import shutil
+
+    _, r = runs
+    victim = tmp_path / "victim"
+    shutil.copytree(r["plugin"], victim)
+    before = (victim / "leaderboard.csv").read_bytes()
+    res = run_cli("leaderboard", str(r["ref"]), "--out", str(victim))
+    assert res.returncode == 2 and "holds a run" in res.stderr
+    assert (victim / "leaderboard.csv").read_bytes() == before
+    merged = tmp_path / "merged"
+    assert run_cli("leaderboard", str(r["ref"]), "--out", str(merged)).returncode == 0
+    # an earlier merged board may be replaced; not while a run holds its lock
+    with (merged / ".lock").open("a") as fh:
+        fcntl.flock(fh, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        held = run_cli("leaderboard", str(r["ref"]), "--out", str(merged))
+    assert held.returncode == 2 and "is in use by another ttcbench run" in held.stderr
+    assert run_cli("leaderboard", str(r["ref"]), "--out", str(merged)).returncode == 0

@@ -12,6 +12,7 @@ its segmenter and model.
 
 from __future__ import annotations
 
+import json
 import sys
 from collections.abc import Sequence
 from dataclasses import replace
@@ -77,6 +78,7 @@ def merge_runs(paths: Sequence[Path], out: Path) -> list[dict[str, Any]]:
         raise DataError("no run folders to merge")
     if any(Path(p).resolve() == out.resolve() for p in paths):
         raise DataError(f"--out '{out}' is one of the runs being merged")
+    _refuse_a_run_folder(out)
     runs = [load_run(Path(p)) for p in paths]
     for other in runs[1:]:
         check_same_suite(runs[0], other)
@@ -107,7 +109,31 @@ def merge_runs(paths: Sequence[Path], out: Path) -> list[dict[str, Any]]:
         for seg, model in sorted(skipped):
             print(f"ttcbench: note: {seg} / {model} of '{run.path}' is also in "
                   f"'{owner[(seg, model)].path}': kept that one", file=sys.stderr)
-    out.mkdir(parents=True, exist_ok=True)
+    from ttcbench._run.outdir import OutputFolder
+
+    with OutputFolder(out):  # the run's lock: never written while a run holds it
+        return _write_merged(out, runs, cells, segs, models, failed, provenance)
+
+
+def _refuse_a_run_folder(out: Path) -> None:
+    """``--out`` must be a new folder or an earlier merged board, never a run's folder."""
+    record = out / "run.json"
+    if not record.is_file():
+        if (out / "cells").is_dir() or (out / "predictions.csv").is_file():
+            raise DataError(f"--out '{out}' holds a run's results; give a new folder")
+        return
+    try:
+        merged = "merged_from" in json.loads(record.read_text())
+    except (OSError, ValueError):
+        merged = False
+    if not merged:
+        raise DataError(f"--out '{out}' holds a run (its run.json); give a new folder or an "
+                        "earlier merged board")
+
+
+def _write_merged(out: Path, runs: Sequence[LoadedRun], cells: dict[CellKey, Cell],
+                  segs: list[str], models: list[str], failed: dict[tuple[str, str], str],
+                  provenance: dict[tuple[str, str], dict[str, Any]]) -> list[dict[str, Any]]:
     base = runs[0]
     board = write_results(out, cells, base.options, segs, models, plots="summary",
                           failed=failed, policies=recorded_policies(base.record),
