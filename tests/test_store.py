@@ -81,3 +81,24 @@ def test_written_files_respect_the_umask(tmp_path: Path):
         finally:
             os.umask(old)
         assert stat.S_IMODE((tmp_path / f"{mask:o}.txt").stat().st_mode) == mode
+
+
+def test_the_code_digest_follows_the_package_source(tmp_path, monkeypatch):
+    import importlib
+    import os
+
+    from ttcbench._run.store import code_digest
+
+    pkg = tmp_path / "digestpkg"
+    pkg.mkdir()
+    (pkg / "__init__.py").write_text("X = 1\n")
+    (pkg / "model.py").write_text("Y = 2\n")
+    monkeypatch.syspath_prepend(str(tmp_path))
+    importlib.import_module("digestpkg.model")
+    before = code_digest("digestpkg.model")
+    assert before and code_digest("digestpkg") == before  # the top-level package's files
+    code_digest.cache_clear()
+    (pkg / "model.py").write_text("Y = 3  # changed\n")
+    os.utime(pkg / "model.py", ns=(1, 1))
+    assert code_digest("digestpkg.model") != before
+    assert code_digest("not_a_module_anywhere") == ""

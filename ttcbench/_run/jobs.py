@@ -31,6 +31,7 @@ from ttcbench._run.pipeline import (
 from ttcbench._run.resolve import PluginSpec, RunConfig
 from ttcbench._run.store import (
     cell_key,
+    code_digest,
     load_cell,
     load_series,
     save_cell,
@@ -168,9 +169,11 @@ def _fail_segmenter(job: SequenceJob, label: str, exc: BaseException, out: JobRe
 def _keys(job: SequenceJob) -> tuple[dict[str, str], dict[tuple[str, str], str]]:
     """Content keys of the job's measurement series and of its cells."""
     seg_keys = {s.label: segmentation_key(job.source, job.target, s.cls.name, s.params,
-                                          s.version) for s in job.segmenters}
+                                          f"{s.version}+{code_digest(s.cls.__module__)}")
+                for s in job.segmenters}
     store_keys = {(s.label, m.label): cell_key(seg_keys[s.label], m.cls.name, m.params,
-                                              m.version, job.horizon)
+                                              f"{m.version}+{code_digest(m.cls.__module__)}",
+                                              job.horizon)
                   for s in job.segmenters for m in job.models}
     return seg_keys, store_keys
 

@@ -11,8 +11,10 @@ written to a temporary name and renamed, so a killed run leaves each file absent
 from __future__ import annotations
 
 import contextlib
+import functools
 import hashlib
 import json
+import sys
 import zipfile
 from pathlib import Path
 from typing import Any
@@ -27,11 +29,44 @@ from ttcbench._cell import Cell, CellKey, CellMeta, Costs, columns_of
 from ttcbench._files import TMP_SUFFIX, atomic_write
 from ttcbench._run.pipeline import MeasurementSeries
 
-__all__ = ["FORMAT", "cell_key", "clean_partial_files", "load_arrays", "load_cell",
-           "load_series", "save_arrays", "save_cell", "save_series", "segmentation_key"]
+__all__ = [
+    "FORMAT",
+    "cell_key",
+    "clean_partial_files",
+    "code_digest",
+    "load_arrays",
+    "load_cell",
+    "load_series",
+    "save_arrays",
+    "save_cell",
+    "save_series",
+    "segmentation_key",
+]
 
 #: bump when the stored layout or the meaning of a measurement changes
 FORMAT = 5
+
+
+@functools.cache
+def code_digest(module: str) -> str:
+    """A digest of the source files of ``module``'s top-level package (names, sizes, times).
+
+    Part of every cache key: an editable install keeps its version while its code changes,
+    and a measurement or cell computed by other code must not be reused. Empty when the
+    package has no files on disk.
+    """
+    top = module.split(".")[0]
+    mod = sys.modules.get(top)
+    path = getattr(mod, "__file__", None)
+    if not path:
+        return ""
+    root = Path(path).parent
+    facts = []
+    for f in sorted(root.rglob("*.py")):
+        with contextlib.suppress(OSError):
+            st = f.stat()
+            facts.append((str(f.relative_to(root)), st.st_size, st.st_mtime_ns))
+    return hashlib.sha256(json.dumps(facts).encode()).hexdigest()[:16]
 
 
 def _digest(payload: dict[str, Any]) -> str:
@@ -53,7 +88,9 @@ def _file_facts(path: str | None) -> Any:
 def segmentation_key(source: Source, target: Target, segmenter: str, params: dict[str, Any],
                      version: str) -> str:
     """Content key of one segmenter's measurements of one sequence."""
-    return _digest({"format": FORMAT, "ttcbench": __version__, "source": source.fingerprint(),
+    return _digest({"format": FORMAT, "ttcbench": __version__,
+                    "code": [code_digest("ttcbench"), code_digest(type(source).__module__)],
+                    "source": source.fingerprint(),
                     "target": {"color": target.color, "roi": target.roi,
                                "detections": _file_facts(target.detections)},
                     "segmenter": segmenter, "params": params, "version": version})
