@@ -102,8 +102,10 @@ def _timeout(text: str) -> float | str:
         value = float(text)
     except ValueError:
         value = float("nan")
-    if not 0 < value <= MAX_CELL_TIMEOUT_S:
-        raise argparse.ArgumentTypeError(f"must be seconds in (0, {MAX_CELL_TIMEOUT_S:g}] (a "
+    if not value > 0 or value == float("inf"):
+        raise argparse.ArgumentTypeError(f"must be seconds > 0, 'auto' or 'none' (got {text!r})")
+    if value > MAX_CELL_TIMEOUT_S:
+        raise argparse.ArgumentTypeError(f"must be at most {MAX_CELL_TIMEOUT_S:g} seconds (a "
                                          f"day), 'auto' or 'none' (got {text!r})")
     return value
 

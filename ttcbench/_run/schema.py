@@ -111,9 +111,11 @@ class RunOptions(Params):
     @field_validator("cell_timeout_s")
     @classmethod
     def _positive(cls, value: Any) -> Any:
-        if isinstance(value, float) and not 0 < value <= MAX_CELL_TIMEOUT_S:
-            raise ValueError(f"'cell_timeout_s' must be in (0, {MAX_CELL_TIMEOUT_S:g}] s, "
-                             f"'auto' or 'none' (got {value:g})")
+        if isinstance(value, float) and not value > 0:
+            raise ValueError(f"'cell_timeout_s' must be > 0, 'auto' or 'none' (got {value:g})")
+        if isinstance(value, float) and value > MAX_CELL_TIMEOUT_S:
+            raise ValueError(f"'cell_timeout_s' must be at most {MAX_CELL_TIMEOUT_S:g} s (a "
+                             f"day), 'auto' or 'none' (got {value:g})")
         return value
 
 
