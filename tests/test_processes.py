@@ -100,8 +100,8 @@ def test_a_dying_worker_fails_only_its_sequence(fault_env, tmp_path):
     assert seqs == {"good-s0", "good-s1", "good-s2"}
 
 
-def _start_busy_run(env, tmp_path: Path) -> subprocess.Popen[str]:
-    cfg = _config(tmp_path / "c.yaml", ["hangs"], seeds=1)
+def _start_busy_run(env, tmp_path: Path, model: str = "hangs") -> subprocess.Popen[str]:
+    cfg = _config(tmp_path / "c.yaml", [model], seeds=1)
     # both workers busy for ever on the bad sequence's twin
     cfg.write_text(cfg.read_text().replace("fps: 30", "fps: 25"))
     return subprocess.Popen([sys.executable, "-m", "ttcbench", "run", str(cfg), "--out",
@@ -121,8 +121,11 @@ def _wait_for_workers(proc: subprocess.Popen[str], n: int) -> list[int]:
     raise AssertionError("the workers did not start")
 
 
-def test_workers_exit_when_their_parent_is_killed(fault_env, tmp_path):
-    proc = _start_busy_run(fault_env, tmp_path)
+@pytest.mark.parametrize("model", ["hangs", "holds-gil"])
+def test_workers_exit_when_their_parent_is_killed(fault_env, tmp_path, model):
+    # holds-gil: a C loop that never releases the GIL, so only the kernel's
+    # PR_SET_PDEATHSIG (not the watcher thread) can end the worker
+    proc = _start_busy_run(fault_env, tmp_path, model)
     workers = _wait_for_workers(proc, 2)
     os.kill(proc.pid, signal.SIGKILL)
     proc.wait()

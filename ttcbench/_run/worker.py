@@ -3,7 +3,9 @@
 Reads ``(index, SequenceJob)`` messages from stdin and answers on the original stdout with
 ``("frames", k)`` as frames are read (at most a few a second) and ``("done", JobResult)``;
 everything else written to stdout (a plugin's prints) goes to stderr instead. Exits at the end
-of its input, or within half a second of its parent's death.
+of its input, or when its parent dies: on Linux the kernel kills it at once
+(``PR_SET_PDEATHSIG``), even while a plugin holds the GIL in native code; elsewhere, and as a
+second guard, a watcher thread sees the re-parenting within half a second.
 """
 
 from __future__ import annotations
@@ -19,6 +21,27 @@ __all__ = ["main"]
 
 #: least time between two progress messages, s
 _PROGRESS_S = 0.25
+
+
+def _die_with_parent(parent: int) -> None:
+    """Ask the kernel to SIGKILL this process when its parent dies (Linux; else nothing).
+
+    The watcher thread needs the GIL, which a plugin stuck in a C loop never gives up; the
+    kernel's signal does not. The pool spawns its workers from the thread that waits for them,
+    so the parent thread outlives them.
+    """
+    if not sys.platform.startswith("linux"):
+        return
+    try:
+        import ctypes
+        import signal
+
+        libc = ctypes.CDLL(None, use_errno=True)
+        libc.prctl(1, int(signal.SIGKILL), 0, 0, 0)  # 1 = PR_SET_PDEATHSIG
+    except (OSError, AttributeError):
+        return
+    if os.getppid() != parent:  # the parent died before the request took effect
+        os._exit(70)
 
 
 def _watch_parent(parent: int) -> None:
@@ -44,6 +67,7 @@ class _Throttled:
 def main(argv: list[str]) -> int:
     """Serve jobs until the input ends."""
     parent = int(argv[1]) if len(argv) > 1 else os.getppid()
+    _die_with_parent(parent)
     threading.Thread(target=_watch_parent, args=(parent,), daemon=True).start()
     replies = os.fdopen(os.dup(sys.stdout.fileno()), "wb")
     os.dup2(sys.stderr.fileno(), sys.stdout.fileno())  # plugin prints never reach the pipe

@@ -1,4 +1,5 @@
-"""Size models that misbehave as processes do: hang, hang past signals, die, print.
+"""Size models that misbehave as processes do: hang, hang past signals or holding the GIL, die,
+print.
 
 Each misbehaves only on sequences of a 25 fps camera, so one config holds sequences where it
 works (any other rate) and sequences where it does not.
@@ -6,6 +7,7 @@ works (any other rate) and sequences where it does not.
 
 import math
 import os
+import re
 import signal
 import time
 
@@ -50,6 +52,15 @@ class HangsHard(_Base):
         time.sleep(86400)
 
 
+class HoldsGil(_Base):
+    """A catastrophic regular expression on frame 5: hours in C, holding the GIL throughout."""
+
+    name = "holds-gil"
+
+    def _act(self):
+        re.match(r"(a+)+$", "a" * 40 + "b")
+
+
 class Dies(_Base):
     """Ends its process with os._exit(7) on frame 5 (as a segfault or an OOM kill would)."""
 
@@ -71,4 +82,4 @@ class Prints(_Base):
 
 @hookimpl
 def ttcbench_size_models():
-    return [Hangs, HangsHard, Dies, Prints]
+    return [Hangs, HangsHard, HoldsGil, Dies, Prints]
