@@ -20,7 +20,7 @@ from ttcbench._sources import SyntheticSource
 from ttcbench.errors import ConfigError
 from ttcbench_reference import Saturated
 
-from .conftest import short_scene, write_config
+from .conftest import run_cli, short_scene, write_config
 
 
 def _good(**over):
@@ -288,3 +288,34 @@ def test_yaml_is_loaded_safely(tmp_path: Path, host):
     with pytest.raises(ConfigError, match="YAML"):
         load_config(path, host)
     assert yaml.safe_load("a: 1") == {"a": 1}
+
+
+@pytest.mark.parametrize("workers", ["1", "2"])
+def test_bad_ground_truth_found_in_a_job_fails_only_its_sequence(tmp_path: Path, workers):
+    from ttcbench._sources import SyntheticSource
+    from ttcbench._synth import write_sequence
+
+    for name in ("good", "bad"):
+        write_sequence(SyntheticSource(frames=12, width=64, height=48, focal_px=50),
+                       tmp_path / name)
+    gt = tmp_path / "bad" / "gt.csv"
+    rows = list(csv.reader(gt.open()))
+    rows[4][rows[0].index("ttc_frames")] = "-3"  # found only when the job reads the truth
+    with gt.open("w", newline="") as fh:
+        csv.writer(fh).writerows(rows)
+    cfg = write_config(tmp_path / "c.yaml", {
+        "name": "t", "segmenters": ["saturated"], "models": ["inverse-line"],
+        "sequences": [{"name": n, "folder": {"path": n, "fps": 30, "focal_px": 50,
+                                             "ground_truth": f"{n}/gt.csv"}}
+                      for n in ("good", "bad")]})
+    out = tmp_path / "out"
+    res = run_cli("run", str(cfg), "--out", str(out), "--workers", workers, "--quiet",
+                  "--no-plots")
+    assert res.returncode == 1, res.stderr
+    assert "Traceback" not in res.stderr and "worker process died" not in res.stderr
+    with (out / "leaderboard.csv").open() as fh:
+        row = next(csv.DictReader(fh))
+    assert "failed on 1 of 2 sequences (bad: source 'folder'" in row["status"]
+    assert "negative true TTC" in row["status"]
+    with (out / "predictions.csv").open() as fh:
+        assert {r["sequence"] for r in csv.DictReader(fh)} == {"good"}

@@ -187,6 +187,35 @@ def all_stored(job: SequenceJob) -> bool:
 
 
 def run_job(job: SequenceJob, on_frame: Callable[[int], None] | None = None) -> JobResult:
+    """:func:`_run_job`, with a fault of the sequence's source failing only that sequence.
+
+    A source that raises while its frames, ground truth, notes or camera are read (a bug, or
+    bad input found only now: a short or negative ground truth) fails every cell of the
+    sequence with one line naming the source, the same with every executor; the other
+    sequences run.
+    """
+    try:
+        return _run_job(job, on_frame)
+    except BaseException as exc:  # a third-party source may raise anything
+        if isinstance(exc, KeyboardInterrupt):  # the user's, not the source's
+            raise
+        return _source_failed(job, exc)
+
+
+def _source_failed(job: SequenceJob, exc: BaseException) -> JobResult:
+    from ttcbench.errors import TTCBenchError
+
+    out = JobResult(job.sequence)
+    who = f"source '{job.source.name}'"
+    text = str(exc) if isinstance(exc, TTCBenchError) else f"{type(exc).__name__}: {exc}"
+    tb = "".join(traceback.format_exception(exc))
+    out.failures = [CellFailure(CellKey(job.sequence, s.label, m.label), who,
+                                " ".join(text.split())[:300], tb)
+                    for s in job.segmenters for m in job.models]
+    return out
+
+
+def _run_job(job: SequenceJob, on_frame: Callable[[int], None] | None = None) -> JobResult:
     """Segment the sequence once per segmenter, then run every model on each series.
 
     Finished cells are stored as they complete (``cells_dir``), and with ``resume`` loaded
