@@ -148,3 +148,30 @@ def test_a_cell_timeout_out_of_range_is_one_line_exit_2(tmp_path: Path, value):
     res = run_cli("run", str(write_config(tmp_path / "d.yaml", doc)), "--out",
                   str(tmp_path / "out2"))
     assert res.returncode == 2 and "cell_timeout_s" in res.stderr
+
+
+def test_a_full_disk_is_one_line_exit_2_and_the_cells_resume(tmp_path: Path, monkeypatch,
+                                                             capsys):
+    import errno
+
+    import ttcbench._run.runner as runner
+    from ttcbench._cli import main
+
+    cfg = write_config(tmp_path / "c.yaml", {
+        "name": "t", "sequences": [{"name": "s", "synthetic": short_scene(frames=10)}],
+        "segmenters": ["saturated"], "models": ["inverse-line"]})
+    out = tmp_path / "out"
+
+    def full(path, *_args, **_kw):
+        raise OSError(errno.ENOSPC, "No space left on device", str(path))
+
+    monkeypatch.setattr(runner, "write_json", full)
+    assert main(["run", str(cfg), "--out", str(out), "--quiet", "--workers", "1"]) == 2
+    err = [ln for ln in capsys.readouterr().err.splitlines() if "error" in ln]
+    assert len(err) == 1 and "No space left on device" in err[0] and "--resume" in err[0]
+    err = err[0]
+    assert "internal error" not in err and list((out / "cells").glob("cell-*.npz"))
+    monkeypatch.undo()
+    assert main(["run", str(cfg), "--out", str(out), "--quiet", "--workers", "1",
+                 "--resume"]) == 0
+    assert (out / "run.json").is_file()

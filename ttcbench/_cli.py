@@ -9,6 +9,7 @@ line without a traceback unless ``--debug`` is given.
 from __future__ import annotations
 
 import argparse
+import errno
 import sys
 import traceback
 from collections.abc import Sequence
@@ -310,18 +311,31 @@ def main(argv: Sequence[str] | None = None) -> int:
         devnull = os.open(os.devnull, os.O_WRONLY)
         os.dup2(devnull, sys.stdout.fileno())
         return 0
+    except OSError as exc:
+        if exc.errno not in (errno.ENOSPC, errno.EDQUOT, errno.EROFS):
+            return _internal(args, exc)
+        # the disk is full (or read-only): the finished cells are on disk, --resume goes on
+        where = f" writing '{exc.filename}'" if exc.filename else ""
+        print(f"ttcbench: error: {exc.strerror or exc}{where}; free space and rerun with "
+              "--resume to continue from the finished cells", file=sys.stderr)
+        return 2
     except Exception as exc:
-        from ttcbench.errors import TTCBenchError
+        return _internal(args, exc)
 
-        if args.debug:
-            traceback.print_exc()
-        if isinstance(exc, TTCBenchError):
-            print(f"ttcbench: error: {exc}", file=sys.stderr)
-            return exc.exit_code
-        if not args.debug:
-            print(f"ttcbench: internal error: {type(exc).__name__}: {exc} "
-                  "(rerun with --debug for the traceback)", file=sys.stderr)
-        return 1
+
+def _internal(args: argparse.Namespace, exc: BaseException) -> int:
+    """A TTCBenchError's one line and exit code; anything else an internal error (exit 1)."""
+    from ttcbench.errors import TTCBenchError
+
+    if args.debug:
+        traceback.print_exc()
+    if isinstance(exc, TTCBenchError):
+        print(f"ttcbench: error: {exc}", file=sys.stderr)
+        return exc.exit_code
+    if not args.debug:
+        print(f"ttcbench: internal error: {type(exc).__name__}: {exc} "
+              "(rerun with --debug for the traceback)", file=sys.stderr)
+    return 1
 
 
 if __name__ == "__main__":  # pragma: no cover
