@@ -189,3 +189,12 @@ def test_a_killed_fetch_leaves_nothing_the_next_list_does_not_remove(registry, t
     (running / "pid").write_text(str(__import__("os").getpid()))  # this process: alive
     assert run_cli("data", "list").returncode == 0
     assert not stale.exists() and running.exists()
+
+
+def test_a_damaged_pins_file_is_refused_not_dropped(registry):
+    registry.mkdir(parents=True, exist_ok=True)
+    (registry / "pins.json").write_text("{not json")
+    res = run_cli("data", "fetch", "unpinned")
+    assert res.returncode == 2 and "pins.json" in res.stderr and "damaged" in res.stderr
+    assert res.stderr.count("\n") == 1
+    assert not (registry / "unpinned").exists()

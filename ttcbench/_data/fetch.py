@@ -117,11 +117,20 @@ def _download(f: DataFile, want: str | None, folder: Path) -> Path:
 
 
 def _read_pins(cache: Path) -> dict[str, str]:
-    try:
-        pins = json.loads((cache / "pins.json").read_text())
-    except (OSError, ValueError):
+    """The recorded checksums; a damaged ``pins.json`` is refused, never silently dropped."""
+    path = cache / "pins.json"
+    if not path.exists():
         return {}
-    return pins if isinstance(pins, dict) else {}
+    try:
+        pins = json.loads(path.read_text())
+    except (OSError, ValueError) as exc:
+        raise DataError(f"'{path}' is damaged ({type(exc).__name__}); it holds the checksums "
+                        "of earlier fetches: restore it, or delete it to pin anew") from None
+    if not isinstance(pins, dict) or not all(isinstance(k, str) and isinstance(v, str)
+                                             for k, v in pins.items()):
+        raise DataError(f"'{path}' is not a mapping of URLs to SHA-256 checksums; restore it, "
+                        "or delete it to pin anew")
+    return pins
 
 
 def _alive(pid: int) -> bool:
