@@ -154,7 +154,8 @@ def image_message(store, ros1: bool, t: float, img: np.ndarray, encoding: str):
 
 def write_bag(path: Path, *, ros1: bool, compressed: bool = False, encoding: str = "bgr8",
               n: int = 30, gap_after: int | None = 12, duplicate: int | None = 20,
-              storage: str = "sqlite3", malformed: tuple[int, ...] = ()) -> list[float]:
+              storage: str = "sqlite3", malformed: tuple[int, ...] = (),
+              range_lost: bool = False) -> list[float]:
     """A bag with ``/cam/image_raw`` (or ``.../compressed``), ``/cam/camera_info`` and
     ``/range`` (10 Hz camera, 20 Hz range), the plate approaching; returns the image times."""
     from rosbags.typesys import Stores, get_typestore
@@ -193,7 +194,7 @@ def write_bag(path: Path, *, ros1: bool, compressed: bool = False, encoding: str
         writer.write(c_info, int(t0 * 1e9), ser(info, Info.__msgtype__))
         for j in range(2 * (n + 2)):  # 20 Hz range readings, one out of range
             t = t0 + j / 20.0
-            r = 1e9 if j == 7 else Z0 - SPEED * (t - t0)
+            r = 1e9 if j == 7 or range_lost else Z0 - SPEED * (t - t0)
             msg = Range(header=_header(store, ros1, t), radiation_type=1, field_of_view=0.1,
                         min_range=0.2, max_range=60.0, range=r)
             writer.write(c_rng, int(t * 1e9), ser(msg, Range.__msgtype__))

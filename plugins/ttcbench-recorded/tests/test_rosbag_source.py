@@ -61,6 +61,14 @@ def test_a_malformed_image_message_is_a_missing_frame_with_a_note(tmp_path):
     assert any("2 of 6 image messages" in n and "malformed" in n for n in src.notes())
 
 
+def test_a_range_topic_without_one_reading_in_range_says_so(tmp_path):
+    _, params = _bag(tmp_path, "b", ros1=False, n=4, gap_after=None, duplicate=None,
+                     range_lost=True)
+    src = RosbagSource(**params)
+    assert np.isnan(src.ground_truth().distance_m).all()
+    assert any("none of the" in n and "'/range'" in n for n in src.notes())
+
+
 @pytest.mark.parametrize("encoding", ["rgb8", "mono8", "mono16", "bayer_rggb8"])
 def test_raw_encodings_decode_to_the_same_picture(tmp_path, encoding):
     _, params = _bag(tmp_path, "b", ros1=False, encoding=encoding, n=3, gap_after=None,

@@ -234,6 +234,11 @@ class RosbagSource(Source):
     def notes(self) -> list[str]:
         """Gaps and dropped images on the frame grid, and the malformed image messages."""
         out = self.grid.notes()
+        if self._distance is not None and not np.isfinite(self._distance[1]).any():
+            what = (f"topic '{self.params.range_topic}'" if self.params.range_topic
+                    else f"'{self.params.distance_csv}'")
+            out.append(f"none of the {len(self._distance[1])} distance readings of {what} is "
+                       "in range (min_range..max_range) or a number: no ground truth")
         if self.corrupt:
             out.append(f"{self.corrupt} of {len(self.grid)} image messages of topic "
                        f"'{self.params.topic}' malformed (too short, a bad step or size, "
