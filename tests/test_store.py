@@ -3,7 +3,6 @@
 from pathlib import Path
 
 import numpy as np
-import pytest
 
 from ttcbench._run.resolve import parse_config
 from ttcbench._run.runner import run
@@ -41,8 +40,9 @@ def test_rerun_reads_measurements_from_the_cache(host, tmp_path: Path, monkeypat
 def test_changed_inputs_miss_the_cache(host, tmp_path: Path, monkeypatch):
     run(_config(host), tmp_path, plots=False)
     _no_rendering(monkeypatch)
-    with pytest.raises(AssertionError, match="rendered a frame"):
-        run(_config(host, noise={"sensor_std": 1.0}), tmp_path, plots=False)
+    # the source raises when it renders: a source fault fails the sequence's cells
+    res = run(_config(host, noise={"sensor_std": 1.0}), tmp_path, plots=False)
+    assert res.failures and all("rendered a frame" in f.message for f in res.failures)
 
 
 def test_resume_reuses_finished_cells(host, tmp_path: Path, monkeypatch):

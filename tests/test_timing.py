@@ -63,13 +63,14 @@ def test_place_streams_recorded_items_onto_the_grid():
 
 @settings(max_examples=300, deadline=None)
 @given(st.integers(20, 400), st.sampled_from([5.0, 10.0, 15.0, 30.0]),
-       st.floats(0.0, 0.25), st.floats(0.0, 0.05), st.integers(0, 2**32 - 1))
+       st.floats(0.0, 0.2), st.floats(0.0, 0.05), st.integers(0, 2**32 - 1))
 def test_jittery_timestamps_land_in_their_own_frames(n, fps, jitter, gap_rate, seed):
     """A real camera's stamps: +-jitter of a period around the nominal grid, some frames lost.
 
-    Every image must land in its own frame whether the rate is given or inferred (jitter of
-    +-20 ms at 10 Hz misplaced 9 of 200 such recordings before the grid counted frames
-    step by step).
+    Every image must land in its own frame whether the rate is given or inferred, for jitter
+    up to +-20 % of a period (+-20 ms at 10 Hz misplaced 59 of 200 such recordings before
+    the grid counted frames step by step). From +-25 % two neighbours can be half a period
+    apart, where no grid can tell one step from none.
     """
     rng = np.random.default_rng(seed)
     frames = np.flatnonzero(rng.random(n) >= gap_rate)
