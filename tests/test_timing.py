@@ -68,9 +68,9 @@ def test_jittery_timestamps_land_in_their_own_frames(n, fps, jitter, gap_rate, s
     """A real camera's stamps: +-jitter of a period around the nominal grid, some frames lost.
 
     Every image must land in its own frame whether the rate is given or inferred, for jitter
-    up to +-20 % of a period (+-20 ms at 10 Hz misplaced images in 137 of 200 recordings
-    of 200 frames before the grid counted frames step by step). From +-25 % two neighbours can be half a period
-    apart, where no grid can tell one step from none.
+    up to +-20 % of a period (+-20 ms at 10 Hz misplaced images in 137 of 200 recordings of
+    200 frames before the grid counted frames step by step). From +-25 % two neighbours can
+    be half a period apart, where no grid can tell one step from none.
     """
     rng = np.random.default_rng(seed)
     frames = np.flatnonzero(rng.random(n) >= gap_rate)
