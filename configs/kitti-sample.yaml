@@ -22,6 +22,7 @@ segmenters:
   - contour: {}
   - keypoints: {}
   - expansion: {}
+  - direct: {}
 models:
   - scalar-kalman: {}
   - cv-kalman: {}

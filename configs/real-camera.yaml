@@ -74,6 +74,7 @@ segmenters:
   - contour: {}
   - keypoints: {}
   - expansion: {}
+  - direct: {}
 models:
   - scalar-kalman: {}
   - cv-kalman: {}

@@ -1,10 +1,10 @@
-"""keypoints and expansion: the relative size follows 1/distance on textured scenes."""
+"""keypoints, expansion, direct: the relative size follows 1/distance on textured scenes."""
 
 import numpy as np
 import pytest
 
 from ttcbench._sources import SyntheticSource
-from ttcbench_segmenters import ExpansionSegmenter, KeypointsSegmenter
+from ttcbench_segmenters import DirectSegmenter, ExpansionSegmenter, KeypointsSegmenter
 
 NOISE = {"sensor_std": 3.0, "light_flicker": 0.02, "bob_m": 0.002, "pitch_deg": 0.2}
 SCENES = {
@@ -27,6 +27,8 @@ def _sizes(cls, scene, frames=120, **params):
     (KeypointsSegmenter, "printed-box", 0.03), (KeypointsSegmenter, "car", 0.03),
     (ExpansionSegmenter, "printed-box", 0.05), (ExpansionSegmenter, "car", 0.03),
     (ExpansionSegmenter, "wall", 0.06),
+    (DirectSegmenter, "printed-box", 0.03), (DirectSegmenter, "car", 0.03),
+    (DirectSegmenter, "wall", 0.03),
 ])
 def test_relative_size_times_distance_stays_constant(cls, scene, tol):
     sizes, dist = _sizes(cls, SCENES[scene])
@@ -42,5 +44,32 @@ def test_median_ratio_method_and_missing_texture():
     assert np.nanmax(np.abs(ratio - 1)) <= 0.05
     flat = np.full((120, 160, 3), 128, np.uint8)  # nothing to match: no measurement
     seg = KeypointsSegmenter()
+    assert seg.segment(flat) is not None  # the first frame sets the initial box
+    assert seg.segment(flat) is None
+
+
+# a drone's camera in a corridor: 5 fps, shake, blur, exposure steps, JPEG, a painted wall
+# whose only texture is a faint mottle (no corner for keypoints, gradients below expansion's)
+CORRIDOR = {"fps": 5, "focal_px": 537, "width": 856, "height": 480, "camera_height_m": 1.2,
+            "obstacle": {"shape": "wall", "distance_m": 6.0},
+            "motion": {"speed_mps": 0.9, "phases": [{"start_s": 2.0, "accel_mps2": -0.1}]},
+            "noise": {"sensor_std": 4.0, "light_flicker": 0.02, "pitch_deg": 1.0,
+                      "yaw_deg": 1.0, "bob_m": 0.02, "blur_px": 2.5, "exposure_step": 0.15,
+                      "jpeg_quality": 60}}
+
+
+def test_direct_follows_a_painted_wall_through_shake_and_exposure_steps():
+    src = SyntheticSource(frames=26, **CORRIDOR)  # 6 m to 2.3 m
+    seg = DirectSegmenter(src.target)
+    sizes = np.array([np.nan if (d := seg.segment(f)) is None else d.size for f in src.frames()])
+    dist = src.ground_truth().distance_m
+    assert np.isfinite(sizes).mean() >= 0.9
+    ratio = sizes * dist / (sizes[0] * dist[0])
+    assert np.nanmax(np.abs(ratio - 1)) <= 0.03, np.round(ratio, 3)
+
+
+def test_direct_refuses_a_blank_image():
+    flat = np.full((120, 160, 3), 128, np.uint8)
+    seg = DirectSegmenter()
     assert seg.segment(flat) is not None  # the first frame sets the initial box
     assert seg.segment(flat) is None

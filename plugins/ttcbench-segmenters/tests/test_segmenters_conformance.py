@@ -8,6 +8,7 @@ from ttcbench_segmenters import (
     BoxesSegmenter,
     ColorSegmenter,
     ContourSegmenter,
+    DirectSegmenter,
     ExpansionSegmenter,
     KeypointsSegmenter,
 )
@@ -38,3 +39,4 @@ test_keypoints = segmenter_conformance(KeypointsSegmenter, params={"detector": "
                                        expected_failures=_RELATIVE)
 test_expansion = segmenter_conformance(ExpansionSegmenter, params={"preset": "ultrafast"},
                                        expected_failures=_RELATIVE)
+test_direct = segmenter_conformance(DirectSegmenter, expected_failures=_RELATIVE)

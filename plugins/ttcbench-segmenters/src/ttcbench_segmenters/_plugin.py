@@ -7,15 +7,16 @@ from ttcbench import Segmenter, hookimpl
 from .boxes import BoxesSegmenter
 from .color import ColorSegmenter
 from .contour import ContourSegmenter
+from .direct import DirectSegmenter
 from .expansion import ExpansionSegmenter
 from .keypoints import KeypointsSegmenter
 
 
 @hookimpl
 def ttcbench_segmenters() -> list[type[Segmenter]]:
-    """Register ``color``, ``contour``, ``keypoints``, ``expansion`` and ``boxes``."""
+    """Register ``color``, ``contour``, ``keypoints``, ``expansion``, ``direct``, ``boxes``."""
     return [ColorSegmenter, ContourSegmenter, KeypointsSegmenter, ExpansionSegmenter,
-            BoxesSegmenter]
+            DirectSegmenter, BoxesSegmenter]
 
 
 @hookimpl

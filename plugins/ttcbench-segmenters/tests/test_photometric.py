@@ -1,0 +1,52 @@
+"""Direct alignment: the scale and shift of a resampled texture are recovered."""
+
+import cv2
+import numpy as np
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from ttcbench_segmenters.photometric import Pyramid, align, levels_for
+
+
+def _texture(seed: int, shape=(240, 320)) -> np.ndarray:
+    """Smooth random texture (a mottle with a 10-20 px grain), grey levels 60-200."""
+    rng = np.random.default_rng(seed)
+    noise = cv2.GaussianBlur(rng.normal(0, 1, shape).astype(np.float32), (0, 0), 4)
+    noise = (noise - noise.min()) / (np.ptp(noise) + 1e-9)
+    return (60 + 140 * noise).astype(np.uint8)
+
+
+def _zoomed(img: np.ndarray, s: float, tx: float, ty: float, gain=1.0, offset=0.0):
+    """``img`` seen after a zoom by ``s`` about the box centre and a shift (tx, ty)."""
+    h, w = img.shape
+    cx, cy = w / 2, h / 2
+    warp = np.array([[s, 0, cx - s * cx + tx], [0, s, cy - s * cy + ty]])
+    out = cv2.warpAffine(img.astype(np.float32), warp, (w, h), flags=cv2.INTER_LINEAR,
+                         borderMode=cv2.BORDER_REFLECT)
+    return np.clip(gain * out + offset, 0, 255).astype(np.uint8)
+
+
+@settings(max_examples=25, deadline=None)
+@given(seed=st.integers(0, 10_000), s=st.floats(0.9, 1.2), tx=st.floats(-12, 12),
+       ty=st.floats(-12, 12), gain=st.floats(0.8, 1.25), offset=st.floats(-20, 20))
+def test_scale_shift_and_exposure_are_recovered(seed, s, tx, ty, gain, offset):
+    key = _texture(seed)
+    cur = _zoomed(key, s, tx, ty, gain, offset)
+    box = (110.0, 80.0, 100.0, 80.0)  # centred: the zoom is about its centre
+    found = align(Pyramid(key, 5), Pyramid(cur, 5), box, (1.0, 0.0, 0.0))
+    assert found is not None
+    assert abs(found.scale / s - 1) < 0.005
+    assert abs(found.tx - tx) < 0.5 and abs(found.ty - ty) < 0.5
+    assert found.ncc > 0.95 and found.scale_std < 0.005
+
+
+def test_unrelated_images_give_a_poor_correlation_or_nothing():
+    found = align(Pyramid(_texture(1), 5), Pyramid(_texture(2), 5), (110.0, 80.0, 100.0, 80.0),
+                  (1.0, 0.0, 0.0))
+    assert found is None or found.ncc < 0.5
+
+
+def test_levels_keep_the_coarsest_box_side():
+    assert levels_for(30, 40) == 1
+    assert levels_for(80, 40) == 2
+    assert levels_for(1000, 40) == 5
