@@ -183,6 +183,7 @@ segmenters:
   - contour: {}
   - keypoints: {}
   - expansion: {}
+  - direct: {}
 models:
   - scalar-kalman: {}
   - cv-kalman: {}

@@ -31,6 +31,7 @@ segmenters:
   - contour: {}
   - keypoints: {}
   - expansion: {}
+  - direct: {}
 models:
   - scalar-kalman: {}
   - cv-kalman: {}

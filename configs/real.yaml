@@ -17,6 +17,7 @@ segmenters:
   - contour: {dimension: width}
   - keypoints: {dimension: width}
   - expansion: {dimension: width}
+  - direct: {dimension: width}
 models:
   - scalar-kalman: {}
   - cv-kalman: {}

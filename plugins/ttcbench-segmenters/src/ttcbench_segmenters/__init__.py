@@ -1,5 +1,7 @@
-"""Segmenters for ttcbench: ``color`` (the paper's Sec. 3.1), ``contour``, ``boxes``; relative scale (``keypoints``,
-``expansion``, ``direct``); tracking."""
+"""Segmenters for ttcbench: ``color`` (the paper's Sec. 3.1), ``contour``, ``boxes``, tracking.
+
+Relative-scale segmenters: ``keypoints``, ``expansion``, ``direct``.
+"""
 
 from __future__ import annotations
 

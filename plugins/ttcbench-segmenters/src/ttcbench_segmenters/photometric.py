@@ -65,8 +65,9 @@ class Pyramid:
         """(d/dx, d/dy) of ``level`` (Sobel / 8: grey levels per pixel)."""
         if level not in self._grads:
             img = self.levels[level]
-            self._grads[level] = (np.asarray(cv2.Sobel(img, cv2.CV_32F, 1, 0, ksize=3)) / 8,
-                                  np.asarray(cv2.Sobel(img, cv2.CV_32F, 0, 1, ksize=3)) / 8)
+            gx = np.asarray(cv2.Sobel(img, cv2.CV_32F, 1, 0, ksize=3, scale=0.125), np.float32)
+            gy = np.asarray(cv2.Sobel(img, cv2.CV_32F, 0, 1, ksize=3, scale=0.125), np.float32)
+            self._grads[level] = (gx, gy)
         return self._grads[level]
 
 
@@ -99,8 +100,11 @@ def _fit(key: Array, cur: NDArray[np.float32], grads: tuple[NDArray[np.float32],
          grid: tuple[NDArray[np.float32], NDArray[np.float32]], centre: Array,
          p: Array, huber_k: float | None = None,
          usable: NDArray[np.bool_] | None = None) -> _Fit | None:
-    """Residuals at ``p``; the Huber scale from their MAD unless given (fixed per level, so
-    that costs compare)."""
+    """Residuals at ``p``.
+
+    The Huber scale comes from their MAD unless given (fixed per level, so that costs
+    compare); ``usable`` restricts the samples the cost is taken over.
+    """
     xs, ys = grid
     mx = (centre[0] + p[0] * (xs - centre[0]) + p[1]).astype(np.float32)
     my = (centre[1] + p[0] * (ys - centre[1]) + p[2]).astype(np.float32)
@@ -137,8 +141,8 @@ def _level(key: Pyramid, cur: Pyramid, level: int, box: tuple[float, float, floa
     k_img, c_img = key.levels[level], cur.levels[level]
     x0, y0, w, h = box
     bx0, by0 = max(int(x0 / f), 0), max(int(y0 / f), 0)
-    bx1 = min(int(math.ceil((x0 + w) / f)), k_img.shape[1])
-    by1 = min(int(math.ceil((y0 + h) / f)), k_img.shape[0])
+    bx1 = min(math.ceil((x0 + w) / f), k_img.shape[1])
+    by1 = min(math.ceil((y0 + h) / f), k_img.shape[0])
     if bx1 - bx0 < 4 or by1 - by0 < 4:
         return None
     step = max(1, int(math.sqrt((bx1 - bx0) * (by1 - by0) / max_pixels)))
@@ -179,10 +183,10 @@ def _damped_step(template: Array, cur: NDArray[np.float32], grads: tuple[NDArray
                  fit: _Fit, normal: Array, grad: Array, lam: float) -> tuple[Array, _Fit | None]:
     """Raise the damping until a step lowers the cost (at most six tries)."""
     diag = np.diag(np.diag(normal) + 1e-9)
-    step = np.zeros(3)
+    step: Array = np.zeros(3)
     for _ in range(6):
         try:
-            step = np.linalg.solve(normal + lam * diag, grad)
+            step = np.asarray(np.linalg.solve(normal + lam * diag, grad), np.float64)
         except np.linalg.LinAlgError:
             return step, None
         # a trust region: at most _MAX_SHIFT px (of this level) and _MAX_DSCALE a step, so that
@@ -219,7 +223,7 @@ def _seed_translation(key: Pyramid, cur: Pyramid, level: int,
     f = 2.0 ** level
     k_img, c_img = key.levels[level], cur.levels[level]
     x0, y0, w, h = (v / f for v in box)
-    bx0, by0, bx1, by1 = int(x0), int(y0), int(math.ceil(x0 + w)), int(math.ceil(y0 + h))
+    bx0, by0, bx1, by1 = int(x0), int(y0), math.ceil(x0 + w), math.ceil(y0 + h)
     if bx0 < 0 or by0 < 0 or bx1 > k_img.shape[1] or by1 > k_img.shape[0]:
         return p
     tw, th = round((bx1 - bx0) * p[0]), round((by1 - by0) * p[0])
