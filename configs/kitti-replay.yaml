@@ -5,7 +5,8 @@
 # the repository; `make demo` writes it first with
 #   python -m ttcbench_recorded.profile <drive> ${TTCBENCH_DATA_CACHE}/profiles/kitti-sfnd.csv
 # which also prints the first distance (7.7 m). The camera is KITTI's (f = 721.5 px, 10 Hz,
-# 1242x375, 1.65 m above the road); the obstacle a red car's rear 1.7 m wide, 1.45 m tall.
+# 1242x375, 1.65 m above the road); the obstacle a red car's rear 1.7 m wide, 1.45 m tall,
+# measured by its lamps (color) and by the scale of the whole rear (expansion, direct).
 name: kitti-replay
 description: the KITTI sample drive's closing speed replayed on a rendered car
 sequences:
@@ -24,6 +25,8 @@ sequences:
       noise: {sensor_std: 3.0, light_flicker: 0.02, bob_m: 0.002, pitch_deg: 0.2}
 segmenters:
   - color: {}
+  - expansion: {}
+  - direct: {}
 models:
   - scalar-kalman: {}
   - cv-kalman: {}

@@ -59,16 +59,20 @@ class Pyramid:
         self.levels: list[NDArray[np.float32]] = [np.asarray(image, np.float32)]
         for _ in range(levels - 1):
             self.levels.append(np.asarray(cv2.pyrDown(self.levels[-1]), np.float32))
-        self._grads: dict[int, tuple[NDArray[np.float32], NDArray[np.float32]]] = {}
+        self._stacks: dict[int, NDArray[np.float32]] = {}
 
-    def gradients(self, level: int) -> tuple[NDArray[np.float32], NDArray[np.float32]]:
-        """(d/dx, d/dy) of ``level`` (Sobel / 8: grey levels per pixel)."""
-        if level not in self._grads:
+    def stack(self, level: int) -> NDArray[np.float32]:
+        """``level`` with its gradients as one (h, w, 3) image: intensity, d/dx, d/dy.
+
+        The gradients are Sobel / 8 (grey levels per pixel); one array, so that a warp
+        samples all three in one ``cv2.remap``.
+        """
+        if level not in self._stacks:
             img = self.levels[level]
-            gx = np.asarray(cv2.Sobel(img, cv2.CV_32F, 1, 0, ksize=3, scale=0.125), np.float32)
-            gy = np.asarray(cv2.Sobel(img, cv2.CV_32F, 0, 1, ksize=3, scale=0.125), np.float32)
-            self._grads[level] = (gx, gy)
-        return self._grads[level]
+            gx = cv2.Sobel(img, cv2.CV_32F, 1, 0, ksize=3, scale=0.125)
+            gy = cv2.Sobel(img, cv2.CV_32F, 0, 1, ksize=3, scale=0.125)
+            self._stacks[level] = np.ascontiguousarray(np.dstack([img, gx, gy]), np.float32)
+        return self._stacks[level]
 
 
 def levels_for(short_side: float, min_level_px: float, most: int = 5) -> int:
@@ -96,7 +100,7 @@ class _Fit:
     usable: NDArray[np.bool_] | None
 
 
-def _fit(key: Array, cur: NDArray[np.float32], grads: tuple[NDArray[np.float32], ...],
+def _fit(key: Array, cur: NDArray[np.float32],
          grid: tuple[NDArray[np.float32], NDArray[np.float32]], centre: Array,
          p: Array, huber_k: float | None = None,
          usable: NDArray[np.bool_] | None = None) -> _Fit | None:
@@ -108,21 +112,25 @@ def _fit(key: Array, cur: NDArray[np.float32], grads: tuple[NDArray[np.float32],
     xs, ys = grid
     mx = (centre[0] + p[0] * (xs - centre[0]) + p[1]).astype(np.float32)
     my = (centre[1] + p[0] * (ys - centre[1]) + p[2]).astype(np.float32)
-    h, w = cur.shape
+    h, w = cur.shape[:2]
     valid = ((mx >= 0) & (my >= 0) & (mx <= w - 1) & (my <= h - 1)).ravel()
     if usable is not None:
         valid &= usable
     n = valid.size if usable is None else int(usable.sum())
     if valid.sum() < _MIN_POINTS or not p[0] > 0:
         return None
-    sampled = [np.asarray(cv2.remap(img, mx, my, cv2.INTER_LINEAR), np.float64).ravel()[valid]
-               for img in (cur, *grads)]
-    image = sampled[0]
+    warped = np.asarray(cv2.remap(cur, mx, my, cv2.INTER_LINEAR), np.float64).reshape(-1, 3)
+    if not valid.all():
+        warped = warped[valid]
+    image = warped[:, 0]
     t = key[valid]
-    design = np.column_stack([image, np.ones_like(image)])
-    (gain, offset), *_ = np.linalg.lstsq(design, t, rcond=None)
+    # gain and offset by least squares in closed form (the covariance over the variance)
+    di = image - image.mean()
+    var = float(di @ di)
+    gain = float(di @ (t - t.mean())) / var if var > 0 else 0.0
     if not gain > 0:
         return None  # a contrast inversion is another texture, not this one
+    offset = float(t.mean() - gain * image.mean())
     r = t - (gain * image + offset)
     k = huber_k if huber_k is not None else _HUBER * max(1.4826 * float(np.median(np.abs(r))),
                                                          1e-6)
@@ -131,7 +139,7 @@ def _fit(key: Array, cur: NDArray[np.float32], grads: tuple[NDArray[np.float32],
     # pushes the box out of view would lower the mean over the samples left
     loss = np.where(ar <= k, 0.5 * r * r, k * ar - 0.5 * k * k)
     cost = float((loss.sum() + 2.5 * k * k * (n - valid.sum())) / n)
-    return _Fit(p, valid, t, image, sampled[1], sampled[2], float(gain), r, k, cost, usable)
+    return _Fit(p, valid, t, image, warped[:, 1], warped[:, 2], gain, r, k, cost, usable)
 
 
 def _level(key: Pyramid, cur: Pyramid, level: int, box: tuple[float, float, float, float],
@@ -149,14 +157,14 @@ def _level(key: Pyramid, cur: Pyramid, level: int, box: tuple[float, float, floa
     ys, xs = np.mgrid[by0:by1:step, bx0:bx1:step].astype(np.float32)
     template = k_img[by0:by1:step, bx0:bx1:step].astype(np.float64).ravel()
     centre = np.array([x0 + w / 2, y0 + h / 2]) / f
-    grads = cur.gradients(level)
+    stack = cur.stack(level)
     # the samples in view at the start: the cost is compared over them (a box larger than
     # the image would otherwise be pulled to a smaller scale, where more samples stay in)
     mx = centre[0] + p[0] * (xs - centre[0]) + p[1]
     my = centre[1] + p[0] * (ys - centre[1]) + p[2]
     usable = ((mx >= 1) & (my >= 1) & (mx <= c_img.shape[1] - 2)
               & (my <= c_img.shape[0] - 2)).ravel()
-    fit = _fit(template, c_img, grads, (xs, ys), centre, p, usable=usable)
+    fit = _fit(template, stack, (xs, ys), centre, p, usable=usable)
     if fit is None:
         return None
     lam = 1e-3
@@ -168,7 +176,7 @@ def _level(key: Pyramid, cur: Pyramid, level: int, box: tuple[float, float, floa
                        fit.huber_k / np.maximum(np.abs(fit.residual), 1e-12))
         normal = (jac * wgt[:, None]).T @ jac
         grad = (jac * wgt[:, None]).T @ fit.residual
-        step_p, better = _damped_step(template, c_img, grads, (xs, ys), centre, fit, normal,
+        step_p, better = _damped_step(template, stack, (xs, ys), centre, fit, normal,
                                       grad, lam)
         if better is None:
             break
@@ -178,7 +186,7 @@ def _level(key: Pyramid, cur: Pyramid, level: int, box: tuple[float, float, floa
     return fit, _normal(fit, dx, dy)
 
 
-def _damped_step(template: Array, cur: NDArray[np.float32], grads: tuple[NDArray[np.float32], ...],
+def _damped_step(template: Array, cur: NDArray[np.float32],
                  grid: tuple[NDArray[np.float32], NDArray[np.float32]], centre: Array,
                  fit: _Fit, normal: Array, grad: Array, lam: float) -> tuple[Array, _Fit | None]:
     """Raise the damping until a step lowers the cost (at most six tries)."""
@@ -193,7 +201,7 @@ def _damped_step(template: Array, cur: NDArray[np.float32], grads: tuple[NDArray
         # a periodic texture (tiles, bricks) does not send the box a whole period away
         over = max(math.hypot(step[1], step[2]) / _MAX_SHIFT, abs(step[0]) / _MAX_DSCALE, 1.0)
         step = step / over
-        trial = _fit(template, cur, grads, grid, centre, fit.p + step, fit.huber_k, fit.usable)
+        trial = _fit(template, cur, grid, centre, fit.p + step, fit.huber_k, fit.usable)
         if trial is not None and trial.cost < fit.cost:
             return step, trial
         lam *= 10
@@ -246,6 +254,13 @@ def _seed_translation(key: Pyramid, cur: Pyramid, level: int,
     return np.array([p[0], p[1] + (wx0 + mx - ex), p[2] + (wy0 + my - ey)])
 
 
+def _correlation(a: Array, b: Array) -> float:
+    """Pearson's correlation of two samples (0 when either is constant)."""
+    da, db = a - a.mean(), b - b.mean()
+    norm = math.sqrt(float(da @ da) * float(db @ db))
+    return float(da @ db) / norm if norm > 0 else 0.0
+
+
 def align(key: Pyramid, cur: Pyramid, box: tuple[float, float, float, float],
           guess: tuple[float, float, float], *, min_level_px: float = 40.0,
           max_pixels: int = 20000, iterations: int = 20,
@@ -268,7 +283,7 @@ def align(key: Pyramid, cur: Pyramid, box: tuple[float, float, float, float],
         fit, normal = found
         p = fit.p * (1.0, 2.0, 2.0) if level > 0 else fit.p
     assert fit is not None
-    ncc = float(np.corrcoef(fit.target, fit.image)[0, 1])
+    ncc = _correlation(fit.target, fit.image)
     sigma = 1.4826 * float(np.median(np.abs(fit.residual)))
     try:
         scale_std = sigma * math.sqrt(max(float(np.linalg.inv(normal)[0, 0]), 0.0))
