@@ -143,3 +143,30 @@ def test_leaderboard_refuses_to_write_into_a_run_or_a_locked_folder(runs, tmp_pa
         held = run_cli("leaderboard", str(r["ref"]), "--out", str(merged))
     assert held.returncode == 2 and "is in use by another ttcbench run" in held.stderr
     assert run_cli("leaderboard", str(r["ref"]), "--out", str(merged)).returncode == 0
+
+
+def test_a_fallback_ranking_reaches_the_plot_the_tables_and_the_page(tmp_path, monkeypatch):
+    """The configured metric is empty for every row (true TTC > 3 s throughout): the board is
+    ranked by the fallback, and so are leaderboard.md, run.json, report.html and the chart."""
+    from ttcbench._cli import main
+    from ttcbench._score import plots
+
+    charted = []
+    real = plots._leaderboard
+    monkeypatch.setattr(plots, "_leaderboard",
+                        lambda plt, board, metric, out: (charted.append(metric),
+                                                         real(plt, board, metric, out)))
+    scene = short_scene(frames=40, obstacle={"shape": "cylinder", "color": "red",
+                                             "distance_m": 3.0}, motion={"speed_mps": 0.2})
+    cfg = write_config(tmp_path / "c.yaml", {
+        "name": "far", "segmenters": ["saturated"], "models": ["inverse-line", "twopoint"],
+        "metrics": {"rank_by": "rte_median_1_3s"},
+        "sequences": [{"name": "far", "synthetic": scene}]})
+    out = tmp_path / "out"
+    assert main(["run", str(cfg), "--out", str(out), "--quiet", "--workers", "1"]) == 0
+    assert charted == ["rte_median"]
+    assert json.loads((out / "run.json").read_text())["ranked_by"] == "rte_median"
+    assert "Ranked by `rte_median`" in (out / "leaderboard.md").read_text()
+    head = (out / "leaderboard.md").read_text().splitlines()[0].split(" | ")
+    assert head[3] == "rte_median (ratio)"  # the ranking column, beside the model
+    assert "Ranked by <code>rte_median</code>;" in (out / "report.html").read_text()

@@ -66,7 +66,7 @@ def test_leaderboard_intervals_and_rank_ranges():
     assert by["bad"]["p_worse_than_best"] == 1.0
     again = build_leaderboard(cells, opts, ["g"], ["good", "twin", "bad"])
     assert [r["rte_median_ci_lo"] for r in again] == [r["rte_median_ci_lo"] for r in board]
-    assert board.notes == [] and board.ranked_by == "rte_median"
+    assert board.notes == () and board.ranked_by == "rte_median"
 
 
 def test_one_scenario_gives_no_interval_and_says_so():

@@ -12,7 +12,8 @@ from ttcbench._score.recommend import read_board, recommend
 
 def _run(folder: Path, name: str, rows: list[tuple[str, str, float, str]]) -> Path:
     folder.mkdir()
-    (folder / "run.json").write_text(json.dumps({"name": name, "ranked_by": "rte_median"}))
+    (folder / "run.json").write_text(json.dumps({"format": 2, "name": name,
+                                                      "ranked_by": "rte_median"}))
     with (folder / "leaderboard.csv").open("w", newline="") as fh:
         w = csv.writer(fh)
         w.writerow(["rank", "segmenter", "model", "status", "rte_median"])
@@ -47,6 +48,24 @@ def test_a_folder_that_is_not_a_finished_run_is_one_line_exit_2(tmp_path, capsys
 
 def test_a_run_json_without_the_ranking_metric_is_refused(tmp_path):
     run = _run(tmp_path / "a", "x", [("c", "x", 0.1, "ok")])
-    (run / "run.json").write_text(json.dumps({"name": "x", "ranked_by": "nope"}))
+    (run / "run.json").write_text(json.dumps({"format": 2, "name": "x",
+                                                   "ranked_by": "nope"}))
     with pytest.raises(Exception, match="names no ranking metric"):
         read_board(run)
+
+
+@pytest.mark.parametrize(("record", "says"), [
+    ({"name": "x", "ranked_by": "rte_median"}, "no 'format'"),
+    ({"format": 1, "name": "x", "ranked_by": "rte_median"}, "format 1, this ttcbench reads"),
+    ({"format": 2, "name": "x", "ranked_by": "rte_median", "colour": 1}, "unknown key 'colour'"),
+    ({"format": 2, "name": "x"}, "missing key 'ranked_by'"),
+    ({"format": 2, "name": "x", "ranked_by": "rte_median", "failed": [{"segmenter": "c"}]},
+     "missing key 'failed.0.model'"),
+])
+def test_an_old_or_foreign_run_json_is_one_line_naming_the_field(tmp_path, capsys, record,
+                                                                 says):
+    run = _run(tmp_path / "a", "x", [("c", "x", 0.1, "ok")])
+    (run / "run.json").write_text(json.dumps(record))
+    assert main(["recommend", str(run)]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and says in err, err

@@ -2,6 +2,7 @@
 
 import contextlib
 import csv
+import json
 import subprocess
 import sys
 import tracemalloc
@@ -144,7 +145,8 @@ def test_report_on_damaged_outputs_is_exit_2_with_one_line(tmp_path: Path, capsy
     elif damage == "cut-predictions":
         preds.write_text(preds.read_text()[:-40])
     elif damage == "bad-run-json":
-        record.write_text('{"metrics": {"horizon_frames": -1}}')
+        data = json.loads(record.read_text())
+        record.write_text(json.dumps({**data, "metrics": {"horizon_frames": -1}}))
     else:
         record.write_text("[1]")
     capsys.readouterr()

@@ -26,7 +26,6 @@ from __future__ import annotations
 
 import contextlib
 import importlib.util
-import json
 import math
 import subprocess
 import sys
@@ -46,6 +45,7 @@ from ttcbench._api.host import PluginHost
 from ttcbench._api.interfaces import Segmenter, SizeModel, Source
 from ttcbench._api.values import Camera, Measurement, Target
 from ttcbench._files import write_csv
+from ttcbench._record import read_record
 from ttcbench._run.jobs import jobs_of, run_job
 from ttcbench._run.pipeline import run_model, segment_sequence
 from ttcbench._run.resolve import PluginSpec, RunConfig, load_config, read_yaml
@@ -175,8 +175,7 @@ class _Runner:
         if proc.returncode != 0:
             raise RuntimeError(f"{' '.join(cmd)} failed: {err.decode()[-500:]}")
         self.left_behind += _alive_in_session(proc.pid)
-        record = json.loads((out / "run.json").read_text())
-        return wall, record.get("timings_s", {})
+        return wall, read_record(out / "run.json").timings_s
 
 
 def _alive_in_session(session: int) -> int:

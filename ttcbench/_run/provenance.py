@@ -1,4 +1,7 @@
-"""``run.json``: what produced a run (config, versions, revision, seeds, timings)."""
+"""``run.json``: what produced a run (config, versions, revision, seeds, timings).
+
+Builds the :class:`~ttcbench._record.RunRecord` of a run.
+"""
 
 from __future__ import annotations
 
@@ -11,6 +14,7 @@ from pathlib import Path
 from typing import Any
 
 from ttcbench import __version__
+from ttcbench._record import ExecutorInfo, RunRecord
 from ttcbench._run.executors import default_workers
 from ttcbench._run.resolve import PluginSpec, RunConfig
 from ttcbench._run.schema import data_cache_dir, data_dir
@@ -64,15 +68,20 @@ def _portable(value: Any, roots: dict[str, str]) -> Any:
 
 
 def provenance(config: RunConfig, timings: dict[str, float], versions: dict[str, str],
-               workers: int) -> dict[str, Any]:
-    """The provenance record of a run of ``config``."""
+               workers: int, *, ranked_by: str, notes: list[str],
+               failed: dict[tuple[str, str], str],
+               executor: ExecutorInfo | None = None) -> RunRecord:
+    """The record of a run of ``config``: what ran, where, how it ranked, what failed."""
     # the longer root first: the cache may lie inside the data folder
     base = config.path.parent if config.path is not None else None
     roots = sorted(((str(data_dir(base)), "TTCBENCH_DATA"),
                     (str(data_cache_dir()), "TTCBENCH_DATA_CACHE")), key=lambda r: -len(r[0]))
-    record: dict[str, Any] = _portable(_record(config, timings, versions, workers),
-                                       dict(roots))
-    return record
+    data: dict[str, Any] = _portable(_record(config, timings, versions, workers), dict(roots))
+    return RunRecord.model_validate({
+        **data, "executor": executor, "notes": notes, "ranked_by": ranked_by,
+        # the status of the pairs with failed cells: `report` and `leaderboard` keep it
+        "failed": [{"segmenter": seg, "model": model, "status": status}
+                   for (seg, model), status in failed.items()]})
 
 
 def _record(config: RunConfig, timings: dict[str, float], versions: dict[str, str],

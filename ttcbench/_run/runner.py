@@ -12,10 +12,10 @@ import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
 
 from ttcbench._cell import Cell, CellKey
 from ttcbench._files import atomic_write_text, write_json
+from ttcbench._record import ExecutorInfo
 from ttcbench._run.executors import execute
 from ttcbench._run.jobs import CellFailure, JobResult, jobs_of
 from ttcbench._run.outdir import OutputFolder
@@ -23,6 +23,7 @@ from ttcbench._run.provenance import provenance
 from ttcbench._run.resolve import RunConfig
 from ttcbench._run.store import clean_partial_files
 from ttcbench._score.html import write_report_html
+from ttcbench._score.leaderboard import Board
 from ttcbench._score.plots import figure_stem, filter_stem
 from ttcbench._score.report import write_results
 from ttcbench.errors import ConfigError
@@ -36,7 +37,7 @@ class RunResult:
 
     out_dir: Path
     cells: dict[CellKey, Cell]
-    leaderboard: list[dict[str, Any]]
+    leaderboard: Board
     timings: dict[str, float] = field(default_factory=dict)
     failures: list[CellFailure] = field(default_factory=list)
     notes: list[str] = field(default_factory=list)
@@ -142,15 +143,11 @@ def _run_locked(config: RunConfig, folder: OutputFolder, done: Callable[[JobResu
         "cells_wall": round(t_cells - t_start, 3),
         "total": round(time.perf_counter() - t_start, 3),
     }
-    record = provenance(config, timings, versions or {}, workers)
-    record["executor"] = {"kind": executor, "workers": workers, "resume": resume,
-                          "cached_measurements": use_cache}
-    record["notes"] = notes + list(getattr(board, "notes", []))
-    record["ranked_by"] = getattr(board, "ranked_by", config.metrics.rank_by)
-    # the status of the pairs with failed cells: `report` and `leaderboard` keep it
-    record["failed"] = [{"segmenter": seg, "model": model, "status": status}
-                        for (seg, model), status in failed.items()]
-    write_json(out_dir / "run.json", record)
+    record = provenance(config, timings, versions or {}, workers, ranked_by=board.ranked_by,
+                        notes=notes + list(board.notes), failed=failed,
+                        executor=ExecutorInfo(kind=executor, workers=workers, resume=resume,
+                                              cached_measurements=use_cache))
+    write_json(out_dir / "run.json", record.to_json())
     write_report_html(out_dir, record)
     return RunResult(out_dir, cells, board, timings, failures, notes)
 

@@ -12,11 +12,12 @@ import base64
 import csv
 import html
 import math
-from collections.abc import Mapping, Sequence
+from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
 from ttcbench._files import atomic_write_text, fmt
+from ttcbench._record import RunRecord
 
 __all__ = ["write_report_html"]
 
@@ -81,47 +82,43 @@ def _leaderboard(out_dir: Path, ranked_by: str) -> str:
     return _table(rows, columns, "leaderboard", {"_rank": "rank", "_ranked": ranked_by})
 
 
-def _sequences(out_dir: Path, record: Mapping[str, Any]) -> list[dict[str, Any]]:
+def _sequences(out_dir: Path, record: RunRecord) -> list[dict[str, Any]]:
     plots = out_dir / "plots"
     out = []
-    for info in record.get("sequences", []):
-        if not isinstance(info, dict) or "name" not in info:
-            continue
-        seq = str(info["name"])
+    for info in record.sequences:
+        seq = info.name
         images = sorted(p for p in plots.glob(f"{seq}__*") if p.suffix in (".png", ".jpg"))
-        out.append({"name": seq, "info": f"source {info.get('plugin', '?')}, scenario "
-                    f"{info.get('scenario', seq)}, {info.get('fps', '?')} fps",
+        fps = "?" if info.fps is None else info.fps
+        out.append({"name": seq, "info": f"source {info.plugin or '?'}, scenario "
+                    f"{info.scenario}, {fps} fps",
                     "images": [(p.stem.replace("__", " / "), _uri(p)) for p in images]})
     return out
 
 
-def _provenance(record: Mapping[str, Any]) -> list[tuple[str, str]]:
-    machine = record.get("machine") or {}
-    rows = [("created", str(record.get("created", ""))),
-            ("git revision", str(record.get("git_revision") or "")),
-            ("machine", f"{machine.get('platform', '')} ({machine.get('cores', '?')} cores)"
-             if machine else ""),
-            ("merged from", ", ".join(record.get("merged_from", []))),
-            *((f"version of {k}", str(v)) for k, v in sorted(
-                (record.get("versions") or {}).items()))]
+def _provenance(record: RunRecord) -> list[tuple[str, str]]:
+    machine = record.machine
+    rows = [("created", record.created),
+            ("git revision", record.git_revision or ""),
+            ("machine", f"{machine.platform} ({machine.cores} cores)" if machine else ""),
+            ("merged from", ", ".join(record.merged_from or [])),
+            *((f"version of {k}", str(v)) for k, v in sorted(record.versions.items()))]
     return [(k, v) for k, v in rows if v]
 
 
-def write_report_html(out_dir: Path, record: Mapping[str, Any]) -> Path:
+def write_report_html(out_dir: Path, record: RunRecord) -> Path:
     """Write ``out_dir/report.html`` from the run's tables, plots and ``record`` (run.json)."""
     import jinja2
 
     env = jinja2.Environment(loader=jinja2.PackageLoader("ttcbench._score", "templates"),
                              autoescape=jinja2.select_autoescape(["html", "j2"]))
-    ranked_by = str(record.get("ranked_by") or (record.get("metrics") or {}).get(
-        "rank_by", "rte_median_1_3s"))
+    ranked_by = record.ranked_by
     plots = out_dir / "plots"
     warn_fields, warn_rows = _read(out_dir / "warnings.csv")
     seg_fields, seg_rows = _read(out_dir / "segmenters.csv")
-    level = float((record.get("metrics") or {}).get("ci_level", 0.95))
+    level = float(record.metrics.get("ci_level", 0.95))
     page = env.get_template("report.html.j2").render(
-        name=record.get("name", out_dir.name), description=record.get("description") or "",
-        ranked_by=ranked_by, ci_percent=f"{level * 100:g}", notes=list(record.get("notes", [])),
+        name=record.name or out_dir.name, description=record.description,
+        ranked_by=ranked_by, ci_percent=f"{level * 100:g}", notes=list(record.notes),
         tables={"leaderboard": _leaderboard(out_dir, ranked_by),
                 "warnings": _table(warn_rows, warn_fields, "warnings") if warn_rows else "",
                 "segmenters": _table(seg_rows, seg_fields, "segmenters") if seg_rows else ""},

@@ -4,8 +4,9 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import Any, overload
 
 import numpy as np
 from numpy.typing import NDArray
@@ -93,11 +94,30 @@ def warn_of(cells: Sequence[Cell], warn: Warnings | None) -> list[NDArray[np.boo
     return None if warn is None else [warn[c.key] for c in cells]
 
 
-class Board(list[dict[str, Any]]):
-    """The leaderboard rows, best first, with ``ranked_by`` and the ``notes`` to report."""
+@dataclass(frozen=True)
+class Board(Sequence[Mapping[str, Any]]):
+    """The leaderboard: its rows best first, the metric they are ranked by, the notes to report.
 
-    ranked_by: str = ""
-    notes: list[str]
+    Every output of a board (its tables, plots, ``report.html``, ``run.json``) takes the
+    ranking from ``ranked_by``: the configured metric, or the fallback when that one says
+    nothing (:func:`ranking_metric`).
+    """
+
+    rows: tuple[Mapping[str, Any], ...]
+    ranked_by: str
+    notes: tuple[str, ...] = ()
+
+    @overload
+    def __getitem__(self, i: int) -> Mapping[str, Any]: ...
+
+    @overload
+    def __getitem__(self, i: slice) -> Sequence[Mapping[str, Any]]: ...
+
+    def __getitem__(self, i: int | slice) -> Mapping[str, Any] | Sequence[Mapping[str, Any]]:
+        return self.rows[i]
+
+    def __len__(self) -> int:
+        return len(self.rows)
 
 
 def ranking_metric(rows: Sequence[Mapping[str, Any]], by: str) -> tuple[str, str | None]:
@@ -123,12 +143,15 @@ def ranking_metric(rows: Sequence[Mapping[str, Any]], by: str) -> tuple[str, str
 def build_leaderboard(cells: Cells, options: MetricsOptions, segmenters: Sequence[str],
                       models: Sequence[str],
                       failed: Mapping[tuple[str, str], str] | None = None,
-                      warn: Warnings | None = None) -> Board:
+                      warn: Warnings | None = None,
+                      provenance: Mapping[tuple[str, str], Mapping[str, Any]] | None = None,
+                      ) -> Board:
     """One ranked row per segmenter x model, aggregated over all its sequences.
 
     ``warn``: the per-frame warnings of the policy the warning columns describe (default:
     the baseline rule, :func:`~ttcbench._score.frames.ttc_warnings`). The ok rows carry
-    bootstrap intervals and rank ranges (:mod:`ttcbench._score.bootstrap`).
+    bootstrap intervals and rank ranges (:mod:`ttcbench._score.bootstrap`). ``provenance``
+    adds columns to each segmenter x model row (a merged board: where it comes from).
     """
     from ttcbench._score.bootstrap import add_confidence
 
@@ -152,10 +175,9 @@ def build_leaderboard(cells: Cells, options: MetricsOptions, segmenters: Sequenc
                                                if (k.segmenter, k.model) ==
                                                (r["segmenter"], r["model"])] for r in ok}
     ci_note = add_confidence(ok, cells_of, by, options, warn)
-    board = Board(ok + bad)
-    board.ranked_by = by
-    board.notes = [n for n in (note, ci_note) if n]
-    return board
+    for row in ok + bad:
+        row.update((provenance or {}).get((row["segmenter"], row["model"]), {}))
+    return Board(tuple(ok + bad), by, tuple(n for n in (note, ci_note) if n))
 
 
 #: the segmenter table: a measurement method on its own, over the sequences
@@ -240,11 +262,10 @@ def board_markdown(board: Sequence[Mapping[str, Any]], ranked_by: str,
     return markdown(rows, columns) + "\n" + "\n".join(foot) + "\n"
 
 
-def write_tables(out_dir: Path, board: Sequence[Mapping[str, Any]],
-                 per_sequence: Sequence[Mapping[str, Any]],
+def write_tables(out_dir: Path, board: Board, per_sequence: Sequence[Mapping[str, Any]],
                  segmenters: Sequence[Mapping[str, Any]] = ()) -> None:
     """Write leaderboard.csv/.md, per_sequence.csv and segmenters.csv/.md."""
-    ranked_by = getattr(board, "ranked_by", "") or "rte_median_1_3s"
+    ranked_by = board.ranked_by
     provenance = tuple(c for c in PROVENANCE_COLUMNS if any(c in r for r in board))
     board_cols = (*LEADERBOARD_KEYS, *provenance, *metric_names(), *ci_columns(ranked_by))
     seq_cols = (*PER_SEQUENCE_KEYS, *metric_names())
@@ -252,7 +273,7 @@ def write_tables(out_dir: Path, board: Sequence[Mapping[str, Any]],
               ([int(r["rank"]) if c == "rank" else r.get(c) for c in board_cols]
                for r in board))
     atomic_write_text(out_dir / "leaderboard.md",
-                      board_markdown(board, ranked_by, getattr(board, "notes", ())))
+                      board_markdown(board, ranked_by, board.notes))
     write_csv(out_dir / "per_sequence.csv", seq_cols,
               ([r.get(c) for c in seq_cols] for r in per_sequence))
     if segmenters:

@@ -12,7 +12,6 @@ its segmenter and model.
 
 from __future__ import annotations
 
-import json
 import sys
 from collections.abc import Sequence
 from dataclasses import replace
@@ -21,23 +20,27 @@ from typing import Any
 
 from ttcbench._cell import Cell, CellKey
 from ttcbench._files import write_json
+from ttcbench._record import Failure, PluginEntry, RunRecord, read_record
 from ttcbench._score.html import write_report_html
+from ttcbench._score.leaderboard import Board
 from ttcbench._score.report import write_results
-from ttcbench._score.runs import LoadedRun, load_run, recorded_failures, recorded_policies
+from ttcbench._score.runs import LoadedRun, load_run, recorded_policies
 from ttcbench._score.suite import check_same_suite
 from ttcbench.errors import DataError
 
 __all__ = ["merge_runs"]
 
 
+def _entries_of(run: LoadedRun, kind: str) -> list[PluginEntry]:
+    return run.record.segmenters if kind == "segmenters" else run.record.models
+
+
 def _dists(run: LoadedRun, kind: str) -> dict[str, str]:
-    return {str(e.get("label")): f"{e.get('distribution')} {e.get('version')}"
-            for e in run.record.get(kind, []) if isinstance(e, dict)}
+    return {e.label: f"{e.distribution} {e.version}" for e in _entries_of(run, kind)}
 
 
 def _specs(run: LoadedRun, kind: str) -> dict[str, Any]:
-    return {str(e.get("label")): (e.get("plugin"), e.get("params"))
-            for e in run.record.get(kind, []) if isinstance(e, dict)}
+    return {e.label: (e.plugin, e.params) for e in _entries_of(run, kind)}
 
 
 def _relabel(runs: Sequence[LoadedRun]) -> list[LoadedRun]:
@@ -59,20 +62,19 @@ def _relabel(runs: Sequence[LoadedRun]) -> list[LoadedRun]:
         for key, cell in run.cells.items():
             k = CellKey(key.sequence, new("segmenters", key.segmenter), new("models", key.model))
             cells[k] = replace(cell, key=k)
-        record = dict(run.record)
-        for kind in ("segmenters", "models"):
-            record[kind] = [{**e, "label": new(kind, str(e.get("label")))}
-                            for e in run.record.get(kind, []) if isinstance(e, dict)]
-        record["failed"] = [{"segmenter": new("segmenters", seg), "model": new("models", model),
-                             "status": status}
-                            for (seg, model), status in recorded_failures(run.record).items()]
-        out.append(LoadedRun(run.path, record, cells, run.options,
+        update: dict[str, Any] = {
+            kind: [e.model_copy(update={"label": new(kind, e.label)})
+                   for e in _entries_of(run, kind)] for kind in ("segmenters", "models")}
+        update["failed"] = [Failure(segmenter=new("segmenters", seg), model=new("models", model),
+                                    status=status)
+                            for (seg, model), status in run.record.failures().items()]
+        out.append(LoadedRun(run.path, run.record.model_copy(update=update), cells, run.options,
                              [new("segmenters", s) for s in run.segmenters],
                              [new("models", m) for m in run.models]))
     return out
 
 
-def merge_runs(paths: Sequence[Path], out: Path) -> list[dict[str, Any]]:
+def merge_runs(paths: Sequence[Path], out: Path) -> Board:
     """Merge the runs in ``paths`` into ``out``; returns the merged leaderboard."""
     if not paths:
         raise DataError("no run folders to merge")
@@ -90,7 +92,7 @@ def merge_runs(paths: Sequence[Path], out: Path) -> list[dict[str, Any]]:
     models: list[str] = []
     failed: dict[tuple[str, str], str] = {}
     for run in runs:
-        for pair, status in recorded_failures(run.record).items():
+        for pair, status in run.record.failures().items():
             if owner.get(pair, run) is run:  # a pair of another run keeps its own status
                 failed.setdefault(pair, status)
         seg_d, model_d = _dists(run, "segmenters"), _dists(run, "models")
@@ -101,7 +103,7 @@ def merge_runs(paths: Sequence[Path], out: Path) -> list[dict[str, Any]]:
                 skipped.add(pair)
                 continue
             cells[key] = cell
-            provenance[pair] = {"run": str(run.path), "created": run.record.get("created", ""),
+            provenance[pair] = {"run": str(run.path), "created": run.record.created,
                                 "segmenter_distribution": seg_d.get(key.segmenter, ""),
                                 "model_distribution": model_d.get(key.model, "")}
         segs += [s for s in run.segmenters if s not in segs]
@@ -123,8 +125,8 @@ def _refuse_a_run_folder(out: Path) -> None:
             raise DataError(f"--out '{out}' holds a run's results; give a new folder")
         return
     try:
-        merged = "merged_from" in json.loads(record.read_text())
-    except (OSError, ValueError):
+        merged = read_record(record).merged_from is not None
+    except DataError:
         merged = False
     if not merged:
         raise DataError(f"--out '{out}' holds a run (its run.json); give a new folder or an "
@@ -133,31 +135,27 @@ def _refuse_a_run_folder(out: Path) -> None:
 
 def _write_merged(out: Path, runs: Sequence[LoadedRun], cells: dict[CellKey, Cell],
                   segs: list[str], models: list[str], failed: dict[tuple[str, str], str],
-                  provenance: dict[tuple[str, str], dict[str, Any]]) -> list[dict[str, Any]]:
+                  provenance: dict[tuple[str, str], dict[str, Any]]) -> Board:
     base = runs[0]
     board = write_results(out, cells, base.options, segs, models, plots="summary",
                           failed=failed, policies=recorded_policies(base.record),
                           provenance=provenance)
-    record = {
-        "name": base.record.get("name", "merged"), "merged_from": [str(r.path) for r in runs],
-        "description": base.record.get("description", ""),
-        "sequences": base.record.get("sequences", []),
-        "segmenters": _entries(runs, "segmenters", segs),
-        "models": _entries(runs, "models", models),
-        "policies": base.record.get("policies", []), "metrics": base.options.model_dump(
-            mode="json"), "ranked_by": getattr(board, "ranked_by", base.options.rank_by),
-        "notes": list(getattr(board, "notes", [])),
-        "failed": [{"segmenter": seg, "model": model, "status": status}
-                   for (seg, model), status in failed.items()]}
-    write_json(out / "run.json", record)
+    record = RunRecord(
+        name=base.record.name or "merged", merged_from=[str(r.path) for r in runs],
+        description=base.record.description, sequences=base.record.sequences,
+        segmenters=_entries(runs, "segmenters", segs), models=_entries(runs, "models", models),
+        policies=base.record.policies, metrics=base.options.model_dump(mode="json"),
+        ranked_by=board.ranked_by, notes=list(board.notes),
+        failed=[Failure(segmenter=seg, model=model, status=status)
+                for (seg, model), status in failed.items()])
+    write_json(out / "run.json", record.to_json())
     write_report_html(out, record)
     return board
 
 
-def _entries(runs: Sequence[LoadedRun], kind: str, labels: Sequence[str]) -> list[Any]:
-    found: dict[str, Any] = {}
+def _entries(runs: Sequence[LoadedRun], kind: str, labels: Sequence[str]) -> list[PluginEntry]:
+    found: dict[str, PluginEntry] = {}
     for run in runs:
-        for e in run.record.get(kind, []):
-            if isinstance(e, dict):
-                found.setdefault(str(e.get("label")), e)
-    return [found.get(label, {"label": label}) for label in labels]
+        for e in _entries_of(run, kind):
+            found.setdefault(e.label, e)
+    return [found.get(label, PluginEntry(plugin=label, label=label)) for label in labels]

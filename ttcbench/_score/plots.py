@@ -18,7 +18,7 @@ import re
 from collections.abc import Callable, Mapping, Sequence
 from functools import partial
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -39,6 +39,9 @@ from ttcbench._cell import (
 )
 from ttcbench._files import atomic_write
 from ttcbench._score.frames import cell_frame_errors
+
+if TYPE_CHECKING:  # the workers draw sequence figures without the scoring tables
+    from ttcbench._score.leaderboard import Board
 
 FloatArray = NDArray[np.float64]
 
@@ -314,9 +317,12 @@ def sequence_plots(out_dir: Path, cells: Cells,
     return written
 
 
-def summary_plots(out_dir: Path, cells: Cells, board: Sequence[Mapping[str, Any]],
-                  metric: str) -> list[Path]:
-    """The run's summary charts: error against lead time, calibration, the leaderboard."""
+def summary_plots(out_dir: Path, cells: Cells, board: Board) -> list[Path]:
+    """The run's summary charts: error against lead time, calibration, the leaderboard.
+
+    The leaderboard chart shows the metric the board is ranked by (``board.ranked_by``).
+    """
+    metric = board.ranked_by
     out = out_dir / "plots"
     out.mkdir(parents=True, exist_ok=True)
     made = [out / "rte_vs_lead.png", out / "leaderboard.png"]
@@ -331,8 +337,7 @@ def summary_plots(out_dir: Path, cells: Cells, board: Sequence[Mapping[str, Any]
     return made
 
 
-def plot_run(out_dir: Path, cells: Cells, board: Sequence[Mapping[str, Any]], metric: str,
-             *, per_sequence: bool = True,
+def plot_run(out_dir: Path, cells: Cells, board: Board, *, per_sequence: bool = True,
              thumbnails: Mapping[str, Mapping[int, tuple[Any, float]]] | None = None,
              ) -> list[Path]:
     """Write the run's plots under ``out_dir/plots`` and return their paths."""
@@ -341,7 +346,7 @@ def plot_run(out_dir: Path, cells: Cells, board: Sequence[Mapping[str, Any]], me
         for seq in dict.fromkeys(k.sequence for k in cells):
             sequence_plots(out_dir, {k: c for k, c in cells.items() if k.sequence == seq},
                            thumbnails.get(seq))
-    summary_plots(out_dir, cells, board, metric)
+    summary_plots(out_dir, cells, board)
     out = out_dir / "plots"
     return sorted([*out.glob("*.png"), *out.glob("*.jpg")])
 

@@ -12,12 +12,12 @@ a reader sees where a pair is weak.
 from __future__ import annotations
 
 import csv
-import json
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
+from ttcbench._record import read_record
 from ttcbench.errors import DataError
 
 __all__ = ["Standing", "SuiteBoard", "read_board", "recommend", "recommendation_markdown"]
@@ -58,17 +58,19 @@ def _number(text: str | None) -> float:
 def read_board(run: Path) -> SuiteBoard:
     """A finished run's board (``leaderboard.csv`` in rank order, ``run.json``'s ranking)."""
     try:
-        record = json.loads((run / "run.json").read_text())
         with (run / "leaderboard.csv").open(newline="") as fh:
             rows = list(csv.DictReader(fh))
     except (OSError, ValueError) as exc:
         raise DataError(f"{run}: not a finished run ({exc})") from None
-    by = record.get("ranked_by") if isinstance(record, dict) else None
-    if not isinstance(by, str) or not rows or by not in rows[0]:
+    if not (run / "run.json").is_file():
+        raise DataError(f"{run}: not a finished run (no run.json)")
+    record = read_record(run / "run.json")
+    by = record.ranked_by
+    if not rows or by not in rows[0]:
         raise DataError(f"{run}: run.json names no ranking metric of its leaderboard")
     ok = [r for r in rows if r.get("status") == "ok"]
     order = [(r["segmenter"], r["model"]) for r in ok]
-    return SuiteBoard(str(record.get("name") or run.name), by, order,
+    return SuiteBoard(record.name or run.name, by, order,
                       {(r["segmenter"], r["model"]): _number(r.get(by)) for r in ok})
 
 

@@ -25,6 +25,7 @@ from ttcbench._cell import (
 )
 from ttcbench._files import atomic_write_text, fmt
 from ttcbench._score.leaderboard import (
+    Board,
     build_leaderboard,
     build_per_sequence,
     build_segmenter_table,
@@ -51,7 +52,7 @@ def write_results(out_dir: Path, cells: Cells, options: MetricsOptions,
                   sequences_drawn: bool = False,
                   policies: Sequence[tuple[str, PolicyMaker]] = (),
                   provenance: Mapping[tuple[str, str], Mapping[str, Any]] | None = None,
-                  ) -> list[dict[str, Any]]:
+                  ) -> Board:
     """Write predictions, timings, leaderboard, per-sequence, segmenter, warning tables, plots.
 
     ``policies`` (label, maker) give the warnings table; the first one's warnings are the
@@ -73,18 +74,16 @@ def write_results(out_dir: Path, cells: Cells, options: MetricsOptions,
         print(f"ttcbench: warning: {message}", file=sys.stderr)
     labels = [label for label, _ in policies]
     first = first_warnings(warn, labels)
-    board = build_leaderboard(cells, options, segmenters, models, failed, first)
+    board = build_leaderboard(cells, options, segmenters, models, failed, first, provenance)
     for message in board.notes:
         print(f"ttcbench: warning: {message}", file=sys.stderr)
-    for row in board:
-        row.update((provenance or {}).get((row["segmenter"], row["model"]), {}))
     per_sequence = build_per_sequence(cells, options, first)
     write_tables(out_dir, board, per_sequence, build_segmenter_table(cells, options, segmenters))
     if policies:
         write_warnings(out_dir, build_warnings(cells, options, segmenters, models, warn, labels,
                                                policy_failed),
                        build_warnings_per_sequence(cells, options, warn, labels), labels)
-    scenarios = scenarios_markdown(cells, per_sequence, options.rank_by)
+    scenarios = scenarios_markdown(cells, per_sequence, board.ranked_by)
     if scenarios:
         atomic_write_text(out_dir / "scenarios.md", scenarios)
     short = forecasts_markdown(cells)
@@ -93,7 +92,7 @@ def write_results(out_dir: Path, cells: Cells, options: MetricsOptions,
     if plots != "none":
         from ttcbench._score.plots import plot_run
 
-        plot_run(out_dir, cells, board, options.rank_by,
+        plot_run(out_dir, cells, board,
                  per_sequence=plots == "all" and not sequences_drawn,
                  thumbnails=thumbnails or {})
     return board
@@ -166,7 +165,7 @@ def _number(value: Any) -> float:
         return math.nan
 
 
-def rebuild(out_dir: Path, *, plots: str | None = None) -> list[dict[str, Any]]:
+def rebuild(out_dir: Path, *, plots: str | None = None) -> Board:
     """Rebuild the tables and plots of ``out_dir`` from its predictions.
 
     ``plots`` is ``all``, ``summary`` or ``none``; by default the run's own setting.
@@ -180,16 +179,14 @@ def rebuild(out_dir: Path, *, plots: str | None = None) -> list[dict[str, Any]]:
         return _rebuild(out_dir, preds, plots)
 
 
-def _rebuild(out_dir: Path, preds: Path, plots: str | None) -> list[dict[str, Any]]:
+def _rebuild(out_dir: Path, preds: Path, plots: str | None) -> Board:
     from ttcbench._score.html import write_report_html
-    from ttcbench._score.runs import load_run, recorded_failures, recorded_policies
+    from ttcbench._score.runs import load_run, recorded_policies
 
     loaded = load_run(out_dir)
-    if plots is None:
-        plots = loaded.record.get("config", {}).get("output", {}).get("plots", "all")
     board = write_results(out_dir, loaded.cells, loaded.options, loaded.segmenters,
-                          loaded.models, plots=plots or "all", timings=False,
-                          failed=recorded_failures(loaded.record),
+                          loaded.models, plots=plots or loaded.record.plots(), timings=False,
+                          failed=loaded.record.failures(),
                           policies=recorded_policies(loaded.record))
     write_report_html(out_dir, loaded.record)
     return board

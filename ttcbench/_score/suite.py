@@ -35,13 +35,13 @@ def _truth_digest(cell: Cell) -> str:
 
 def sequence_fingerprints(run: LoadedRun) -> dict[str, dict[str, Any]]:
     """Each sequence's source, parameters and ground-truth digest."""
-    recorded = {s.get("name"): s for s in run.record.get("sequences", []) if isinstance(s, dict)}
     out: dict[str, dict[str, Any]] = {}
     for key, cell in run.cells.items():
         if key.sequence in out:
             continue
-        info = recorded.get(key.sequence, {})
-        out[key.sequence] = {"source": info.get("plugin"), "params": info.get("params"),
+        info = run.record.sequence(key.sequence)
+        out[key.sequence] = {"source": info.plugin if info else None,
+                             "params": info.params if info else None,
                              "frames": len(cell), "truth": _truth_digest(cell)}
     return out
 
