@@ -11,8 +11,8 @@ import numpy as np
 
 from ttcbench._cell import COLUMNS, FRAME, TTC_PRED, TTC_TRUE, Cell, CellKey, CellMeta
 from ttcbench._score.bootstrap import rank_ranges, replicate_draws
-from ttcbench._score.leaderboard import FALLBACK_RANK, build_leaderboard, ranking_metric
-from ttcbench._score.metrics import MetricsOptions
+from ttcbench._score.leaderboard import build_leaderboard, ranking_metric
+from ttcbench._score.metrics import FALLBACK_RANK, MetricsOptions
 
 
 def _cell(seq, scenario, model, err, n=40, fps=10.0):

@@ -46,25 +46,36 @@ def test_a_new_column_and_metric_touch_only_the_cell_and_metrics_modules(monkeyp
                                                                          tmp_path: Path):
     """Declaring one Column and one Metric is all the core needs for a new per-frame output.
 
-    The plugin (tests/fake_plugins/extra.py) reports ``confidence`` in ``Estimate.extra``;
-    nothing else in the core is told about it.
+    The plugin (tests/plugins/inprocess/extra.py) reports ``confidence`` in
+    ``Estimate.extra`` and has a policy that reads it; nothing else in the core is told about
+    either: the metric, declared to be shown on the board and with an interval, reaches
+    leaderboard.csv (with its interval), leaderboard.md and report.html.
     """
+    from tests.plugins.inprocess.extra import ConfidenceGate
+
     conf = Column("confidence", "ratio", "how sure the model is", "estimate")
     mean_conf = Metric("confidence_mean", "ratio", "mean over frames",
                        lambda s: float(np.nanmean(np.concatenate(
-                           [c[conf] for c in s.cells]))))
+                           [c[conf] for c in s.cells]))), shown={"board": 99, "intervals": 99})
     monkeypatch.setattr(_cell, "COLUMNS", (*_cell.COLUMNS, conf))
     monkeypatch.setattr(metrics, "METRICS", (*metrics.METRICS, mean_conf))
+    monkeypatch.setattr(ConfidenceGate, "seen", [])
     cfg = parse_config({"name": "t", "segmenters": ["saturated"], "models": ["confident"],
+                        "policies": ["confidence-gate"],
                         "sequences": [{"name": "a", "synthetic": short_scene(frames=10)}]},
                        _host())
     run(cfg, tmp_path, plots=False)
     with (tmp_path / "predictions.csv").open() as fh:
         rows = list(csv.DictReader(fh))
     assert [float(r["confidence"]) for r in rows] == [k / 10 for k in range(10)]
+    assert ConfidenceGate.seen == [k / 10 for k in range(10)]  # the policy read the column
     with (tmp_path / "leaderboard.csv").open() as fh:
         board, = csv.DictReader(fh)
     assert float(board["confidence_mean"]) == pytest.approx(0.45)
+    assert {"confidence_mean_ci_lo", "confidence_mean_ci_hi"} <= set(board)
+    head = (tmp_path / "leaderboard.md").read_text().splitlines()[0].split(" | ")
+    assert head[-1] == "confidence_mean (ratio) |"
+    assert "<th class=\"num\">confidence_mean</th>" in (tmp_path / "report.html").read_text()
 
 
 def test_reading_a_bad_predictions_file_names_line_and_column(tmp_path: Path):

@@ -17,8 +17,8 @@ import numpy as np
 from ttcbench._api.values import Detection, Estimate, GroundTruth
 from ttcbench.errors import ParamError, PluginContractError
 
-__all__ = ["build_plugin", "check_detection", "check_estimate", "check_ground_truth",
-           "is_number"]
+__all__ = ["build_plugin", "check_decision", "check_detection", "check_estimate",
+           "check_ground_truth", "is_number"]
 
 T = TypeVar("T")
 
@@ -47,6 +47,17 @@ def check_detection(det: object, name: str) -> Detection | None:
         raise PluginContractError(f"segmenter '{name}' returned touches_border="
                                   f"{det.touches_border!r}; expected a bool")
     return det
+
+
+def check_decision(decision: object, where: str, frame: int) -> bool:
+    """A policy's decision on one frame: a bool (numpy's too), else a contract error.
+
+    ``where`` names the policy (and, in a run, the cell) for the message.
+    """
+    if not isinstance(decision, (bool, np.bool_)):
+        raise PluginContractError(f"{where} returned {decision!r} on frame {frame}; expected "
+                                  "a bool (warn or not)")
+    return bool(decision)
 
 
 def check_estimate(est: object, name: str) -> Estimate:

@@ -10,7 +10,8 @@ are reproducible. With fewer than two scenarios there is nothing to resample and
 are blank; with a handful, the intervals are coarse (there are only so many distinct draws).
 
 **Intervals.** The percentile interval of the replicates at ``metrics.ci_level`` (95 %):
-``<metric>_ci_lo`` and ``<metric>_ci_hi`` for the ranking metric and :data:`CI_METRICS`.
+``<metric>_ci_lo`` and ``<metric>_ci_hi`` for the ranking metric and the metrics shown with
+``intervals`` (:func:`~ttcbench._score.metrics.shown_in`).
 
 **Ranks.** Row j is *significantly better* than row i when it is better in at least
 ``ci_level`` of the replicates (one-sided). A row's rank range runs from 1 + the number of rows
@@ -30,17 +31,14 @@ from numpy.typing import NDArray
 
 from ttcbench._cell import Cell
 from ttcbench._score.frames import stat
-from ttcbench._score.metrics import MetricsOptions, metric
+from ttcbench._score.metrics import MetricsOptions, metric, shown_in
 from ttcbench._score.policies import Warnings
 from ttcbench._score.scores import Scores
 
-__all__ = ["CI_METRICS", "add_confidence", "rank_ranges", "replicate_draws", "replicates"]
+__all__ = ["add_confidence", "rank_ranges", "replicate_draws", "replicates"]
 
 FloatArray = NDArray[np.float64]
 
-#: metrics that get a confidence interval besides the ranking metric
-CI_METRICS = ("rte_median", "rte_p90", "rte_median_1_3s", "cf_err_median_2s", "invalid_rate",
-              "interval_coverage", "missed_warnings", "false_alarms_per_min")
 
 
 def replicate_draws(n_groups: int, resamples: int, seed: int) -> NDArray[np.int64]:
@@ -106,7 +104,7 @@ def add_confidence(rows: list[dict[str, Any]], cells_of: Mapping[tuple[str, str]
     model) to the row's cells. Returns a note when no interval could be computed.
     """
     groups = list(dict.fromkeys(c.meta.scenario for cs in cells_of.values() for c in cs))
-    names = list(dict.fromkeys((by, *CI_METRICS)))
+    names = list(dict.fromkeys((by, *shown_in("intervals"))))
     for row in rows:
         row["rank_range"] = str(int(row["rank"]))
     if options.bootstrap_resamples == 0 or not rows:

@@ -2,7 +2,7 @@
 
 For every segmenter x model both runs have, on the sequences both have (they must be the same
 sequences by content: :mod:`ttcbench._score.suite`), each metric of
-:data:`~ttcbench._score.bootstrap.CI_METRICS` (and the ranking metric) is computed for both runs
+metric shown with intervals (and the ranking metric) is computed for both runs
 on the same bootstrap draws of the scenarios (a paired bootstrap, fixed seed). A change is
 *improved* or *regressed* when B is better, or worse, than A in at least ``ci_level`` of the
 draws; otherwise it is within the noise. Warning metrics follow each run's first policy.
@@ -22,8 +22,8 @@ import numpy as np
 
 from ttcbench._cell import Cell
 from ttcbench._files import fmt
-from ttcbench._score.bootstrap import CI_METRICS, replicate_draws, replicates
-from ttcbench._score.metrics import metric
+from ttcbench._score.bootstrap import replicate_draws, replicates
+from ttcbench._score.metrics import metric, shown_in
 from ttcbench._score.policies import Warnings, first_warnings, policy_warnings
 from ttcbench._score.runs import LoadedRun, load_run, recorded_policies
 from ttcbench._score.scores import Scores
@@ -71,7 +71,7 @@ def compare_runs(path_a: Path, path_b: Path) -> list[Change]:
     if not pairs:
         raise DataError(f"'{path_a}' and '{path_b}' share no segmenter x model")
     options = a.options
-    names = list(dict.fromkeys((options.rank_by, *CI_METRICS)))
+    names = list(dict.fromkeys((options.rank_by, *shown_in("intervals"))))
     groups = list(dict.fromkeys(c.meta.scenario for k, c in a.cells.items()
                                 if k.sequence in shared))
     draws = replicate_draws(len(groups), max(options.bootstrap_resamples, 1),

@@ -14,17 +14,23 @@ from numpy.typing import NDArray
 from ttcbench._cell import Cell, Cells
 from ttcbench._files import atomic_write_text, fmt, write_csv
 from ttcbench._score import metrics as _metrics
-from ttcbench._score.metrics import MetricsOptions, aggregate, metric, metric_names
+from ttcbench._score.metrics import (
+    FALLBACK_RANK,
+    MetricsOptions,
+    aggregate,
+    inf_text,
+    metric,
+    metric_names,
+    shown_in,
+)
 from ttcbench._score.policies import Warnings
 
 __all__ = [
-    "FALLBACK_RANK",
     "LEADERBOARD_KEYS",
-    "MARKDOWN_COLUMNS",
     "PER_SEQUENCE_KEYS",
     "PROVENANCE_COLUMNS",
-    "SEGMENTER_COLUMNS",
     "Board",
+    "board_columns",
     "board_markdown",
     "build_leaderboard",
     "build_per_sequence",
@@ -33,6 +39,7 @@ __all__ = [
     "markdown",
     "rank",
     "ranking_metric",
+    "segmenter_columns",
     "tie_breaker",
     "warn_of",
     "write_tables",
@@ -42,16 +49,18 @@ LEADERBOARD_KEYS = ("rank", "rank_range", "segmenter", "model", "sequences", "st
                     "p_worse_than_best")
 #: where a row of a merged board comes from (``ttcbench leaderboard``)
 PROVENANCE_COLUMNS = ("run", "created", "segmenter_distribution", "model_distribution")
-#: what ranks when the configured ranking metric says nothing (empty or equal for every row)
-FALLBACK_RANK = "rte_median"
 PER_SEQUENCE_KEYS = ("sequence", "segmenter", "model")
-#: the columns a person reads first
-MARKDOWN_COLUMNS = ("rank", "segmenter", "model", "rte_median_1_3s", "rte_median", "rte_p90",
-                    "cf_err_median_2s", "convergence_frames", "filter_settle_frames",
-                    "filter_convergence_frames",
-                    "invalid_rate", "interval_coverage", "interval_width_median",
-                    "stopped_contact_frames", "missed_warnings", "false_alarms_per_min",
-                    "us_per_frame")
+_ROW_KEYS = ("rank", "segmenter", "model")
+
+
+def board_columns() -> tuple[str, ...]:
+    """The columns a person reads first: the row's keys and the metrics shown on the board."""
+    return (*_ROW_KEYS, *shown_in("board"))
+
+
+def segmenter_columns() -> tuple[str, ...]:
+    """The segmenter table's columns: a measurement method on its own, over the sequences."""
+    return ("segmenter", "sequences", *shown_in("segmenters"))
 
 
 def _units() -> dict[str, str]:
@@ -180,12 +189,6 @@ def build_leaderboard(cells: Cells, options: MetricsOptions, segmenters: Sequenc
     return Board(tuple(ok + bad), by, tuple(n for n in (note, ci_note) if n))
 
 
-#: the segmenter table: a measurement method on its own, over the sequences
-SEGMENTER_COLUMNS = ("segmenter", "sequences", "detection_rate", "size_err_median",
-                     "size_err_p90", "size_err_scaled_median", "iou_median", "iou50_rate",
-                     "seg_us_per_frame")
-
-
 def build_segmenter_table(cells: Cells, options: MetricsOptions,
                           segmenters: Sequence[str]) -> list[dict[str, Any]]:
     """One row per segmenter, from the cells of one model (every model sees the same series)."""
@@ -197,7 +200,7 @@ def build_segmenter_table(cells: Cells, options: MetricsOptions,
         if mine:
             stats = aggregate(mine, options)
             rows.append({"segmenter": seg, "sequences": len(mine),
-                         **{k: stats[k] for k in SEGMENTER_COLUMNS[2:]}})
+                         **{k: stats[k] for k in shown_in("segmenters")}})
     return rows
 
 
@@ -210,7 +213,7 @@ def build_per_sequence(cells: Cells, options: MetricsOptions,
 
 def _md_cell(col: str, v: Any) -> str:
     if isinstance(v, float) and math.isinf(v):
-        return "never" if col.endswith("convergence_frames") else "inf"
+        return inf_text(col)
     if isinstance(v, float) and math.isnan(v):
         return "-"
     if isinstance(v, str):
@@ -220,11 +223,12 @@ def _md_cell(col: str, v: Any) -> str:
     return fmt(v)
 
 
-def markdown(rows: Sequence[Mapping[str, Any]], columns: Sequence[str] = MARKDOWN_COLUMNS) -> str:
-    """A Markdown table with units in the header.
+def markdown(rows: Sequence[Mapping[str, Any]], columns: Sequence[str] | None = None) -> str:
+    """A Markdown table with units in the header (default columns: :func:`board_columns`).
 
     '-' means not applicable (no such frames), 'never' no convergence.
     """
+    columns = board_columns() if columns is None else columns
     units = _units()
     head = [f"{c} ({units[c]})" if c in units and units[c] not in ("sequences",) else c
             for c in columns]
@@ -235,9 +239,7 @@ def markdown(rows: Sequence[Mapping[str, Any]], columns: Sequence[str] = MARKDOW
 
 def ci_columns(ranked_by: str) -> tuple[str, ...]:
     """The interval columns of ``leaderboard.csv``: ``<metric>_ci_lo``, ``<metric>_ci_hi``."""
-    from ttcbench._score.bootstrap import CI_METRICS
-
-    names = dict.fromkeys((ranked_by, *CI_METRICS))
+    names = dict.fromkeys((ranked_by, *shown_in("intervals")))
     return tuple(f"{n}_ci_{end}" for n in names for end in ("lo", "hi"))
 
 
@@ -245,7 +247,7 @@ def board_markdown(board: Sequence[Mapping[str, Any]], ranked_by: str,
                    notes: Sequence[str] = ()) -> str:
     """``leaderboard.md``: rank ranges, the ranking metric with its interval, the main columns."""
     columns = ("rank", "segmenter", "model", ranked_by,
-               *(c for c in MARKDOWN_COLUMNS[3:] if c != ranked_by))
+               *(c for c in shown_in("board") if c != ranked_by))
     rows = []
     for r in board:
         row = dict(r)
@@ -277,7 +279,8 @@ def write_tables(out_dir: Path, board: Board, per_sequence: Sequence[Mapping[str
     write_csv(out_dir / "per_sequence.csv", seq_cols,
               ([r.get(c) for c in seq_cols] for r in per_sequence))
     if segmenters:
-        write_csv(out_dir / "segmenters.csv", SEGMENTER_COLUMNS,
-                  ([r.get(c) for c in SEGMENTER_COLUMNS] for r in segmenters))
-        atomic_write_text(out_dir / "segmenters.md", markdown(segmenters, SEGMENTER_COLUMNS))
+        columns = segmenter_columns()
+        write_csv(out_dir / "segmenters.csv", columns,
+                  ([r.get(c) for c in columns] for r in segmenters))
+        atomic_write_text(out_dir / "segmenters.md", markdown(segmenters, columns))
 

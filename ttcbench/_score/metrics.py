@@ -39,8 +39,9 @@ that several metrics share computed once). A new metric is one entry of :data:`M
 from __future__ import annotations
 
 import math
-from collections.abc import Callable, Sequence
-from dataclasses import dataclass
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass, field
+from typing import Literal
 
 import numpy as np
 from numpy.typing import NDArray
@@ -61,14 +62,23 @@ from ttcbench._score.frames import (
 )
 from ttcbench._score.scores import TTC_BINS_S, Scores
 
-__all__ = ["LEADS_S", "METRICS", "METRIC_NAMES", "TTC_BINS_S", "Metric", "MetricsOptions",
-           "Scores", "aggregate", "cell_frame_errors", "convergence", "metric", "metric_names",
-           "ttc_warnings", "warning_events"]
+__all__ = ["DEFAULT_RANK", "FALLBACK_RANK", "LEADS_S", "METRICS", "METRIC_NAMES", "TTC_BINS_S",
+           "Metric", "MetricsOptions", "Place", "Scores", "aggregate", "cell_frame_errors",
+           "convergence", "inf_text", "metric", "metric_names", "shown_in", "ttc_warnings",
+           "warning_events"]
 
 FloatArray = NDArray[np.float64]
 
 #: collision lead times in seconds
 LEADS_S: tuple[float, ...] = (1.0, 2.0, 4.0)
+
+
+#: where a metric can be shown (see :class:`Metric`)
+Place = Literal["board", "intervals", "warnings", "segmenters"]
+#: the metric a leaderboard is ranked by unless ``metrics.rank_by`` says otherwise
+DEFAULT_RANK = "rte_median_1_3s"
+#: what ranks when the configured ranking metric says nothing (empty or equal for every row)
+FALLBACK_RANK = "rte_median"
 
 
 class MetricsOptions(Params):
@@ -80,7 +90,7 @@ class MetricsOptions(Params):
     warmup_frames: int = Field(10, ge=0, description="frames ignored by the invalid-output rate")
     warn_ttc_s: float = Field(2.0, gt=0, description="warn when the predicted TTC is below")
     warn_min_lead_s: float = Field(1.0, ge=0, description="a warning must come this early")
-    rank_by: str = Field("rte_median_1_3s", description="leaderboard metric to rank by")
+    rank_by: str = Field(DEFAULT_RANK, description="leaderboard metric to rank by")
     rte_range_s: tuple[float, float] = Field(
         (2.0, 14.0), description="true-TTC range of rte_median_range, s: the horizon a "
         "vehicle plans over, without the frames where a near stop drives the TTC to infinity")
@@ -131,6 +141,15 @@ class Metric:
         Direction for ranking.
     count : bool
         A count (summed over sequences, shown as an integer).
+    shown : mapping of place to int
+        Where the metric is shown, and its position there (lower first): ``board`` (the
+        columns of ``leaderboard.md``, the terminal and ``report.html`` beside the ranking
+        metric), ``intervals`` (a bootstrap interval in ``leaderboard.csv`` and ``compare``),
+        ``warnings`` (the warning tables of each policy), ``segmenters`` (``segmenters.csv``,
+        a segmenter's measurement on its own). Every metric is a column of
+        ``leaderboard.csv`` and ``per_sequence.csv`` in any case.
+    inf_text : str
+        How an infinite value reads in the Markdown tables (``never`` for a convergence).
     """
 
     name: str
@@ -139,14 +158,18 @@ class Metric:
     compute: Callable[[Scores], float]
     higher_is_better: bool = False
     count: bool = False
+    shown: Mapping[Place, int] = field(default_factory=dict)
+    inf_text: str = "inf"
 
 
 def _rte_bin_metrics() -> list[Metric]:
     def of(lo: float, hi: float, pct: float) -> Callable[[Scores], float]:
         return lambda s: stat(s.rte_in_bin(lo, hi), pct)
 
+    # the 1-3 s median: the time a robot has to brake, the default ranking
     return [Metric(f"rte_{q}_{_bin_name(lo, hi)}", "ratio",
-                   f"{q} over frames with true TTC in [{lo:g}, {hi:g}) s", of(lo, hi, pct))
+                   f"{q} over frames with true TTC in [{lo:g}, {hi:g}) s", of(lo, hi, pct),
+                   shown={"board": 1, "intervals": 3} if (lo, hi, q) == (1, 3, "median") else {})
             for lo, hi in TTC_BINS_S for q, pct in (("median", 50), ("p90", 90))]
 
 
@@ -169,7 +192,8 @@ def _collision_metrics() -> list[Metric]:
         return lambda s: stat(s.collision_errors(lead), pct)
 
     return [Metric(f"cf_err_{q}_{lead:g}s", "frames",
-                   f"{q} over frames at most {lead:g} s before the true contact", of(lead, pct))
+                   f"{q} over frames at most {lead:g} s before the true contact", of(lead, pct),
+                   shown={"board": 4, "intervals": 4} if (lead, q) == (2, "median") else {})
             for lead in LEADS_S for q, pct in (("median", 50), ("p90", 90))]
 
 
@@ -199,9 +223,9 @@ def _invalid_rate(s: Scores) -> float:
 #: every metric, in table order
 METRICS: tuple[Metric, ...] = (
     Metric("rte_median", "ratio", "median over approaching frames of all sequences",
-           lambda s: stat(s.rte, 50)),
+           lambda s: stat(s.rte, 50), shown={"board": 2, "intervals": 1}),
     Metric("rte_p90", "ratio", "90th percentile over approaching frames",
-           lambda s: stat(s.rte, 90)),
+           lambda s: stat(s.rte, 90), shown={"board": 3, "intervals": 2}),
     *_rte_bin_metrics(),
     Metric("rte_median_range", "ratio", "median over frames with true TTC within the "
            "options' rte_range_s (default 2-14 s)",
@@ -210,64 +234,74 @@ METRICS: tuple[Metric, ...] = (
     Metric("collision_frame_mae", "frames", "mean over frames with a true and forecast contact",
            lambda s: _mean(s.collision_abs_errors)),
     Metric("convergence_frames", "frames", "median over sequences (never = inf)",
-           lambda s: median_inf(s.convergence)),
+           lambda s: median_inf(s.convergence), shown={"board": 5}, inf_text="never"),
     Metric("filter_convergence_frames", "frames", "median over sequences of the frames until "
            "the filtered size stays within 3 measurement-noise stds of the measured size and "
-           "2 of the true one (never = inf)", lambda s: median_inf(s.filter_convergence)),
+           "2 of the true one (never = inf)", lambda s: median_inf(s.filter_convergence),
+           shown={"board": 7}, inf_text="never"),
     Metric("filter_settle_frames", "frames", "median over sequences of the frames until the "
            "filtered size is within 3 stds of the measured size for 10 frames in a row (the "
-           "paper's initial convergence; never = inf)", lambda s: median_inf(s.filter_settling)),
+           "paper's initial convergence; never = inf)", lambda s: median_inf(s.filter_settling),
+           shown={"board": 6}),
     Metric("unconverged", "sequences", "count",
            lambda s: float(sum(math.isinf(x) for x in s.convergence)), count=True),
-    Metric("invalid_rate", "ratio", "share of approaching frames after warm-up", _invalid_rate),
+    Metric("invalid_rate", "ratio", "share of approaching frames after warm-up", _invalid_rate,
+           shown={"board": 8, "intervals": 5}),
     Metric("warn_time_error_s", "s", "median over sequences with a contact and a warning",
-           lambda s: stat(np.array([e["time_error_s"] for e in s.warnings]), 50)),
+           lambda s: stat(np.array([e["time_error_s"] for e in s.warnings]), 50),
+           shown={"warnings": 4}),
     Metric("missed_warnings", "sequences", "count of required warnings not given in time",
-           lambda s: s.warning_sum("missed"), count=True),
+           lambda s: s.warning_sum("missed"), count=True,
+           shown={"board": 12, "intervals": 7, "warnings": 1}),
     Metric("warnings_required", "sequences", "count", lambda s: s.warning_sum("required"),
-           higher_is_better=True, count=True),
+           higher_is_better=True, count=True, shown={"warnings": 2}),
     Metric("false_alarms", "onsets", "warning onsets on sequences without contact",
-           lambda s: s.warning_sum("false_alarms"), count=True),
+           lambda s: s.warning_sum("false_alarms"), count=True, shown={"warnings": 5}),
     Metric("false_alarms_per_min", "1/min", "warning onsets per minute without contact",
-           _per_minute),
+           _per_minute, shown={"board": 13, "intervals": 8, "warnings": 6}),
     Metric("warn_lead_median_s", "s", "median over sequences with a contact warned in time "
            "of the true contact - first warning", lambda s: stat(np.array(
-               [e["lead_s"] for e in s.warnings]), 50), higher_is_better=True),
+               [e["lead_s"] for e in s.warnings]), 50), higher_is_better=True,
+           shown={"warnings": 3}),
     Metric("alarm_onsets", "onsets", "warning onsets on all sequences",
-           lambda s: s.warning_sum("onsets"), count=True),
+           lambda s: s.warning_sum("onsets"), count=True, shown={"warnings": 7}),
     Metric("interval_level", "ratio", "nominal coverage the model declares (median)",
            lambda s: stat(s.interval_values("level"), 50)),
     Metric("interval_coverage", "ratio", "share of approaching frames with an interval whose "
-           "interval holds the true TTC", lambda s: _mean(s.interval_values("covered"))),
+           "interval holds the true TTC", lambda s: _mean(s.interval_values("covered")),
+           shown={"board": 9, "intervals": 6}),
     *_coverage_metrics(),
     Metric("interval_width_median", "ratio", "median (hi - lo) / true TTC (inf: 'never' "
-           "within)", lambda s: stat(s.interval_values("width"), 50)),
+           "within)", lambda s: stat(s.interval_values("width"), 50), shown={"board": 10}),
     Metric("interval_score_median", "ratio", "median relative interval (Winkler) score",
            lambda s: stat(s.interval_values("score"), 50)),
     Metric("interval_rate", "ratio", "share of approaching frames with an interval",
            _interval_rate, higher_is_better=True),
     Metric("stopped_contact_frames", "frames", "most frames of one standstill with a "
            "forecast contact (max over sequences)",
-           lambda s: max((x for x in s.standstill if not math.isnan(x)), default=math.nan)),
+           lambda s: max((x for x in s.standstill if not math.isnan(x)), default=math.nan),
+           shown={"board": 11}),
     Metric("size_err_median", "ratio", "median |measured - true| / true apparent size (where "
            "the ground truth has size_px and the segmenter detected)",
-           lambda s: stat(s.size_errors, 50)),
+           lambda s: stat(s.size_errors, 50), shown={"segmenters": 2}),
     Metric("size_err_p90", "ratio", "90th percentile of the relative size error",
-           lambda s: stat(s.size_errors, 90)),
+           lambda s: stat(s.size_errors, 90), shown={"segmenters": 3}),
     Metric("size_err_scaled_median", "ratio", "median relative size error after the best "
            "constant factor per sequence (what a TTC sees; the size error of a relative "
-           "segmenter)", lambda s: stat(s.size_errors_scaled, 50)),
+           "segmenter)", lambda s: stat(s.size_errors_scaled, 50), shown={"segmenters": 4}),
     Metric("iou_median", "ratio", "median IoU of the detected box with the true box (frames "
            "with a true box; a miss counts 0)", lambda s: stat(s.ious, 50),
-           higher_is_better=True),
+           higher_is_better=True, shown={"segmenters": 5}),
     Metric("iou50_rate", "ratio", "share of frames with a true box whose detection overlaps "
            "it by IoU >= 0.5", lambda s: _mean((s.ious >= 0.5).astype(float)),
-           higher_is_better=True),
+           higher_is_better=True, shown={"segmenters": 6}),
     Metric("detection_rate", "ratio", "frames detected, of those whose true size is known",
-           _detection_rate, higher_is_better=True),
-    Metric("seg_us_per_frame", "us", "mean over frames", lambda s: s.cost("seg")),
+           _detection_rate, higher_is_better=True, shown={"segmenters": 1}),
+    Metric("seg_us_per_frame", "us", "mean over frames", lambda s: s.cost("seg"),
+           shown={"segmenters": 7}),
     Metric("model_us_per_frame", "us", "mean over frames", lambda s: s.cost("model")),
-    Metric("us_per_frame", "us", "mean over frames: segmentation + model", _us_per_frame),
+    Metric("us_per_frame", "us", "mean over frames: segmentation + model", _us_per_frame,
+           shown={"board": 14}),
     Metric("frames_scored", "frames", "approaching frames",
            lambda s: float(np.isfinite(s.rte).sum()), higher_is_better=True, count=True),
 )
@@ -282,6 +316,17 @@ def metric_names() -> tuple[str, ...]:
 def metric(name: str) -> Metric:
     """The metric called ``name``."""
     return next(m for m in METRICS if m.name == name)
+
+
+def shown_in(place: Place) -> tuple[str, ...]:
+    """The metrics shown in ``place``, in their declared order there."""
+    return tuple(m.name for m in sorted((m for m in METRICS if place in m.shown),
+                                        key=lambda m: m.shown[place]))
+
+
+def inf_text(name: str) -> str:
+    """How an infinite value of column ``name`` reads (``inf`` for a column that is no metric)."""
+    return next((m.inf_text for m in METRICS if m.name == name), "inf")
 
 
 def aggregate(cells: Sequence[Cell], options: MetricsOptions | None = None,

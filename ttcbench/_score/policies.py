@@ -9,6 +9,7 @@ rows only, with a message naming it, the cell and the frame.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from collections.abc import Callable, Iterator, Mapping, Sequence
 from typing import Any
@@ -16,6 +17,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from ttcbench._api.contract import check_decision
 from ttcbench._api.interfaces import Policy
 from ttcbench._api.values import Estimate
 from ttcbench._cell import (
@@ -24,8 +26,6 @@ from ttcbench._cell import (
     COLLISION_FRAME_PRED,
     FRAME,
     INTERVAL_LEVEL,
-    REGIME,
-    REGIME_P,
     SIZE,
     SIZE_ACCEL,
     SIZE_RATE,
@@ -35,7 +35,10 @@ from ttcbench._cell import (
     Cell,
     CellKey,
     Cells,
+    Column,
+    columns_of,
 )
+from ttcbench.errors import PluginContractError
 
 __all__ = [
     "PolicyMaker",
@@ -63,20 +66,30 @@ def _interval(lo: float, hi: float, offset: float = 0.0) -> tuple[float, float] 
     return lo - offset, hi - offset
 
 
+def _extra_columns() -> tuple[Column, ...]:
+    """The estimate columns a size model reports in ``Estimate.extra``: no field of Estimate."""
+    fields = {f.name for f in dataclasses.fields(Estimate)}
+    return tuple(c for c in columns_of("estimate") if c.get is None and c.name not in fields)
+
+
 def estimates(cell: Cell) -> Iterator[Estimate]:
     """The model's estimate of each frame, rebuilt from the cell's columns.
 
     ``contact_in`` is the runner's forecast contact in frames from now (inf: none within the
     horizon, nan before the model has a TTC); the contact interval is relative to the frame.
+    ``extra`` holds every estimate column of the cell registry that is no field of
+    :class:`~ttcbench.Estimate` (a model's regime and its probability, ...), where it is
+    defined on the frame.
     """
     cols = [cell[c].tolist() for c in (FRAME, SIZE, SIZE_RATE, TTC_PRED, COLLISION_FRAME_PRED,
                                        TTC_LO, TTC_HI, COLLISION_FRAME_LO, COLLISION_FRAME_HI,
-                                       INTERVAL_LEVEL, SIZE_ACCEL, REGIME, REGIME_P)]
-    for (k, size, rate, ttc, coll, lo, hi, clo, chi, level, accel, regime,
-         regime_p) in zip(*cols, strict=True):
+                                       INTERVAL_LEVEL, SIZE_ACCEL)]
+    extra_cols = [(c.name, cell[c].tolist()) for c in _extra_columns()]
+    for i, (k, size, rate, ttc, coll, lo, hi, clo, chi, level, accel) in enumerate(
+            zip(*cols, strict=True)):
         contact = coll - k if not math.isnan(coll) else (math.nan if math.isnan(ttc)
                                                          else math.inf)
-        extra = {} if math.isnan(regime) else {"regime": regime, "regime_p": regime_p}
+        extra = {name: values[i] for name, values in extra_cols if not math.isnan(values[i])}
         yield Estimate(size=size, size_rate=rate, ttc_frames=ttc, contact_in=contact,
                        ttc_interval=_interval(lo, hi), contact_interval=_interval(clo, chi, k),
                        level=level if 0 < level < 1 else 0.9, size_accel=accel, extra=extra)
@@ -95,10 +108,10 @@ def run_policy(policy: Policy, cell: Cell, label: str) -> NDArray[np.bool_]:
                 raise
             raise PolicyRunError(f"{where} failed on frame {k}: {type(exc).__name__}: "
                                f"{exc}") from exc
-        if not isinstance(decision, (bool, np.bool_)):
-            raise PolicyRunError(f"{where} returned {decision!r} on frame {k}; expected a "
-                               "bool (warn or not)")
-        out[k] = bool(decision)
+        try:
+            out[k] = check_decision(decision, where, k)
+        except PluginContractError as exc:
+            raise PolicyRunError(str(exc)) from None
     return out
 
 

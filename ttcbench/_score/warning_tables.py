@@ -16,16 +16,13 @@ from typing import Any
 from ttcbench._cell import Cell, Cells
 from ttcbench._files import atomic_write_text, write_csv
 from ttcbench._score.leaderboard import markdown
-from ttcbench._score.metrics import MetricsOptions, Scores, metric
+from ttcbench._score.metrics import MetricsOptions, Scores, metric, shown_in
 from ttcbench._score.policies import Warnings
 
-__all__ = ["WARNING_COLUMNS", "WARNING_KEYS", "build_warnings", "build_warnings_per_sequence",
+__all__ = ["WARNING_KEYS", "build_warnings", "build_warnings_per_sequence",
            "write_warnings"]
 
 WARNING_KEYS = ("policy", "segmenter", "model", "sequences", "status")
-#: the warning metrics of a policy x segmenter x model
-WARNING_COLUMNS = ("missed_warnings", "warnings_required", "warn_lead_median_s",
-                   "warn_time_error_s", "false_alarms", "false_alarms_per_min", "alarm_onsets")
 _PER_SEQUENCE_KEYS = ("policy", "sequence", "scenario", "segmenter", "model")
 
 
@@ -34,7 +31,7 @@ def _row(cells: Sequence[Cell], options: MetricsOptions, warn: Warnings | None,
     row: dict[str, Any] = dict(keys)
     if warn is not None:
         scores = Scores(cells, options, [warn[c.key] for c in cells])
-        row.update({name: metric(name).compute(scores) for name in WARNING_COLUMNS})
+        row.update({name: metric(name).compute(scores) for name in shown_in("warnings")})
     return row
 
 
@@ -99,11 +96,11 @@ def _by_scenario(per_sequence: Sequence[Mapping[str, Any]], policies: Sequence[s
 def write_warnings(out_dir: Path, rows: Sequence[Mapping[str, Any]],
                    per_sequence: Sequence[Mapping[str, Any]], policies: Sequence[str]) -> None:
     """Write warnings.csv, warnings.md and warnings_per_sequence.csv."""
-    cols = (*WARNING_KEYS, *WARNING_COLUMNS)
+    cols = (*WARNING_KEYS, *shown_in("warnings"))
     write_csv(out_dir / "warnings.csv", cols, ([r.get(c) for c in cols] for r in rows))
-    seq_cols = (*_PER_SEQUENCE_KEYS, *WARNING_COLUMNS)
+    seq_cols = (*_PER_SEQUENCE_KEYS, *shown_in("warnings"))
     write_csv(out_dir / "warnings_per_sequence.csv", seq_cols,
               ([r.get(c) for c in seq_cols] for r in per_sequence))
-    text = markdown(rows, ("policy", "segmenter", "model", *WARNING_COLUMNS))
+    text = markdown(rows, ("policy", "segmenter", "model", *shown_in("warnings")))
     scenarios = _by_scenario(per_sequence, policies)
     atomic_write_text(out_dir / "warnings.md", text + ("\n" + scenarios if scenarios else ""))

@@ -8,8 +8,10 @@ from typing import Any
 
 import numpy as np
 
+from ttcbench._api.contract import check_decision
 from ttcbench._api.interfaces import Policy
 from ttcbench._api.values import Estimate
+from ttcbench.errors import PluginContractError
 from ttcbench.intervals import rate_interval
 from ttcbench.testing._common import Check, bind, fail, registered_check
 
@@ -65,10 +67,10 @@ def _run(policy: Policy, stream: list[Estimate], cls: type, check: str) -> list[
     out = []
     policy.reset()
     for k, est in enumerate(stream):
-        decision = policy.decide(est)
-        if not isinstance(decision, (bool, np.bool_)):
-            raise fail(cls, check, f"frame {k}: decide() returned {decision!r}, expected a bool")
-        out.append(bool(decision))
+        try:
+            out.append(check_decision(policy.decide(est), f"decide() of '{cls.__name__}'", k))
+        except PluginContractError as exc:
+            raise fail(cls, check, str(exc)) from None
     return out
 
 

@@ -1,10 +1,10 @@
-"""A model with an extra per-frame output (``Estimate.extra``)."""
+"""A model with an extra per-frame output (``Estimate.extra``) and a policy that reads it."""
 
 import math
 
 import numpy as np
 
-from ttcbench import Estimate, SizeModel, hookimpl
+from ttcbench import Estimate, Policy, SizeModel, hookimpl
 
 
 class Confident(SizeModel):
@@ -25,6 +25,23 @@ class Confident(SizeModel):
         return np.full(steps, np.nan)
 
 
+class ConfidenceGate(Policy):
+    """Warns once the model is at least half sure; keeps what it saw (for the test)."""
+
+    name = "confidence-gate"
+    seen: list[float | None] = []
+
+    def decide(self, est):
+        value = est.extra.get("confidence")
+        ConfidenceGate.seen.append(value)
+        return value is not None and value >= 0.5
+
+
 @hookimpl
 def ttcbench_size_models():
     return [Confident]
+
+
+@hookimpl
+def ttcbench_policies():
+    return [ConfidenceGate]
