@@ -46,7 +46,7 @@ demo: install
 	@if [ -d "$(KITTI_SAMPLE)" ]; then \
 		$(BIN)/ttcbench run configs/kitti-sample.yaml --out $(DEMO_OUT)/kitti-sample && \
 		$(BIN)/python -m ttcbench_recorded.profile "$(KITTI_SAMPLE)" \
-			"$$($(BIN)/python -c 'from ttcbench._run.schema import data_cache_dir as d; print(d())')/profiles/kitti-sfnd.csv" && \
+			"$$($(BIN)/python -c 'from ttcbench._paths import data_cache_dir as d; print(d())')/profiles/kitti-sfnd.csv" && \
 		$(BIN)/ttcbench run configs/kitti-replay.yaml --out $(DEMO_OUT)/kitti-replay --quiet; \
 	else echo "skipping configs/kitti-sample.yaml, kitti-replay.yaml: no KITTI sample under $(DATA)/real"; fi
 	$(BIN)/ttcbench recommend $(DEMO_OUT)/paper $(DEMO_OUT)/hard $(DEMO_OUT)/real-camera \
@@ -67,6 +67,7 @@ dist: install
 
 lint: install
 	$(BIN)/ruff check ttcbench plugins tests
+	$(BIN)/lint-imports --no-cache
 
 typecheck: install
 	$(BIN)/mypy

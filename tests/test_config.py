@@ -131,7 +131,7 @@ def test_long_plugin_labels_give_short_plot_names():
 
 def test_the_shared_data_folder_is_found_beside_the_project_of_the_config(tmp_path,
                                                                           monkeypatch):
-    from ttcbench._run.schema import data_dir
+    from ttcbench._paths import data_dir
 
     monkeypatch.delenv("TTCBENCH_DATA", raising=False)
     (tmp_path / "shared" / "data").mkdir(parents=True)

@@ -7,7 +7,7 @@ from pathlib import Path
 import pytest
 
 from ttcbench._cli import main
-from ttcbench._score.recommend import read_board, recommend
+from ttcbench._runs.recommend import read_board, recommend
 
 
 def _run(folder: Path, name: str, rows: list[tuple[str, str, float, str]]) -> Path:

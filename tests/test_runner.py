@@ -8,7 +8,7 @@ import pytest
 from ttcbench._api.host import load_plugins
 from ttcbench._run.resolve import parse_config
 from ttcbench._run.runner import run
-from ttcbench._score.report import rebuild
+from ttcbench._runs.rebuild import rebuild
 
 from .conftest import short_scene
 

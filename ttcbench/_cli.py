@@ -200,16 +200,16 @@ def _resume_command(argv: list[str], out: Path) -> str:
 
 
 def _cmd_report(args: argparse.Namespace) -> int:
+    from ttcbench._runs.rebuild import rebuild
     from ttcbench._score.leaderboard import markdown
-    from ttcbench._score.report import rebuild
 
     print(markdown(rebuild(args.dir, plots=args.plots)), end="")
     return 0
 
 
 def _cmd_leaderboard(args: argparse.Namespace) -> int:
+    from ttcbench._runs.merge import merge_runs
     from ttcbench._score.leaderboard import board_markdown
-    from ttcbench._score.merge import merge_runs
 
     board = merge_runs(args.runs, args.out)
     print(board_markdown(board, getattr(board, "ranked_by", "")), end="")
@@ -219,7 +219,7 @@ def _cmd_leaderboard(args: argparse.Namespace) -> int:
 
 def _cmd_compare(args: argparse.Namespace) -> int:
     from ttcbench._api.suggest import did_you_mean
-    from ttcbench._score.compare import compare_runs, format_changes
+    from ttcbench._runs.compare import compare_runs, format_changes
     from ttcbench._score.metrics import metric_names
     from ttcbench.errors import ConfigError
 
@@ -240,7 +240,7 @@ def _cmd_compare(args: argparse.Namespace) -> int:
 
 def _cmd_recommend(args: argparse.Namespace) -> int:
     from ttcbench._files import atomic_write_text
-    from ttcbench._score.recommend import read_board, recommend, recommendation_markdown
+    from ttcbench._runs.recommend import read_board, recommend, recommendation_markdown
 
     boards = [read_board(run) for run in args.runs]
     text = recommendation_markdown(boards, recommend(boards))

@@ -23,6 +23,6 @@ def test_config_resolves(host, path: Path):
 
 
 def load_ok(path: Path) -> bool:
-    from ttcbench._run.schema import data_dir
+    from ttcbench._paths import data_dir
 
     return (data_dir() / "real").is_dir()

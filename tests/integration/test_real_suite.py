@@ -10,9 +10,9 @@ from pathlib import Path
 import pytest
 
 from ttcbench._cell import COLLISION_FRAME_PRED, CellKey
+from ttcbench._paths import data_dir
 from ttcbench._run.resolve import load_config
 from ttcbench._run.runner import run
-from ttcbench._run.schema import data_dir
 
 pytest.importorskip("ttcbench_segmenters", reason="needs the built-in plugin distributions")
 ROOT = Path(__file__).parents[2]

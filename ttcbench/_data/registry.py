@@ -15,6 +15,7 @@ import pydantic
 from pydantic import BaseModel, ConfigDict, Field
 
 from ttcbench._api.params import format_validation_error
+from ttcbench._paths import cache_dir
 from ttcbench._yaml import load_yaml
 from ttcbench.errors import ConfigError
 
@@ -47,17 +48,6 @@ class Dataset(BaseModel):
     source: str | None = None
     path: str = "."
     files: tuple[DataFile, ...] = Field(min_length=1)
-
-
-def cache_dir(override: Path | None = None) -> Path:
-    """``--cache-dir``, else ``$TTCBENCH_DATA_CACHE``, else the user's cache (``ttcbench``)."""
-    if override is not None:
-        return override.expanduser().resolve()
-    env = os.environ.get("TTCBENCH_DATA_CACHE")
-    if env:
-        return Path(env).expanduser().resolve()
-    xdg = os.environ.get("XDG_CACHE_HOME") or str(Path.home() / ".cache")
-    return Path(xdg) / "ttcbench" / "data"
 
 
 def _read(text: str, where: str) -> dict[str, Dataset]:

@@ -14,10 +14,10 @@ from pathlib import Path
 from typing import Any
 
 from ttcbench import __version__
+from ttcbench._paths import data_cache_dir, data_dir
 from ttcbench._record import ExecutorInfo, RunRecord
 from ttcbench._run.executors import default_workers
 from ttcbench._run.resolve import PluginSpec, RunConfig
-from ttcbench._run.schema import data_cache_dir, data_dir
 
 __all__ = ["provenance"]
 

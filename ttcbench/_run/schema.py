@@ -24,7 +24,6 @@ keys starting with ``x-`` are ignored, so they can hold YAML anchors; strings ma
 
 from __future__ import annotations
 
-import os
 import re
 from pathlib import Path
 from typing import Annotated, Any, Literal
@@ -33,6 +32,7 @@ import pydantic
 from pydantic import Field, field_validator, model_validator
 
 from ttcbench._api.params import Params, format_validation_error, schema_error
+from ttcbench._paths import data_cache_dir, data_dir
 from ttcbench._score.metrics import MetricsOptions
 from ttcbench.errors import ConfigError
 
@@ -43,32 +43,6 @@ __all__ = ["NAME", "CameraDefaults", "FilterFigure", "OutputOptions", "PluginEnt
 #: names of runs and sequences: they become file names, so no separators or leading dots
 NAME = re.compile(r"[A-Za-z0-9][\w.-]{0,79}")
 _ENV = re.compile(r"\$\{(TTCBENCH_DATA|TTCBENCH_DATA_CACHE)\}")
-
-
-def data_cache_dir() -> Path:
-    """The dataset cache of ``ttcbench data fetch`` (``$TTCBENCH_DATA_CACHE`` or the default)."""
-    from ttcbench._data.registry import cache_dir
-
-    return cache_dir()
-
-
-def data_dir(base: Path | None = None) -> Path:
-    """The shared data folder: ``$TTCBENCH_DATA``, else ``../shared/data``.
-
-    ``../shared/data`` is looked for from the current directory, then beside each folder
-    above ``base`` (the config's folder), so a config finds it from wherever it is run.
-    """
-    env = os.environ.get("TTCBENCH_DATA")
-    if env:
-        return Path(env).resolve()
-    here = Path("../shared/data").resolve()
-    if here.is_dir() or base is None:
-        return here
-    for folder in (base.resolve(), *base.resolve().parents):
-        beside = folder.parent / "shared" / "data"
-        if beside.is_dir():
-            return beside
-    return here
 
 
 class CameraDefaults(Params):

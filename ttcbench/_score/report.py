@@ -1,8 +1,7 @@
-"""Writing a run's tables and plots, and ``ttcbench report DIR``, which rebuilds them.
+"""Writing a run's tables and plots from its cells.
 
 The leaderboard, per-sequence table and plots are derived from the per-frame cells alone, so
-they can be rebuilt from ``predictions.csv`` (plus ``timings.csv`` for costs and ``run.json``
-for the metric options and the order of segmenters and models).
+they can be rebuilt from ``predictions.csv`` (:mod:`ttcbench._runs.rebuild`).
 """
 
 from __future__ import annotations
@@ -38,9 +37,8 @@ from ttcbench._score.warning_tables import (
     build_warnings_per_sequence,
     write_warnings,
 )
-from ttcbench.errors import DataError
 
-__all__ = ["SHORT_SEQUENCE_FRAMES", "forecasts_markdown", "rebuild", "scenarios_markdown",
+__all__ = ["SHORT_SEQUENCE_FRAMES", "forecasts_markdown", "scenarios_markdown",
            "write_results"]
 
 
@@ -163,30 +161,3 @@ def _number(value: Any) -> float:
         return float(value)
     except (TypeError, ValueError):
         return math.nan
-
-
-def rebuild(out_dir: Path, *, plots: str | None = None) -> Board:
-    """Rebuild the tables and plots of ``out_dir`` from its predictions.
-
-    ``plots`` is ``all``, ``summary`` or ``none``; by default the run's own setting.
-    """
-    preds = out_dir / "predictions.csv"
-    if not preds.is_file():
-        raise DataError(f"no predictions.csv in '{out_dir}'")
-    from ttcbench._run.outdir import OutputFolder
-
-    with OutputFolder(out_dir):
-        return _rebuild(out_dir, preds, plots)
-
-
-def _rebuild(out_dir: Path, preds: Path, plots: str | None) -> Board:
-    from ttcbench._score.html import write_report_html
-    from ttcbench._score.runs import load_run, recorded_policies
-
-    loaded = load_run(out_dir)
-    board = write_results(out_dir, loaded.cells, loaded.options, loaded.segmenters,
-                          loaded.models, plots=plots or loaded.record.plots(), timings=False,
-                          failed=loaded.record.failures(),
-                          policies=recorded_policies(loaded.record))
-    write_report_html(out_dir, loaded.record)
-    return board

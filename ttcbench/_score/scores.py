@@ -5,7 +5,7 @@ from __future__ import annotations
 import math
 from collections.abc import Callable, Sequence
 from functools import cached_property
-from typing import TYPE_CHECKING, Any, Literal
+from typing import Any, Literal, Protocol
 
 import numpy as np
 from numpy.typing import NDArray
@@ -40,12 +40,27 @@ from ttcbench._score.frames import (
     warning_events,
 )
 
-if TYPE_CHECKING:
-    from ttcbench._score.metrics import MetricsOptions
-
-__all__ = ["TTC_BINS_S", "Scores", "box_ious", "scaled_size_errors"]
+__all__ = ["TTC_BINS_S", "Scores", "ScoringOptions", "box_ious", "scaled_size_errors"]
 
 FloatArray = NDArray[np.float64]
+
+class ScoringOptions(Protocol):
+    """What scoring reads of the metric options (:class:`~ttcbench._score.metrics.MetricsOptions`).
+
+    A protocol, so that the scores do not import the metric registry that is built on them.
+    """
+
+    @property
+    def convergence_rte(self) -> float: ...
+    @property
+    def warmup_frames(self) -> int: ...
+    @property
+    def warn_ttc_s(self) -> float: ...
+    @property
+    def warn_min_lead_s(self) -> float: ...
+    @property
+    def rte_range_s(self) -> tuple[float, float]: ...
+
 
 #: true-TTC bins in seconds
 TTC_BINS_S: tuple[tuple[float, float], ...] = ((0, 1), (1, 3), (3, 6), (6, 20))
@@ -60,7 +75,7 @@ class Scores:
     bootstrap scores the same cells in many combinations).
     """
 
-    def __init__(self, cells: Sequence[Cell], options: MetricsOptions,
+    def __init__(self, cells: Sequence[Cell], options: ScoringOptions,
                  warn: Sequence[NDArray[np.bool_]] | None = None,
                  cache: dict[tuple[str, int], Any] | None = None) -> None:
         self.cells, self.options = list(cells), options

@@ -23,7 +23,7 @@ from collections.abc import Callable, Mapping
 from typing import Any
 
 from ttcbench._api.interfaces import Policy, Segmenter, SizeModel, Source
-from ttcbench._run.schema import data_dir
+from ttcbench._paths import data_dir
 from ttcbench.testing._common import Check, as_test
 from ttcbench.testing._models import (
     check_model_builds_from_params,
