@@ -89,6 +89,7 @@ def test_an_empty_or_constant_ranking_metric_falls_back():
 
 
 def test_a_run_notes_the_fallback(host, tmp_path: Path):
+    from ttcbench._run.options import ExecOptions
     from ttcbench._run.resolve import parse_config
     from ttcbench._run.runner import run
 
@@ -101,7 +102,7 @@ def test_a_run_notes_the_fallback(host, tmp_path: Path):
                         "sequences": [{"name": f"s{i}", "synthetic": short_scene(seed=i,
                                                                                  frames=30)}
                                       for i in range(2)]}, host)
-    run(cfg, tmp_path, plots=False)
+    run(cfg, tmp_path, ExecOptions(plots=False))
     record = json.loads((tmp_path / "run.json").read_text())
     assert record["ranked_by"] == "rte_median"
     assert any("'rte_median_0_1s' is empty for every row" in n for n in record["notes"])

@@ -14,6 +14,7 @@ from ttcbench import _cell
 from ttcbench._api.host import load_plugins
 from ttcbench._cell import COLUMNS, Column, read_predictions, write_predictions
 from ttcbench._files import fmt
+from ttcbench._run.options import ExecOptions
 from ttcbench._run.resolve import parse_config
 from ttcbench._run.runner import run
 from ttcbench._score import metrics
@@ -31,7 +32,7 @@ def test_predictions_round_trip_losslessly(host, tmp_path: Path):
     cfg = parse_config({"name": "t", "segmenters": ["saturated"], "models": ["inverse-line"],
                         "sequences": [{"name": "a", "seeds": [1], "synthetic":
                                        short_scene(frames=20)}]}, host)
-    res = run(cfg, tmp_path, plots=False)
+    res = run(cfg, tmp_path, ExecOptions(plots=False))
     back = read_predictions(tmp_path / "predictions.csv")
     (key, cell), = res.cells.items()
     for c in COLUMNS:
@@ -64,7 +65,7 @@ def test_a_new_column_and_metric_touch_only_the_cell_and_metrics_modules(monkeyp
                         "policies": ["confidence-gate"],
                         "sequences": [{"name": "a", "synthetic": short_scene(frames=10)}]},
                        _host())
-    run(cfg, tmp_path, plots=False)
+    run(cfg, tmp_path, ExecOptions(plots=False))
     with (tmp_path / "predictions.csv").open() as fh:
         rows = list(csv.DictReader(fh))
     assert [float(r["confidence"]) for r in rows] == [k / 10 for k in range(10)]

@@ -4,6 +4,7 @@ from pathlib import Path
 
 import pytest
 
+from ttcbench._run.options import ExecOptions
 from ttcbench._run.resolve import parse_config
 from ttcbench._run.runner import run
 
@@ -22,18 +23,18 @@ def config(host):
 @pytest.fixture(scope="module")
 def serial(config, tmp_path_factory) -> bytes:
     out = tmp_path_factory.mktemp("serial")
-    run(config, out, plots=False, use_cache=False, workers=1)
+    run(config, out, ExecOptions(plots=False, use_cache=False, workers=1))
     return (out / "predictions.csv").read_bytes()
 
 
 def test_process_pool_matches_serial(config, serial, tmp_path: Path):
-    run(config, tmp_path, plots=False, use_cache=False, workers=2)
+    run(config, tmp_path, ExecOptions(plots=False, use_cache=False, workers=2))
     assert (tmp_path / "predictions.csv").read_bytes() == serial
 
 
 def test_dask_local_cluster_matches_serial(config, serial, tmp_path: Path):
     pytest.importorskip("dask.distributed")
-    run(config, tmp_path, plots=False, use_cache=False, workers=2, executor="dask")
+    run(config, tmp_path, ExecOptions(plots=False, use_cache=False, workers=2, executor="dask"))
     assert (tmp_path / "predictions.csv").read_bytes() == serial
 
 

@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 from ttcbench._api.host import load_plugins
+from ttcbench._run.options import ExecOptions
 from ttcbench._run.resolve import parse_config
 from ttcbench._run.runner import run
 from ttcbench._runs.rebuild import rebuild
@@ -30,7 +31,7 @@ def faulty_host():
 
 def test_a_failing_plugin_fails_only_its_cells(faulty_host, tmp_path: Path):
     cfg = _config(faulty_host, ["inverse-line", "crashes", "negative"])
-    res = run(cfg, tmp_path, plots=False)
+    res = run(cfg, tmp_path, ExecOptions(plots=False))
     failed = {f.key for f in res.failures}
     assert failed == {(s, "saturated", m) for s in ("s0", "s1") for m in ("crashes", "negative")}
     assert {k for k in res.cells} == {("s0", "saturated", "inverse-line"),
@@ -45,7 +46,7 @@ def test_a_failing_plugin_fails_only_its_cells(faulty_host, tmp_path: Path):
 
 
 def test_report_rebuilds_the_same_tables(host, tmp_path: Path):
-    run(_config(host, ["inverse-line", "twopoint"]), tmp_path, plots=False)
+    run(_config(host, ["inverse-line", "twopoint"]), tmp_path, ExecOptions(plots=False))
     before = {n: (tmp_path / n).read_text() for n in ("leaderboard.csv", "per_sequence.csv",
                                                       "leaderboard.md")}
     for name in before:
@@ -71,7 +72,7 @@ def test_report_never_rewrites_costs(host, tmp_path: Path):
     0.1 us is a mean that re-averaging changes in its last digits (np.full(30, 0.1).mean()
     != 0.1), which made the leaderboard of a rebuilt run differ from the original.
     """
-    run(_config(host, ["inverse-line"]), tmp_path, plots=False)
+    run(_config(host, ["inverse-line"]), tmp_path, ExecOptions(plots=False))
     timings = tmp_path / "timings.csv"
     lines = timings.read_text().splitlines()
     head = lines[0].split(",")
@@ -108,7 +109,7 @@ def test_system_exit_in_a_plugin_fails_only_its_cells(tmp_path: Path):
                         "models": ["inverse-line", "exits-model"],
                         "sequences": [{"name": "s0", "synthetic": short_scene(frames=20)}]},
                        host)
-    res = run(cfg, tmp_path, plots=False)
+    res = run(cfg, tmp_path, ExecOptions(plots=False))
     failed = {(f.key.segmenter, f.key.model): f.message for f in res.failures}
     assert failed[("saturated", "exits-model")] == "SystemExit: 3"
     assert "segmenter gave up" in failed[("exits-segmenter", "inverse-line")]
@@ -120,7 +121,7 @@ def test_a_segmenter_that_finds_nothing_is_noted(host, tmp_path: Path):
     import json
 
     cfg = _config(host, ["inverse-line"], n_seq=1, segmenters=[{"saturated": {"s_min": 255}}])
-    res = run(cfg, tmp_path, plots=False)
+    res = run(cfg, tmp_path, ExecOptions(plots=False))
     assert any("segmenter 'saturated' detected nothing in any frame" in n for n in res.notes)
     assert "detected nothing" in " ".join(json.loads((tmp_path / "run.json").read_text())["notes"])
 
@@ -128,7 +129,7 @@ def test_a_segmenter_that_finds_nothing_is_noted(host, tmp_path: Path):
 def test_a_failing_policy_fails_only_its_rows(faulty_host, tmp_path: Path):
     cfg = _config(faulty_host, ["inverse-line"],
                   policies=["always", "policy-crashes", "maybe"])
-    run(cfg, tmp_path, plots=False)
+    run(cfg, tmp_path, ExecOptions(plots=False))
     with (tmp_path / "warnings.csv").open() as fh:
         rows = {r["policy"]: r for r in csv.DictReader(fh)}
     assert set(rows) == {"always", "policy-crashes", "maybe"}
@@ -148,7 +149,8 @@ def test_a_failing_policy_fails_only_its_rows(faulty_host, tmp_path: Path):
 def test_report_rebuilds_the_warnings_and_intervals(host, tmp_path: Path):
     pytest.importorskip("ttcbench_policies")
     run(_config(host, ["inverse-kalman"], segmenters=["color"],
-                policies=["threshold", {"probabilistic": {"p": 0.8}}]), tmp_path, plots=False)
+                policies=["threshold", {"probabilistic": {"p": 0.8}}]), tmp_path,
+        ExecOptions(plots=False))
     names = ("warnings.csv", "warnings.md", "leaderboard.csv", "per_sequence.csv")
     before = {n: (tmp_path / n).read_text() for n in names}
     for name in names:

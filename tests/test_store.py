@@ -4,6 +4,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ttcbench._run.options import ExecOptions
 from ttcbench._run.resolve import parse_config
 from ttcbench._run.runner import run
 from ttcbench._run.store import load_arrays, save_arrays
@@ -27,26 +28,26 @@ def _no_rendering(monkeypatch):
 
 
 def test_rerun_reads_measurements_from_the_cache(host, tmp_path: Path, monkeypatch):
-    run(_config(host), tmp_path / "a", plots=False)
+    run(_config(host), tmp_path / "a", ExecOptions(plots=False))
     first = (tmp_path / "a" / "predictions.csv").read_bytes()
     _no_rendering(monkeypatch)
-    run(_config(host), tmp_path / "a", plots=False)
+    run(_config(host), tmp_path / "a", ExecOptions(plots=False))
     assert (tmp_path / "a" / "predictions.csv").read_bytes() == first
     # another output folder sharing the cache also does no image work
-    run(_config(host), tmp_path / "b", plots=False, cache_dir=tmp_path / "a" / "cache")
+    run(_config(host), tmp_path / "b", ExecOptions(plots=False, cache_dir=tmp_path / "a" / "cache"))
     assert (tmp_path / "b" / "predictions.csv").read_bytes() == first
 
 
 def test_changed_inputs_miss_the_cache(host, tmp_path: Path, monkeypatch):
-    run(_config(host), tmp_path, plots=False)
+    run(_config(host), tmp_path, ExecOptions(plots=False))
     _no_rendering(monkeypatch)
     # the source raises when it renders: a source fault fails the sequence's cells
-    res = run(_config(host, noise={"sensor_std": 1.0}), tmp_path, plots=False)
+    res = run(_config(host, noise={"sensor_std": 1.0}), tmp_path, ExecOptions(plots=False))
     assert res.failures and all("rendered a frame" in f.message for f in res.failures)
 
 
 def test_resume_reuses_finished_cells(host, tmp_path: Path, monkeypatch):
-    run(_config(host), tmp_path, plots=False)
+    run(_config(host), tmp_path, ExecOptions(plots=False))
     board = (tmp_path / "leaderboard.csv").read_text()
     preds = (tmp_path / "predictions.csv").read_bytes()
     import ttcbench_twopoint
@@ -55,7 +56,7 @@ def test_resume_reuses_finished_cells(host, tmp_path: Path, monkeypatch):
         raise AssertionError("a resumed run recomputed a finished cell")
 
     monkeypatch.setattr(ttcbench_twopoint.TwoPoint, "update", fail)
-    run(_config(host), tmp_path, plots=False, resume=True)
+    run(_config(host), tmp_path, ExecOptions(plots=False, resume=True))
     assert (tmp_path / "leaderboard.csv").read_text() == board
     assert (tmp_path / "predictions.csv").read_bytes() == preds
 

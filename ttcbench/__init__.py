@@ -6,9 +6,12 @@ collide; a :class:`Source` provides the frames, camera and ground truth. All thr
 registered through the ``ttcbench`` entry-point group, one hook per kind
 (``ttcbench_segmenters``, ``ttcbench_size_models``, ``ttcbench_sources``).
 
-This module is the whole stable API for plugin authors, together with :mod:`ttcbench.geometry`
-(pinhole relations and the inverse-size estimate) and :mod:`ttcbench.testing` (the conformance
-kit). Everything in a module or package whose name starts with ``_`` is internal.
+The stable API for plugin authors is this module's ``__all__`` plus the public modules
+:mod:`ttcbench.geometry` (pinhole relations and the inverse-size estimate),
+:mod:`ttcbench.intervals`, :mod:`ttcbench.timing`, :mod:`ttcbench.truth`,
+:mod:`ttcbench.testing` (the conformance kit), :mod:`ttcbench.bench` (bench items) and
+:mod:`ttcbench.errors`. Everything in a module or package whose name starts with ``_`` is
+internal.
 """
 
 from __future__ import annotations

@@ -133,6 +133,7 @@ def _cmd_plugins(strict: bool) -> int:
 def _cmd_run(args: argparse.Namespace) -> int:
     from ttcbench._api.host import load_plugins
     from ttcbench._run.executors import default_workers
+    from ttcbench._run.options import ExecOptions
     from ttcbench._run.progress import Progress
     from ttcbench._run.resolve import load_config
     from ttcbench._run.runner import run
@@ -152,16 +153,19 @@ def _cmd_run(args: argparse.Namespace) -> int:
         raise ConfigError(f"'--workers' must be >= 1 (got {workers})")
     if args.dask_address and args.executor != "dask":
         raise ConfigError("'--dask-address' needs '--executor dask'")
+    options = ExecOptions(workers=workers, executor=args.executor,
+                          dask_address=args.dask_address,
+                          cell_timeout_s="config" if args.cell_timeout is None
+                          else args.cell_timeout, plots=not args.no_plots,
+                          resume=args.resume, cache_dir=args.cache_dir,
+                          use_cache=not args.no_cache)
     total = len(config.sequences) * len(config.segmenters) * len(config.models)
     bar = Progress(total, frames={s.name: len(s.source) for s in config.sequences}
                    ) if not args.quiet else None
     try:
-        result = run(config, out, versions=host.versions(), workers=workers,
-                     plots=not args.no_plots, progress=bar.advance if bar else None,
-                     on_frames=bar.frames if bar else None,
-                     resume=args.resume, cache_dir=args.cache_dir, use_cache=not args.no_cache,
-                     executor=args.executor, dask_address=args.dask_address,
-                     cell_timeout_s=args.cell_timeout)
+        result = run(config, out, options, versions=host.versions(),
+                     progress=bar.advance if bar else None,
+                     on_frames=bar.frames if bar else None)
     except KeyboardInterrupt:
         print(f"\nttcbench: interrupted; finished cells are kept in {out / 'cells'}. Resume "
               f"with: {_resume_command(args.argv, out)}", file=sys.stderr)
@@ -260,8 +264,8 @@ def _cmd_synth(args: argparse.Namespace) -> int:
 
 def _cmd_bench(args: argparse.Namespace) -> int:
     from ttcbench._api.host import load_plugins
-    from ttcbench._bench import format_row, run_bench
     from ttcbench._run.executors import default_workers
+    from ttcbench._speed import format_row, run_bench
     from ttcbench.errors import ConfigError
 
     if args.frames < 40 or args.workers < 1:

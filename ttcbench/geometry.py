@@ -95,7 +95,7 @@ def inverse_size_estimate(y: float, y_rate: float, focal_px: float,
     built once: this is every frame's path.
     """
     if not (math.isfinite(y) and math.isfinite(y_rate)):
-        return Estimate(size=math.nan, size_rate=math.nan, ttc_frames=math.nan)
+        return Estimate.unknown()
     if y <= 0:
         return Estimate(size=math.inf, size_rate=math.inf, ttc_frames=0.0, contact_in=0.0)
     ttc = -y / y_rate if y_rate < 0 else math.inf

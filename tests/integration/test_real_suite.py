@@ -11,6 +11,7 @@ import pytest
 
 from ttcbench._cell import COLLISION_FRAME_PRED, CellKey
 from ttcbench._paths import data_dir
+from ttcbench._run.options import ExecOptions
 from ttcbench._run.resolve import load_config
 from ttcbench._run.runner import run
 
@@ -23,7 +24,7 @@ CAN = data_dir() / "real" / "byu_can"
                     reason=f"real spray-can sequence not found under {CAN} (set TTCBENCH_DATA)")
 def test_best_model_forecasts_contact_within_1_5_frames_from_frame_8(host, tmp_path: Path):
     config = load_config(ROOT / "configs" / "real.yaml", host)
-    result = run(config, tmp_path, plots=False, workers=1)
+    result = run(config, tmp_path, ExecOptions(plots=False, workers=1))
     best = result.leaderboard[0]
     cell = result.cells[CellKey("byu-can", best["segmenter"], best["model"])]
     forecasts = cell[COLLISION_FRAME_PRED][8:]
@@ -46,7 +47,7 @@ def test_segmenters_measure_the_lead_car_of_the_real_drive(host, tmp_path: Path)
     config = load_config(ROOT / "configs" / "kitti-sample.yaml", host)
     config.models = [m for m in config.models if m.name == "imm"]
     config.policies = []
-    result = run(config, tmp_path, plots=False, workers=1)
+    result = run(config, tmp_path, ExecOptions(plots=False, workers=1))
     with (tmp_path / "segmenters.csv").open() as fh:
         rows = {r["segmenter"]: r for r in csv.DictReader(fh)}
     for name in ("color", "keypoints", "expansion"):

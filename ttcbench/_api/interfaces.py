@@ -181,6 +181,14 @@ class Source(Plugin, abc.ABC):
         super().__init__(**params)
         self.base_dir = Path(base_dir)
 
+    def resolve(self, path: str | Path) -> Path:
+        """``path`` with ``~`` expanded, relative to ``base_dir`` (the config's folder).
+
+        An absolute path is kept as it is.
+        """
+        p = Path(path).expanduser()
+        return p if p.is_absolute() else self.base_dir / p
+
     @property
     @abc.abstractmethod
     def camera(self) -> Camera:

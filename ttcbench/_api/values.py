@@ -150,6 +150,11 @@ class Estimate:
     size_accel: float = math.nan
     extra: Mapping[str, float] = field(default_factory=dict)
 
+    @classmethod
+    def unknown(cls) -> Estimate:
+        """The estimate of a model without enough data yet: size, rate and TTC all nan."""
+        return cls(size=math.nan, size_rate=math.nan, ttc_frames=math.nan)
+
 
 @dataclass(frozen=True, slots=True, kw_only=True)
 class GroundTruth:

@@ -5,7 +5,7 @@ the plugin's code, so a plugin stuck in Python (a loop, a sleep, a wait) fails i
 and the run goes on. It works in the main thread of a process (the serial runner and every
 pool worker); where it cannot (a Dask worker thread) no limit applies, and a plugin stuck in
 native code that never returns to Python is stopped by the pool, which kills its worker
-(:mod:`ttcbench._run.workers`).
+(:mod:`ttcbench._run.pool`).
 """
 
 from __future__ import annotations

@@ -13,7 +13,7 @@ import sys
 from collections.abc import Callable, Iterator, Sequence
 
 from ttcbench._run.jobs import JobResult, SequenceJob, all_stored, run_job
-from ttcbench._run.workers import WorkerPool
+from ttcbench._run.pool import WorkerPool
 
 __all__ = ["default_workers", "execute"]
 

@@ -19,6 +19,7 @@ from ttcbench._api.interfaces import Segmenter, SizeModel, Source
 from ttcbench._api.values import Target
 from ttcbench._cell import SIZE_MEAS, Cell, CellKey, CellMeta, Costs
 from ttcbench._run.deadline import Budget, auto_cell_timeout
+from ttcbench._run.options import CellTimeout
 from ttcbench._run.pipeline import (
     MeasurementSeries,
     ModelSeries,
@@ -93,20 +94,28 @@ class JobResult:
 
 
 def jobs_of(config: RunConfig, *, cache_dir: Path | None = None, cells_dir: Path | None = None,
-            resume: bool = False, cell_timeout_s: float | str | None = "auto",
+            resume: bool = False, cell_timeout_s: CellTimeout = "config",
             plots_dir: Path | None = None) -> list[SequenceJob]:
-    """One job per sequence of ``config``; ``cell_timeout_s`` ``auto`` scales with frames.
+    """One job per sequence of ``config``, each with its cells' time limit.
 
-    With ``plots_dir`` each job draws its sequence's figures there.
+    ``cell_timeout_s``: seconds, ``auto`` (scaled with the frames), ``none`` or ``config``
+    (the config's ``run.cell_timeout_s``). With ``plots_dir`` each job draws its sequence's
+    figures there.
     """
+    limit = config.run.cell_timeout_s if cell_timeout_s == "config" else cell_timeout_s
     segs, models = tuple(config.segmenters), tuple(config.models)
     return [SequenceJob(seq.name, seq.meta, seq.source, seq.target, segs, models,
                         config.metrics.horizon_frames, cache_dir, cells_dir, resume,
-                        auto_cell_timeout(len(seq.source)) if cell_timeout_s == "auto"
-                        else None if cell_timeout_s is None else float(cell_timeout_s),
-                        plots_dir,
+                        _seconds(limit, len(seq.source)), plots_dir,
                         tuple((f.segmenter, f.model) for f in config.output.filter_figures))
             for seq in config.sequences]
+
+
+def _seconds(limit: float | str, frames: int) -> float | None:
+    """A job's limit in seconds (None: no limit)."""
+    if limit == "auto":
+        return auto_cell_timeout(frames)
+    return None if limit == "none" else float(limit)
 
 
 def _cell(key: CellKey, meta: CellMeta, series: MeasurementSeries, res: ModelSeries,

@@ -18,6 +18,7 @@ from ttcbench._files import atomic_write_text, write_json
 from ttcbench._record import ExecutorInfo
 from ttcbench._run.executors import execute
 from ttcbench._run.jobs import CellFailure, JobResult, jobs_of
+from ttcbench._run.options import ExecOptions
 from ttcbench._run.outdir import OutputFolder
 from ttcbench._run.provenance import provenance
 from ttcbench._run.resolve import RunConfig
@@ -25,7 +26,7 @@ from ttcbench._run.store import clean_partial_files
 from ttcbench._score.html import write_report_html
 from ttcbench._score.leaderboard import Board
 from ttcbench._score.plots import figure_stem, filter_stem
-from ttcbench._score.report import write_results
+from ttcbench._score.results import write_results
 from ttcbench.errors import ConfigError
 
 __all__ = ["RunResult", "run"]
@@ -43,11 +44,9 @@ class RunResult:
     notes: list[str] = field(default_factory=list)
 
 
-def run(config: RunConfig, out_dir: Path, *, versions: dict[str, str] | None = None,
-        workers: int = 1, plots: bool = True,
-        progress: Callable[[int, str], None] | None = None, resume: bool = False,
-        cache_dir: Path | None = None, use_cache: bool = True, executor: str = "process",
-        dask_address: str | None = None, cell_timeout_s: float | str | None = None,
+def run(config: RunConfig, out_dir: Path, options: ExecOptions | None = None, *,
+        versions: dict[str, str] | None = None,
+        progress: Callable[[int, str], None] | None = None,
         on_frames: Callable[[str, int], None] | None = None) -> RunResult:
     """Run every cell of ``config`` and write the outputs into ``out_dir``.
 
@@ -57,29 +56,17 @@ def run(config: RunConfig, out_dir: Path, *, versions: dict[str, str] | None = N
         A validated configuration (see :func:`ttcbench._run.resolve.load_config`).
     out_dir : Path
         Output folder, created if needed.
+    options : ExecOptions, optional
+        How to execute (workers, executor, time limit, plots, resume, cache); default:
+        :class:`~ttcbench._run.options.ExecOptions` ().
     versions : dict, optional
         Plugin distribution versions for the provenance record.
-    workers : int
-        Worker processes (1 = run in this process).
-    plots : bool
-        Write the plots under ``out_dir/plots``.
     progress : callable, optional
         Called as ``progress(cells_done, label)`` when a sequence finishes.
     on_frames : callable, optional
         Called as ``on_frames(sequence, k)`` as a sequence's frames are read (k so far).
-    resume : bool
-        Reuse the finished cells stored in ``out_dir/cells`` (see :mod:`ttcbench._run.store`).
-    cache_dir : Path, optional
-        Measurement cache (default ``out_dir/cache``).
-    use_cache : bool
-        Read and write the measurement cache.
-    executor, dask_address : str
-        ``process`` (a pool of ``workers`` processes, 1 = serial) or ``dask`` (the cluster at
-        ``dask_address``, else a local one with ``workers`` workers).
-    cell_timeout_s : float or str, optional
-        Limit of one plugin's time on one sequence (``auto``, ``none`` or seconds); default:
-        the config's ``run.cell_timeout_s``.
     """
+    options = options or ExecOptions()
     t_start = time.perf_counter()
     per_seq = len(config.segmenters) * len(config.models)
 
@@ -87,36 +74,30 @@ def run(config: RunConfig, out_dir: Path, *, versions: dict[str, str] | None = N
         if progress is not None:
             progress(per_seq, res.sequence)
 
+    cache_dir = options.cache_dir
     if cache_dir is not None and cache_dir.exists() and not cache_dir.is_dir():
         raise ConfigError(f"--cache-dir '{cache_dir}' exists and is not a directory")
     with OutputFolder(out_dir) as folder:
-        folder.begin(config.raw, resume)
+        folder.begin(config.raw, options.resume)
         clean_partial_files(out_dir)  # left by a run that was killed
-        return _run_locked(config, folder, done, versions=versions, workers=workers,
-                           plots=plots, resume=resume, cache_dir=cache_dir,
-                           use_cache=use_cache, executor=executor, dask_address=dask_address,
-                           cell_timeout_s=cell_timeout_s, t_start=t_start,
+        return _run_locked(config, folder, done, options, versions=versions, t_start=t_start,
                            on_frames=on_frames)
 
 
-def _run_locked(config: RunConfig, folder: OutputFolder, done: Callable[[JobResult], None], *,
-                versions: dict[str, str] | None, workers: int, plots: bool, resume: bool,
-                cache_dir: Path | None, use_cache: bool, executor: str,
-                dask_address: str | None, cell_timeout_s: float | str | None,
-                t_start: float, on_frames: Callable[[str, int], None] | None) -> RunResult:
-    out_dir = folder.path
-    limit = config.run.cell_timeout_s if cell_timeout_s is None else cell_timeout_s
+def _run_locked(config: RunConfig, folder: OutputFolder, done: Callable[[JobResult], None],
+                options: ExecOptions, *, versions: dict[str, str] | None, t_start: float,
+                on_frames: Callable[[str, int], None] | None) -> RunResult:
+    out_dir, o = folder.path, options
     # sequence figures are drawn by the jobs, in parallel (on a Dask cluster the workers may
     # not see this folder: drawn here then)
-    in_jobs = plots and config.output.plots == "all" and executor != "dask"
-    jobs = jobs_of(config, cache_dir=(cache_dir or out_dir / "cache") if use_cache else None,
-                   cells_dir=out_dir / "cells", resume=resume,
-                   cell_timeout_s=None if limit == "none" else limit,
-                   plots_dir=out_dir if in_jobs else None)
+    in_jobs = o.plots and config.output.plots == "all" and o.executor != "dask"
+    jobs = jobs_of(config, cache_dir=(o.cache_dir or out_dir / "cache") if o.use_cache else None,
+                   cells_dir=out_dir / "cells", resume=o.resume,
+                   cell_timeout_s=o.cell_timeout_s, plots_dir=out_dir if in_jobs else None)
     # matplotlib's import overlaps the pool's work (a rerun that only loads cells never
     # pools, and may draw nothing: figures are cached by content)
-    results = execute(jobs, workers, done, executor=executor, address=dask_address,
-                      on_frames=on_frames, while_pooled=_warm_up if plots else None)
+    results = execute(jobs, o.workers, done, executor=o.executor, address=o.dask_address,
+                      on_frames=on_frames, while_pooled=_warm_up if o.plots else None)
     cells: dict[CellKey, Cell] = {}
     failures: list[CellFailure] = []
     notes: list[str] = []
@@ -125,14 +106,14 @@ def _run_locked(config: RunConfig, folder: OutputFolder, done: Callable[[JobResu
         failures += res.failures
         notes += res.notes
     t_cells = time.perf_counter()
-    drawn = plots and config.output.plots == "all"
+    drawn = o.plots and config.output.plots == "all"
     folder.clear_stale(_figure_stems(config, cells) if drawn else None,
-                       summary=plots and config.output.plots != "none")
+                       summary=o.plots and config.output.plots != "none")
     _write_errors(out_dir / "errors.log", failures)
     failed = _failed_status(failures, len(config.sequences))
     board = write_results(out_dir, cells, config.metrics, [s.label for s in config.segmenters],
                           [m.label for m in config.models],
-                          plots=config.output.plots if plots else "none",
+                          plots=config.output.plots if o.plots else "none",
                           failed=failed,
                           thumbnails={r.sequence: r.thumbnails for r in results
                                       if r.thumbnails}, sequences_drawn=in_jobs,
@@ -143,10 +124,10 @@ def _run_locked(config: RunConfig, folder: OutputFolder, done: Callable[[JobResu
         "cells_wall": round(t_cells - t_start, 3),
         "total": round(time.perf_counter() - t_start, 3),
     }
-    record = provenance(config, timings, versions or {}, workers, ranked_by=board.ranked_by,
+    record = provenance(config, timings, versions or {}, o.workers, ranked_by=board.ranked_by,
                         notes=notes + list(board.notes), failed=failed,
-                        executor=ExecutorInfo(kind=executor, workers=workers, resume=resume,
-                                              cached_measurements=use_cache))
+                        executor=ExecutorInfo(kind=o.executor, workers=o.workers,
+                                              resume=o.resume, cached_measurements=o.use_cache))
     write_json(out_dir / "run.json", record.to_json())
     write_report_html(out_dir, record)
     return RunResult(out_dir, cells, board, timings, failures, notes)

@@ -25,7 +25,7 @@ from ttcbench._runs.load import LoadedRun, load_run, recorded_policies
 from ttcbench._runs.suite import check_same_suite
 from ttcbench._score.html import write_report_html
 from ttcbench._score.leaderboard import Board
-from ttcbench._score.report import write_results
+from ttcbench._score.results import write_results
 from ttcbench.errors import DataError
 
 __all__ = ["merge_runs"]

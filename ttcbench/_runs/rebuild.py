@@ -13,7 +13,7 @@ from ttcbench._run.outdir import OutputFolder
 from ttcbench._runs.load import load_run, recorded_policies
 from ttcbench._score.html import write_report_html
 from ttcbench._score.leaderboard import Board
-from ttcbench._score.report import write_results
+from ttcbench._score.results import write_results
 from ttcbench.errors import DataError
 
 __all__ = ["rebuild"]

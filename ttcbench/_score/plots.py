@@ -36,6 +36,7 @@ from ttcbench._cell import (
     TTC_TRUE,
     Cell,
     Cells,
+    select,
 )
 from ttcbench._files import atomic_write
 from ttcbench._score.frames import cell_frame_errors
@@ -176,7 +177,7 @@ def _calibration(plt: Any, cells: Cells, out: Path) -> None:
     fig, ax = plt.subplots(figsize=(5.5, 5))
     ax.plot([0.4, 1.0], [0.4, 1.0], color="0.6", lw=1, ls="--", label="calibrated")
     for model in dict.fromkeys(k.model for k in cells):
-        hits = [interval_scores(c).calibration for k, c in cells.items() if k.model == model]
+        hits = [interval_scores(c).calibration for c in select(cells, model=model)]
         stacked = np.concatenate(hits) if hits else np.empty((0, len(CALIBRATION_LEVELS)))
         if len(stacked):
             ax.plot(CALIBRATION_LEVELS, stacked.mean(axis=0), "-o", ms=3, label=model)

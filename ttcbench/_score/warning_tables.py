@@ -13,6 +13,7 @@ from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
+from ttcbench import _cell
 from ttcbench._cell import Cell, Cells
 from ttcbench._files import atomic_write_text, write_csv
 from ttcbench._score.leaderboard import markdown
@@ -49,7 +50,7 @@ def build_warnings(cells: Cells, options: MetricsOptions, segmenters: Sequence[s
     for policy in policies:
         for seg in segmenters:
             for model in models:
-                mine = [c for k, c in cells.items() if k.segmenter == seg and k.model == model]
+                mine = _cell.row(cells, seg, model)
                 if mine:
                     rows.append(_row(mine, options, warn.get(policy), policy=policy,
                                      segmenter=seg, model=model, sequences=len(mine),

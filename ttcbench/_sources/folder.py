@@ -48,11 +48,6 @@ def _safe_pattern(pattern: str) -> str:
     return pattern
 
 
-def _resolve(base: Path, path: str) -> Path:
-    p = Path(path).expanduser()
-    return p if p.is_absolute() else base / p
-
-
 class FolderSource(Source):
     """A folder of images in natural order (T2 before T10), with optional ground-truth CSV."""
 
@@ -64,7 +59,7 @@ class FolderSource(Source):
     def __init__(self, base_dir: Any = ".", **params: Any) -> None:
         super().__init__(base_dir, **params)
         p = self.params
-        folder = _resolve(self.base_dir, p.path)
+        folder = self.resolve(p.path)
         if not folder.is_dir():
             raise DataError(f"folder source: '{folder}' is not a directory")
         files = [f for f in folder.glob(p.pattern)
@@ -73,7 +68,7 @@ class FolderSource(Source):
             raise DataError(f"folder source: no images match '{p.pattern}' in '{folder}'")
         self.files = sorted(files, key=lambda f: natural_key(f.name))
         self._camera = self._make_camera(folder)
-        self._gt_path = _resolve(self.base_dir, p.ground_truth) if p.ground_truth else None
+        self._gt_path = self.resolve(p.ground_truth) if p.ground_truth else None
         self._gt = read_ground_truth(self._gt_path, len(self.files)) if self._gt_path else None
         if p.collision_frame is not None:
             if self._gt is None:
@@ -86,7 +81,7 @@ class FolderSource(Source):
         extra: dict[str, Any] = {}
         cam_path: Path | None = None
         if p.camera_file:
-            cam_path = _resolve(self.base_dir, p.camera_file)
+            cam_path = self.resolve(p.camera_file)
             try:
                 text = cam_path.read_text(encoding="utf-8-sig")
             except (OSError, UnicodeDecodeError) as exc:

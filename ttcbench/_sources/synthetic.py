@@ -37,7 +37,7 @@ class SyntheticSource(Source):
         self._gt: GroundTruth | None = None
         profile = self.params.motion.profile
         if profile is not None:  # resolve against the config, and check it now
-            path = str((self.base_dir / profile).resolve())
+            path = str(self.resolve(profile).resolve())
             read_speed_profile(Path(path))
             motion = self.params.motion.model_copy(update={"profile": path})
             self.params = self.params.model_copy(update={"motion": motion})

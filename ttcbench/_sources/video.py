@@ -17,7 +17,6 @@ from pydantic import Field
 from ttcbench._api.interfaces import Source
 from ttcbench._api.params import Params
 from ttcbench._api.values import Camera, GroundTruth
-from ttcbench._sources.folder import _resolve
 from ttcbench._sources.gtcsv import read_ground_truth
 from ttcbench._sources.imageio import to_bgr8
 from ttcbench.errors import DataError
@@ -57,7 +56,7 @@ class VideoSource(Source):
     def __init__(self, base_dir: Any = ".", **params: Any) -> None:
         super().__init__(base_dir, **params)
         p = self.params
-        self.path = _resolve(self.base_dir, p.path)
+        self.path = self.resolve(p.path)
         if not self.path.is_file():  # also keeps OpenCV from reading 'img%03d.png' as a pattern
             raise DataError(f"video source: no such file '{self.path}'")
         cap = cv2.VideoCapture(str(self.path))
@@ -81,7 +80,7 @@ class VideoSource(Source):
         self.grid = _grid(stamps, float(file_fps) if file_fps and file_fps > 0 else float(fps))
         self._recorded = len(stamps)
         self._camera = Camera(focal_px=p.focal_px, fps=float(fps), width=w, height=h)
-        gt_path = _resolve(self.base_dir, p.ground_truth) if p.ground_truth else None
+        gt_path = self.resolve(p.ground_truth) if p.ground_truth else None
         self._gt = read_ground_truth(gt_path, len(self.grid)) if gt_path else None
 
     @property

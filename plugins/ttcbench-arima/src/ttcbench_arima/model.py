@@ -101,7 +101,7 @@ class ArimaModel(SizeModel):
         self._start: NDArray[np.float64] | None = None  # the likelihood's optimum
         self._since_fit = 0
         self._innovations = InnovationWindow()
-        self._last = Estimate(size=math.nan, size_rate=math.nan, ttc_frames=math.nan)
+        self._last = Estimate.unknown()
 
     def _observe(self, z: Measurement | None) -> float:
         size = self.usable(z)
@@ -208,7 +208,7 @@ class ArimaModel(SizeModel):
     def _direct_estimate(self, y_now: float, rate: float) -> Estimate:
         kind, f = self.params.transform, self.camera.focal_px
         if not (math.isfinite(y_now) and math.isfinite(rate)):
-            return Estimate(size=math.nan, size_rate=math.nan, ttc_frames=math.nan)
+            return Estimate.unknown()
         size = float(to_size(np.array([y_now]), kind, f)[0])
         s_next = float(to_size(np.array([y_now + rate]), kind, f)[0])
         size_rate = s_next - size

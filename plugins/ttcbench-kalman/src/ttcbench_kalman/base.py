@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import abc
-import math
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -63,7 +62,7 @@ class LinearKalmanModel(SizeModel, abc.ABC):
 
         self.kf = None
         self._innovations = InnovationWindow()
-        self._last = Estimate(size=math.nan, size_rate=math.nan, ttc_frames=math.nan)
+        self._last = Estimate.unknown()
 
     @abc.abstractmethod
     def observe(self, size: float) -> tuple[float, float]:

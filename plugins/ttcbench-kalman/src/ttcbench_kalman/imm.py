@@ -157,7 +157,7 @@ class ImmKalman(SizeModel):
         fps = self.camera.fps
         self._noise = NoiseEstimate(self.params.sigma_px, window=max(round(0.5 * fps), 7),
                                     memory=3.0 * fps, prior_weight=fps)
-        self._last = Estimate(size=math.nan, size_rate=math.nan, ttc_frames=math.nan)
+        self._last = Estimate.unknown()
 
     def _start(self, y: float, r: float) -> ImmBank:
         n = len(REGIMES)

@@ -140,7 +140,7 @@ class InverseKalman(LinearKalmanModel):
         y, v = float(x[0]), float(x[1])
         a = float(x[2]) if len(x) > 2 else 0.0
         if not math.isfinite(a):
-            return Estimate(size=math.nan, size_rate=math.nan, ttc_frames=math.nan)
+            return Estimate.unknown()
         contact = None if self.params.motion == "cv" else (lambda: first_root(y, v, a))
         f = self.camera.focal_px
         return inverse_size_estimate(

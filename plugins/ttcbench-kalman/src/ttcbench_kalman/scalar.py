@@ -69,7 +69,7 @@ class ScalarKalman(SizeModel):
         self.x = math.nan  # theta, rad
         self.P = math.nan  # variance, rad^2
         self._sizes = SlopeWindow(self.params.rate_window)
-        self._last = Estimate(size=math.nan, size_rate=math.nan, ttc_frames=math.nan)
+        self._last = Estimate.unknown()
 
     def _measurement_variance(self, size: float) -> float:
         f = self.camera.focal_px

@@ -18,7 +18,7 @@ from ttcbench.timing import FrameGrid, frame_grid
 from .images import read_image
 from .kitti_files import read_calibration, read_scan, read_timestamps
 from .lidar import ClusterOptions, image_box, lead_obstacle
-from .truthparams import TruthParams, resolve, truth_of
+from .truthparams import TruthParams, truth_of
 
 __all__ = ["KittiParams", "KittiSource", "LeadDistance"]
 
@@ -137,7 +137,7 @@ class KittiSource(Source):
     def __init__(self, base_dir: Any = ".", **params: Any) -> None:
         super().__init__(base_dir, **params)
         p = self.params
-        self.drive = resolve(self.base_dir, p.drive)
+        self.drive = self.resolve(p.drive)
         if not self.drive.is_dir():
             raise DataError(f"kitti source: '{self.drive}' is not a directory (a registered "
                             "drive? 'ttcbench data list', then 'ttcbench data fetch NAME')")

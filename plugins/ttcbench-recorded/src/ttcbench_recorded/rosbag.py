@@ -17,7 +17,7 @@ from ttcbench.timing import FrameGrid, frame_grid
 
 from . import bagio
 from .images import ENCODINGS, decode_compressed, decode_raw
-from .truthparams import TruthParams, resolve, truth_of
+from .truthparams import TruthParams, truth_of
 
 __all__ = ["RosbagParams", "RosbagSource", "interpolate_distance"]
 
@@ -89,7 +89,7 @@ class RosbagSource(Source):
     def __init__(self, base_dir: Any = ".", **params: Any) -> None:
         super().__init__(base_dir, **params)
         p = self.params
-        self.path = resolve(self.base_dir, p.path)
+        self.path = self.resolve(p.path)
         self.corrupt = 0  # malformed image messages seen by the last frames()
         with bagio.open_bag(self.path) as reader:
             self.types = bagio.topic_types(reader)
@@ -177,7 +177,7 @@ class RosbagSource(Source):
 
     def _read_csv(self) -> tuple[Array, Array]:
         assert self.params.distance_csv
-        path = resolve(self.base_dir, self.params.distance_csv)
+        path = self.resolve(self.params.distance_csv)
         try:
             with path.open(newline="", encoding="utf-8-sig") as fh:
                 rows = list(csv.DictReader(fh))

@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import numpy as np
 from numpy.typing import NDArray
 from pydantic import Field
@@ -11,7 +9,7 @@ from pydantic import Field
 from ttcbench import GroundTruth, Params
 from ttcbench.truth import truth_from_distance
 
-__all__ = ["TruthParams", "resolve", "truth_of"]
+__all__ = ["TruthParams", "truth_of"]
 
 
 class TruthParams(Params):
@@ -30,7 +28,3 @@ def truth_of(distance_m: NDArray[np.float64], fps: float, p: TruthParams) -> Gro
                                order=p.speed_order, min_speed_mps=p.min_speed_mps)
 
 
-def resolve(base: Path, path: str) -> Path:
-    """``path`` (with ``~``) relative to ``base`` unless absolute."""
-    p = Path(path).expanduser()
-    return p if p.is_absolute() else base / p

@@ -72,7 +72,7 @@ class SysIdModel(SizeModel):
         self._window: deque[float] = deque(maxlen=self.params.window)
         self._model: StabilisedModel | None = None
         self._innovations = InnovationWindow()
-        self._last = Estimate(size=math.nan, size_rate=math.nan, ttc_frames=math.nan)
+        self._last = Estimate.unknown()
 
     def _observe(self, z: Measurement | None) -> float:
         size = self.usable(z)

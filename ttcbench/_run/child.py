@@ -1,4 +1,4 @@
-"""A pool worker: ``python -m ttcbench._run.worker PARENT_PID`` (see :mod:`._run.workers`).
+"""A pool worker: ``python -m ttcbench._run.child PARENT_PID`` (see :mod:`._run.pool`).
 
 Reads ``(index, SequenceJob)`` messages from stdin and answers on the original stdout with
 ``("frames", k)`` as frames are read (at most a few a second) and ``("done", JobResult)``;
@@ -76,7 +76,7 @@ def main(argv: list[str]) -> int:
     import cv2
 
     from ttcbench._run.jobs import run_job
-    from ttcbench._run.workers import read_message, write_message
+    from ttcbench._run.pool import read_message, write_message
 
     cv2.setNumThreads(1)
     while True:

@@ -1,6 +1,6 @@
 """A pool of worker processes that survives its workers and never outlives its parent.
 
-Each worker is ``python -m ttcbench._run.worker`` talking over its stdin and stdout (pickled,
+Each worker is ``python -m ttcbench._run.child`` talking over its stdin and stdout (pickled,
 length-prefixed messages); a plugin's own prints go to stderr. The pool:
 
 - replaces a worker that dies (``os._exit``, an out-of-memory kill, a segfault): the job it
@@ -105,7 +105,7 @@ class WorkerPool:
 
     def _spawn(self) -> _Worker:
         env = {**os.environ, **{k: "1" for k in _THREAD_VARS}}
-        proc = subprocess.Popen([sys.executable, "-m", "ttcbench._run.worker", str(os.getpid())],
+        proc = subprocess.Popen([sys.executable, "-m", "ttcbench._run.child", str(os.getpid())],
                                 stdin=subprocess.PIPE, stdout=subprocess.PIPE, env=env,
                                 preexec_fn=_ignore_sigint)
         worker = _Worker(proc)

@@ -1,0 +1,48 @@
+"""How a run executes, as one value: made once (by the CLI, a test, the bench) and passed on."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Literal
+
+__all__ = ["CellTimeout", "ExecOptions"]
+
+#: a cell's time limit: seconds, ``auto`` (scaled with the frames), ``none`` (no limit) or
+#: ``config`` (the config's ``run.cell_timeout_s``)
+CellTimeout = float | Literal["auto", "none", "config"]
+
+
+@dataclass(frozen=True, kw_only=True)
+class ExecOptions:
+    """How the cells of a run are executed and what is kept; none of it changes a result.
+
+    Parameters
+    ----------
+    workers : int
+        Worker processes (1 = in this process).
+    executor : str
+        ``process`` (a pool of ``workers`` processes, 1 = serial) or ``dask`` (the cluster at
+        ``dask_address``, else a local one with ``workers`` workers).
+    dask_address : str, optional
+        A Dask scheduler's address.
+    cell_timeout_s : float or str
+        Limit of one plugin's time on one sequence (see :data:`CellTimeout`).
+    plots : bool
+        Draw the plots (as the config's ``output.plots`` says).
+    resume : bool
+        Reuse the finished cells stored in the output folder's ``cells``.
+    cache_dir : Path, optional
+        Measurement cache (None: ``cache`` in the output folder).
+    use_cache : bool
+        Read and write the measurement cache.
+    """
+
+    workers: int = 1
+    executor: Literal["process", "dask"] = "process"
+    dask_address: str | None = None
+    cell_timeout_s: CellTimeout = "config"
+    plots: bool = True
+    resume: bool = False
+    cache_dir: Path | None = None
+    use_cache: bool = True
