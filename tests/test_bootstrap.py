@@ -11,8 +11,8 @@ import numpy as np
 
 from ttcbench._cell import COLUMNS, FRAME, TTC_PRED, TTC_TRUE, Cell, CellKey, CellMeta
 from ttcbench._score.bootstrap import rank_ranges, replicate_draws
-from ttcbench._score.leaderboard import FALLBACK_RANK, build_leaderboard, ranking_metric
-from ttcbench._score.metrics import MetricsOptions
+from ttcbench._score.leaderboard import build_leaderboard, ranking_metric
+from ttcbench._score.metrics import FALLBACK_RANK, MetricsOptions
 
 
 def _cell(seq, scenario, model, err, n=40, fps=10.0):
@@ -66,7 +66,7 @@ def test_leaderboard_intervals_and_rank_ranges():
     assert by["bad"]["p_worse_than_best"] == 1.0
     again = build_leaderboard(cells, opts, ["g"], ["good", "twin", "bad"])
     assert [r["rte_median_ci_lo"] for r in again] == [r["rte_median_ci_lo"] for r in board]
-    assert board.notes == [] and board.ranked_by == "rte_median"
+    assert board.notes == () and board.ranked_by == "rte_median"
 
 
 def test_one_scenario_gives_no_interval_and_says_so():
@@ -89,6 +89,7 @@ def test_an_empty_or_constant_ranking_metric_falls_back():
 
 
 def test_a_run_notes_the_fallback(host, tmp_path: Path):
+    from ttcbench._run.options import ExecOptions
     from ttcbench._run.resolve import parse_config
     from ttcbench._run.runner import run
 
@@ -101,7 +102,7 @@ def test_a_run_notes_the_fallback(host, tmp_path: Path):
                         "sequences": [{"name": f"s{i}", "synthetic": short_scene(seed=i,
                                                                                  frames=30)}
                                       for i in range(2)]}, host)
-    run(cfg, tmp_path, plots=False)
+    run(cfg, tmp_path, ExecOptions(plots=False))
     record = json.loads((tmp_path / "run.json").read_text())
     assert record["ranked_by"] == "rte_median"
     assert any("'rte_median_0_1s' is empty for every row" in n for n in record["notes"])

@@ -4,26 +4,34 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import Any, overload
 
 import numpy as np
 from numpy.typing import NDArray
 
+from ttcbench import _cell
 from ttcbench._cell import Cell, Cells
 from ttcbench._files import atomic_write_text, fmt, write_csv
 from ttcbench._score import metrics as _metrics
-from ttcbench._score.metrics import MetricsOptions, aggregate, metric, metric_names
+from ttcbench._score.metrics import (
+    FALLBACK_RANK,
+    MetricsOptions,
+    aggregate,
+    inf_text,
+    metric,
+    metric_names,
+    shown_in,
+)
 from ttcbench._score.policies import Warnings
 
 __all__ = [
-    "FALLBACK_RANK",
     "LEADERBOARD_KEYS",
-    "MARKDOWN_COLUMNS",
     "PER_SEQUENCE_KEYS",
     "PROVENANCE_COLUMNS",
-    "SEGMENTER_COLUMNS",
     "Board",
+    "board_columns",
     "board_markdown",
     "build_leaderboard",
     "build_per_sequence",
@@ -32,6 +40,7 @@ __all__ = [
     "markdown",
     "rank",
     "ranking_metric",
+    "segmenter_columns",
     "tie_breaker",
     "warn_of",
     "write_tables",
@@ -41,16 +50,18 @@ LEADERBOARD_KEYS = ("rank", "rank_range", "segmenter", "model", "sequences", "st
                     "p_worse_than_best")
 #: where a row of a merged board comes from (``ttcbench leaderboard``)
 PROVENANCE_COLUMNS = ("run", "created", "segmenter_distribution", "model_distribution")
-#: what ranks when the configured ranking metric says nothing (empty or equal for every row)
-FALLBACK_RANK = "rte_median"
 PER_SEQUENCE_KEYS = ("sequence", "segmenter", "model")
-#: the columns a person reads first
-MARKDOWN_COLUMNS = ("rank", "segmenter", "model", "rte_median_1_3s", "rte_median", "rte_p90",
-                    "cf_err_median_2s", "convergence_frames", "filter_settle_frames",
-                    "filter_convergence_frames",
-                    "invalid_rate", "interval_coverage", "interval_width_median",
-                    "stopped_contact_frames", "missed_warnings", "false_alarms_per_min",
-                    "us_per_frame")
+_ROW_KEYS = ("rank", "segmenter", "model")
+
+
+def board_columns() -> tuple[str, ...]:
+    """The columns a person reads first: the row's keys and the metrics shown on the board."""
+    return (*_ROW_KEYS, *shown_in("board"))
+
+
+def segmenter_columns() -> tuple[str, ...]:
+    """The segmenter table's columns: a measurement method on its own, over the sequences."""
+    return ("segmenter", "sequences", *shown_in("segmenters"))
 
 
 def _units() -> dict[str, str]:
@@ -93,11 +104,30 @@ def warn_of(cells: Sequence[Cell], warn: Warnings | None) -> list[NDArray[np.boo
     return None if warn is None else [warn[c.key] for c in cells]
 
 
-class Board(list[dict[str, Any]]):
-    """The leaderboard rows, best first, with ``ranked_by`` and the ``notes`` to report."""
+@dataclass(frozen=True)
+class Board(Sequence[Mapping[str, Any]]):
+    """The leaderboard: its rows best first, the metric they are ranked by, the notes to report.
 
-    ranked_by: str = ""
-    notes: list[str]
+    Every output of a board (its tables, plots, ``report.html``, ``run.json``) takes the
+    ranking from ``ranked_by``: the configured metric, or the fallback when that one says
+    nothing (:func:`ranking_metric`).
+    """
+
+    rows: tuple[Mapping[str, Any], ...]
+    ranked_by: str
+    notes: tuple[str, ...] = ()
+
+    @overload
+    def __getitem__(self, i: int) -> Mapping[str, Any]: ...
+
+    @overload
+    def __getitem__(self, i: slice) -> Sequence[Mapping[str, Any]]: ...
+
+    def __getitem__(self, i: int | slice) -> Mapping[str, Any] | Sequence[Mapping[str, Any]]:
+        return self.rows[i]
+
+    def __len__(self) -> int:
+        return len(self.rows)
 
 
 def ranking_metric(rows: Sequence[Mapping[str, Any]], by: str) -> tuple[str, str | None]:
@@ -123,12 +153,15 @@ def ranking_metric(rows: Sequence[Mapping[str, Any]], by: str) -> tuple[str, str
 def build_leaderboard(cells: Cells, options: MetricsOptions, segmenters: Sequence[str],
                       models: Sequence[str],
                       failed: Mapping[tuple[str, str], str] | None = None,
-                      warn: Warnings | None = None) -> Board:
+                      warn: Warnings | None = None,
+                      provenance: Mapping[tuple[str, str], Mapping[str, Any]] | None = None,
+                      ) -> Board:
     """One ranked row per segmenter x model, aggregated over all its sequences.
 
     ``warn``: the per-frame warnings of the policy the warning columns describe (default:
     the baseline rule, :func:`~ttcbench._score.frames.ttc_warnings`). The ok rows carry
-    bootstrap intervals and rank ranges (:mod:`ttcbench._score.bootstrap`).
+    bootstrap intervals and rank ranges (:mod:`ttcbench._score.bootstrap`). ``provenance``
+    adds columns to each segmenter x model row (a merged board: where it comes from).
     """
     from ttcbench._score.bootstrap import add_confidence
 
@@ -136,7 +169,7 @@ def build_leaderboard(cells: Cells, options: MetricsOptions, segmenters: Sequenc
     failed = failed or {}
     for seg in segmenters:
         for model in models:
-            mine = [c for k, c in cells.items() if k.segmenter == seg and k.model == model]
+            mine = _cell.row(cells, seg, model)
             status = failed.get((seg, model), "ok")
             if not mine and status == "ok":
                 continue
@@ -148,20 +181,12 @@ def build_leaderboard(cells: Cells, options: MetricsOptions, segmenters: Sequenc
     for i, row in enumerate(bad, start=len(ok) + 1):
         row["rank"] = float(i)
         row["rank_range"] = str(i)
-    cells_of = {(r["segmenter"], r["model"]): [c for k, c in cells.items()
-                                               if (k.segmenter, k.model) ==
-                                               (r["segmenter"], r["model"])] for r in ok}
+    cells_of = {(r["segmenter"], r["model"]): _cell.row(cells, r["segmenter"], r["model"])
+                for r in ok}
     ci_note = add_confidence(ok, cells_of, by, options, warn)
-    board = Board(ok + bad)
-    board.ranked_by = by
-    board.notes = [n for n in (note, ci_note) if n]
-    return board
-
-
-#: the segmenter table: a measurement method on its own, over the sequences
-SEGMENTER_COLUMNS = ("segmenter", "sequences", "detection_rate", "size_err_median",
-                     "size_err_p90", "size_err_scaled_median", "iou_median", "iou50_rate",
-                     "seg_us_per_frame")
+    for row in ok + bad:
+        row.update((provenance or {}).get((row["segmenter"], row["model"]), {}))
+    return Board(tuple(ok + bad), by, tuple(n for n in (note, ci_note) if n))
 
 
 def build_segmenter_table(cells: Cells, options: MetricsOptions,
@@ -169,13 +194,13 @@ def build_segmenter_table(cells: Cells, options: MetricsOptions,
     """One row per segmenter, from the cells of one model (every model sees the same series)."""
     rows = []
     for seg in segmenters:
-        mine = [c for k, c in cells.items() if k.segmenter == seg]
+        mine = _cell.select(cells, segmenter=seg)
         first_model = next((c.key.model for c in mine), None)
         mine = [c for c in mine if c.key.model == first_model]
         if mine:
             stats = aggregate(mine, options)
             rows.append({"segmenter": seg, "sequences": len(mine),
-                         **{k: stats[k] for k in SEGMENTER_COLUMNS[2:]}})
+                         **{k: stats[k] for k in shown_in("segmenters")}})
     return rows
 
 
@@ -188,7 +213,7 @@ def build_per_sequence(cells: Cells, options: MetricsOptions,
 
 def _md_cell(col: str, v: Any) -> str:
     if isinstance(v, float) and math.isinf(v):
-        return "never" if col.endswith("convergence_frames") else "inf"
+        return inf_text(col)
     if isinstance(v, float) and math.isnan(v):
         return "-"
     if isinstance(v, str):
@@ -198,11 +223,12 @@ def _md_cell(col: str, v: Any) -> str:
     return fmt(v)
 
 
-def markdown(rows: Sequence[Mapping[str, Any]], columns: Sequence[str] = MARKDOWN_COLUMNS) -> str:
-    """A Markdown table with units in the header.
+def markdown(rows: Sequence[Mapping[str, Any]], columns: Sequence[str] | None = None) -> str:
+    """A Markdown table with units in the header (default columns: :func:`board_columns`).
 
     '-' means not applicable (no such frames), 'never' no convergence.
     """
+    columns = board_columns() if columns is None else columns
     units = _units()
     head = [f"{c} ({units[c]})" if c in units and units[c] not in ("sequences",) else c
             for c in columns]
@@ -213,9 +239,7 @@ def markdown(rows: Sequence[Mapping[str, Any]], columns: Sequence[str] = MARKDOW
 
 def ci_columns(ranked_by: str) -> tuple[str, ...]:
     """The interval columns of ``leaderboard.csv``: ``<metric>_ci_lo``, ``<metric>_ci_hi``."""
-    from ttcbench._score.bootstrap import CI_METRICS
-
-    names = dict.fromkeys((ranked_by, *CI_METRICS))
+    names = dict.fromkeys((ranked_by, *shown_in("intervals")))
     return tuple(f"{n}_ci_{end}" for n in names for end in ("lo", "hi"))
 
 
@@ -223,7 +247,7 @@ def board_markdown(board: Sequence[Mapping[str, Any]], ranked_by: str,
                    notes: Sequence[str] = ()) -> str:
     """``leaderboard.md``: rank ranges, the ranking metric with its interval, the main columns."""
     columns = ("rank", "segmenter", "model", ranked_by,
-               *(c for c in MARKDOWN_COLUMNS[3:] if c != ranked_by))
+               *(c for c in shown_in("board") if c != ranked_by))
     rows = []
     for r in board:
         row = dict(r)
@@ -240,11 +264,10 @@ def board_markdown(board: Sequence[Mapping[str, Any]], ranked_by: str,
     return markdown(rows, columns) + "\n" + "\n".join(foot) + "\n"
 
 
-def write_tables(out_dir: Path, board: Sequence[Mapping[str, Any]],
-                 per_sequence: Sequence[Mapping[str, Any]],
+def write_tables(out_dir: Path, board: Board, per_sequence: Sequence[Mapping[str, Any]],
                  segmenters: Sequence[Mapping[str, Any]] = ()) -> None:
     """Write leaderboard.csv/.md, per_sequence.csv and segmenters.csv/.md."""
-    ranked_by = getattr(board, "ranked_by", "") or "rte_median_1_3s"
+    ranked_by = board.ranked_by
     provenance = tuple(c for c in PROVENANCE_COLUMNS if any(c in r for r in board))
     board_cols = (*LEADERBOARD_KEYS, *provenance, *metric_names(), *ci_columns(ranked_by))
     seq_cols = (*PER_SEQUENCE_KEYS, *metric_names())
@@ -252,11 +275,12 @@ def write_tables(out_dir: Path, board: Sequence[Mapping[str, Any]],
               ([int(r["rank"]) if c == "rank" else r.get(c) for c in board_cols]
                for r in board))
     atomic_write_text(out_dir / "leaderboard.md",
-                      board_markdown(board, ranked_by, getattr(board, "notes", ())))
+                      board_markdown(board, ranked_by, board.notes))
     write_csv(out_dir / "per_sequence.csv", seq_cols,
               ([r.get(c) for c in seq_cols] for r in per_sequence))
     if segmenters:
-        write_csv(out_dir / "segmenters.csv", SEGMENTER_COLUMNS,
-                  ([r.get(c) for c in SEGMENTER_COLUMNS] for r in segmenters))
-        atomic_write_text(out_dir / "segmenters.md", markdown(segmenters, SEGMENTER_COLUMNS))
+        columns = segmenter_columns()
+        write_csv(out_dir / "segmenters.csv", columns,
+                  ([r.get(c) for c in columns] for r in segmenters))
+        atomic_write_text(out_dir / "segmenters.md", markdown(segmenters, columns))
 

@@ -1,8 +1,7 @@
-"""Writing a run's tables and plots, and ``ttcbench report DIR``, which rebuilds them.
+"""Writing a run's tables and plots from its cells.
 
 The leaderboard, per-sequence table and plots are derived from the per-frame cells alone, so
-they can be rebuilt from ``predictions.csv`` (plus ``timings.csv`` for costs and ``run.json``
-for the metric options and the order of segmenters and models).
+they can be rebuilt from ``predictions.csv`` (:mod:`ttcbench._runs.rebuild`).
 """
 
 from __future__ import annotations
@@ -25,6 +24,7 @@ from ttcbench._cell import (
 )
 from ttcbench._files import atomic_write_text, fmt
 from ttcbench._score.leaderboard import (
+    Board,
     build_leaderboard,
     build_per_sequence,
     build_segmenter_table,
@@ -37,9 +37,8 @@ from ttcbench._score.warning_tables import (
     build_warnings_per_sequence,
     write_warnings,
 )
-from ttcbench.errors import DataError
 
-__all__ = ["SHORT_SEQUENCE_FRAMES", "forecasts_markdown", "rebuild", "scenarios_markdown",
+__all__ = ["SHORT_SEQUENCE_FRAMES", "forecasts_markdown", "scenarios_markdown",
            "write_results"]
 
 
@@ -51,7 +50,7 @@ def write_results(out_dir: Path, cells: Cells, options: MetricsOptions,
                   sequences_drawn: bool = False,
                   policies: Sequence[tuple[str, PolicyMaker]] = (),
                   provenance: Mapping[tuple[str, str], Mapping[str, Any]] | None = None,
-                  ) -> list[dict[str, Any]]:
+                  ) -> Board:
     """Write predictions, timings, leaderboard, per-sequence, segmenter, warning tables, plots.
 
     ``policies`` (label, maker) give the warnings table; the first one's warnings are the
@@ -73,18 +72,16 @@ def write_results(out_dir: Path, cells: Cells, options: MetricsOptions,
         print(f"ttcbench: warning: {message}", file=sys.stderr)
     labels = [label for label, _ in policies]
     first = first_warnings(warn, labels)
-    board = build_leaderboard(cells, options, segmenters, models, failed, first)
+    board = build_leaderboard(cells, options, segmenters, models, failed, first, provenance)
     for message in board.notes:
         print(f"ttcbench: warning: {message}", file=sys.stderr)
-    for row in board:
-        row.update((provenance or {}).get((row["segmenter"], row["model"]), {}))
     per_sequence = build_per_sequence(cells, options, first)
     write_tables(out_dir, board, per_sequence, build_segmenter_table(cells, options, segmenters))
     if policies:
         write_warnings(out_dir, build_warnings(cells, options, segmenters, models, warn, labels,
                                                policy_failed),
                        build_warnings_per_sequence(cells, options, warn, labels), labels)
-    scenarios = scenarios_markdown(cells, per_sequence, options.rank_by)
+    scenarios = scenarios_markdown(cells, per_sequence, board.ranked_by)
     if scenarios:
         atomic_write_text(out_dir / "scenarios.md", scenarios)
     short = forecasts_markdown(cells)
@@ -93,7 +90,7 @@ def write_results(out_dir: Path, cells: Cells, options: MetricsOptions,
     if plots != "none":
         from ttcbench._score.plots import plot_run
 
-        plot_run(out_dir, cells, board, options.rank_by,
+        plot_run(out_dir, cells, board,
                  per_sequence=plots == "all" and not sequences_drawn,
                  thumbnails=thumbnails or {})
     return board
@@ -164,32 +161,3 @@ def _number(value: Any) -> float:
         return float(value)
     except (TypeError, ValueError):
         return math.nan
-
-
-def rebuild(out_dir: Path, *, plots: str | None = None) -> list[dict[str, Any]]:
-    """Rebuild the tables and plots of ``out_dir`` from its predictions.
-
-    ``plots`` is ``all``, ``summary`` or ``none``; by default the run's own setting.
-    """
-    preds = out_dir / "predictions.csv"
-    if not preds.is_file():
-        raise DataError(f"no predictions.csv in '{out_dir}'")
-    from ttcbench._run.outdir import OutputFolder
-
-    with OutputFolder(out_dir):
-        return _rebuild(out_dir, preds, plots)
-
-
-def _rebuild(out_dir: Path, preds: Path, plots: str | None) -> list[dict[str, Any]]:
-    from ttcbench._score.html import write_report_html
-    from ttcbench._score.runs import load_run, recorded_failures, recorded_policies
-
-    loaded = load_run(out_dir)
-    if plots is None:
-        plots = loaded.record.get("config", {}).get("output", {}).get("plots", "all")
-    board = write_results(out_dir, loaded.cells, loaded.options, loaded.segmenters,
-                          loaded.models, plots=plots or "all", timings=False,
-                          failed=recorded_failures(loaded.record),
-                          policies=recorded_policies(loaded.record))
-    write_report_html(out_dir, loaded.record)
-    return board

@@ -16,7 +16,7 @@ from typing import Any
 import numpy as np
 
 from ttcbench._cell import COLLISION_FRAME_TRUE, DISTANCE_TRUE, SIZE_TRUE, TTC_TRUE, Cell
-from ttcbench._score.runs import LoadedRun
+from ttcbench._runs.load import LoadedRun
 from ttcbench.errors import DataError
 
 __all__ = ["check_same_suite", "sequence_fingerprints"]
@@ -35,13 +35,13 @@ def _truth_digest(cell: Cell) -> str:
 
 def sequence_fingerprints(run: LoadedRun) -> dict[str, dict[str, Any]]:
     """Each sequence's source, parameters and ground-truth digest."""
-    recorded = {s.get("name"): s for s in run.record.get("sequences", []) if isinstance(s, dict)}
     out: dict[str, dict[str, Any]] = {}
     for key, cell in run.cells.items():
         if key.sequence in out:
             continue
-        info = recorded.get(key.sequence, {})
-        out[key.sequence] = {"source": info.get("plugin"), "params": info.get("params"),
+        info = run.record.sequence(key.sequence)
+        out[key.sequence] = {"source": info.plugin if info else None,
+                             "params": info.params if info else None,
                              "frames": len(cell), "truth": _truth_digest(cell)}
     return out
 
