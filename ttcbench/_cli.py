@@ -216,7 +216,7 @@ def _cmd_leaderboard(args: argparse.Namespace) -> int:
     from ttcbench._score.leaderboard import board_markdown
 
     board = merge_runs(args.runs, args.out)
-    print(board_markdown(board, getattr(board, "ranked_by", "")), end="")
+    print(board_markdown(board, board.ranked_by), end="")
     print(f"wrote {args.out}/ (leaderboard, per-sequence, warnings, run.json, plots)")
     return 0
 
