@@ -52,15 +52,12 @@ def test_a_new_column_and_metric_touch_only_the_cell_and_metrics_modules(monkeyp
     either: the metric, declared to be shown on the board and with an interval, reaches
     leaderboard.csv (with its interval), leaderboard.md and report.html.
     """
-    from tests.plugins.inprocess.extra import ConfidenceGate
-
     conf = Column("confidence", "ratio", "how sure the model is", "estimate")
     mean_conf = Metric("confidence_mean", "ratio", "mean over frames",
                        lambda s: float(np.nanmean(np.concatenate(
                            [c[conf] for c in s.cells]))), shown={"board": 99, "intervals": 99})
     monkeypatch.setattr(_cell, "COLUMNS", (*_cell.COLUMNS, conf))
     monkeypatch.setattr(metrics, "METRICS", (*metrics.METRICS, mean_conf))
-    monkeypatch.setattr(ConfidenceGate, "seen", [])
     cfg = parse_config({"name": "t", "segmenters": ["saturated"], "models": ["confident"],
                         "policies": ["confidence-gate"],
                         "sequences": [{"name": "a", "synthetic": short_scene(frames=10)}]},
@@ -69,10 +66,12 @@ def test_a_new_column_and_metric_touch_only_the_cell_and_metrics_modules(monkeyp
     with (tmp_path / "predictions.csv").open() as fh:
         rows = list(csv.DictReader(fh))
     assert [float(r["confidence"]) for r in rows] == [k / 10 for k in range(10)]
-    assert ConfidenceGate.seen == [k / 10 for k in range(10)]  # the policy read the column
     with (tmp_path / "leaderboard.csv").open() as fh:
         board, = csv.DictReader(fh)
     assert float(board["confidence_mean"]) == pytest.approx(0.45)
+    with (tmp_path / "warnings_per_sequence.csv").open() as fh:
+        warned, = csv.DictReader(fh)
+    assert warned["alarm_onsets"] == "1"  # from frame 5, where the column reads 0.5: read
     assert {"confidence_mean_ci_lo", "confidence_mean_ci_hi"} <= set(board)
     head = (tmp_path / "leaderboard.md").read_text().splitlines()[0].split(" | ")
     assert head[-1] == "confidence_mean (ratio) |"

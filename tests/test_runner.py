@@ -169,3 +169,34 @@ def test_report_rebuilds_the_warnings_and_intervals(host, tmp_path: Path):
         board = next(csv.DictReader(fh))
     assert 0.0 <= float(board["interval_coverage"]) <= 1.0
     assert float(board["interval_level"]) == 0.9
+
+
+@pytest.mark.parametrize(("how", "says"), [
+    ("os-exit", "policy 'misbehaves' ended its process (exit code 7)"),
+    ("hang", "policy 'misbehaves' did not finish within 2 s (stopped)"),
+    ("exit-decide", "failed on frame 0: called sys.exit(3)"),
+    # Policy.__init__ resets: a reset that fails is a policy that cannot be built
+    ("exit-reset", "policy 'misbehaves' could not be built: called sys.exit(5)"),
+    ("raise-reset", "policy 'misbehaves' could not be built: KeyError: 'state'"),
+    ("exit-init", "policy 'misbehaves' could not be built: called sys.exit(6)"),
+    ("raise-init", "policy 'misbehaves' could not be built: RuntimeError: cannot start"),
+])
+def test_a_policy_that_exits_hangs_or_raises_anywhere_fails_only_its_rows(
+        faulty_host, tmp_path: Path, monkeypatch, capfd, how, says):
+    from ttcbench._score import policies
+
+    monkeypatch.setattr(policies, "policy_timeout_s", lambda cells: 2.0)
+    cfg = _config(faulty_host, ["inverse-line"],
+                  policies=["always", {"misbehaves": {"how": how}}])
+    run(cfg, tmp_path, ExecOptions(plots=False))  # returns: the run is not ended or hung
+    with (tmp_path / "warnings.csv").open() as fh:
+        rows = {r["policy"]: r for r in csv.DictReader(fh)}
+    assert rows["always"]["status"] == "ok"
+    assert says in rows["misbehaves"]["status"], rows["misbehaves"]["status"]
+
+
+def test_a_policy_that_prints_does_not_write_to_stdout(faulty_host, tmp_path: Path, capfd):
+    cfg = _config(faulty_host, ["inverse-line"], policies=[{"misbehaves": {"how": "print"}}])
+    run(cfg, tmp_path, ExecOptions(plots=False))
+    out, err = capfd.readouterr()
+    assert "policy chatter" not in out and "policy chatter" in err

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass, field
+from functools import partial
 from pathlib import Path
 from typing import Any, Generic, TypeVar
 
@@ -29,6 +30,7 @@ from ttcbench._run.schema import (
     prepare,
     validate_document,
 )
+from ttcbench._score.isolated import IsolatedError, call_isolated
 from ttcbench._score.metrics import MetricsOptions
 from ttcbench._yaml import MAX_NODES, load_yaml
 from ttcbench.errors import ConfigError, DataError, PluginError
@@ -225,6 +227,11 @@ def _sequence(name: str, scenario: str, seed: int | None, src_name: str,
                         CellMeta(fps=float(source.camera.fps), scenario=scenario, seed=seed))
 
 
+def _builds(policy: PluginSpec[Policy]) -> None:
+    """Build ``policy`` (in a child process: it may do anything); its object stays there."""
+    policy.build(30.0)
+
+
 def _check_segmenters(config: RunConfig) -> None:
     """Build every segmenter against every sequence's target, so errors come before work."""
     for seq in config.sequences:
@@ -256,9 +263,12 @@ def resolve(doc: RunDocument, host: PluginHost, base_dir: Path = Path("."),
         raw=raw if raw is not None else doc.model_dump(mode="json", exclude_defaults=True))
     for i, policy in enumerate(config.policies):  # its own checks, before any work
         try:
-            policy.build(30.0)
+            call_isolated(partial(_builds, policy), timeout_s=60.0,
+                          what=f"policy '{policy.label}'", passes=(ConfigError,))
         except ConfigError as exc:
             raise ConfigError(f"policies[{i}]: {exc}") from None
+        except IsolatedError:
+            pass  # not its parameters: its rows fail, with this line, when it is run
     _check_segmenters(config)
     _check_filter_figures(config)
     return config

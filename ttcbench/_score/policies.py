@@ -12,6 +12,7 @@ from __future__ import annotations
 import dataclasses
 import math
 from collections.abc import Callable, Iterator, Mapping, Sequence
+from functools import partial
 from typing import Any
 
 import numpy as np
@@ -38,6 +39,7 @@ from ttcbench._cell import (
     Column,
     columns_of,
 )
+from ttcbench._score.isolated import IsolatedError, call_isolated
 from ttcbench.errors import PluginContractError
 
 __all__ = [
@@ -46,6 +48,7 @@ __all__ = [
     "Warnings",
     "estimates",
     "first_warnings",
+    "policy_timeout_s",
     "policy_warnings",
     "run_policy",
 ]
@@ -56,7 +59,7 @@ PolicyMaker = Callable[[float], Policy]
 Warnings = Mapping[CellKey, NDArray[np.bool_]]
 
 
-class PolicyRunError(Exception):
+class PolicyRunError(IsolatedError):
     """A policy raised or broke its contract; the message names it, the cell and the frame."""
 
 
@@ -99,15 +102,19 @@ def run_policy(policy: Policy, cell: Cell, label: str) -> NDArray[np.bool_]:
     """The per-frame warnings of ``policy`` on ``cell`` (raises :class:`PolicyRunError`)."""
     where = f"policy '{label}' on {'/'.join(cell.key)}"
     out = np.zeros(len(cell), bool)
-    policy.reset()
+    try:
+        policy.reset()
+    except BaseException as exc:
+        if isinstance(exc, KeyboardInterrupt):
+            raise
+        raise PolicyRunError(f"{where} failed in reset(): {_what(exc)}") from exc
     for k, est in enumerate(estimates(cell)):
         try:
             decision: Any = policy.decide(est)
         except BaseException as exc:  # a third-party plugin may raise anything
             if isinstance(exc, KeyboardInterrupt):
                 raise
-            raise PolicyRunError(f"{where} failed on frame {k}: {type(exc).__name__}: "
-                               f"{exc}") from exc
+            raise PolicyRunError(f"{where} failed on frame {k}: {_what(exc)}") from exc
         try:
             out[k] = check_decision(decision, where, k)
         except PluginContractError as exc:
@@ -115,30 +122,55 @@ def run_policy(policy: Policy, cell: Cell, label: str) -> NDArray[np.bool_]:
     return out
 
 
+def _what(exc: BaseException) -> str:
+    if isinstance(exc, SystemExit):
+        return f"called sys.exit({exc.code!r})"
+    return f"{type(exc).__name__}: {exc}"
+
+
+def policy_timeout_s(cells: Cells) -> float:
+    """A policy's time for a run's cells: 60 s plus 100 us per frame (it decides in a few)."""
+    return 60.0 + 1e-4 * sum(len(c) for c in cells.values())
+
+
+def _one_policy(label: str, make: PolicyMaker, cells: Cells) -> dict[CellKey, NDArray[np.bool_]]:
+    """One policy's warnings on every cell (one instance per frame rate, reset per cell)."""
+    by_fps: dict[float, Policy] = {}
+    mine: dict[CellKey, NDArray[np.bool_]] = {}
+    for key, cell in cells.items():
+        policy = by_fps.get(cell.meta.fps)
+        if policy is None:
+            try:
+                policy = by_fps[cell.meta.fps] = make(cell.meta.fps)
+            except (ValueError, TypeError) as exc:
+                raise PolicyRunError(f"policy '{label}' could not be built: {exc}") from exc
+            except BaseException as exc:
+                if isinstance(exc, KeyboardInterrupt):
+                    raise
+                raise PolicyRunError(f"policy '{label}' could not be built: "
+                                     f"{_what(exc)}") from exc
+        mine[key] = run_policy(policy, cell, label)
+    return mine
+
+
 def policy_warnings(cells: Cells, policies: Sequence[tuple[str, PolicyMaker]]
                     ) -> tuple[dict[str, Warnings], dict[str, str]]:
     """Every policy's warnings on every cell, and the failure of each policy that failed.
 
-    A failed policy has no warnings; its message is the first failure's.
+    Each policy runs in a child process of its own (:mod:`ttcbench._score.isolated`) with a
+    time limit (:func:`policy_timeout_s`): one that raises, breaks its contract, exits, dies
+    or hangs fails its own rows only, with one line naming it. A failed policy has no
+    warnings; its message is the first failure's.
     """
     warn: dict[str, Warnings] = {}
     failed: dict[str, str] = {}
-    by_fps: dict[tuple[str, float], Policy] = {}
+    limit = policy_timeout_s(cells)
     for label, make in policies:
-        mine: dict[CellKey, NDArray[np.bool_]] = {}
         try:
-            for key, cell in cells.items():
-                policy = by_fps.get((label, cell.meta.fps))
-                if policy is None:
-                    policy = by_fps[(label, cell.meta.fps)] = make(cell.meta.fps)
-                mine[key] = run_policy(policy, cell, label)
-        except PolicyRunError as exc:
+            warn[label] = call_isolated(partial(_one_policy, label, make, cells),
+                                        timeout_s=limit, what=f"policy '{label}'")
+        except IsolatedError as exc:
             failed[label] = str(exc)
-            continue
-        except (ValueError, TypeError) as exc:
-            failed[label] = f"policy '{label}' could not be built: {exc}"
-            continue
-        warn[label] = mine
     return warn, failed
 
 

@@ -26,14 +26,12 @@ class Confident(SizeModel):
 
 
 class ConfidenceGate(Policy):
-    """Warns once the model is at least half sure; keeps what it saw (for the test)."""
+    """Warns once the model is at least half sure."""
 
     name = "confidence-gate"
-    seen: list[float | None] = []
 
     def decide(self, est):
         value = est.extra.get("confidence")
-        ConfidenceGate.seen.append(value)
         return value is not None and value >= 0.5
 
 

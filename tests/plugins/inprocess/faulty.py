@@ -2,10 +2,13 @@
 or return a non-bool, and a policy that counts the frames it saw."""
 
 import math
+import os
+import sys
+import time
 
 import numpy as np
 
-from ttcbench import Estimate, Policy, SizeModel, hookimpl
+from ttcbench import Estimate, Params, Policy, SizeModel, hookimpl
 
 
 class Crashes(SizeModel):
@@ -73,6 +76,44 @@ class Always(Policy):
         return bool(est.ttc_frames == est.ttc_frames)
 
 
+class MisbehavesParams(Params):
+    how: str = "exit-decide"
+
+
+class Misbehaves(Policy):
+    """Misbehaves as its ``how`` parameter says: at construction, in reset or in decide."""
+
+    name = "misbehaves"
+    Params = MisbehavesParams
+
+    def __init__(self, fps=30.0, **params):
+        how = params.get("how", "exit-decide")
+        if how == "exit-init":
+            sys.exit(6)
+        if how == "raise-init":
+            raise RuntimeError("cannot start")
+        super().__init__(fps, **params)
+
+    def reset(self):
+        how = getattr(self, "params", None) and self.params.how
+        if how == "exit-reset":
+            sys.exit(5)
+        if how == "raise-reset":
+            raise KeyError("state")
+
+    def decide(self, est):
+        how = self.params.how
+        if how == "os-exit":
+            os._exit(7)
+        if how == "hang":
+            time.sleep(3600)
+        if how == "print":
+            print("policy chatter")
+        if how == "exit-decide":
+            sys.exit(3)
+        return False
+
+
 @hookimpl
 def ttcbench_policies():
-    return [PolicyCrashes, Maybe, Always]
+    return [PolicyCrashes, Maybe, Always, Misbehaves]

@@ -1,0 +1,104 @@
+"""Third-party code called where the tables are written, in a child process of its own.
+
+Policies decide on the stored estimates when a run's tables are written, in the process that
+writes them. A policy that calls ``os._exit`` or ``sys.exit``, segfaults or hangs would end
+or hang the whole run there; :func:`call_isolated` runs it in a forked child instead (the
+cells are inherited, not copied; only the small result comes back through a pipe) with a time
+limit, and reports any way the child fails as :class:`IsolatedError` with one line. The
+child's stdout is its stderr, so a plugin's prints cannot mix into the tables printed on
+stdout. Where ``fork`` is not the platform's way (macOS, Windows) the call runs in this
+process, guarded against exceptions only.
+"""
+
+from __future__ import annotations
+
+import multiprocessing
+import os
+import signal
+import sys
+from collections.abc import Callable
+from typing import Any, TypeVar
+
+__all__ = ["IsolatedError", "call_isolated"]
+
+T = TypeVar("T")
+
+
+class IsolatedError(Exception):
+    """The isolated call raised, exited, died or ran out of time; the message says which."""
+
+
+def _forks() -> bool:
+    return sys.platform.startswith("linux") and "fork" in multiprocessing.get_all_start_methods()
+
+
+def _child(fn: Callable[[], Any], send: Any, passes: tuple[type[BaseException], ...]) -> None:
+    os.dup2(2, 1)  # a plugin's prints go to stderr
+    sys.stdout = sys.stderr
+    signal.signal(signal.SIGINT, signal.SIG_IGN)  # Ctrl-C is the parent's to handle
+    answer: tuple[str, Any]
+    try:
+        answer = ("ok", fn())
+    except BaseException as exc:  # anything a plugin does is reported
+        if isinstance(exc, passes):  # the caller's own errors, raised again in the parent
+            answer = ("raise", exc)
+        elif isinstance(exc, IsolatedError):  # a message that already says what failed
+            answer = ("own", str(exc))
+        else:
+            answer = ("error", _describe(exc))
+    try:
+        sys.stderr.flush()
+        send.send(answer)
+    finally:
+        os._exit(0)  # no atexit handlers or buffers of the parent run twice
+
+
+def _describe(exc: BaseException) -> str:
+    if isinstance(exc, SystemExit):
+        return f"called sys.exit({exc.code!r})"
+    return f"{type(exc).__name__}: {exc}"
+
+
+def call_isolated(fn: Callable[[], T], *, timeout_s: float, what: str,
+                  passes: tuple[type[BaseException], ...] = ()) -> T:
+    """``fn()`` in a forked child process, at most ``timeout_s`` seconds.
+
+    Raises :class:`IsolatedError` naming ``what`` when ``fn`` raises (its own
+    :class:`IsolatedError` message is kept as it is), exits, dies or takes longer; an
+    exception of a type in ``passes`` (picklable) is raised again as it is.
+    """
+    if not _forks():
+        try:
+            return fn()
+        except (IsolatedError, KeyboardInterrupt, MemoryError):
+            raise
+        except BaseException as exc:
+            if isinstance(exc, passes):
+                raise
+            raise IsolatedError(f"{what} {_describe(exc)}") from None
+    ctx = multiprocessing.get_context("fork")
+    recv, send = ctx.Pipe(duplex=False)
+    sys.stdout.flush()  # what the parent printed is not the child's to print again
+    sys.stderr.flush()
+    proc = ctx.Process(target=_child, args=(fn, send, passes), daemon=True)
+    proc.start()
+    send.close()
+    try:
+        if not recv.poll(timeout_s):
+            raise IsolatedError(f"{what} did not finish within {timeout_s:.0f} s (stopped)")
+        try:
+            kind, payload = recv.recv()
+        except (EOFError, OSError):
+            proc.join(5)
+            raise IsolatedError(f"{what} ended its process (exit code {proc.exitcode})") from None
+    finally:
+        recv.close()
+        if proc.is_alive():
+            proc.kill()
+        proc.join()
+    if kind == "raise":
+        raise payload
+    if kind != "ok":
+        raise IsolatedError(payload if kind == "own" else f"{what} {payload}")
+    result: T = payload
+    return result
