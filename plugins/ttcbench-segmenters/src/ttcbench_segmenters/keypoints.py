@@ -29,6 +29,10 @@ class KeypointsParams(RelativeParams):
     reproj_px: float = Field(2.0, gt=0, description="RANSAC inlier distance, px")
 
 
+#: context around the window kept for detection (see ``_features``)
+_BORDER_PX = 64
+
+
 def _detector(p: KeypointsParams) -> Any:
     if p.detector == "sift":
         return cv2.SIFT.create(nfeatures=p.max_features)
@@ -94,10 +98,19 @@ class KeypointsSegmenter(RelativeScaleSegmenter):
         x0, y0, x1, y1 = window
         if x1 - x0 < 16 or y1 - y0 < 16:
             return np.empty((0, 2), np.float32), None
-        mask = np.zeros(grey.shape, np.uint8)
-        mask[y0:y1, x0:x1] = 255
-        kps, des = self._detect.detectAndCompute(grey, mask)
-        return np.array([k.pt for k in kps], np.float32).reshape(-1, 2), des
+        # detected in the window's neighbourhood, not the whole frame (the pyramid of a
+        # 1242x375 frame is most of the cost): with a border of ORB's edge threshold at its
+        # coarsest level (15 px x 1.2^7 = 54 px) the window's features are those of the frame
+        pad = _BORDER_PX
+        cx0, cy0 = max(x0 - pad, 0), max(y0 - pad, 0)
+        cx1, cy1 = min(x1 + pad, grey.shape[1]), min(y1 + pad, grey.shape[0])
+        crop = np.ascontiguousarray(grey[cy0:cy1, cx0:cx1])
+        mask = np.zeros(crop.shape, np.uint8)
+        mask[y0 - cy0:y1 - cy0, x0 - cx0:x1 - cx0] = 255
+        kps, des = self._detect.detectAndCompute(crop, mask)
+        pts = np.array([k.pt for k in kps], np.float32).reshape(-1, 2)
+        pts += np.array([cx0, cy0], np.float32)  # crop to image pixels
+        return pts, des
 
     def _key_features(self, prev: NDArray[np.uint8], window: tuple[int, int, int, int]
                       ) -> tuple[NDArray[np.float32], Any]:
