@@ -163,7 +163,8 @@ def _rte_vs_lead(plt: Any, cells: Cells, out: Path) -> None:
     ax.set_ylabel("median relative TTC error")
     ax.set_yscale("log")
     ax.grid(alpha=0.3)
-    ax.legend(fontsize=7, ncol=2)
+    if ax.get_legend_handles_labels()[0]:  # no line when no frame falls in a bin
+        ax.legend(fontsize=7, ncol=2)
     # a fixed layout: tight_layout costs another draw
     fig.subplots_adjust(left=0.1, right=0.98, bottom=0.12, top=0.97)
     _save(fig, out / "rte_vs_lead.png")
