@@ -11,6 +11,7 @@ from ttcbench.bench import BenchContext, BenchRow
 
 from .color import ColorSegmenter
 from .contour import ContourSegmenter
+from .direct import DirectSegmenter
 from .expansion import ExpansionSegmenter
 from .keypoints import KeypointsSegmenter
 
@@ -46,7 +47,8 @@ def tracking_speedup(ctx: BenchContext) -> list[BenchRow]:
 def segmenter_rates(ctx: BenchContext) -> list[BenchRow]:
     """Frames per second of the relative-scale segmenters alone (no decode), one core."""
     rows = []
-    for cls, goal in ((KeypointsSegmenter, 100.0), (ExpansionSegmenter, 60.0)):
+    for cls in (KeypointsSegmenter, ExpansionSegmenter, DirectSegmenter):
+        goal = cls.bench_fps_target
         fps = len(ctx.frames) / _seconds(partial(cls, ctx.target), ctx)
         rows.append(BenchRow("4 segmenter fps", cls.name, fps, "fps", f">= {goal:g}",
                              fps >= goal))
