@@ -30,6 +30,9 @@ def test_repeated_plugin_gets_distinct_labels(host):
 
 @pytest.mark.parametrize(("data", "message"), [
     (_base(sequnces=[]), "unknown key 'sequnces' (did you mean 'sequences'?)"),
+    # the typo, not the key it leaves missing
+    ({k if k != "segmenters" else "segmentrs": v for k, v in _base().items()},
+     "unknown key 'segmentrs' (did you mean 'segmenters'?)"),
     (_base(sequences=[]), "'sequences' must be a non-empty list"),
     (_base(segmenters=[]), "'segmenters' must be a non-empty list"),
     (_base(models=["inverse-lin"]),

@@ -130,9 +130,11 @@ def format_validation_error(exc: pydantic.ValidationError, cls: type[pydantic.Ba
 
     With ``sections`` (a whole document), an error inside a nested block names the block
     first: ``metrics: 'horizon_frames' must be >= 1 (got 0)``. Only the first error is kept
-    then, since later ones are often consequences of it.
+    then, since later ones are often consequences of it; an unknown key comes first (a
+    misspelt ``segmentrs`` is why ``segmenters`` is missing).
     """
-    errors = [dict(e) for e in exc.errors()]
+    # a misspelt key first: it is why the key it was meant to be is missing
+    errors = sorted((dict(e) for e in exc.errors()), key=lambda e: e["type"] != "extra_forbidden")
     if sections:
         errors = errors[:1]
     return "; ".join(_describe(e, cls, sections) for e in errors)
