@@ -11,9 +11,9 @@ from typing import Any, overload
 import numpy as np
 from numpy.typing import NDArray
 
-from ttcbench import _cell
 from ttcbench._cell import Cell, Cells
 from ttcbench._files import atomic_write_text, fmt, write_csv
+from ttcbench._score import grid
 from ttcbench._score import metrics as _metrics
 from ttcbench._score.metrics import (
     FALLBACK_RANK,
@@ -169,7 +169,7 @@ def build_leaderboard(cells: Cells, options: MetricsOptions, segmenters: Sequenc
     failed = failed or {}
     for seg in segmenters:
         for model in models:
-            mine = _cell.row(cells, seg, model)
+            mine = grid.row(cells, seg, model)
             status = failed.get((seg, model), "ok")
             if not mine and status == "ok":
                 continue
@@ -181,7 +181,7 @@ def build_leaderboard(cells: Cells, options: MetricsOptions, segmenters: Sequenc
     for i, row in enumerate(bad, start=len(ok) + 1):
         row["rank"] = float(i)
         row["rank_range"] = str(i)
-    cells_of = {(r["segmenter"], r["model"]): _cell.row(cells, r["segmenter"], r["model"])
+    cells_of = {(r["segmenter"], r["model"]): grid.row(cells, r["segmenter"], r["model"])
                 for r in ok}
     ci_note = add_confidence(ok, cells_of, by, options, warn)
     for row in ok + bad:
@@ -194,7 +194,7 @@ def build_segmenter_table(cells: Cells, options: MetricsOptions,
     """One row per segmenter, from the cells of one model (every model sees the same series)."""
     rows = []
     for seg in segmenters:
-        mine = _cell.select(cells, segmenter=seg)
+        mine = grid.select(cells, segmenter=seg)
         first_model = next((c.key.model for c in mine), None)
         mine = [c for c in mine if c.key.model == first_model]
         if mine:

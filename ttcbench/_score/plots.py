@@ -36,10 +36,10 @@ from ttcbench._cell import (
     TTC_TRUE,
     Cell,
     Cells,
-    select,
 )
 from ttcbench._files import atomic_write
 from ttcbench._score.frames import cell_frame_errors
+from ttcbench._score.grid import select
 
 if TYPE_CHECKING:  # the workers draw sequence figures without the scoring tables
     from ttcbench._score.leaderboard import Board

@@ -13,9 +13,9 @@ from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
-from ttcbench import _cell
 from ttcbench._cell import Cell, Cells
 from ttcbench._files import atomic_write_text, write_csv
+from ttcbench._score import grid
 from ttcbench._score.leaderboard import markdown
 from ttcbench._score.metrics import MetricsOptions, Scores, metric, shown_in
 from ttcbench._score.policies import Warnings
@@ -50,7 +50,7 @@ def build_warnings(cells: Cells, options: MetricsOptions, segmenters: Sequence[s
     for policy in policies:
         for seg in segmenters:
             for model in models:
-                mine = _cell.row(cells, seg, model)
+                mine = grid.row(cells, seg, model)
                 if mine:
                     rows.append(_row(mine, options, warn.get(policy), policy=policy,
                                      segmenter=seg, model=model, sequences=len(mine),
