@@ -199,5 +199,4 @@ policies:
   - probabilistic: {}
   - stop-aware: {}
 output:
-  dir: ../results/hard
   plots: summary   # 60 sequences: the summary charts only (`ttcbench report DIR --plots all` for all)

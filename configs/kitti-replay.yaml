@@ -38,5 +38,3 @@ models:
   - sysid: {}
 metrics:
   rank_by: rte_median_range
-output:
-  dir: ../results/kitti-replay

@@ -38,5 +38,3 @@ policies:
 metrics:
   # a car ahead in city traffic is 5-13 s away here; past 14 s the TTC is a near stop's
   rank_by: rte_median_range
-output:
-  dir: ../results/kitti-sample

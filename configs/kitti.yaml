@@ -39,5 +39,3 @@ policies:
 metrics:
   # a car ahead in city traffic is mostly 3-15 s away: rank over all frames with a true TTC
   rank_by: rte_median
-output:
-  dir: ../results/kitti

@@ -47,7 +47,6 @@ policies:
   - probabilistic: {}
   - stop-aware: {}
 output:
-  dir: ../results/paper
   # the paper's own pipeline drawn as its Figs. 8-9: measured angle, filtered over measured,
   # the noisiest window zoomed, the first 30 frames (results/paper/plots/*__filter.png)
   filter_figures:

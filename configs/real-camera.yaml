@@ -84,5 +84,3 @@ models:
   - sysid: {}
 metrics:
   rank_by: rte_median_range
-output:
-  dir: ../results/real-camera

@@ -37,5 +37,3 @@ metrics:
   # the question on this sequence is when the camera reaches the can: rank by the error of the
   # forecast contact frame (all 18 frames are within 2 s of it)
   rank_by: cf_err_median_2s
-output:
-  dir: ../results/real

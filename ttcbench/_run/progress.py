@@ -1,56 +1,124 @@
-"""A progress line for long runs: cells and frames done, and an ETA, only on a terminal."""
+"""Progress of a run on stderr: cells and frames, then scoring and the report as their own steps.
+
+On a terminal a ``rich`` bar follows the frames (a sequence's frames are most of its time)
+with the cells done and an ETA; elsewhere (CI logs, ``2> file``) one plain line every
+``every_s`` seconds and one per step, so a long run is never silent.
+"""
 
 from __future__ import annotations
 
 import sys
 import time
-from typing import TextIO
+from typing import Any, TextIO
 
 __all__ = ["Progress"]
 
 
 class Progress:
-    """Call :meth:`advance` as cells finish and :meth:`frames` as frames are segmented.
+    """Progress of one run's cells and steps.
 
-    The bar and the ETA follow the frames (a sequence's frames are most of its time); prints
-    nothing unless ``stream`` is a terminal.
+    Call :meth:`frames` as frames are segmented, :meth:`advance` as cells finish and
+    :meth:`step` as the run moves to scoring and writing; :meth:`close` at the end.
+
+    Parameters
+    ----------
+    total : int
+        Cells of the run.
+    stream : TextIO, optional
+        Where to write (stderr).
+    frames : dict, optional
+        Frames per sequence, for the bar and the ETA.
+    every_s : float
+        Seconds between two plain lines when ``stream`` is not a terminal.
     """
 
     def __init__(self, total: int, stream: TextIO | None = None, *,
-                 frames: dict[str, int] | None = None) -> None:
+                 frames: dict[str, int] | None = None, every_s: float = 10.0) -> None:
         self.total = total
         self.done = 0
         self.stream = stream if stream is not None else sys.stderr
-        self.enabled = bool(getattr(self.stream, "isatty", lambda: False)())
+        self.tty = bool(getattr(self.stream, "isatty", lambda: False)())
+        self.every_s = every_s
         self._start = time.monotonic()
+        self._last_line = self._start
         self._frames_total = dict(frames or {})
         self._frames_done: dict[str, int] = {}
+        self._bar: Any = None
+        self._task: Any = None
+        self._step = ""
+        if self.tty:
+            self._open_bar()
+
+    def _open_bar(self) -> None:
+        from rich.console import Console
+        from rich.progress import BarColumn, Progress, TextColumn, TimeRemainingColumn
+
+        console = Console(file=self.stream, stderr=self.stream is sys.stderr)
+        self._bar = Progress(TextColumn("{task.description}"), BarColumn(bar_width=30),
+                             TextColumn("{task.fields[status]}"), TimeRemainingColumn(),
+                             console=console, transient=False)
+        self._task = self._bar.add_task("cells", total=max(self._frames_sum(), 1),
+                                        status=self._status())
+        self._bar.start()
+
+    def _frames_sum(self) -> int:
+        return sum(self._frames_total.values())
+
+    def _status(self) -> str:
+        total = self._frames_sum()
+        frames = f", {sum(self._frames_done.values())}/{total} frames" if total else ""
+        return f"{self.done}/{self.total} cells{frames}"
 
     def frames(self, sequence: str, n: int) -> None:
         """``n`` frames of ``sequence`` segmented so far."""
         self._frames_done[sequence] = n
-        self._show(sequence)
+        self._show()
 
     def advance(self, cells: int, label: str = "") -> None:
         """Record ``cells`` more finished cells (of sequence ``label``)."""
         self.done += cells
         if label in self._frames_total:
             self._frames_done[label] = self._frames_total[label]
-        self._show(label)
-        if self.enabled and self.done >= self.total:
-            self.stream.write("\n")
-            self.stream.flush()
+        self._show()
 
-    def _show(self, label: str) -> None:
-        if not self.enabled:
-            return
-        total = sum(self._frames_total.values())
-        done = sum(self._frames_done.values())
-        share = done / total if total else self.done / max(self.total, 1)
+    def step(self, name: str) -> None:
+        """The run moved on to ``name`` (``scoring and summary plots``, ``report``)."""
+        self._step = name
         elapsed = time.monotonic() - self._start
-        eta = elapsed / share * (1 - share) if share > 0 else 0.0
-        frames = f", {done}/{total} frames" if total else ""
-        bar = "#" * int(30 * share)
-        self.stream.write(f"\r[{bar:<30}] {self.done}/{self.total} cells{frames}, "
-                          f"ETA {eta:4.0f} s {label[:30]:<30}")
+        if self._bar is not None:
+            self._bar.update(self._task, completed=max(self._frames_sum(), 1),
+                             status=self._status())
+            self._bar.stop()
+            self._bar = None
+        self._line(f"{self._status()} in {elapsed:.0f} s; {name}")
+
+    def close(self) -> None:
+        """Stop the bar (the run is over, or failed)."""
+        if self._bar is not None:
+            self._bar.stop()
+            self._bar = None
+
+    def _show(self) -> None:
+        if self._bar is not None:
+            done = sum(self._frames_done.values())
+            total = self._frames_sum()
+            share = done if total else self.done / max(self.total, 1)
+            self._bar.update(self._task, completed=share, status=self._status())
+            return
+        now = time.monotonic()
+        if not self.tty and now - self._last_line >= self.every_s:
+            self._line(f"{self._status()}, {now - self._start:.0f} s{self._eta()}")
+
+    def _eta(self) -> str:
+        total = self._frames_sum()
+        share = (sum(self._frames_done.values()) / total if total
+                 else self.done / max(self.total, 1))
+        if share <= 0:
+            return ""
+        elapsed = time.monotonic() - self._start
+        return f", about {elapsed / share * (1 - share):.0f} s of cells left"
+
+    def _line(self, text: str) -> None:
+        self._last_line = time.monotonic()
+        self.stream.write(f"ttcbench: {text}\n")
         self.stream.flush()

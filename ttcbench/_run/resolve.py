@@ -30,6 +30,7 @@ from ttcbench._run.schema import (
     prepare,
     validate_document,
 )
+from ttcbench._run.select import apply_overrides
 from ttcbench._score.isolated import IsolatedError, call_isolated
 from ttcbench._score.metrics import MetricsOptions
 from ttcbench._yaml import MAX_NODES, load_yaml
@@ -79,6 +80,8 @@ class SequenceSpec:
     target: Target
     source_spec: PluginSpec[Source]
     meta: CellMeta
+    #: the index of the ``sequences`` entry it comes from (an entry with seeds gives several)
+    entry: int = 0
 
 
 @dataclass
@@ -120,10 +123,15 @@ def read_yaml(path: Path) -> Any:
     return load_yaml(text, str(path), ConfigError)
 
 
-def load_config(path: str | Path, host: PluginHost) -> RunConfig:
-    """Read, validate and resolve the YAML config at ``path``."""
+def load_config(path: str | Path, host: PluginHost, overrides: Sequence[str] = ()) -> RunConfig:
+    """Read, validate and resolve the YAML config at ``path``.
+
+    ``overrides`` are ``KEY.PATH=VALUE`` edits applied before validation
+    (:func:`~ttcbench._run.select.apply_overrides`).
+    """
     path = Path(path)
-    config = parse_config(read_yaml(path), host, base_dir=path.parent)
+    data = apply_overrides(read_yaml(path), overrides)
+    config = parse_config(data, host, base_dir=path.parent)
     config.path = path
     return config
 
@@ -193,10 +201,14 @@ def _sequences(entry: SequenceEntry, i: int, host: PluginHost, doc: RunDocument,
     src_name, params = _source_key(entry, where, host)
     name = entry.name if entry.name is not None else f"{src_name}-{i}"
     if entry.seeds is None:
-        return [_sequence(name, name, None, src_name, params, entry, where, host, doc,
-                          base_dir)]
-    return [_sequence(f"{name}-s{seed}", name, seed, src_name, {**params, "seed": seed}, entry,
-                      where, host, doc, base_dir) for seed in entry.seeds]
+        specs = [_sequence(name, name, None, src_name, params, entry, where, host, doc,
+                           base_dir)]
+    else:
+        specs = [_sequence(f"{name}-s{seed}", name, seed, src_name, {**params, "seed": seed},
+                           entry, where, host, doc, base_dir) for seed in entry.seeds]
+    for spec in specs:
+        spec.entry = i
+    return specs
 
 
 def _sequence(name: str, scenario: str, seed: int | None, src_name: str,

@@ -47,7 +47,8 @@ class RunResult:
 def run(config: RunConfig, out_dir: Path, options: ExecOptions | None = None, *,
         versions: dict[str, str] | None = None,
         progress: Callable[[int, str], None] | None = None,
-        on_frames: Callable[[str, int], None] | None = None) -> RunResult:
+        on_frames: Callable[[str, int], None] | None = None,
+        on_step: Callable[[str], None] | None = None) -> RunResult:
     """Run every cell of ``config`` and write the outputs into ``out_dir``.
 
     Parameters
@@ -65,6 +66,8 @@ def run(config: RunConfig, out_dir: Path, options: ExecOptions | None = None, *,
         Called as ``progress(cells_done, label)`` when a sequence finishes.
     on_frames : callable, optional
         Called as ``on_frames(sequence, k)`` as a sequence's frames are read (k so far).
+    on_step : callable, optional
+        Called with the name of each step after the cells (scoring, the report).
     """
     options = options or ExecOptions()
     t_start = time.perf_counter()
@@ -81,12 +84,13 @@ def run(config: RunConfig, out_dir: Path, options: ExecOptions | None = None, *,
         folder.begin(config.raw, options.resume)
         clean_partial_files(out_dir)  # left by a run that was killed
         return _run_locked(config, folder, done, options, versions=versions, t_start=t_start,
-                           on_frames=on_frames)
+                           on_frames=on_frames, on_step=on_step or (lambda _: None))
 
 
 def _run_locked(config: RunConfig, folder: OutputFolder, done: Callable[[JobResult], None],
                 options: ExecOptions, *, versions: dict[str, str] | None, t_start: float,
-                on_frames: Callable[[str, int], None] | None) -> RunResult:
+                on_frames: Callable[[str, int], None] | None,
+                on_step: Callable[[str], None]) -> RunResult:
     out_dir, o = folder.path, options
     # sequence figures are drawn by the jobs, in parallel (on a Dask cluster the workers may
     # not see this folder: drawn here then)
@@ -106,6 +110,8 @@ def _run_locked(config: RunConfig, folder: OutputFolder, done: Callable[[JobResu
         failures += res.failures
         notes += res.notes
     t_cells = time.perf_counter()
+    on_step("scoring" + (" and summary plots" if o.plots and config.output.plots != "none"
+                         else ""))
     drawn = o.plots and config.output.plots == "all"
     folder.clear_stale(_figure_stems(config, cells) if drawn else None,
                        summary=o.plots and config.output.plots != "none")
@@ -128,6 +134,7 @@ def _run_locked(config: RunConfig, folder: OutputFolder, done: Callable[[JobResu
                         notes=notes + list(board.notes), failed=failed,
                         executor=ExecutorInfo(kind=o.executor, workers=o.workers,
                                               resume=o.resume, cached_measurements=o.use_cache))
+    on_step("report.html")
     write_json(out_dir / "run.json", record.to_json())
     write_report_html(out_dir, record)
     return RunResult(out_dir, cells, board, timings, failures, notes)

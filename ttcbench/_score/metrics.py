@@ -74,7 +74,7 @@ LEADS_S: tuple[float, ...] = (1.0, 2.0, 4.0)
 
 
 #: where a metric can be shown (see :class:`Metric`)
-Place = Literal["board", "intervals", "warnings", "segmenters"]
+Place = Literal["board", "intervals", "warnings", "segmenters", "terminal"]
 #: the metric a leaderboard is ranked by unless ``metrics.rank_by`` says otherwise
 DEFAULT_RANK = "rte_median_1_3s"
 #: what ranks when the configured ranking metric says nothing (empty or equal for every row)
@@ -143,13 +143,17 @@ class Metric:
         A count (summed over sequences, shown as an integer).
     shown : mapping of place to int
         Where the metric is shown, and its position there (lower first): ``board`` (the
-        columns of ``leaderboard.md``, the terminal and ``report.html`` beside the ranking
-        metric), ``intervals`` (a bootstrap interval in ``leaderboard.csv`` and ``compare``),
-        ``warnings`` (the warning tables of each policy), ``segmenters`` (``segmenters.csv``,
-        a segmenter's measurement on its own). Every metric is a column of
+        columns of ``leaderboard.md`` and of ``report.html``'s full board beside the ranking
+        metric), ``terminal`` (the few beside it in the terminal summary and the compact
+        board of ``report.html``), ``intervals`` (a bootstrap interval in ``leaderboard.csv``
+        and ``compare``), ``warnings`` (the warning tables of each policy), ``segmenters``
+        (``segmenters.csv``, a segmenter's measurement on its own). Every metric is a column of
         ``leaderboard.csv`` and ``per_sequence.csv`` in any case.
     inf_text : str
         How an infinite value reads in the Markdown tables (``never`` for a convergence).
+    label : str
+        A short header for people (``RTE 1-3 s``) where space is scarce (the terminal,
+        ``report.html``); the name otherwise.
     """
 
     name: str
@@ -160,6 +164,7 @@ class Metric:
     count: bool = False
     shown: Mapping[Place, int] = field(default_factory=dict)
     inf_text: str = "inf"
+    label: str = ""
 
 
 def _rte_bin_metrics() -> list[Metric]:
@@ -169,7 +174,8 @@ def _rte_bin_metrics() -> list[Metric]:
     # the 1-3 s median: the time a robot has to brake, the default ranking
     return [Metric(f"rte_{q}_{_bin_name(lo, hi)}", "ratio",
                    f"{q} over frames with true TTC in [{lo:g}, {hi:g}) s", of(lo, hi, pct),
-                   shown={"board": 1, "intervals": 3} if (lo, hi, q) == (1, 3, "median") else {})
+                   shown={"board": 1, "intervals": 3} if (lo, hi, q) == (1, 3, "median") else {},
+                   label=f"RTE {'' if q == 'median' else q + ' '}{lo:g}-{hi:g} s")
             for lo, hi in TTC_BINS_S for q, pct in (("median", 50), ("p90", 90))]
 
 
@@ -193,7 +199,8 @@ def _collision_metrics() -> list[Metric]:
 
     return [Metric(f"cf_err_{q}_{lead:g}s", "frames",
                    f"{q} over frames at most {lead:g} s before the true contact", of(lead, pct),
-                   shown={"board": 4, "intervals": 4} if (lead, q) == (2, "median") else {})
+                   shown={"board": 4, "intervals": 4, "terminal": 2} if (lead, q) == (2, "median")
+                   else {}, label=f"contact err{'' if q == 'median' else ' ' + q} {lead:g} s")
             for lead in LEADS_S for q, pct in (("median", 50), ("p90", 90))]
 
 
@@ -223,9 +230,10 @@ def _invalid_rate(s: Scores) -> float:
 #: every metric, in table order
 METRICS: tuple[Metric, ...] = (
     Metric("rte_median", "ratio", "median over approaching frames of all sequences",
-           lambda s: stat(s.rte, 50), shown={"board": 2, "intervals": 1}),
+           lambda s: stat(s.rte, 50), shown={"board": 2, "intervals": 1, "terminal": 1},
+           label="RTE"),
     Metric("rte_p90", "ratio", "90th percentile over approaching frames",
-           lambda s: stat(s.rte, 90), shown={"board": 3, "intervals": 2}),
+           lambda s: stat(s.rte, 90), shown={"board": 3, "intervals": 2}, label="RTE p90"),
     *_rte_bin_metrics(),
     Metric("rte_median_range", "ratio", "median over frames with true TTC within the "
            "options' rte_range_s (default 2-14 s)",
@@ -252,7 +260,8 @@ METRICS: tuple[Metric, ...] = (
            shown={"warnings": 4}),
     Metric("missed_warnings", "sequences", "count of required warnings not given in time",
            lambda s: s.warning_sum("missed"), count=True,
-           shown={"board": 12, "intervals": 7, "warnings": 1}),
+           shown={"board": 12, "intervals": 7, "warnings": 1, "terminal": 3},
+           label="missed warnings"),
     Metric("warnings_required", "sequences", "count", lambda s: s.warning_sum("required"),
            higher_is_better=True, count=True, shown={"warnings": 2}),
     Metric("false_alarms", "onsets", "warning onsets on sequences without contact",
@@ -301,7 +310,7 @@ METRICS: tuple[Metric, ...] = (
            shown={"segmenters": 7}),
     Metric("model_us_per_frame", "us", "mean over frames", lambda s: s.cost("model")),
     Metric("us_per_frame", "us", "mean over frames: segmentation + model", _us_per_frame,
-           shown={"board": 14}),
+           shown={"board": 14, "terminal": 4}, label="cost"),
     Metric("frames_scored", "frames", "approaching frames",
            lambda s: float(np.isfinite(s.rte).sum()), higher_is_better=True, count=True),
 )

@@ -21,6 +21,7 @@ __all__ = ["main"]
 
 def _parser() -> argparse.ArgumentParser:
     from ttcbench import __version__
+    from ttcbench._cli.run import add_run_parser
     from ttcbench._data.cli import add_data_parser
 
     # accepted before or after the command; SUPPRESS keeps a subcommand from resetting them
@@ -41,26 +42,8 @@ def _parser() -> argparse.ArgumentParser:
         return parser(name, parents=[common], **kw)
 
     sub.add_parser = add_parser  # type: ignore[method-assign]
-    run = sub.add_parser("run", help="run a benchmark config")
-    run.add_argument("config", type=Path, help="YAML run configuration")
-    run.add_argument("--out", type=Path, help="output folder (default: the config's output.dir)")
-    run.add_argument("--quiet", action="store_true", help="no progress or leaderboard output")
-    run.add_argument("--workers", type=int, default=None,
-                     help="worker processes (default: the number of cores; 1 = serial)")
-    run.add_argument("--no-plots", action="store_true", help="do not write plots")
-    run.add_argument("--resume", action="store_true",
-                     help="reuse the finished cells of an earlier, interrupted run in --out")
-    run.add_argument("--cache-dir", type=Path,
-                     help="measurement cache shared between runs (default: OUT/cache)")
-    run.add_argument("--no-cache", action="store_true", help="segment again, cache nothing")
-    run.add_argument("--executor", choices=("process", "dask"), default="process",
-                     help="process pool (default) or a Dask cluster")
-    run.add_argument("--dask-address", metavar="tcp://HOST:PORT",
-                     help="Dask scheduler (default: a local cluster of --workers workers)")
-    run.add_argument("--cell-timeout", type=_timeout, metavar="SECONDS",
-                     help="limit of one plugin's time on one sequence: seconds, 'auto' "
-                          "(60 s + 1 s per frame) or 'none' (default: the config's "
-                          "run.cell_timeout_s, auto)")
+    add_run_parser(sub, _timeout)
+    sub.add_parser("suites", help="list the suites shipped with ttcbench (ttcbench run NAME)")
     rep = sub.add_parser("report", help="rebuild leaderboard and plots from predictions.csv")
     rep.add_argument("dir", type=Path, help="a run's output folder")
     rep.add_argument("--plots", choices=("all", "summary", "none"),
@@ -130,93 +113,33 @@ def _cmd_plugins(strict: bool) -> int:
     return 0
 
 
-def _cmd_run(args: argparse.Namespace) -> int:
-    from ttcbench._api.host import load_plugins
-    from ttcbench._run.executors import default_workers
-    from ttcbench._run.options import ExecOptions
-    from ttcbench._run.progress import Progress
-    from ttcbench._run.resolve import load_config
-    from ttcbench._run.runner import run
-    from ttcbench._score.leaderboard import markdown
-    from ttcbench.errors import ConfigError
+def _cmd_suites() -> int:
+    from ttcbench._run.suites import suites
 
-    host = load_plugins(strict=args.strict_plugins or None)
-    config = load_config(args.config, host)
-    out = args.out or (_config_relative(config.path, config.output.dir)
-                       if config.output.dir else None)
-    if out is None:
-        raise ConfigError("no output folder: pass --out DIR or set output.dir in the config")
-    if out.exists() and not out.is_dir():
-        raise ConfigError(f"--out '{out}' exists and is not a directory")
-    workers = args.workers if args.workers is not None else default_workers()
-    if workers < 1:
-        raise ConfigError(f"'--workers' must be >= 1 (got {workers})")
-    if args.dask_address and args.executor != "dask":
-        raise ConfigError("'--dask-address' needs '--executor dask'")
-    options = ExecOptions(workers=workers, executor=args.executor,
-                          dask_address=args.dask_address,
-                          cell_timeout_s="config" if args.cell_timeout is None
-                          else args.cell_timeout, plots=not args.no_plots,
-                          resume=args.resume, cache_dir=args.cache_dir,
-                          use_cache=not args.no_cache)
-    total = len(config.sequences) * len(config.segmenters) * len(config.models)
-    bar = Progress(total, frames={s.name: len(s.source) for s in config.sequences}
-                   ) if not args.quiet else None
-    try:
-        result = run(config, out, options, versions=host.versions(),
-                     progress=bar.advance if bar else None,
-                     on_frames=bar.frames if bar else None)
-    except KeyboardInterrupt:
-        print(f"\nttcbench: interrupted; finished cells are kept in {out / 'cells'}. Resume "
-              f"with: {_resume_command(args.argv, out)}", file=sys.stderr)
-        return 130
-    if not args.quiet:
-        print(markdown(result.leaderboard), end="")
-        print(f"wrote {out}/ (predictions, leaderboard, per-sequence, timings, run.json"
-              f"{', plots' if not args.no_plots else ''}) in {result.timings['total']:.1f} s")
-    for note in result.notes:
-        print(f"ttcbench: note: {note}", file=sys.stderr)
-    if result.failures:
-        names = ", ".join("/".join(f.key) for f in result.failures[:10])
-        more = f" and {len(result.failures) - 10} more" if len(result.failures) > 10 else ""
-        print(f"ttcbench: {len(result.failures)} cell(s) failed: {names}{more}; "
-              f"tracebacks in {out / 'errors.log'}", file=sys.stderr)
-        return 1
+    found = suites()
+    width = max((len(n) for n in found), default=0)
+    for name, (path, text) in found.items():
+        print(f"  {name:<{width}}  {text[:100 - width - 4] or path}")
+    if not found:
+        print("  (none: this installation carries no configs/)")
     return 0
-
-
-def _config_relative(config: Path | None, path: str) -> Path:
-    """``output.dir`` resolves from the config's folder, as every path in a config does."""
-    p = Path(path).expanduser()
-    return p if p.is_absolute() or config is None else config.parent / p
-
-
-def _resume_command(argv: list[str], out: Path) -> str:
-    """The command line that was run, with ``--out`` made explicit and ``--resume`` added."""
-    import shlex
-
-    words = list(argv)
-    if "--out" not in words and not any(w.startswith("--out=") for w in words):
-        words += ["--out", str(out)]
-    if "--resume" not in words:
-        words.append("--resume")
-    return shlex.join(["ttcbench", *words])
 
 
 def _cmd_report(args: argparse.Namespace) -> int:
     from ttcbench._runs.rebuild import rebuild
-    from ttcbench._score.leaderboard import markdown
+    from ttcbench._score.terminal import summary_table, terminal_width
 
-    print(markdown(rebuild(args.dir, plots=args.plots)), end="")
+    board = rebuild(args.dir, plots=args.plots)
+    print(summary_table(board, board.ranked_by, width=terminal_width(), limit=20), end="")
     return 0
 
 
 def _cmd_leaderboard(args: argparse.Namespace) -> int:
     from ttcbench._runs.merge import merge_runs
-    from ttcbench._score.leaderboard import board_markdown
+    from ttcbench._score.terminal import summary_table, terminal_width
 
     board = merge_runs(args.runs, args.out)
-    print(board_markdown(board, board.ranked_by), end="")
+    print(summary_table(board, board.ranked_by, width=terminal_width(), limit=20), end="")
     print(f"wrote {args.out}/ (leaderboard, per-sequence, warnings, run.json, plots)")
     return 0
 
@@ -290,12 +213,15 @@ def _cmd_data(args: argparse.Namespace) -> int:
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the ``ttcbench`` command."""
+    from ttcbench._cli.run import cmd_run
+
     args = _parser().parse_args(argv)
     args.argv = list(sys.argv[1:] if argv is None else argv)
     # the shared options default to SUPPRESS, so that a subcommand cannot reset them
     args.debug = getattr(args, "debug", False)
     args.strict_plugins = getattr(args, "strict_plugins", False)
-    commands = {"plugins": lambda: _cmd_plugins(args.strict_plugins), "run": lambda: _cmd_run(args),
+    commands = {"plugins": lambda: _cmd_plugins(args.strict_plugins), "run": lambda: cmd_run(args),
+                "suites": _cmd_suites,
                 "report": lambda: _cmd_report(args), "bench": lambda: _cmd_bench(args),
                 "synth": lambda: _cmd_synth(args), "data": lambda: _cmd_data(args),
                 "leaderboard": lambda: _cmd_leaderboard(args),

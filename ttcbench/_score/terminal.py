@@ -1,0 +1,118 @@
+"""The leaderboard as the terminal shows it: a compact ``rich`` table that fits 100 columns.
+
+Columns: the rank range, segmenter, model, the ranking metric with its bootstrap interval,
+then the metrics declared for the ``terminal`` (:func:`~ttcbench._score.metrics.shown_in`)
+or those ``--columns`` names. Numbers as :mod:`ttcbench._score.display` formats them. A
+column whose value is missing or the same in every row says nothing to compare by: it is left
+out, and a note under the table names it with its common value.
+"""
+
+from __future__ import annotations
+
+import io
+import textwrap
+import math
+from collections.abc import Mapping, Sequence
+from typing import Any
+
+from ttcbench._score.display import format_value, header, legend
+from ttcbench._score.metrics import metric_names, shown_in
+
+__all__ = ["WIDTH", "check_columns", "summary_table", "terminal_width"]
+
+#: the widest a summary is by default (a terminal narrower than this gets its own width)
+WIDTH = 100
+
+
+def check_columns(names: Sequence[str]) -> list[str]:
+    """The unknown names among ``names`` (``--columns``)."""
+    known = set(metric_names()) | {"status", "sequences", "p_worse_than_best"}
+    return [n for n in names if n not in known]
+
+
+def _ranked_text(row: Mapping[str, Any], by: str) -> str:
+    lo, hi = row.get(f"{by}_ci_lo"), row.get(f"{by}_ci_hi")
+    text = format_value(by, row.get(by), unit=False)
+    if isinstance(lo, float) and isinstance(hi, float) and math.isfinite(lo) \
+            and math.isfinite(hi):
+        text += f" [{format_value(by, lo, unit=False)}, {format_value(by, hi, unit=False)}]"
+    return text
+
+
+def _two_lines(text: str, extra: str = "") -> str:
+    """``RTE 1-3 s (%)`` as ``RTE 1-3 s`` over ``(%)``: narrow columns, whole words."""
+    label, _, unit = text.rpartition(" (")
+    if not label:
+        return f"{text}\n{extra}".rstrip()
+    return f"{label}\n({unit} {extra}".rstrip() if extra else f"{label}\n({unit}"
+
+
+def _constant(rows: Sequence[Mapping[str, Any]], col: str) -> str | None:
+    """The one text every row shows in ``col``, or None when they differ."""
+    texts = {format_value(col, r.get(col)) for r in rows}
+    return texts.pop() if len(texts) == 1 and len(rows) > 1 else None
+
+
+def summary_table(board: Sequence[Mapping[str, Any]], ranked_by: str, *,
+                  columns: Sequence[str] | None = None, width: int = WIDTH,
+                  limit: int | None = None, color: bool = False) -> str:
+    """The board as text: a table of at most ``width`` columns and the notes under it.
+
+    ``limit`` shows the best ``limit`` rows only (and says how many are left out).
+    """
+    from rich import box
+    from rich.console import Console
+    from rich.table import Table
+
+    extra = [c for c in (columns if columns is not None else shown_in("terminal"))
+             if c != ranked_by]
+    rows = list(board)[:limit] if limit else list(board)
+    notes: list[str] = []
+    kept: list[str] = []
+    for col in extra:
+        common = _constant(rows, col) if columns is None else None
+        if common is None:
+            kept.append(col)
+        else:
+            notes.append(f"{col}: {common} in every row")
+    failed = [r for r in rows if r.get("status") not in (None, "", "ok")]
+    table = Table(box=box.SIMPLE_HEAD, pad_edge=False, show_edge=False, padding=(0, 1))
+    table.add_column("rank", no_wrap=True)
+    table.add_column("segmenter", overflow="fold")
+    table.add_column("model", overflow="fold")
+    table.add_column(_two_lines(header(ranked_by, short=True), "[CI]"), justify="right",
+                     overflow="fold")
+    for col in kept:
+        table.add_column(_two_lines(header(col, short=True)), justify="right",
+                         overflow="fold")
+    for r in rows:
+        rank = str(r.get("rank_range") or format_value("rank", r.get("rank")))
+        mark = " !" if r in failed else ""
+        table.add_row(rank + mark, str(r.get("segmenter", "")), str(r.get("model", "")),
+                      _ranked_text(r, ranked_by),
+                      *(format_value(c, r.get(c), unit=False) for c in kept))
+    buf = io.StringIO()
+    console = Console(file=buf, width=width, color_system="standard" if color else None,
+                      force_terminal=color, highlight=False)
+    console.print(table)
+    foot = [f"Ranked by {ranked_by}; [lo, hi]: its bootstrap interval; a rank range spans "
+            "the places no significant difference separates. RTE: relative TTC error; "
+            "contact err: error of the forecast collision frame.",
+            legend([ranked_by, *kept]) + "."]
+    if limit and len(board) > limit:
+        foot.append(f"The best {limit} of {len(board)} rows; all in leaderboard.csv.")
+    if failed:
+        foot.append(f"!: {len(failed)} row(s) lost sequences (status in leaderboard.csv).")
+    if notes:
+        foot.append("Left out (the same in every row): " + "; ".join(notes) + ".")
+    return buf.getvalue() + "".join(textwrap.fill(line, width) + "\n" for line in foot)
+
+
+def terminal_width() -> int:
+    """:data:`WIDTH`, or the terminal's width when stdout is a narrower terminal."""
+    import shutil
+    import sys
+
+    if not sys.stdout.isatty():
+        return WIDTH
+    return min(WIDTH, shutil.get_terminal_size((WIDTH, 24)).columns)
