@@ -65,3 +65,11 @@ def test_the_wheels_install_into_a_fresh_venv_and_register(wheels: Path, tmp_pat
                  ".is_file(), r.files('ttcbench._data').joinpath('registry.yaml').is_file())",
                  cwd=tmp_path)
     assert str(env) in where.stdout and "True True" in where.stdout, where.stderr
+    # the shipped suites travel with the wheel: run one by name, away from any checkout
+    listed = _run(env / "bin" / "ttcbench", "suites", cwd=tmp_path)
+    assert listed.returncode == 0 and re.search(r"^  quick +The quick start", listed.stdout,
+                                                re.M), listed.stdout + listed.stderr
+    quick = _run(env / "bin" / "ttcbench", "run", "quick", "--no-plots", "--quiet",
+                 "--set", "sequences.red-cylinder.synthetic.frames=30", cwd=tmp_path)
+    assert quick.returncode == 0, quick.stderr
+    assert len(list((tmp_path / "runs").glob("quick-*/leaderboard.csv"))) == 1

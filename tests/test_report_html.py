@@ -1,11 +1,15 @@
-"""``report.html`` in a real browser: it renders, is not blank, and shows every leaderboard row."""
+"""``report.html`` in a real browser: it renders, is not blank, shows every leaderboard row, and
+every table sorts by a click on a header with no error in the console."""
 
 from __future__ import annotations
 
 import csv
+import json
+import math
 import re
 import shutil
 import subprocess
+from html.parser import HTMLParser
 from pathlib import Path
 
 import cv2
@@ -37,7 +41,8 @@ def report(tmp_path_factory) -> Path:
     root = tmp_path_factory.mktemp("html")
     cfg = write_config(root / "c.yaml", {
         "name": "html", "description": "three short <scenes> & a check",
-        "segmenters": ["saturated"], "models": ["inverse-line", "twopoint"],
+        "segmenters": ["saturated", "color"], "models": ["inverse-line", "twopoint"],
+        "policies": ["threshold", "hysteresis"],
         "sequences": [{"name": f"s{i}", "synthetic": short_scene(seed=i, frames=30)}
                       for i in range(3)]})
     res = run_cli("run", str(cfg), "--out", str(root / "out"), "--quiet", "--workers", "1")
@@ -68,4 +73,92 @@ def test_report_renders_every_leaderboard_row_in_chromium(report: Path, tmp_path
     assert table is not None, dom[:2000]
     rendered = len(re.findall(r"<tr>", table.group(1).split("<tbody>", 1)[1]))
     with (report / "leaderboard.csv").open() as fh:
-        assert rendered == len(list(csv.DictReader(fh))) == 2
+        assert rendered == len(list(csv.DictReader(fh))) == 4
+
+
+#: run first in the page: every error and console.error is kept
+_CATCH = ("<script>window.__errors = []; window.addEventListener('error', function (e) "
+          "{ __errors.push(String(e.message)); }); var _ce = console.error; console.error = "
+          "function () { __errors.push(Array.from(arguments).join(' ')); _ce.apply(console, "
+          "arguments); };</script>")
+#: run last: click the header of each table's last numeric column (its second one when that
+#: is constant), as a person would, then record the errors
+_CLICK = """<script>
+document.querySelectorAll("table.sortable").forEach(function (table) {
+  var heads = Array.from(table.tHead.rows[0].cells), body = table.tBodies[0];
+  var pick = -1;
+  heads.forEach(function (th, i) {
+    var vals = Array.from(body.rows).map(function (tr) { return tr.cells[i].dataset.v; });
+    if (vals.every(function (v) { return v !== undefined; }) && new Set(vals).size > 1) pick = i;
+  });
+  if (pick < 0) pick = 1;
+  heads[pick].click();
+  table.dataset.clicked = pick;
+});
+document.body.dataset.errors = JSON.stringify(window.__errors);
+</script>"""
+
+
+class _Tables(HTMLParser):
+    """Each table's id, clicked column and, per body row, the cells' (data-v, text)."""
+
+    def __init__(self) -> None:
+        super().__init__()
+        self.tables: dict[str, dict] = {}
+        self.errors: list[str] | None = None
+        self._table: dict | None = None
+        self._cell: list | None = None
+
+    def handle_starttag(self, tag, attrs):
+        a = dict(attrs)
+        if tag == "body" and "data-errors" in a:
+            self.errors = json.loads(a["data-errors"])
+        if tag == "table" and "sortable" in (a.get("class") or ""):
+            self._table = {"clicked": int(a.get("data-clicked", -1)), "rows": [],
+                           "dir": None}
+            self.tables[a["id"]] = self._table
+        elif self._table is not None and tag == "th" and a.get("data-dir"):
+            self._table["dir"] = a["data-dir"]
+        elif self._table is not None and tag == "tr":
+            self._table["rows"].append([])
+        elif self._table is not None and tag == "td":
+            self._cell = [a.get("data-v"), ""]
+            self._table["rows"][-1].append(self._cell)
+
+    def handle_data(self, data):
+        if self._cell is not None:
+            self._cell[1] += data
+
+    def handle_endtag(self, tag):
+        if tag == "td":
+            self._cell = None
+        elif tag == "table":
+            self._table = None
+
+
+def test_every_table_sorts_by_a_click_with_no_console_error(report: Path, tmp_path: Path):
+    browser = _browser()
+    page = (report / "report.html").read_text()
+    assert "<head>" in page and "</body>" in page
+    page = page.replace("<head>", "<head>" + _CATCH, 1).replace("</body>", _CLICK + "</body>")
+    test_page = tmp_path / "report.html"
+    test_page.write_text(page)
+    dom = _chromium(browser, "--virtual-time-budget=5000", "--dump-dom",
+                    test_page.resolve().as_uri()).stdout
+    parsed = _Tables()
+    parsed.feed(dom)
+    assert parsed.errors == [], parsed.errors
+    expected = {"leaderboard", "leaderboard-all", "heatmap", "warnings", "segmenters"}
+    assert expected <= set(parsed.tables), sorted(parsed.tables)
+    for table_id, table in parsed.tables.items():
+        rows = [r for r in table["rows"] if r]
+        col = table["clicked"]
+        assert col >= 0 and table["dir"] == "up", f"{table_id}: the click did not sort"
+        keys = [r[col][0] for r in rows]
+        assert all(k is not None for k in keys), f"{table_id}: column {col} holds no numbers"
+        numbers = [float(k) for k in keys if k != ""]
+        assert numbers == sorted(numbers), f"{table_id}: {numbers}"
+        assert len(set(numbers)) > 1 or table_id == "heatmap", f"{table_id}: a constant column"
+        missing = [i for i, k in enumerate(keys) if k == ""]
+        assert missing == list(range(len(numbers), len(keys))), f"{table_id}: '-' not last"
+        assert all(math.isfinite(x) or x == math.inf for x in numbers)

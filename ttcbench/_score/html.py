@@ -1,31 +1,34 @@
-"""``report.html``: the run in one self-contained page (Jinja2; plots embedded, no network).
+"""``report.html``: the run in one self-contained page (Jinja2; figures embedded, no network).
 
-The sortable leaderboard with rank ranges and the ranking metric's interval, the warnings and
-segmenter tables, the summary plots, a section per sequence with its figures and measured-box
-thumbnails, and the run's provenance. Written with every run, by ``ttcbench report`` and by
-``ttcbench leaderboard``.
+First the answer (the best pairs as a forest plot of the ranking metric with its intervals,
+and a segmenter x model heat map of it), then the compact leaderboard (filterable; every
+column behind a toggle), the warning and segmenter tables, the summary plots, a section per
+sequence with its figures and measured-box thumbnails, and the run's provenance, under a
+table of contents. Every table sorts by a click on a header. Written with every run, by
+``ttcbench report`` and by ``ttcbench leaderboard``.
 """
 
 from __future__ import annotations
 
 import base64
-import csv
 import html
 import math
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
-from ttcbench._files import atomic_write_text, fmt
+from ttcbench._files import atomic_write_text
 from ttcbench._record import RunRecord
+from ttcbench._score.display import format_value, legend
+from ttcbench._score.html_figures import forest_svg, heat_map
+from ttcbench._score.html_tables import as_float, html_table, read_csv
+from ttcbench._score.metrics import shown_in
 
 __all__ = ["write_report_html"]
 
-_SUMMARY = (("rte_vs_lead.png", "median relative TTC error against the true TTC"),
+_SUMMARY = (("rte_vs_lead.png", "median relative TTC error against the true TTC, best pairs"),
             ("calibration.png", "interval calibration: covered share against nominal level"),
             ("leaderboard.png", "the ranking metric per row"))
-_TEXT = {"rank", "rank_range", "segmenter", "model", "policy", "status", "run", "created",
-         "segmenter_distribution", "model_distribution"}
 
 
 def _uri(path: Path) -> str:
@@ -33,53 +36,31 @@ def _uri(path: Path) -> str:
     return f"data:image/{kind};base64," + base64.b64encode(path.read_bytes()).decode("ascii")
 
 
-def _read(path: Path) -> tuple[list[str], list[dict[str, str]]]:
-    if not path.is_file():
-        return [], []
-    with path.open(newline="", encoding="utf-8") as fh:
-        reader = csv.DictReader(fh)
-        return list(reader.fieldnames or []), list(reader)
+def _composed(row: Mapping[str, str], ranked_by: str) -> dict[str, tuple[str, float]]:
+    """The rank range and the ranking metric with its interval, as the tables show them."""
+    v = as_float(row.get(ranked_by))
+    lo, hi = as_float(row.get(f"{ranked_by}_ci_lo")), as_float(row.get(f"{ranked_by}_ci_hi"))
+    text = html.escape(format_value(ranked_by, v))
+    if math.isfinite(lo) and math.isfinite(hi):
+        low, high = (html.escape(format_value(ranked_by, x, unit=False)) for x in (lo, hi))
+        text += f' <span class="ci">[{low}, {high}]</span>'
+    rank = row.get("rank_range") or row.get("rank") or ""
+    return {"rank": (html.escape(rank), as_float(row.get("rank"))), ranked_by: (text, v)}
 
 
-def _cell(text: str | None) -> str:
-    """A CSV value as shown: numbers to 4 significant digits, blank as '-'."""
-    if text in (None, ""):
-        return "-"
-    try:
-        value = float(str(text))
-    except ValueError:
-        return html.escape(str(text))
-    if math.isinf(value):
-        return "inf" if value > 0 else "-inf"
-    return fmt(float(f"{value:.4g}"), 4)
-
-
-def _table(rows: Sequence[dict[str, str]], columns: Sequence[str], table_id: str,
-           heads: dict[str, str] | None = None) -> str:
-    """An HTML table of CSV rows (escaped); ``heads`` renames columns."""
-    heads = heads or {}
-    head = "".join(f'<th class="{"text" if c in _TEXT else "num"}">'
-                   f"{html.escape(heads.get(c, c))}</th>" for c in columns)
-    body = ["<tr>" + "".join(f'<td class="{"text" if c in _TEXT else "num"}">'
-                             f"{row[c] if c.startswith('_') else _cell(row.get(c))}</td>"
-                             for c in columns) + "</tr>" for row in rows]
-    return (f'<table class="sortable" id="{table_id}"><thead><tr>{head}</tr></thead><tbody>'
-            + "\n".join(body) + "</tbody></table>")
-
-
-def _leaderboard(out_dir: Path, ranked_by: str) -> str:
-    fields, rows = _read(out_dir / "leaderboard.csv")
-    for r in rows:
-        shown = _cell(r.get(ranked_by))
-        lo, hi = r.get(f"{ranked_by}_ci_lo"), r.get(f"{ranked_by}_ci_hi")
-        if lo and hi:
-            shown += f" [{_cell(lo)}, {_cell(hi)}]"
-        r["_ranked"] = shown
-        r["_rank"] = html.escape(r.get("rank_range") or r.get("rank") or "")
-    skip = {"rank", "rank_range", "segmenter", "model", ranked_by}
-    columns = ["_rank", "segmenter", "model", "_ranked",
-               *(c for c in fields if c not in skip and "_ci_" not in c)]
-    return _table(rows, columns, "leaderboard", {"_rank": "rank", "_ranked": ranked_by})
+def _boards(out_dir: Path, ranked_by: str) -> tuple[str, str, list[dict[str, str]], list[str]]:
+    """The compact board, the full board, the rows and the compact board's metrics."""
+    fields, rows = read_csv(out_dir / "leaderboard.csv")
+    shown = [_composed(r, ranked_by) for r in rows]
+    key = [c for c in ("rank", "segmenter", "model") if c in fields]
+    metrics = [c for c in shown_in("terminal") if c != ranked_by and c in fields]
+    status = ["status"] if any(r.get("status") not in ("", "ok", None) for r in rows) else []
+    compact = html_table(rows, [*key, ranked_by, *metrics, *status], "leaderboard",
+                         shown=shown)
+    rest = [c for c in fields if c not in (*key, ranked_by, "rank_range") and "_ci_" not in c]
+    full = html_table(rows, [*key, ranked_by, *rest], "leaderboard-all", shown=shown,
+                      short=False)
+    return compact, full, rows, [ranked_by, *metrics]
 
 
 def _sequences(out_dir: Path, record: RunRecord) -> list[dict[str, Any]]:
@@ -105,6 +86,24 @@ def _provenance(record: RunRecord) -> list[tuple[str, str]]:
     return [(k, v) for k, v in rows if v]
 
 
+def _table_of(out_dir: Path, name: str, table_id: str) -> str:
+    fields, rows = read_csv(out_dir / name)
+    return html_table(rows, fields, table_id) if rows else ""
+
+
+def _best(rows: Sequence[Mapping[str, str]], ranked_by: str) -> str:
+    """One sentence: the best pair and how many share its place."""
+    if not rows:
+        return ""
+    first = rows[0]
+    tied = [r for r in rows if (r.get("rank_range") or "").split("-")[0] == "1"]
+    value = format_value(ranked_by, as_float(first.get(ranked_by)))
+    more = (f"; {len(tied) - 1} more pair(s) share rank 1 within the intervals"
+            if len(tied) > 1 else "")
+    return (f"Best: {first.get('segmenter')} / {first.get('model')}, {ranked_by} {value}"
+            f"{more}.")
+
+
 def write_report_html(out_dir: Path, record: RunRecord) -> Path:
     """Write ``out_dir/report.html`` from the run's tables, plots and ``record`` (run.json)."""
     import jinja2
@@ -113,15 +112,16 @@ def write_report_html(out_dir: Path, record: RunRecord) -> Path:
                              autoescape=jinja2.select_autoescape(["html", "j2"]))
     ranked_by = record.ranked_by
     plots = out_dir / "plots"
-    warn_fields, warn_rows = _read(out_dir / "warnings.csv")
-    seg_fields, seg_rows = _read(out_dir / "segmenters.csv")
+    compact, full, rows, columns = _boards(out_dir, ranked_by)
     level = float(record.metrics.get("ci_level", 0.95))
+    tables = {"leaderboard": compact, "leaderboard_all": full,
+              "warnings": _table_of(out_dir, "warnings.csv", "warnings"),
+              "segmenters": _table_of(out_dir, "segmenters.csv", "segmenters")}
     page = env.get_template("report.html.j2").render(
         name=record.name or out_dir.name, description=record.description,
         ranked_by=ranked_by, ci_percent=f"{level * 100:g}", notes=list(record.notes),
-        tables={"leaderboard": _leaderboard(out_dir, ranked_by),
-                "warnings": _table(warn_rows, warn_fields, "warnings") if warn_rows else "",
-                "segmenters": _table(seg_rows, seg_fields, "segmenters") if seg_rows else ""},
+        best=_best(rows, ranked_by), forest=forest_svg(rows, ranked_by),
+        heat=heat_map(rows, ranked_by), legend=legend(columns), tables=tables,
         summary=[(title, _uri(plots / name)) for name, title in _SUMMARY
                  if (plots / name).is_file()],
         sequences=_sequences(out_dir, record), provenance=_provenance(record))

@@ -24,10 +24,6 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ttcbench._cell import (
-    BBOX_H,
-    BBOX_W,
-    BBOX_X,
-    BBOX_Y,
     FRAME,
     SIZE,
     SIZE_MEAS,
@@ -40,6 +36,7 @@ from ttcbench._cell import (
 from ttcbench._files import atomic_write
 from ttcbench._score.frames import cell_frame_errors
 from ttcbench._score.grid import select
+from ttcbench._score.thumbnails import boxes_figure
 
 if TYPE_CHECKING:  # the workers draw sequence figures without the scoring tables
     from ttcbench._score.leaderboard import Board
@@ -83,8 +80,15 @@ def filter_stem(sequence: str, segmenter: str, model: str) -> str:
     return f"{figure_stem(sequence, segmenter)}__{_safe(model)}__filter"
 
 
+#: raster figures at print resolution: lines and labels stay sharp when zoomed
+DPI = 150
+#: pairs drawn on the error-against-lead chart: the best of the board (more lines would
+#: reuse colours and hide each other)
+TOP_PAIRS = 8
+
+
 def _save(fig: Any, path: Path) -> None:
-    atomic_write(path, lambda fh: fig.savefig(fh, dpi=90, format="png"))
+    atomic_write(path, lambda fh: fig.savefig(fh, dpi=DPI, format="png"))
 
 
 def _size_panel(ax: Any, mine: list[tuple[str, Cell]], title: str) -> None:
@@ -140,17 +144,17 @@ def _sequence_figure(plt: Any, cells: Cells, seq: str, seg: str, out: Path) -> N
     plt.close(fig)
 
 
-def _rte_vs_lead(plt: Any, cells: Cells, out: Path) -> None:
-    pairs = list(dict.fromkeys((k.segmenter, k.model) for k in cells))
+def _rte_vs_lead(plt: Any, cells: Cells, pairs: Sequence[tuple[str, str]], out: Path) -> None:
+    """Median RTE per half-second of true TTC, for ``pairs`` (the board's best first)."""
     edges = np.arange(0.0, 10.25, 0.5)
-    fig, ax = plt.subplots(figsize=(8, 4.5))
-    for seg, model in pairs:
-        rte, lead = [], []
-        for k, c in cells.items():
-            if (k.segmenter, k.model) == (seg, model):
-                rte.append(cell_frame_errors(c))
-                lead.append(c.seconds(c[TTC_TRUE]))
-        r, t = np.concatenate(rte), np.concatenate(lead)
+    fig, ax = plt.subplots(figsize=(9, 4.5))
+    styles = itertools.cycle(("-", "--"))
+    for i, (seg, model) in enumerate(pairs):
+        mine = [c for k, c in cells.items() if (k.segmenter, k.model) == (seg, model)]
+        if not mine:
+            continue
+        r = np.concatenate([cell_frame_errors(c) for c in mine])
+        t = np.concatenate([c.seconds(c[TTC_TRUE]) for c in mine])
         centres, medians = [], []
         for lo, hi in itertools.pairwise(edges):
             sel = np.isfinite(r) & (t >= lo) & (t < hi)
@@ -158,15 +162,18 @@ def _rte_vs_lead(plt: Any, cells: Cells, out: Path) -> None:
                 centres.append((lo + hi) / 2)
                 medians.append(float(np.median(r[sel])))
         if centres:
-            ax.plot(centres, medians, "-o", ms=3, lw=1.2, label=f"{seg} / {model}")
+            ax.plot(centres, np.clip(medians, 1e-3, 10.0), next(styles), marker="o", ms=3,
+                    lw=1.4, color=f"C{i % 10}", label=f"{i + 1}. {seg} / {model}")
     ax.set_xlabel("true time to contact (s)")
     ax.set_ylabel("median relative TTC error")
     ax.set_yscale("log")
+    ax.set_ylim(1e-3, 10.0)  # below 0.1 % is exact, above 10x is useless: the rest is noise
     ax.grid(alpha=0.3)
     if ax.get_legend_handles_labels()[0]:  # no line when no frame falls in a bin
-        ax.legend(fontsize=7, ncol=2)
-    # a fixed layout: tight_layout costs another draw
-    fig.subplots_adjust(left=0.1, right=0.98, bottom=0.12, top=0.97)
+        ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0), frameon=False,
+                  title=f"best {len(pairs)} pairs", title_fontsize=8)
+    # a fixed layout: tight_layout costs another draw; the legend sits right of the axes
+    fig.subplots_adjust(left=0.08, right=0.66, bottom=0.12, top=0.97)
     _save(fig, out / "rte_vs_lead.png")
     plt.close(fig)
 
@@ -214,32 +221,8 @@ def _leaderboard(plt: Any, board: Sequence[Mapping[str, Any]], metric: str, out:
     plt.close(fig)
 
 
-def _boxes_figure(cell: Cell, frames: Mapping[int, tuple[Any, float]], path: Path) -> None:
-    """The kept frames side by side, each with the measured box and size drawn on it."""
-    import cv2
-
-    tiles = []
-    for k, (img, scale) in sorted(frames.items()):
-        tile = np.ascontiguousarray(img.copy())
-        x, y, w, h = (float(cell[c][k]) * scale for c in (BBOX_X, BBOX_Y, BBOX_W, BBOX_H))
-        size = float(cell[SIZE_MEAS][k])
-        if np.isfinite([x, y, w, h]).all():
-            cv2.rectangle(tile, (round(x), round(y)), (round(x + w), round(y + h)),
-                          (0, 255, 0), 2)
-        label = f"frame {k}: " + (f"S' {size:.1f} px" if np.isfinite(size) else "not found")
-        for colour, thick in (((0, 0, 0), 3), ((255, 255, 255), 1)):  # outlined: any background
-            cv2.putText(tile, label, (4, 14), cv2.FONT_HERSHEY_SIMPLEX, 0.4, colour, thick,
-                        cv2.LINE_AA)
-        tiles.append(tile)
-    height = max(t.shape[0] for t in tiles)
-    tiles = [np.pad(t, ((0, height - t.shape[0]), (0, 2), (0, 0))) for t in tiles]
-    ok, jpg = cv2.imencode(".jpg", np.hstack(tiles), [cv2.IMWRITE_JPEG_QUALITY, 85])
-    if ok:
-        atomic_write(path, lambda fh: fh.write(jpg.tobytes()))
-
-
 #: bump when a figure's look changes, so that cached figures are redrawn
-_STYLE = 2
+_STYLE = 3
 _KEY_COLUMNS = (FRAME, SIZE_MEAS, SIZE, SIZE_TRUE, TTC_PRED, TTC_TRUE)
 
 
@@ -308,7 +291,7 @@ def sequence_plots(out_dir: Path, cells: Cells,
         if thumbnails:
             cell = next(iter(mine.values()))
             boxes = out / f"{figure_stem(seq, seg)}__boxes.jpg"
-            _boxes_figure(cell, thumbnails, boxes)
+            boxes_figure(cell, thumbnails, boxes)
             written.append(boxes)
     for k, cell in cells.items():
         if (k.segmenter, k.model) in filters:
@@ -330,7 +313,10 @@ def summary_plots(out_dir: Path, cells: Cells, board: Board) -> list[Path]:
     made = [out / "rte_vs_lead.png", out / "leaderboard.png"]
     if cells:
         key = _cells_key(cells)
-        _cached(out / "rte_vs_lead.png", key, lambda: _rte_vs_lead(_pyplot(), cells, out))
+        pairs = list(dict.fromkeys((str(r["segmenter"]), str(r["model"])) for r in board))
+        pairs = pairs[:TOP_PAIRS]
+        _cached(out / "rte_vs_lead.png", _digest(key, pairs),
+                lambda: _rte_vs_lead(_pyplot(), cells, pairs, out))
         _cached(out / "calibration.png", key, lambda: _calibration(_pyplot(), cells, out))
         made.append(out / "calibration.png")
     shown = [(r["segmenter"], r["model"], r.get(metric)) for r in board]

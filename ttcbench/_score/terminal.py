@@ -10,8 +10,8 @@ out, and a note under the table names it with its common value.
 from __future__ import annotations
 
 import io
-import textwrap
 import math
+import textwrap
 from collections.abc import Mapping, Sequence
 from typing import Any
 
