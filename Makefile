@@ -1,6 +1,7 @@
-# ttcbench: `make demo` sets up .venv, installs the core and every plugin, runs the benchmarks
-# into out/ (`make results`: into results/, the committed reference);
-# `make test` installs what it needs, then lints, type-checks and runs the tests.
+# ttcbench: `make demo` sets up .venv, installs the core and every plugin, runs the paper replica
+# and the real suites into out/ (a few minutes); `make results` runs every suite into results/,
+# the committed reference; `make test` installs what it needs, then lints, type-checks, builds
+# the docs and runs the tests; `make docs` builds the documentation into build/site/.
 PYTHON ?= python3
 VENV   := .venv
 BIN    := $(VENV)/bin
@@ -10,7 +11,7 @@ STAMP  := $(VENV)/.installed
 
 CORE_VENV := .venv-core
 
-.PHONY: install demo results test test-core lint typecheck clean dist
+.PHONY: install demo results test test-core lint typecheck docs screenshot clean dist
 
 $(BIN)/python:
 	$(PYTHON) -m venv $(VENV)
@@ -32,31 +33,50 @@ KITTI_DRIVES := kitti-2011_09_26_drive_0001 kitti-2011_09_26_drive_0005
 DATA ?= $(if $(TTCBENCH_DATA),$(TTCBENCH_DATA),../shared/data)
 KITTI_SAMPLE := $(DATA)/real/kitti_sfnd/2011_09_26/2011_09_26_drive_0000_sync
 
-# `make demo` writes into out/ (not versioned), so that running it leaves the tree as it was;
-# `make results` runs the same into results/, the committed reference results
+# `make demo` writes into out/ (not versioned), so that running it leaves the tree as it was:
+# the paper replica, the real spray can and the real KITTI drive (where the data is found)
 DEMO_OUT ?= out
+TTC := $(BIN)/ttcbench
 
 demo: install
-	$(BIN)/ttcbench run configs/paper.yaml --out $(DEMO_OUT)/paper
-	$(BIN)/ttcbench run configs/hard.yaml --out $(DEMO_OUT)/hard --quiet
+	$(TTC) run configs/paper.yaml --out $(DEMO_OUT)/paper
 	@if [ -f "$(DATA)/real/byu_can/gt.csv" ]; then \
-		$(BIN)/ttcbench run configs/real.yaml --out $(DEMO_OUT)/real; \
+		$(TTC) run configs/real.yaml --out $(DEMO_OUT)/real; \
 	else echo "skipping configs/real.yaml: no real data under $(DATA) (set TTCBENCH_DATA)"; fi
-	$(BIN)/ttcbench run configs/real-camera.yaml --out $(DEMO_OUT)/real-camera --quiet
 	@if [ -d "$(KITTI_SAMPLE)" ]; then \
-		$(BIN)/ttcbench run configs/kitti-sample.yaml --out $(DEMO_OUT)/kitti-sample && \
+		$(TTC) run configs/kitti-sample.yaml --out $(DEMO_OUT)/kitti-sample; \
+	else echo "skipping configs/kitti-sample.yaml: no KITTI sample under $(DATA)/real"; fi
+
+# every suite into results/ (the committed reference): the demo's, the quick start, the hard
+# cases, the degraded renders, the KITTI replay, the recommendation over them, then the docs'
+# screenshot of report.html
+RESULTS ?= results
+results:
+	$(MAKE) demo DEMO_OUT=$(RESULTS)
+	$(TTC) run configs/quick.yaml --out $(RESULTS)/quick --quiet
+	$(TTC) run configs/hard.yaml --out $(RESULTS)/hard --quiet
+	$(TTC) run configs/real-camera.yaml --out $(RESULTS)/real-camera --quiet
+	@if [ -d "$(KITTI_SAMPLE)" ]; then \
 		$(BIN)/python -m ttcbench_recorded.profile "$(KITTI_SAMPLE)" \
 			"$$($(BIN)/python -c 'from ttcbench._paths import data_cache_dir as d; print(d())')/profiles/kitti-sfnd.csv" && \
-		$(BIN)/ttcbench run configs/kitti-replay.yaml --out $(DEMO_OUT)/kitti-replay --quiet; \
-	else echo "skipping configs/kitti-sample.yaml, kitti-replay.yaml: no KITTI sample under $(DATA)/real"; fi
-	$(BIN)/ttcbench recommend $(DEMO_OUT)/paper $(DEMO_OUT)/hard $(DEMO_OUT)/real-camera \
-		$(if $(wildcard $(KITTI_SAMPLE)),$(DEMO_OUT)/kitti-sample) --out $(DEMO_OUT)/recommendation.md
-	@if $(BIN)/ttcbench data path $(KITTI_DRIVES) >/dev/null 2>&1; then \
-		$(BIN)/ttcbench run configs/kitti.yaml --out $(DEMO_OUT)/kitti --quiet; \
-	else echo "skipping configs/kitti.yaml: fetch the drives with: $(BIN)/ttcbench data fetch $(KITTI_DRIVES)"; fi
+		$(TTC) run configs/kitti-replay.yaml --out $(RESULTS)/kitti-replay --quiet; \
+	else echo "skipping configs/kitti-replay.yaml: no KITTI sample under $(DATA)/real"; fi
+	$(TTC) recommend $(RESULTS)/paper $(RESULTS)/hard $(RESULTS)/real-camera \
+		$(if $(wildcard $(KITTI_SAMPLE)),$(RESULTS)/kitti-sample) --out $(RESULTS)/recommendation.md
+	@if $(TTC) data path $(KITTI_DRIVES) >/dev/null 2>&1; then \
+		$(TTC) run configs/kitti.yaml --out $(RESULTS)/kitti --quiet; \
+	else echo "skipping configs/kitti.yaml: fetch the drives with: $(TTC) data fetch $(KITTI_DRIVES)"; fi
+	$(MAKE) screenshot
 
-results:
-	$(MAKE) demo DEMO_OUT=results
+# the first screen of the paper suite's report.html, for the README (needs Chromium)
+CHROMIUM ?= chromium
+screenshot:
+	$(CHROMIUM) --headless --no-sandbox --disable-gpu --hide-scrollbars --window-size=1280,1000 \
+		--screenshot=docs/images/report.png "file://$(abspath $(RESULTS)/paper/report.html)"
+
+# the documentation: its result tables are read from results/ at build time
+docs: install
+	NO_MKDOCS_2_WARNING=1 $(BIN)/mkdocs build --strict --quiet
 
 # sdists and wheels of the core and every plugin in dist/, checked as PyPI would
 dist: install
@@ -72,7 +92,7 @@ lint: install
 typecheck: install
 	$(BIN)/mypy
 
-test: lint typecheck test-core
+test: lint typecheck docs test-core
 	$(BIN)/python -m pytest -q
 
 # the core's tests again, in an environment without the built-in plugin distributions

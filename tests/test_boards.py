@@ -83,12 +83,12 @@ def test_compare_finds_the_regression_and_fails_on_it(runs):
     better = run_cli("compare", str(r["ref"]), str(r["plugin"]))
     assert better.returncode == 0
     improved = better.stdout.split("Improved")[1]
-    assert "| saturated | twopoint | rte_median |" in improved
+    assert "| saturated / twopoint | rte_median |" in improved
     assert "inverse-line" not in better.stdout.split("Within")[0]  # identical in both runs
     worse = run_cli("compare", str(r["plugin"]), str(r["ref"]), "--fail-on-regression",
                     "rte_median")
     assert worse.returncode == 1
-    assert "| saturated | twopoint | rte_median |" in worse.stdout.split("Improved")[0]
+    assert "| saturated / twopoint | rte_median |" in worse.stdout.split("Improved")[0]
     # a regression in a metric not asked about does not fail
     assert run_cli("compare", str(r["plugin"]), str(r["ref"]), "--fail-on-regression",
                    "interval_coverage").returncode == 0
@@ -119,7 +119,7 @@ def test_compare_counts_a_pair_that_lost_sequences_as_a_regression(runs, tmp_pat
     assert res.returncode == 1, res.stdout
     regressed = res.stdout.split("Improved")[0]
     n = 1 if lost else 6
-    assert "| saturated | twopoint | rte_median |" in regressed
+    assert "| saturated / twopoint | rte_median |" in regressed
     assert f"failed on {n} sequence" in regressed
     assert "inverse-line" not in regressed
 

@@ -2,6 +2,7 @@
 
 import csv
 import io
+import re
 from importlib import metadata
 from pathlib import Path
 
@@ -75,7 +76,8 @@ def test_a_new_column_and_metric_touch_only_the_cell_and_metrics_modules(monkeyp
     assert {"confidence_mean_ci_lo", "confidence_mean_ci_hi"} <= set(board)
     head = (tmp_path / "leaderboard.md").read_text().splitlines()[0].split(" | ")
     assert head[-1] == "confidence_mean (ratio) |"
-    assert "<th class=\"num\">confidence_mean</th>" in (tmp_path / "report.html").read_text()
+    assert re.search(r'<th class="num"[^>]*>confidence_mean</th>',
+                     (tmp_path / "report.html").read_text())
 
 
 def test_reading_a_bad_predictions_file_names_line_and_column(tmp_path: Path):

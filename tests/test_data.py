@@ -5,6 +5,7 @@ from __future__ import annotations
 import hashlib
 import http.server
 import io
+import os
 import re
 import threading
 import zipfile
@@ -96,13 +97,15 @@ def test_fetch_unpacks_verifies_and_then_serves_from_the_cache(registry):
     assert again.returncode == 0 and "in the cache" in again.stdout
     assert len(_Handler.hits) == hits  # no request: served from the cache
     assert run_cli("data", "path", "good").stdout.strip() == str(folder)
-    assert re.search(r"^good +fetched ", run_cli("data", "list").stdout, re.M)
+    assert re.search(r"^good +\d+ MB +\? +a fixture", run_cli("data", "list").stdout, re.M)
 
 
 @pytest.mark.parametrize("name, message", [
     ("badsum", "checksum mismatch for http://127.0.0.1:"),
     ("cut", "download of http://127.0.0.1:.*/truncated/data.zip failed"),
-    ("gone", "download of .* failed: HTTPError: 404"),
+    ("gone", "download of .* failed \\(HTTPError: 404.*Without a network: download "
+             "http://127.0.0.1:.*/missing/data.zip by hand into .*/downloads/ and rerun "
+             "'ttcbench data fetch gone'"),
     ("nosuch", "unknown dataset 'nosuch'.*ttcbench data list")])
 def test_a_failed_fetch_is_one_line_exit_2_and_leaves_no_trace(registry, name, message):
     res = run_cli("data", "fetch", name)
@@ -110,6 +113,30 @@ def test_a_failed_fetch_is_one_line_exit_2_and_leaves_no_trace(registry, name, m
     lines = res.stderr.strip().splitlines()
     assert len(lines) == 1 and re.search(message, lines[0]), res.stderr
     assert [p for p in _leftovers(registry) if p != "pins.json"] == []
+
+
+def test_offline_a_file_put_in_downloads_by_hand_is_used_and_checked(registry):
+    drop = registry / "downloads"
+    drop.mkdir(parents=True)
+    (drop / "data.zip").write_bytes(ARCHIVE)  # what the hint says to do
+    hits = len(_Handler.hits)
+    res = run_cli("data", "fetch", "good")
+    assert res.returncode == 0, res.stderr
+    assert f"using {drop / 'data.zip'}" in res.stdout and len(_Handler.hits) == hits
+    assert (registry / "good" / "day" / "drive_sync" / "a.txt").read_text() == "alpha"
+
+
+def test_list_shows_licences_and_a_non_commercial_fetch_says_so(registry, tmp_path,
+                                                                  monkeypatch, server):
+    reg = yaml.safe_load(Path(os.environ["TTCBENCH_REGISTRY"]).read_text())
+    reg["good"]["licence"] = "CC BY-NC-SA 3.0 (KITTI)"
+    Path(os.environ["TTCBENCH_REGISTRY"]).write_text(yaml.safe_dump(reg))
+    listed = run_cli("data", "list").stdout
+    assert re.search(r"^good +- +CC BY-NC-SA 3.0 \(KITTI\) +a fixture", listed, re.M), listed
+    res = run_cli("data", "fetch", "good")
+    assert res.returncode == 0, res.stderr
+    assert "note: good is licensed CC BY-NC-SA 3.0 (KITTI): non-commercial use only" in \
+        res.stdout
 
 
 def test_a_file_without_checksum_is_pinned_at_its_first_fetch(registry):
@@ -130,6 +157,13 @@ def test_prepare_writes_a_folder_sequence_that_reads_back(tmp_path):
     back = FolderSource(base_dir=tmp_path / "out", path=".", pattern="frame_*.png",
                         camera_file="camera.yaml", ground_truth="gt.csv")
     assert len(back) == 6 and back.camera == src.camera and back.target == src.target
+    assert res.stdout.strip().endswith("(6 frames, camera.yaml, gt.csv)")
+    bare = run_cli("data", "prepare", "folder", str(tmp_path / "seq"), "--out",
+                   str(tmp_path / "bare"), "--param", "pattern=frame_*.png",
+                   "--param", "focal_px=500", "--param", "fps=30")
+    assert bare.returncode == 0, bare.stderr  # no ground truth: it says only what it wrote
+    assert bare.stdout.strip().endswith("(6 frames, camera.yaml)")
+    assert not (tmp_path / "bare" / "gt.csv").exists()
     again = run_cli("data", "prepare", "folder", str(tmp_path / "seq"), "--out",
                     str(tmp_path / "out"), "--param", "pattern=frame_*.png",
                     "--param", "focal_px=500", "--param", "fps=30")

@@ -1,4 +1,4 @@
-"""The README's minimal plugin distribution loads through an entry point and passes the kit.
+"""The plugin guide's minimal plugin distribution loads through an entry point and passes the kit.
 
 The test session installs it with pip (see ``conftest.py``), as a user would.
 """
@@ -11,8 +11,8 @@ from ttcbench.testing import model_conformance
 EXAMPLE = Path(__file__).parent / "example_plugin"
 
 
-def test_readme_shows_the_example_verbatim():
-    readme = (Path(__file__).parents[1] / "README.md").read_text()
+def test_the_plugin_guide_shows_the_example_verbatim():
+    readme = (Path(__file__).parents[1] / "docs" / "plugins.md").read_text()
     assert (EXAMPLE / "ttcbench_twopoint.py").read_text().strip() in readme
     assert (EXAMPLE / "pyproject.toml").read_text().strip() in readme
 

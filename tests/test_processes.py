@@ -166,7 +166,7 @@ def test_plugin_prints_stay_out_of_the_tables(fault_env, tmp_path, workers):
                          capture_output=True, text=True, env=fault_env, timeout=300,
                          check=False)
     assert res.returncode == 0, res.stderr
-    assert "PLUGIN NOISE" not in res.stdout and "| rank |" in res.stdout
+    assert "PLUGIN NOISE" not in res.stdout and "segmenter   model" in res.stdout
     assert "PLUGIN NOISE" in res.stderr
 
 

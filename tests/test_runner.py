@@ -94,8 +94,9 @@ def test_a_run_draws_the_measured_boxes_on_three_frames(host, tmp_path: Path):
 
     run(_config(host, ["inverse-line"], n_seq=1), tmp_path)
     img = cv2.imread(str(tmp_path / "plots" / "s0__saturated__boxes.jpg"))
-    # three 320 x 240 frames side by side (2 px apart), the box drawn in green
-    assert img.shape[0] == 240 and img.shape[1] == 3 * 322
+    # three 320 x 240 frames side by side (2 px apart), each under a band with its label,
+    # the box drawn in green
+    assert 250 < img.shape[0] < 280 and img.shape[1] == 3 * 322
     green = (img[..., 1].astype(int) - np.maximum(img[..., 0], img[..., 2]) > 80)
     assert green.sum() > 50
 

@@ -113,3 +113,14 @@ def test_wrong_segmenter_is_caught():
     with pytest.raises(AssertionError, match="size_on_rendered_frame"):
         check_segmenter(WrongSize, registered=False)
 
+
+
+def test_a_kit_without_hypothesis_names_the_extra_not_the_plugin(monkeypatch):
+    import sys
+
+    from ttcbench.testing import KitDependencyError
+
+    monkeypatch.setitem(sys.modules, "hypothesis", None)  # as if it were not installed
+    with pytest.raises(KitDependencyError, match=r"needs 'hypothesis'.*no fault of the plugin"
+                                                 r".*robot-ttcbench\[testing\]"):
+        check_size_model(GoodModel, registered=False)

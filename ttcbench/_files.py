@@ -61,11 +61,11 @@ def atomic_write_text(path: Path, text: str) -> None:
 
 
 def fmt(value: Any, digits: int | None = 6) -> str:
-    """CSV cell text: blank for nan/inf/None, integers without a point, floats rounded.
+    """CSV cell text: blank for nan/None, ``inf`` for infinity, integers without a point.
 
     Floats keep ``digits`` significant digits; ``None`` gives the shortest text that reads
-    back exactly, and writes infinities as ``inf`` / ``-inf`` (a TTC of inf, "not
-    approaching", is not a missing value).
+    back exactly. Infinities are ``inf`` / ``-inf``: a TTC of inf ("not approaching") or a
+    convergence that never came is not a missing value, which is blank ("not applicable").
     """
     if value is None:
         return ""
@@ -75,7 +75,7 @@ def fmt(value: Any, digits: int | None = 6) -> str:
         return str(int(value))
     if isinstance(value, (float, np.floating)):
         v = float(value)
-        if math.isinf(v) and digits is None:
+        if math.isinf(v):
             return "inf" if v > 0 else "-inf"
         if not math.isfinite(v):
             return ""

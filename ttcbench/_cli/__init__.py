@@ -54,6 +54,9 @@ def _parser() -> argparse.ArgumentParser:
     comp = sub.add_parser("compare", help="what improved and regressed from RUN_A to RUN_B")
     comp.add_argument("run_a", type=Path, metavar="RUN_A", help="the reference run folder")
     comp.add_argument("run_b", type=Path, metavar="RUN_B", help="the run compared with it")
+    comp.add_argument("--pair", action="append", default=[], metavar="A_LABEL=B_LABEL",
+                      help="compare A's pair with a different pair of B ('color/imm=color/"
+                      "my-model', or model labels alone: 'imm=my-model'); repeatable")
     comp.add_argument("--fail-on-regression", metavar="METRIC", action="append", default=[],
                       help="exit 1 if METRIC got significantly worse in any cell (repeatable)")
     rec = sub.add_parser("recommend", help="the pair whose rank holds up over several suites")
@@ -154,7 +157,7 @@ def _cmd_compare(args: argparse.Namespace) -> int:
         if name not in metric_names():
             raise ConfigError(f"--fail-on-regression: unknown metric '{name}'"
                               f"{did_you_mean(name, metric_names())}")
-    changes = compare_runs(args.run_a, args.run_b)
+    changes = compare_runs(args.run_a, args.run_b, args.pair)
     print(format_changes(changes, args.run_a, args.run_b), end="")
     failing = {c.metric for c in changes if c.verdict == "regressed"}
     unchecked = [m for m in args.fail_on_regression

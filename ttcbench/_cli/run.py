@@ -58,9 +58,16 @@ def add_run_parser(sub: Any, timeout: Any) -> None:
 
 
 def default_out(name: str, now: float | None = None) -> Path:
-    """``runs/<name>-<YYYYmmdd-HHMMSS>`` in the current folder: never inside ``results/``."""
+    """``runs/<name>-<YYYYmmdd-HHMMSS>`` in the current folder: never inside ``results/``.
+
+    A second run in the same second gets ``-2`` (and so on): runs never share a folder.
+    """
     stamp = time.strftime("%Y%m%d-%H%M%S", time.localtime(now))
-    return Path("runs") / f"{name}-{stamp}"
+    out = Path("runs") / f"{name}-{stamp}"
+    n = 2
+    while out.exists():
+        out, n = Path("runs") / f"{name}-{stamp}-{n}", n + 1
+    return out
 
 
 def _flat(lists: list[list[str]]) -> tuple[str, ...]:

@@ -54,16 +54,17 @@ def _dataset(args: argparse.Namespace, name: str) -> Any:
 
 
 def _list(args: argparse.Namespace) -> int:
-    from ttcbench._data.fetch import clean_stale_partials, fetched_path
+    from ttcbench._data.fetch import clean_stale_partials, disk_bytes, fetched_path
     from ttcbench._data.registry import cache_dir
 
     cache, reg = cache_dir(args.cache_dir), _registry(args)
     clean_stale_partials(cache)
     width = max((len(n) for n in reg), default=0)
+    print(f"{'dataset':<{width}}  {'on disk':>8}  {'licence':<24}  description")
     for name, ds in reg.items():
-        status = "fetched" if fetched_path(ds, cache) else "-"
-        print(f"{name:<{width}}  {status:<7}  {ds.description}")
-    print(f"cache: {cache}")
+        status = f"{disk_bytes(cache / name) / 1e6:.0f} MB" if fetched_path(ds, cache) else "-"
+        print(f"{name:<{width}}  {status:>8}  {ds.licence or '?':<24}  {ds.description}")
+    print(f"cache: {cache} ('-': not fetched; 'ttcbench data fetch NAME')")
     return 0
 
 
@@ -121,7 +122,8 @@ def _prepare(args: argparse.Namespace) -> int:
     out = write_folder(source, args.out, {"prepared_from": {"source": args.source, **shown}})
     for note in source.notes():
         print(f"ttcbench: note: {note}")
-    print(f"wrote {out} ({len(source)} frames, gt.csv, camera.yaml)")
+    written = ["camera.yaml", *(["gt.csv"] if (out / "gt.csv").is_file() else [])]
+    print(f"wrote {out} ({len(source)} frames, {', '.join(written)})")
     return 0
 
 

@@ -4,6 +4,8 @@ Layout of the cache::
 
     CACHE/NAME/...             the unpacked dataset, complete (it has .ttcbench-fetched)
     CACHE/pins.json            SHA-256 recorded at the first fetch of files without one
+    CACHE/downloads/FILE       a file being downloaded; one put there by hand (offline) is
+                               used instead of the network, checksummed as a download
     CACHE/.NAME.*.partial/     a fetch in progress (removed when it ends; one that was killed
                                is removed by the next fetch or `data list`: its pid is gone)
 
@@ -30,11 +32,14 @@ from typing import Any
 
 from ttcbench._data.registry import DataFile, Dataset
 from ttcbench._files import atomic_write_text
+from ttcbench._yaml import clip
 from ttcbench.errors import DataError
 
-__all__ = ["MARKER", "clean_stale_partials", "fetch", "fetched_path"]
+__all__ = ["DOWNLOADS", "MARKER", "clean_stale_partials", "disk_bytes", "fetch", "fetched_path"]
 
 MARKER = ".ttcbench-fetched"
+#: the cache's folder of downloads (and of files downloaded by hand)
+DOWNLOADS = "downloads"
 
 
 def fetched_path(ds: Dataset, cache: Path) -> Path | None:
@@ -98,7 +103,7 @@ def _unpack(archive: Path, kind: str, dest: Path) -> None:
         raise DataError(f"'{archive.name}' is not a valid {kind} archive: {exc}") from None
 
 
-def _download(f: DataFile, want: str | None, folder: Path) -> Path:
+def _download(f: DataFile, want: str | None, folder: Path, by_hand: str) -> Path:
     import pooch
     import requests
 
@@ -111,8 +116,9 @@ def _download(f: DataFile, want: str | None, folder: Path) -> Path:
     except ValueError as exc:  # pooch: the hash does not match
         raise DataError(f"checksum mismatch for {f.url}: {str(exc).splitlines()[0]}") from None
     except (requests.RequestException, OSError) as exc:
-        raise DataError(f"download of {f.url} failed: {type(exc).__name__}: "
-                        f"{str(exc).splitlines()[0] if str(exc) else 'no detail'}") from None
+        detail = str(exc).splitlines()[0] if str(exc) else "no detail"
+        raise DataError(f"download of {f.url} failed ({type(exc).__name__}: {clip(detail, 200)})"
+                        f". {by_hand}") from None
     return Path(path)
 
 
@@ -169,6 +175,17 @@ def clean_stale_partials(cache: Path) -> int:
     return removed
 
 
+def _non_commercial(licence: str) -> bool:
+    """Whether a licence text forbids commercial use (Creative Commons ``NC`` terms)."""
+    text = licence.upper()
+    return "-NC" in text or "NON-COMMERCIAL" in text or "NONCOMMERCIAL" in text
+
+
+def disk_bytes(path: Path) -> int:
+    """The bytes of the files under ``path`` (links not followed)."""
+    return sum(p.lstat().st_size for p in path.rglob("*") if p.is_file() and not p.is_symlink())
+
+
 def fetch(ds: Dataset, cache: Path, say: Any = print) -> tuple[Path, bool]:
     """Fetch ``ds`` into ``cache``; return its config folder and whether it was downloaded."""
     done = fetched_path(ds, cache)
@@ -182,10 +199,17 @@ def fetch(ds: Dataset, cache: Path, say: Any = print) -> tuple[Path, bool]:
         pins, record = _read_pins(cache), []
         tree = work / "tree"
         tree.mkdir()
+        if _non_commercial(ds.licence):
+            say(f"note: {ds.name} is licensed {ds.licence}: non-commercial use only")
+        # a file found in DOWNLOADS (put there by hand, offline) is used as it is, checksummed
+        drop = cache / DOWNLOADS
+        by_hand = (f"Without a network: download {' and '.join(x.url for x in ds.files)} by "
+                   f"hand into {drop}/ and rerun 'ttcbench data fetch {ds.name}'")
         for f in ds.files:
             want = f.sha256 or pins.get(f.url)
-            say(f"fetching {f.url}")
-            path = _download(f, want, work / "downloads")
+            here = drop / f.filename
+            say(f"using {here}" if here.is_file() else f"fetching {f.url}")
+            path = _download(f, want, drop, by_hand)
             got = _sha256(path)
             if want and got != want:  # pooch checked already: a second line of defence
                 raise DataError(f"checksum mismatch for {f.url}: expected {want}, got {got}")
@@ -206,6 +230,8 @@ def fetch(ds: Dataset, cache: Path, say: Any = print) -> tuple[Path, bool]:
     finally:
         with contextlib.suppress(OSError):
             shutil.rmtree(work)
+        with contextlib.suppress(OSError):
+            (cache / DOWNLOADS).rmdir()  # only when empty: a file put there by hand stays
     out = fetched_path(ds, cache)
     assert out is not None
     return out, True

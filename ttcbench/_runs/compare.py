@@ -15,7 +15,8 @@ crashes must not pass a CI gate by being compared only where it survived.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from collections.abc import Sequence
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 import numpy as np
@@ -30,7 +31,7 @@ from ttcbench._score.policies import Warnings, first_warnings, policy_warnings
 from ttcbench._score.scores import Scores
 from ttcbench.errors import DataError
 
-__all__ = ["Change", "compare_runs", "format_changes"]
+__all__ = ["Change", "compare_runs", "format_changes", "parse_pair"]
 
 
 @dataclass(frozen=True)
@@ -47,6 +48,46 @@ class Change:
     verdict: str  # "improved", "regressed" or "same"
     #: shared sequences the pair has in A but not in B (its cells failed there)
     lost: int = 0
+    #: B's pair when ``--pair`` compares different labels (else the same as A's)
+    b_pair: tuple[str, str] | None = None
+
+    @property
+    def label(self) -> str:
+        """``segmenter / model``, or ``A pair -> B pair`` for a ``--pair``."""
+        a = f"{self.segmenter} / {self.model}"
+        if self.b_pair is None or self.b_pair == (self.segmenter, self.model):
+            return a
+        return f"{a} -> {self.b_pair[0]} / {self.b_pair[1]}"
+
+
+Pair = tuple[str, str]
+
+
+def parse_pair(text: str, a: LoadedRun, b: LoadedRun) -> list[tuple[Pair, Pair]]:
+    """The pairs ``A=B`` of ``--pair`` names.
+
+    Each side is ``segmenter/model``, or a model label alone (then every segmenter both runs
+    have).
+    """
+    left, sep, right = text.partition("=")
+    if not sep or not left or not right:
+        raise DataError(f"--pair '{text}': expected A_LABEL=B_LABEL, each 'segmenter/model' "
+                        "or a model label")
+    if ("/" in left) != ("/" in right):
+        raise DataError(f"--pair '{text}': give both sides as 'segmenter/model' or both as "
+                        "a model label")
+    if "/" in left:
+        sides = [tuple(side.split("/", 1)) for side in (left, right)]
+        out = [(sides[0], sides[1])]
+    else:
+        out = [((s, left), (s, right)) for s in a.segmenters if s in b.segmenters]
+    for pa, pb in out:
+        for run, (seg, model), which in ((a, pa, "A"), (b, pb, "B")):
+            if seg not in run.segmenters or model not in run.models:
+                raise DataError(f"--pair '{text}': run {which} has no segmenter x model "
+                                f"'{seg}/{model}' (segmenters: {', '.join(run.segmenters)}; "
+                                f"models: {', '.join(run.models)})")
+    return [(tuple(pa), tuple(pb)) for pa, pb in out]  # type: ignore[misc]
 
 
 def _warn(run: LoadedRun) -> Warnings | None:
@@ -55,8 +96,12 @@ def _warn(run: LoadedRun) -> Warnings | None:
     return first_warnings(warn, [p for p, _ in policies[:1]])
 
 
-def compare_runs(path_a: Path, path_b: Path) -> list[Change]:
-    """Every metric change from run A to run B (see the module docstring)."""
+def compare_runs(path_a: Path, path_b: Path, pairs: Sequence[str] = ()) -> list[Change]:
+    """Every metric change from run A to run B (see the module docstring).
+
+    ``pairs`` (``--pair A=B``) compares the named labels instead of the same labels: "is my
+    model better than inverse-kalman?" (A and B may be the same run).
+    """
     a, b = load_run(path_a), load_run(path_b)
     fa, fb = sequence_fingerprints(a), sequence_fingerprints(b)
     shared = sorted(set(fa) & set(fb))
@@ -66,9 +111,11 @@ def compare_runs(path_a: Path, path_b: Path) -> list[Change]:
         if fa[name] != fb[name]:
             raise DataError(f"sequence '{name}' differs between '{path_a}' and '{path_b}' "
                             "(source, parameters or ground truth): not comparable")
-    pairs = [(s, m) for s in a.segmenters for m in a.models
-             if s in b.segmenters and m in b.models]
-    if not pairs:
+    matched: list[tuple[Pair, Pair]] = (
+        [p for text in pairs for p in parse_pair(text, a, b)] if pairs else
+        [((s, m), (s, m)) for s in a.segmenters for m in a.models
+         if s in b.segmenters and m in b.models])
+    if not matched:
         raise DataError(f"'{path_a}' and '{path_b}' share no segmenter x model")
     options = a.options
     names = list(dict.fromkeys((options.rank_by, *shown_in("intervals"))))
@@ -78,24 +125,25 @@ def compare_runs(path_a: Path, path_b: Path) -> list[Change]:
                             options.bootstrap_seed)
     warn_a, warn_b = _warn(a), _warn(b)
     out = []
-    for seg, model in pairs:
+    for (seg, model), pb in matched:
         ca = _cells(a, seg, model, shared)
-        cb = _cells(b, seg, model, shared)
+        cb = _cells(b, *pb, shared)
         if not ca:
             continue
         lost = len({c.key.sequence for c in ca} - {c.key.sequence for c in cb})
         if lost:
             sa = Scores(ca, options, None if warn_a is None else [warn_a[c.key] for c in ca])
             out += [Change(seg, model, name, metric(name).compute(sa), math.nan, 1.0, 0.0,
-                           "regressed", lost) for name in names]
+                           "regressed", lost, pb) for name in names]
             continue
         ra = replicates(ca, groups, draws, names, options, warn_a)
         rb = replicates(cb, groups, draws, names, options, warn_b)
         sa = Scores(ca, options, None if warn_a is None else [warn_a[c.key] for c in ca])
         sb = Scores(cb, options, None if warn_b is None else [warn_b[c.key] for c in cb])
         for name in names:
-            out.append(_change(seg, model, name, metric(name).compute(sa),
-                               metric(name).compute(sb), ra[name], rb[name], options.ci_level))
+            change = _change(seg, model, name, metric(name).compute(sa),
+                             metric(name).compute(sb), ra[name], rb[name], options.ci_level)
+            out.append(replace(change, b_pair=pb))
     return out
 
 
@@ -130,9 +178,9 @@ def format_changes(changes: list[Change], a: Path, b: Path) -> str:
         mine = [c for c in changes if c.verdict == verdict]
         lines += ["", f"{verdict.capitalize()} ({len(mine)}):"]
         if mine:
-            lines += ["", "| segmenter | model | metric | A | B | P(worse) |",
-                      "|---|---|---|---|---|---|"]
-            lines += [f"| {c.segmenter} | {c.model} | {c.metric} | {fmt(c.a, 4) or '-'} | "
+            lines += ["", "| segmenter / model | metric | A | B | P(worse) |",
+                      "|---|---|---|---|---|"]
+            lines += [f"| {c.label} | {c.metric} | {fmt(c.a, 4) or '-'} | "
                       f"{_b(c)} | {c.p_worse:.3f} |" for c in mine]
     same = sum(c.verdict == "same" for c in changes)
     lines += ["", f"Within the noise: {same} of {len(changes)} metric values."]

@@ -16,7 +16,7 @@ from ttcbench._score.metrics import MetricsOptions
 from ttcbench._score.policies import PolicyMaker
 from ttcbench.errors import DataError, PluginError
 
-__all__ = ["LoadedRun", "load_run", "recorded_policies"]
+__all__ = ["LoadedRun", "load_run", "missing_predictions_hint", "recorded_policies"]
 
 
 @dataclass
@@ -43,6 +43,20 @@ def _meta_reader(record: RunRecord) -> Callable[[str, float], CellMeta]:
     return meta_of
 
 
+def missing_predictions_hint(out_dir: Path) -> str:
+    """How to get the predictions of a run folder that has the tables but not them."""
+    try:
+        name = read_record(out_dir / "run.json").name if (out_dir / "run.json").is_file() \
+            else None
+    except DataError:
+        name = None
+    if not name:
+        return ""
+    return (f": the run's tables are there but not its per-frame predictions (the reference "
+            f"run of a large suite does not commit them); write them with: ttcbench run "
+            f"{name} --out {out_dir}")
+
+
 def load_run(out_dir: Path) -> LoadedRun:
     """Read a run folder (``predictions.csv``, ``timings.csv``, ``run.json``); exit 2 if broken.
 
@@ -50,7 +64,7 @@ def load_run(out_dir: Path) -> LoadedRun:
     """
     preds = out_dir / "predictions.csv"
     if not preds.is_file():
-        raise DataError(f"no predictions.csv in '{out_dir}'")
+        raise DataError(f"no predictions.csv in '{out_dir}'{missing_predictions_hint(out_dir)}")
     run_json = out_dir / "run.json"
     if run_json.is_file():
         record = read_record(run_json)

@@ -10,7 +10,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from ttcbench._run.outdir import OutputFolder
-from ttcbench._runs.load import load_run, recorded_policies
+from ttcbench._runs.load import load_run, missing_predictions_hint, recorded_policies
 from ttcbench._score.html import write_report_html
 from ttcbench._score.leaderboard import Board
 from ttcbench._score.results import write_results
@@ -26,7 +26,7 @@ def rebuild(out_dir: Path, *, plots: str | None = None) -> Board:
     """
     preds = out_dir / "predictions.csv"
     if not preds.is_file():
-        raise DataError(f"no predictions.csv in '{out_dir}'")
+        raise DataError(f"no predictions.csv in '{out_dir}'{missing_predictions_hint(out_dir)}")
     with OutputFolder(out_dir):
         return _rebuild(out_dir, preds, plots)
 

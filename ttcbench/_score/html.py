@@ -20,7 +20,7 @@ from typing import Any
 from ttcbench._files import atomic_write_text
 from ttcbench._record import RunRecord
 from ttcbench._score.display import format_value, legend
-from ttcbench._score.html_figures import forest_svg, heat_map
+from ttcbench._score.html_figures import forest_svg, heat_map, higher_is_better
 from ttcbench._score.html_tables import as_float, html_table, read_csv
 from ttcbench._score.metrics import shown_in
 
@@ -119,7 +119,8 @@ def write_report_html(out_dir: Path, record: RunRecord) -> Path:
               "segmenters": _table_of(out_dir, "segmenters.csv", "segmenters")}
     page = env.get_template("report.html.j2").render(
         name=record.name or out_dir.name, description=record.description,
-        ranked_by=ranked_by, ci_percent=f"{level * 100:g}", notes=list(record.notes),
+        ranked_by=ranked_by, better="higher" if higher_is_better(ranked_by) else "lower",
+        ci_percent=f"{level * 100:g}", notes=list(record.notes),
         best=_best(rows, ranked_by), forest=forest_svg(rows, ranked_by),
         heat=heat_map(rows, ranked_by), legend=legend(columns), tables=tables,
         summary=[(title, _uri(plots / name)) for name, title in _SUMMARY

@@ -16,12 +16,13 @@ from ttcbench._score.display import format_number, format_value
 from ttcbench._score.html_tables import as_float
 from ttcbench._score.metrics import METRICS
 
-__all__ = ["forest_svg", "heat_map"]
+__all__ = ["forest_svg", "heat_map", "higher_is_better"]
 
 _ROW_PX, _LABEL_PX, _PLOT_PX, _VALUE_PX = 22, 290, 420, 150
 
 
-def _higher_is_better(name: str) -> bool:
+def higher_is_better(name: str) -> bool:
+    """Whether a larger value of metric ``name`` is better (a rate of success)."""
     return next((m.higher_is_better for m in METRICS if m.name == name), False)
 
 
@@ -107,7 +108,7 @@ def heat_map(rows: Sequence[Mapping[str, str]], ranked_by: str) -> str:
     if len(segs) * len(models) < 2:
         return ""
     order = sorted(v for v in best.values() if math.isfinite(v))
-    flip = _higher_is_better(ranked_by)
+    flip = higher_is_better(ranked_by)
 
     def cell(v: float) -> str:
         if not math.isfinite(v):

@@ -63,8 +63,8 @@ def html_table(rows: Sequence[Mapping[str, str]], columns: Sequence[str], table_
                shown: Sequence[Mapping[str, tuple[str, float]]] | None = None) -> str:
     """A sortable table of CSV rows.
 
-    ``heads`` renames columns; ``short`` uses the metrics' short labels (their names in the
-    header's tooltip); ``shown`` holds per row the cells that are composed (a value with its
+    ``heads`` renames columns; ``short`` uses the metrics' short labels and units (else the
+    columns' names, as in the CSV), the definitions in the headers' tooltips; ``shown`` holds per row the cells that are composed (a value with its
     interval, a rank range): their HTML, already escaped, and the number they sort by.
     """
     heads = heads or {}
@@ -72,7 +72,7 @@ def html_table(rows: Sequence[Mapping[str, str]], columns: Sequence[str], table_
     for c in columns:
         kind = "text" if c in TEXT_COLUMNS else "num"
         title = _DESCRIPTION.get(c, c)
-        text = heads.get(c) or header(c, short=short)
+        text = heads.get(c) or (header(c, short=True) if short else c)
         cells.append(f'<th class="{kind}" title="{html.escape(title)}">{html.escape(text)}</th>')
     body = ["<tr>" + "".join(_td(c, row, shown[i] if shown else {}) for c in columns) + "</tr>"
             for i, row in enumerate(rows)]

@@ -266,7 +266,9 @@ def board_markdown(board: Sequence[Mapping[str, Any]], ranked_by: str,
 
 def write_tables(out_dir: Path, board: Board, per_sequence: Sequence[Mapping[str, Any]],
                  segmenters: Sequence[Mapping[str, Any]] = ()) -> None:
-    """Write leaderboard.csv/.md, per_sequence.csv and segmenters.csv/.md."""
+    """Write leaderboard.csv/.md, metrics.json, summary.txt, per_sequence.csv, segmenters.*."""
+    from ttcbench._score.typed import write_typed
+
     ranked_by = board.ranked_by
     provenance = tuple(c for c in PROVENANCE_COLUMNS if any(c in r for r in board))
     board_cols = (*LEADERBOARD_KEYS, *provenance, *metric_names(), *ci_columns(ranked_by))
@@ -276,6 +278,7 @@ def write_tables(out_dir: Path, board: Board, per_sequence: Sequence[Mapping[str
                for r in board))
     atomic_write_text(out_dir / "leaderboard.md",
                       board_markdown(board, ranked_by, board.notes))
+    write_typed(out_dir, board, ranked_by, board.notes)
     write_csv(out_dir / "per_sequence.csv", seq_cols,
               ([r.get(c) for c in seq_cols] for r in per_sequence))
     if segmenters:

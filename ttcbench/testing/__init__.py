@@ -24,7 +24,7 @@ from typing import Any
 
 from ttcbench._api.interfaces import Policy, Segmenter, SizeModel, Source
 from ttcbench._paths import data_dir
-from ttcbench.testing._common import Check, as_test
+from ttcbench.testing._common import Check, KitDependencyError, as_test
 from ttcbench.testing._models import (
     check_model_builds_from_params,
     check_model_deterministic,
@@ -69,6 +69,7 @@ from ttcbench.testing._sources import (
 
 __all__ = [
     "Check",
+    "KitDependencyError",
     "check_model_builds_from_params",
     "check_model_deterministic",
     "check_model_forecast_approaching",

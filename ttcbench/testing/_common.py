@@ -7,7 +7,24 @@ import re
 from collections.abc import Callable, Mapping, Sequence
 from typing import Any
 
-__all__ = ["Check", "as_test", "bind", "fail", "guarded", "registered_check"]
+__all__ = ["Check", "KitDependencyError", "as_test", "bind", "fail", "guarded",
+           "registered_check", "require"]
+
+
+class KitDependencyError(ImportError):
+    """The kit itself lacks a tool (``pytest``, ``hypothesis``): no fault of the plugin."""
+
+
+def require(module: str) -> Any:
+    """Import ``module`` for the kit, or say which extra installs it."""
+    import importlib
+
+    try:
+        return importlib.import_module(module)
+    except ImportError:
+        raise KitDependencyError(
+            f"the ttcbench conformance kit needs '{module}', which is not installed (no fault "
+            "of the plugin): pip install 'robot-ttcbench[testing]'") from None
 
 #: a bound check: call it to run it; it raises AssertionError naming itself on failure
 Check = Callable[[], None]
@@ -25,7 +42,7 @@ def guarded(cls: type, name: str, check: Check) -> Check:
     def run() -> None:
         try:
             check()
-        except AssertionError:
+        except (AssertionError, KitDependencyError):
             raise
         except Exception as exc:
             raise fail(cls, name, f"raised {type(exc).__name__}: {exc}") from exc
@@ -62,7 +79,7 @@ def as_test(checks: list[Check],
     ``expected_failures`` maps check names to the reason they are known to fail; those cases
     are marked ``xfail(strict=True)``, so a fix is noticed.
     """
-    import pytest
+    pytest = require("pytest")
 
     expected = dict(expected_failures or {})
     unknown = sorted(set(expected) - {c.__name__ for c in checks})

@@ -15,7 +15,7 @@ from ttcbench._api.interfaces import SizeModel
 from ttcbench._api.values import Camera, Estimate, Measurement
 from ttcbench.errors import PluginContractError
 from ttcbench.geometry import contact_from_path
-from ttcbench.testing._common import Check, bind, fail, registered_check
+from ttcbench.testing._common import Check, bind, fail, registered_check, require
 
 __all__ = [
     "CAMERA",
@@ -109,8 +109,8 @@ def check_model_missing_and_non_finite(cls: type[SizeModel], *, params: Params,
 def check_model_random_streams(cls: type[SizeModel], *, params: Params,
                                noiseless_params: Params) -> None:
     """Random measurement streams (hypothesis) never raise nor break the contract."""
-    from hypothesis import given, settings
-    from hypothesis import strategies as st
+    hypothesis, st = require("hypothesis"), require("hypothesis.strategies")
+    given, settings = hypothesis.given, hypothesis.settings
 
     size = st.one_of(st.none(), st.floats(0.5, 5000.0), st.floats(allow_nan=True))
 

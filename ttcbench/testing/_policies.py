@@ -13,7 +13,7 @@ from ttcbench._api.interfaces import Policy
 from ttcbench._api.values import Estimate
 from ttcbench.errors import PluginContractError
 from ttcbench.intervals import rate_interval
-from ttcbench.testing._common import Check, bind, fail, registered_check
+from ttcbench.testing._common import Check, bind, fail, registered_check, require
 
 __all__ = ["check_policy_builds_from_params", "check_policy_decides_bools",
            "check_policy_deterministic", "check_policy_pickles",
@@ -130,8 +130,8 @@ def check_policy_quiet_when_not_approaching(cls: type[Policy], *, params: Params
 
 def check_policy_random_estimates(cls: type[Policy], *, params: Params) -> None:
     """Random estimates (hypothesis) never raise and always give bools."""
-    from hypothesis import given, settings
-    from hypothesis import strategies as st
+    hypothesis, st = require("hypothesis"), require("hypothesis.strategies")
+    given, settings = hypothesis.given, hypothesis.settings
 
     num = st.one_of(st.floats(allow_nan=True), st.floats(-10.0, 1e4))
     ends = st.one_of(st.none(), st.tuples(st.floats(0.0, 1e4), st.floats(0.0, math.inf))
