@@ -32,6 +32,16 @@ ARCHIVE = _zip()
 SHA = hashlib.sha256(ARCHIVE).hexdigest()
 
 
+def _bomb() -> bytes:
+    buf = io.BytesIO()
+    with zipfile.ZipFile(buf, "w", zipfile.ZIP_DEFLATED) as zf:
+        zf.writestr("zeros.bin", b"\0" * (8 << 20))  # 8 MB that deflate to a few KB
+    return buf.getvalue()
+
+
+BOMB = _bomb()
+
+
 class _Handler(http.server.BaseHTTPRequestHandler):
     hits: list[str] = []
 
@@ -40,7 +50,7 @@ class _Handler(http.server.BaseHTTPRequestHandler):
         if self.path.startswith("/missing"):
             self.send_error(404)
             return
-        body = ARCHIVE
+        body = BOMB if self.path.startswith("/bomb") else ARCHIVE
         self.send_response(200)
         self.send_header("Content-Length", str(len(body)))
         self.end_headers()
@@ -69,6 +79,9 @@ def registry(tmp_path, server, monkeypatch):
                               "unpack": "zip"}]},
         "cut": {"files": [{"url": f"{server}/truncated/data.zip", "unpack": "zip"}]},
         "gone": {"files": [{"url": f"{server}/missing/data.zip"}]},
+        "bomb": {"files": [{"url": f"{server}/bomb/data.zip", "unpack": "zip"}]},
+        "nopath": {"path": "not/there", "files": [{"url": f"{server}/nopath/data.zip",
+                                                   "unpack": "zip"}]},
         "unpinned": {"path": "day", "files": [{"url": f"{server}/unpinned/data.zip",
                                                "unpack": "zip"}]},
     }
@@ -106,7 +119,9 @@ def test_fetch_unpacks_verifies_and_then_serves_from_the_cache(registry):
     ("gone", "download of .* failed \\(HTTPError: 404.*Without a network: download "
              "http://127.0.0.1:.*/missing/data.zip by hand into .*/downloads/ and rerun "
              "'ttcbench data fetch gone'"),
-    ("nosuch", "unknown dataset 'nosuch'.*ttcbench data list")])
+    ("nosuch", "unknown dataset 'nosuch'.*ttcbench data list"),
+    ("bomb", "'data.zip' would unpack .* to 8388608: more than 100 times its size"),
+    ("nopath", "dataset 'nopath': its files hold no folder 'not/there' .*they hold: day")])
 def test_a_failed_fetch_is_one_line_exit_2_and_leaves_no_trace(registry, name, message):
     res = run_cli("data", "fetch", name)
     assert res.returncode == 2, res.stderr
@@ -232,3 +247,33 @@ def test_a_damaged_pins_file_is_refused_not_dropped(registry):
     assert res.returncode == 2 and "pins.json" in res.stderr and "damaged" in res.stderr
     assert res.stderr.count("\n") == 1
     assert not (registry / "unpinned").exists()
+
+
+@pytest.mark.parametrize(("entry", "says"), [
+    ({"kitti-2011_09_26_drive_0001": {"files": [{"url": "https://example.org/a.zip"}]}},
+     "'kitti-2011_09_26_drive_0001' is a built-in dataset; give yours another name"),
+    ({"downloads": {"files": [{"url": "https://example.org/a.zip"}]}},
+     "'downloads' names a folder of the cache itself"),
+    ({"up": {"path": "../../elsewhere", "files": [{"url": "https://example.org/a.zip"}]}},
+     "dataset 'up': path"),
+    ({"abs": {"path": "/etc", "files": [{"url": "https://example.org/a.zip"}]}},
+     "dataset 'abs': path")])
+def test_a_registry_entry_cannot_reach_another_datasets_folder(tmp_path, monkeypatch, entry,
+                                                                 says):
+    path = tmp_path / "reg.yaml"
+    path.write_text(yaml.safe_dump(entry))
+    monkeypatch.setenv("TTCBENCH_REGISTRY", str(path))
+    res = run_cli("data", "list")
+    assert res.returncode == 2 and says in res.stderr, res.stderr
+    assert len(res.stderr.strip().splitlines()) == 1
+
+
+def test_a_download_past_the_bound_is_stopped(registry, monkeypatch):
+    from ttcbench._data import fetch as fetch_mod
+    from ttcbench._data.registry import load_registry
+    from ttcbench.errors import DataError
+
+    monkeypatch.setattr(fetch_mod, "MAX_DOWNLOAD_BYTES", 100)
+    with pytest.raises(DataError, match=r"download of .*/good/data.zip stopped at \d+ bytes"):
+        fetch_mod.fetch(load_registry()["good"], registry, say=lambda _: None)
+    assert [p for p in _leftovers(registry) if p != "pins.json"] == []

@@ -75,9 +75,10 @@ def test_a_hung_plugin_times_out_and_the_run_goes_on(fault_env, tmp_path, worker
     assert "failed on 1 of 3 sequences" in board["hangs"]["status"]
 
 
-def test_a_plugin_stuck_beyond_signals_is_stopped_by_the_pool(fault_env, tmp_path):
+@pytest.mark.parametrize("workers", ["1", "2"])  # one worker has its watchdog too
+def test_a_plugin_stuck_beyond_signals_is_stopped_by_the_pool(fault_env, tmp_path, workers):
     cfg = _config(tmp_path / "c.yaml", ["inverse-line", "hangs-hard"])
-    res = _run(fault_env, cfg, tmp_path / "out", "--workers", "2", "--cell-timeout", "1")
+    res = _run(fault_env, cfg, tmp_path / "out", "--workers", workers, "--cell-timeout", "1")
     assert res.returncode == 1, res.stderr
     board = _board(tmp_path / "out")
     assert "timed out: the worker was stopped after 4 s on sequence 'bad'" in \
@@ -183,3 +184,20 @@ def test_a_malformed_dask_address_is_exit_2_and_writes_nothing(tmp_path):
                             str(tmp_path / "out"), "--dask-address", "tcp://127.0.0.1:1"],
                            capture_output=True, text=True, timeout=120, check=False)
     assert alone.returncode == 2 and "needs '--executor dask'" in alone.stderr
+
+
+@pytest.mark.parametrize(("model", "says"), [
+    ("dies", "worker process died on sequence 'bad', twice (retried once on another worker)"),
+    ("interrupts", "KeyboardInterrupt in the worker on sequence 'bad'")])
+def test_a_dask_worker_that_dies_or_is_interrupted_fails_only_its_sequence(
+        fault_env, tmp_path, model, says):
+    pytest.importorskip("distributed")
+    cfg = _config(tmp_path / "c.yaml", ["inverse-line", model], seeds=2)
+    res = _run(fault_env, cfg, tmp_path / "out", "--workers", "2", "--executor", "dask")
+    assert res.returncode == 1, res.stderr
+    assert "Traceback" not in res.stderr and "distributed." not in res.stderr, res.stderr
+    board = _board(tmp_path / "out")
+    assert says in board[model]["status"] and board["inverse-line"]["status"] == "ok"
+    with (tmp_path / "out" / "predictions.csv").open() as fh:
+        done = {(r["sequence"], r["model"]) for r in csv.DictReader(fh)}
+    assert ("good-s0", "inverse-line") in done and ("good-s1", model) in done

@@ -40,7 +40,9 @@ def add_run_parser(sub: Any, timeout: Any) -> None:
                      help="metrics of the terminal summary (default: the key ones)")
     run.add_argument("--quiet", action="store_true", help="no progress or leaderboard output")
     run.add_argument("--workers", type=int, default=None,
-                     help="worker processes (default: the number of cores; 1 = serial)")
+                     help="worker processes (default: the number of cores); 0 = in this "
+                     "process, for a debugger (a plugin stuck in native code can then outlast "
+                     "the time limit)")
     run.add_argument("--no-plots", action="store_true", help="do not write plots")
     run.add_argument("--resume", action="store_true",
                      help="reuse the finished cells of an earlier, interrupted run in --out")
@@ -80,8 +82,8 @@ def _options(args: argparse.Namespace) -> Any:
     from ttcbench.errors import ConfigError
 
     workers = args.workers if args.workers is not None else default_workers()
-    if workers < 1:
-        raise ConfigError(f"'--workers' must be >= 1 (got {workers})")
+    if workers < 0:
+        raise ConfigError(f"'--workers' must be >= 0 (got {workers})")
     if args.dask_address and args.executor != "dask":
         raise ConfigError("'--dask-address' needs '--executor dask'")
     return ExecOptions(workers=workers, executor=args.executor, dask_address=args.dask_address,

@@ -40,6 +40,11 @@ __all__ = ["DOWNLOADS", "MARKER", "clean_stale_partials", "disk_bytes", "fetch",
 MARKER = ".ttcbench-fetched"
 #: the cache's folder of downloads (and of files downloaded by hand)
 DOWNLOADS = "downloads"
+#: bounds of one file: its download, its unpacked size, and that size over the archive's
+#: (images and scans compress by a few times at most; a zip bomb by thousands)
+MAX_DOWNLOAD_BYTES = 64 << 30
+MAX_UNPACK_BYTES = 256 << 30
+MAX_UNPACK_RATIO = 100
 
 
 def fetched_path(ds: Dataset, cache: Path) -> Path | None:
@@ -48,8 +53,15 @@ def fetched_path(ds: Dataset, cache: Path) -> Path | None:
     return (root / ds.path).resolve() if (root / MARKER).is_file() else None
 
 
+class _TooLargeError(Exception):
+    """A download past :data:`MAX_DOWNLOAD_BYTES` (raised from pooch's progress callback)."""
+
+
 class _Progress:
-    """pooch's progress-bar protocol on stderr (a line per 10 %; nothing when not a TTY)."""
+    """pooch's progress-bar protocol on stderr (a line per 10 %; nothing when not a TTY).
+
+    It also bounds the download: past :data:`MAX_DOWNLOAD_BYTES` it stops the transfer.
+    """
 
     def __init__(self, label: str) -> None:
         self.label, self.total, self.n, self.shown = label, 0, 0, -1
@@ -57,6 +69,8 @@ class _Progress:
 
     def update(self, k: int) -> None:
         self.n += k
+        if max(self.n, self.total or 0) > MAX_DOWNLOAD_BYTES:
+            raise _TooLargeError(max(self.n, self.total or 0))
         step = int(10 * self.n / self.total) if self.total else 0
         if self.live and step != self.shown:
             self.shown = step
@@ -87,15 +101,26 @@ def _safe_members(names: list[str], dest: Path) -> None:
             raise DataError(f"archive member '{name}' would unpack outside the dataset folder")
 
 
+def _bounded(archive: Path, sizes: list[int]) -> None:
+    """Refuse an archive that would unpack past the bounds (a zip bomb, a wrong file)."""
+    total, packed = sum(sizes), max(archive.stat().st_size, 1)
+    if total > MAX_UNPACK_BYTES or total > MAX_UNPACK_RATIO * packed + (1 << 20):
+        raise DataError(f"'{archive.name}' would unpack {packed} bytes to {total}: more than "
+                        f"{MAX_UNPACK_RATIO} times its size or {MAX_UNPACK_BYTES >> 30} GiB; "
+                        "refusing it (a damaged or hostile archive)")
+
+
 def _unpack(archive: Path, kind: str, dest: Path) -> None:
     try:
         if kind == "zip":
             with zipfile.ZipFile(archive) as zf:
                 _safe_members(zf.namelist(), dest)
+                _bounded(archive, [i.file_size for i in zf.infolist()])
                 zf.extractall(dest)
         elif kind == "tar":
             with tarfile.open(archive) as tf:
                 _safe_members(tf.getnames(), dest)
+                _bounded(archive, [m.size for m in tf.getmembers()])
                 tf.extractall(dest, filter="data")
         else:
             shutil.move(str(archive), dest / archive.name)
@@ -113,6 +138,10 @@ def _download(f: DataFile, want: str | None, folder: Path, by_hand: str) -> Path
         path = pooch.retrieve(f.url, known_hash=f"sha256:{want}" if want else None,
                               fname=f.filename, path=folder, progressbar=bar,
                               downloader=pooch.HTTPDownloader(progressbar=bar, timeout=60))
+    except _TooLargeError as exc:
+        raise DataError(f"download of {f.url} stopped at {exc.args[0]} bytes: more than "
+                        f"{MAX_DOWNLOAD_BYTES >> 30} GiB, no dataset file is that large"
+                        ) from None
     except ValueError as exc:  # pooch: the hash does not match
         raise DataError(f"checksum mismatch for {f.url}: {str(exc).splitlines()[0]}") from None
     except (requests.RequestException, OSError) as exc:
@@ -219,6 +248,10 @@ def fetch(ds: Dataset, cache: Path, say: Any = print) -> tuple[Path, bool]:
             path.unlink(missing_ok=True)
             record.append({"url": f.url, "sha256": got})
             pins[f.url] = got
+        if not (tree / ds.path).is_dir():
+            found = ", ".join(sorted(p.name for p in tree.iterdir())[:10]) or "nothing"
+            raise DataError(f"dataset '{ds.name}': its files hold no folder '{ds.path}' (the "
+                            f"registry's 'path'; they hold: {found})")
         atomic_write_text(tree / MARKER, json.dumps({
             "name": ds.name, "files": record,
             "fetched": datetime.now(timezone.utc).isoformat(timespec="seconds")}, indent=1))

@@ -19,7 +19,10 @@ from ttcbench._paths import cache_dir
 from ttcbench._yaml import load_yaml
 from ttcbench.errors import ConfigError
 
-__all__ = ["DataFile", "Dataset", "cache_dir", "load_registry"]
+__all__ = ["RESERVED", "DataFile", "Dataset", "cache_dir", "load_registry"]
+
+#: names of the cache's own entries (downloads, checksum pins, derived speed profiles)
+RESERVED = frozenset({"downloads", "pins.json", "profiles"})
 
 
 class DataFile(BaseModel):
@@ -46,7 +49,9 @@ class Dataset(BaseModel):
     description: str = ""
     licence: str = ""
     source: str | None = None
-    path: str = "."
+    path: str = Field(".", pattern=r"^(?!/)(?!.*(^|/)\.\.(/|$)).+$",
+                      description="the folder a config reads, inside the dataset's folder "
+                      "(relative, no '..')")
     files: tuple[DataFile, ...] = Field(min_length=1)
 
 
@@ -71,6 +76,7 @@ def load_registry(extra: list[Path] | None = None) -> dict[str, Dataset]:
     text = resources.files("ttcbench._data").joinpath("registry.yaml").read_text()
     out = _read(text, "the built-in registry")
     env = [Path(p) for p in os.environ.get("TTCBENCH_REGISTRY", "").split(os.pathsep) if p]
+    builtin = set(out)
     for path in [*env, *(extra or [])]:
         try:
             text = path.read_text(encoding="utf-8-sig")
@@ -79,5 +85,14 @@ def load_registry(extra: list[Path] | None = None) -> dict[str, Dataset]:
                               f"{exc.start})") from None
         except OSError as exc:
             raise ConfigError(f"cannot read registry '{path}': {exc.strerror or exc}") from None
-        out.update(_read(text, str(path)))
+        mine = _read(text, str(path))
+        taken = sorted(set(mine) & RESERVED)
+        if taken:
+            raise ConfigError(f"registry '{path}': '{taken[0]}' names a folder of the cache "
+                              "itself; give the dataset another name")
+        clash = sorted(set(mine) & builtin)
+        if clash:  # the same name is the same cache folder: one would overwrite the other
+            raise ConfigError(f"registry '{path}': '{clash[0]}' is a built-in dataset; "
+                              "give yours another name")
+        out.update(mine)
     return out

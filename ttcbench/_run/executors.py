@@ -8,12 +8,14 @@ OpenCV and BLAS, so that N workers use N cores.
 from __future__ import annotations
 
 import contextlib
+import logging
 import os
 import sys
 from collections.abc import Callable, Iterator, Sequence
+from typing import Any
 
 from ttcbench._run.jobs import JobResult, SequenceJob, all_stored, run_job
-from ttcbench._run.pool import WorkerPool
+from ttcbench._run.pool import WorkerPool, failed_job
 
 __all__ = ["default_workers", "execute"]
 
@@ -60,23 +62,23 @@ def execute(jobs: Sequence[SequenceJob], workers: int,
             while_pooled: Callable[[], None] | None = None) -> list[JobResult]:
     """Run ``jobs`` and return their results in job order.
 
-    ``executor="process"``: ``workers`` processes (1 = in this process); ``"dask"``: on the
-    Dask cluster at ``address``, or on a local cluster of ``workers`` single-threaded
+    ``executor="process"``: a pool of ``workers`` processes, or ``workers=0`` in this process
+    (a debugger sees the plugins, but one stuck in native code, holding the GIL, can outlast
+    its time limit: only a pool's watchdog, which kills the worker, stops it); ``"dask"``: on
+    the Dask cluster at ``address``, or on a local cluster of ``workers`` single-threaded
     worker processes when none is given. ``while_pooled`` is called once, after the pool's
     first finished job, while the others may still run (work this process can overlap).
     """
     if executor == "dask":
         return _execute_dask(jobs, workers, on_done, address)
     # finished jobs (--resume) only load their cells: not worth starting a worker for
-    here = [i for i, job in enumerate(jobs) if workers <= 1 or all_stored(job)]
+    here = [i for i, job in enumerate(jobs) if workers <= 0 or all_stored(job)]
     rest = [i for i in range(len(jobs)) if i not in set(here)]
-    if len(rest) == 1:
-        here, rest = sorted([*here, *rest]), []
     done = dict(zip(here, _serial([jobs[i] for i in here], on_done, on_frames), strict=True))
     if rest:
         # separate interpreters, not fork: a forked child inherits the locks of OpenCV's
         # and BLAS's threads and can deadlock on them
-        with WorkerPool(min(workers, len(rest))) as pool:
+        with WorkerPool(min(max(workers, 1), len(rest))) as pool:
             done.update(zip(rest, pool.run([jobs[i] for i in rest],
                                            _then_once(on_done, while_pooled), on_frames),
                             strict=True))
@@ -113,6 +115,24 @@ def _serial(jobs: Sequence[SequenceJob], on_done: Callable[[JobResult], None] | 
     return results
 
 
+@contextlib.contextmanager
+def _quiet_distributed() -> Iterator[None]:
+    """No scheduler or nanny log lines on the terminal.
+
+    A dead worker is reported as the failure of its sequence, in one line, as the process pool
+    reports it.
+    """
+    loggers = [logging.getLogger(n) for n in ("distributed", "tornado", "asyncio")]
+    levels = [lg.level for lg in loggers]
+    for lg in loggers:
+        lg.setLevel(logging.CRITICAL + 1)
+    try:
+        yield
+    finally:
+        for lg, level in zip(loggers, levels, strict=True):
+            lg.setLevel(level)
+
+
 def _execute_dask(jobs: Sequence[SequenceJob], workers: int,
                   on_done: Callable[[JobResult], None] | None,
                   address: str | None) -> list[JobResult]:
@@ -123,12 +143,18 @@ def _execute_dask(jobs: Sequence[SequenceJob], workers: int,
 
         raise ConfigError("--executor dask needs dask.distributed: pip install "
                           "'ttcbench[dask]'") from None
+    import dask
+
     with contextlib.ExitStack() as stack:
+        stack.enter_context(_quiet_distributed())
+        # a job whose worker dies is retried once, as the process pool does (a remote
+        # scheduler keeps its own setting)
+        stack.enter_context(dask.config.set({"distributed.scheduler.allowed-failures": 1}))
         if address is None:
             with _single_threaded_children():
                 cluster = stack.enter_context(LocalCluster(
                     n_workers=max(workers, 1), threads_per_worker=1, processes=True,
-                    dashboard_address=None, silence_logs=40))
+                    dashboard_address=None, silence_logs=logging.CRITICAL))
             client = stack.enter_context(Client(cluster))
         else:
             try:
@@ -141,15 +167,36 @@ def _execute_dask(jobs: Sequence[SequenceJob], workers: int,
                 raise ConfigError(f"--dask-address {address}: {why} ({type(exc).__name__}: "
                                   f"{str(exc).splitlines()[0] if str(exc) else ''})") from None
         client.run(_init_worker)
-        futures = {client.submit(run_job, job, pure=False): i for i, job in enumerate(jobs)}
+        futures = {client.submit(_dask_job, job, pure=False): i for i, job in enumerate(jobs)}
         done: dict[int, JobResult] = {}
         try:
             for fut in as_completed(futures):
                 i = futures[fut]
-                done[i] = fut.result()
+                done[i] = _dask_result(fut, jobs[i])
                 if on_done is not None:
                     on_done(done[i])
         except BaseException:
             client.cancel(list(futures))
             raise
     return [done[i] for i in range(len(jobs))]
+
+
+def _dask_job(job: SequenceJob) -> JobResult:
+    """``run_job`` on a Dask worker, where a plugin's KeyboardInterrupt is no user's Ctrl-C."""
+    try:
+        return run_job(job)
+    except (KeyboardInterrupt, SystemExit) as exc:  # the worker must live on: the job fails
+        return failed_job(job, f"{type(exc).__name__} in the worker on sequence "
+                               f"'{job.sequence}'")
+
+
+def _dask_result(fut: Any, job: SequenceJob) -> JobResult:
+    """A future's result; a worker that died (twice: the scheduler retried) fails its job."""
+    from distributed.scheduler import KilledWorker
+
+    try:
+        result: JobResult = fut.result()
+    except KilledWorker:
+        return failed_job(job, f"worker process died on sequence '{job.sequence}', twice "
+                               "(retried once on another worker)")
+    return result

@@ -20,10 +20,12 @@ class ExecOptions:
     Parameters
     ----------
     workers : int
-        Worker processes (1 = in this process).
+        Worker processes; 0 runs the cells in this process (for a debugger and for tests of
+        in-process plugins: no watchdog process, so a plugin stuck in native code can outlast
+        its time limit there).
     executor : str
-        ``process`` (a pool of ``workers`` processes, 1 = serial) or ``dask`` (the cluster at
-        ``dask_address``, else a local one with ``workers`` workers).
+        ``process`` (a pool of ``workers`` processes, or this one) or ``dask`` (the cluster
+        at ``dask_address``, else a local one with ``workers`` workers).
     dask_address : str, optional
         A Dask scheduler's address.
     cell_timeout_s : float or str
@@ -38,7 +40,7 @@ class ExecOptions:
         Read and write the measurement cache.
     """
 
-    workers: int = 1
+    workers: int = 0
     executor: Literal["process", "dask"] = "process"
     dask_address: str | None = None
     cell_timeout_s: CellTimeout = "config"

@@ -33,7 +33,7 @@ from typing import IO, Any
 from ttcbench._cell import CellKey
 from ttcbench._run.jobs import CellFailure, JobResult, SequenceJob
 
-__all__ = ["WorkerPool", "read_message", "write_message"]
+__all__ = ["WorkerPool", "failed_job", "read_message", "write_message"]
 
 _HEADER = struct.Struct("<Q")
 _THREAD_VARS = ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS",
@@ -80,7 +80,7 @@ class _Worker:
     started: float = 0.0
 
 
-def _failed(job: SequenceJob, message: str) -> JobResult:
+def failed_job(job: SequenceJob, message: str) -> JobResult:
     """Every cell of ``job`` failed for one reason (no traceback: the process is gone)."""
     out = JobResult(job.sequence)
     out.failures = [CellFailure(CellKey(job.sequence, s.label, m.label), "worker process",
@@ -174,7 +174,7 @@ class WorkerPool:
                         current[i] = replace(current[i], resume=current[i].cells_dir is not None)
                         queue.appendleft(i)
                     else:
-                        finish(i, _failed(jobs[i], f"worker process died ({_cause(code)}) "
+                        finish(i, failed_job(jobs[i], f"worker process died ({_cause(code)}) "
                                                    f"on sequence '{jobs[i].sequence}', twice"))
                     continue
                 if tag == "frames":
@@ -201,7 +201,7 @@ class WorkerPool:
             if now - worker.started > limit:
                 i = worker.job
                 self._retire(worker)
-                finish(i, _failed(job, f"timed out: the worker was stopped after {limit:g} s "
+                finish(i, failed_job(job, f"timed out: the worker was stopped after {limit:g} s "
                                        f"on sequence '{job.sequence}' (a plugin stuck outside "
                                        "Python?)"))
 

@@ -57,8 +57,8 @@ class Progress:
         self._bar = Progress(TextColumn("{task.description}"), BarColumn(bar_width=30),
                              TextColumn("{task.fields[status]}"), TimeRemainingColumn(),
                              console=console, transient=False)
-        self._task = self._bar.add_task("cells", total=max(self._frames_sum(), 1),
-                                        status=self._status())
+        self._bar_total = max(self._frames_sum(), 1)
+        self._task = self._bar.add_task("cells", total=self._bar_total, status=self._status())
         self._bar.start()
 
     def _frames_sum(self) -> int:
@@ -86,8 +86,7 @@ class Progress:
         self._step = name
         elapsed = time.monotonic() - self._start
         if self._bar is not None:
-            self._bar.update(self._task, completed=max(self._frames_sum(), 1),
-                             status=self._status())
+            self._bar.update(self._task, completed=self._bar_total, status=self._status())
             self._bar.stop()
             self._bar = None
         self._line(f"{self._status()} in {elapsed:.0f} s; {name}")
@@ -100,19 +99,24 @@ class Progress:
 
     def _show(self) -> None:
         if self._bar is not None:
-            done = sum(self._frames_done.values())
-            total = self._frames_sum()
-            share = done if total else self.done / max(self.total, 1)
-            self._bar.update(self._task, completed=share, status=self._status())
+            self._bar.update(self._task, completed=self._share() * self._bar_total,
+                             status=self._status())
             return
         now = time.monotonic()
         if not self.tty and now - self._last_line >= self.every_s:
             self._line(f"{self._status()}, {now - self._start:.0f} s{self._eta()}")
 
-    def _eta(self) -> str:
+    def _share(self) -> float:
+        """The run's share done: frames read and cells finished count half each.
+
+        A sequence's frames are read as it is segmented; its models may run on after.
+        """
+        cells = self.done / max(self.total, 1)
         total = self._frames_sum()
-        share = (sum(self._frames_done.values()) / total if total
-                 else self.done / max(self.total, 1))
+        return (sum(self._frames_done.values()) / total + cells) / 2 if total else cells
+
+    def _eta(self) -> str:
+        share = self._share()
         if share <= 0:
             return ""
         elapsed = time.monotonic() - self._start

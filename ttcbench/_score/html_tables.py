@@ -64,8 +64,9 @@ def html_table(rows: Sequence[Mapping[str, str]], columns: Sequence[str], table_
     """A sortable table of CSV rows.
 
     ``heads`` renames columns; ``short`` uses the metrics' short labels and units (else the
-    columns' names, as in the CSV), the definitions in the headers' tooltips; ``shown`` holds per row the cells that are composed (a value with its
-    interval, a rank range): their HTML, already escaped, and the number they sort by.
+    columns' names, as in the CSV), the definitions in the headers' tooltips; ``shown``
+    holds per row the cells that are composed (a value with its interval, a rank range):
+    their HTML, already escaped, and the number they sort by.
     """
     heads = heads or {}
     cells = []

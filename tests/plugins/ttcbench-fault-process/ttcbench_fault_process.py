@@ -70,6 +70,15 @@ class Dies(_Base):
         os._exit(7)
 
 
+class Interrupts(_Base):
+    """Raises KeyboardInterrupt on frame 5, as if it were the user's Ctrl-C."""
+
+    name = "interrupts"
+
+    def _act(self):
+        raise KeyboardInterrupt
+
+
 class Prints(_Base):
     """Prints to stdout on every frame."""
 
@@ -82,4 +91,4 @@ class Prints(_Base):
 
 @hookimpl
 def ttcbench_size_models():
-    return [Hangs, HangsHard, HoldsGil, Dies, Prints]
+    return [Hangs, HangsHard, HoldsGil, Dies, Interrupts, Prints]
