@@ -224,7 +224,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     args.debug = getattr(args, "debug", False)
     args.strict_plugins = getattr(args, "strict_plugins", False)
     commands = {"plugins": lambda: _cmd_plugins(args.strict_plugins), "run": lambda: cmd_run(args),
-                "suites": _cmd_suites,
+                "suites": lambda: _cmd_suites(),
                 "report": lambda: _cmd_report(args), "bench": lambda: _cmd_bench(args),
                 "synth": lambda: _cmd_synth(args), "data": lambda: _cmd_data(args),
                 "leaderboard": lambda: _cmd_leaderboard(args),

@@ -18,7 +18,7 @@ from ttcbench._score.metrics import METRICS
 
 __all__ = ["forest_svg", "heat_map", "higher_is_better"]
 
-_ROW_PX, _LABEL_PX, _PLOT_PX, _VALUE_PX = 22, 290, 420, 150
+_ROW_PX, _LABEL_PX, _PLOT_PX, _VALUE_PX = 22, 340, 400, 150
 
 
 def higher_is_better(name: str) -> bool:
@@ -78,7 +78,7 @@ def forest_svg(rows: Sequence[Mapping[str, str]], ranked_by: str, top: int = 12)
         label = f"{row.get('rank_range') or row.get('rank', '')}  {row.get('segmenter', '')} / " \
                 f"{row.get('model', '')}"
         parts.append(f'<text x="{_LABEL_PX - 8}" y="{y + 4}" text-anchor="end">'
-                     f'{html.escape(label[:44])}</text>')
+                     f'{html.escape(label[:56])}</text>')
         if math.isfinite(lo) and math.isfinite(hi):
             parts.append(f'<line x1="{x(lo):.1f}" y1="{y}" x2="{x(hi):.1f}" y2="{y}" '
                          'stroke="#446" stroke-width="2"/>')

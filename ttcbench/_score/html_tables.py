@@ -50,11 +50,11 @@ def _td(col: str, row: Mapping[str, str], shown: Mapping[str, tuple[str, float]]
     if col in shown:
         text, v = shown[col]
         return f'<td class="num" data-v="{_sort_key(v)}">{text}</td>'
-    text = row.get(col)
-    not_a_number = text not in (None, "") and math.isnan(as_float(text))
+    raw = row.get(col)
+    not_a_number = raw not in (None, "") and math.isnan(as_float(raw))
     if col in TEXT_COLUMNS or not_a_number:
-        return f'<td class="text">{html.escape(str(text or ""))}</td>'
-    v = as_float(text)
+        return f'<td class="text">{html.escape(str(raw or ""))}</td>'
+    v = as_float(raw)
     return f'<td class="num" data-v="{_sort_key(v)}">{html.escape(format_value(col, v))}</td>'
 
 

@@ -79,7 +79,8 @@ def as_test(checks: list[Check],
     ``expected_failures`` maps check names to the reason they are known to fail; those cases
     are marked ``xfail(strict=True)``, so a fix is noticed.
     """
-    pytest = require("pytest")
+    require("pytest")  # a clear line naming the extra when it is missing
+    import pytest
 
     expected = dict(expected_failures or {})
     unknown = sorted(set(expected) - {c.__name__ for c in checks})

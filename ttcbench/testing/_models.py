@@ -109,8 +109,9 @@ def check_model_missing_and_non_finite(cls: type[SizeModel], *, params: Params,
 def check_model_random_streams(cls: type[SizeModel], *, params: Params,
                                noiseless_params: Params) -> None:
     """Random measurement streams (hypothesis) never raise nor break the contract."""
-    hypothesis, st = require("hypothesis"), require("hypothesis.strategies")
-    given, settings = hypothesis.given, hypothesis.settings
+    require("hypothesis")  # a clear line naming the extra when it is missing
+    from hypothesis import given, settings
+    from hypothesis import strategies as st
 
     size = st.one_of(st.none(), st.floats(0.5, 5000.0), st.floats(allow_nan=True))
 

@@ -130,8 +130,9 @@ def check_policy_quiet_when_not_approaching(cls: type[Policy], *, params: Params
 
 def check_policy_random_estimates(cls: type[Policy], *, params: Params) -> None:
     """Random estimates (hypothesis) never raise and always give bools."""
-    hypothesis, st = require("hypothesis"), require("hypothesis.strategies")
-    given, settings = hypothesis.given, hypothesis.settings
+    require("hypothesis")  # a clear line naming the extra when it is missing
+    from hypothesis import given, settings
+    from hypothesis import strategies as st
 
     num = st.one_of(st.floats(allow_nan=True), st.floats(-10.0, 1e4))
     ends = st.one_of(st.none(), st.tuples(st.floats(0.0, 1e4), st.floats(0.0, math.inf))
