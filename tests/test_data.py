@@ -255,9 +255,9 @@ def test_a_damaged_pins_file_is_refused_not_dropped(registry):
     ({"downloads": {"files": [{"url": "https://example.org/a.zip"}]}},
      "'downloads' names a folder of the cache itself"),
     ({"up": {"path": "../../elsewhere", "files": [{"url": "https://example.org/a.zip"}]}},
-     "dataset 'up': path"),
+     "dataset 'up': 'path': must be a folder inside the dataset's own"),
     ({"abs": {"path": "/etc", "files": [{"url": "https://example.org/a.zip"}]}},
-     "dataset 'abs': path")])
+     "dataset 'abs': 'path': must be a folder inside the dataset's own")])
 def test_a_registry_entry_cannot_reach_another_datasets_folder(tmp_path, monkeypatch, entry,
                                                                  says):
     path = tmp_path / "reg.yaml"
@@ -277,3 +277,13 @@ def test_a_download_past_the_bound_is_stopped(registry, monkeypatch):
     with pytest.raises(DataError, match=r"download of .*/good/data.zip stopped at \d+ bytes"):
         fetch_mod.fetch(load_registry()["good"], registry, say=lambda _: None)
     assert [p for p in _leftovers(registry) if p != "pins.json"] == []
+
+
+def test_a_cache_path_that_is_a_file_is_one_line_exit_2(registry, tmp_path, monkeypatch):
+    blocker = tmp_path / "a-file"
+    blocker.write_text("not a folder")
+    monkeypatch.setenv("TTCBENCH_DATA_CACHE", str(blocker))
+    res = run_cli("data", "fetch", "good")
+    assert res.returncode == 2, res.stderr
+    assert f"cannot write the dataset cache '{blocker}'" in res.stderr
+    assert len(res.stderr.strip().splitlines()) == 1

@@ -48,6 +48,6 @@ def test_while_pooled_runs_once_after_the_first_pooled_job(config, tmp_path: Pat
             while_pooled=lambda: order.append("pooled"))
     assert order.count("pooled") == 1 and order.index("pooled") == 1 and len(order) == 4
     order.clear()
-    execute(jobs, 1, lambda res: order.append(res.sequence),
+    execute(jobs, 0, lambda res: order.append(res.sequence),
             while_pooled=lambda: order.append("pooled"))
     assert "pooled" not in order and len(order) == 3  # in this process: nothing to overlap

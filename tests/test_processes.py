@@ -197,7 +197,7 @@ def test_a_dask_worker_that_dies_or_is_interrupted_fails_only_its_sequence(
     assert res.returncode == 1, res.stderr
     assert "Traceback" not in res.stderr and "distributed." not in res.stderr, res.stderr
     board = _board(tmp_path / "out")
-    assert says in board[model]["status"] and board["inverse-line"]["status"] == "ok"
+    assert says in board[model]["status"] and "failed on 1 of 3" in board[model]["status"]
     with (tmp_path / "out" / "predictions.csv").open() as fh:
         done = {(r["sequence"], r["model"]) for r in csv.DictReader(fh)}
     assert ("good-s0", "inverse-line") in done and ("good-s1", model) in done

@@ -220,10 +220,15 @@ def fetch(ds: Dataset, cache: Path, say: Any = print) -> tuple[Path, bool]:
     done = fetched_path(ds, cache)
     if done is not None:
         return done, False
-    cache.mkdir(parents=True, exist_ok=True)
-    clean_stale_partials(cache)
-    work = Path(tempfile.mkdtemp(prefix=f".{ds.name}.", suffix=".partial", dir=cache))
+    try:
+        cache.mkdir(parents=True, exist_ok=True)
+        clean_stale_partials(cache)
+        work = Path(tempfile.mkdtemp(prefix=f".{ds.name}.", suffix=".partial", dir=cache))
+    except OSError as exc:  # a file in its place, a read-only folder, a full disk
+        raise DataError(f"cannot write the dataset cache '{cache}': {exc.strerror or exc} "
+                        "(choose another with --cache-dir or TTCBENCH_DATA_CACHE)") from None
     (work / "pid").write_text(str(os.getpid()))
+    downloaded: list[Path] = []
     try:
         pins, record = _read_pins(cache), []
         tree = work / "tree"
@@ -237,7 +242,10 @@ def fetch(ds: Dataset, cache: Path, say: Any = print) -> tuple[Path, bool]:
         for f in ds.files:
             want = f.sha256 or pins.get(f.url)
             here = drop / f.filename
-            say(f"using {here}" if here.is_file() else f"fetching {f.url}")
+            by_user = here.is_file()
+            say(f"using {here}" if by_user else f"fetching {f.url}")
+            if not by_user:
+                downloaded.append(here)  # removed if the fetch fails: a file put there by hand
             path = _download(f, want, drop, by_hand)
             got = _sha256(path)
             if want and got != want:  # pooch checked already: a second line of defence
@@ -263,6 +271,8 @@ def fetch(ds: Dataset, cache: Path, say: Any = print) -> tuple[Path, bool]:
     finally:
         with contextlib.suppress(OSError):
             shutil.rmtree(work)
+        for path in downloaded:  # after a success they are unpacked and gone already
+            path.unlink(missing_ok=True)
         with contextlib.suppress(OSError):
             (cache / DOWNLOADS).rmdir()  # only when empty: a file put there by hand stays
     out = fetched_path(ds, cache)

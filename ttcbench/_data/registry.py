@@ -8,11 +8,11 @@ from __future__ import annotations
 
 import os
 from importlib import resources
-from pathlib import Path
+from pathlib import Path, PurePosixPath
 from typing import Literal
 
 import pydantic
-from pydantic import BaseModel, ConfigDict, Field
+from pydantic import BaseModel, ConfigDict, Field, field_validator
 
 from ttcbench._api.params import format_validation_error
 from ttcbench._paths import cache_dir
@@ -49,10 +49,17 @@ class Dataset(BaseModel):
     description: str = ""
     licence: str = ""
     source: str | None = None
-    path: str = Field(".", pattern=r"^(?!/)(?!.*(^|/)\.\.(/|$)).+$",
-                      description="the folder a config reads, inside the dataset's folder "
-                      "(relative, no '..')")
+    path: str = Field(".", min_length=1, description="the folder a config reads, inside the "
+                      "dataset's folder (relative, no '..')")
     files: tuple[DataFile, ...] = Field(min_length=1)
+
+    @field_validator("path")
+    @classmethod
+    def _inside(cls, path: str) -> str:
+        parts = PurePosixPath(path).parts
+        if path.startswith(("/", "\\")) or ".." in parts or ":" in path:
+            raise ValueError("must be a folder inside the dataset's own (relative, no '..')")
+        return path
 
 
 def _read(text: str, where: str) -> dict[str, Dataset]:
