@@ -22,6 +22,8 @@ __all__ = ["WIDTH", "check_columns", "summary_table", "terminal_width"]
 
 #: the widest a summary is by default (a terminal narrower than this gets its own width)
 WIDTH = 100
+#: the longest line of a header
+_HEAD = 11
 
 
 def check_columns(names: Sequence[str]) -> list[str]:
@@ -40,11 +42,19 @@ def _ranked_text(row: Mapping[str, Any], by: str) -> str:
 
 
 def _two_lines(text: str, extra: str = "") -> str:
-    """``RTE 1-3 s (%)`` as ``RTE 1-3 s`` over ``(%)``: narrow columns, whole words."""
-    label, _, unit = text.rpartition(" (")
-    if not label:
-        return f"{text}\n{extra}".rstrip()
-    return f"{label}\n({unit} {extra}".rstrip() if extra else f"{label}\n({unit}"
+    """A header in two short lines: ``contact err`` over ``2 s (frames)``.
+
+    Narrow columns leave the pair's labels room; words are never cut.
+    """
+    label, sep, unit = text.rpartition(" (")
+    label, unit = (label, "(" + unit) if sep else (text, "")
+    second = " ".join(x for x in (unit, extra) if x)
+    words = label.split(" ")
+    if len(label) > _HEAD or not second:
+        for i in range(len(words) - 1, 0, -1):  # the longest first line that fits
+            if len(" ".join(words[:i])) <= _HEAD or i == 1:
+                return " ".join(words[:i]) + "\n" + " ".join([*words[i:], second]).strip()
+    return f"{label}\n{second}"
 
 
 def _constant(rows: Sequence[Mapping[str, Any]], col: str) -> str | None:
