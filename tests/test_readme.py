@@ -56,7 +56,9 @@ def test_the_readme_is_one_screen_and_a_bit():
         assert (ROOT / page).is_file(), page
 
 
-def test_the_readme_commands_run_verbatim_on_a_fresh_copy(tmp_path: Path):
+def test_the_readme_commands_run_verbatim_on_a_fresh_copy(tmp_path: Path, host):
+    if "color" not in host.names("segmenter"):
+        pytest.skip("the README's suites need the built-in plugins (not in this environment)")
     repo = _fresh_copy(tmp_path / "repo")
     env = {**os.environ, "TTCBENCH_DATA": str(data_dir(ROOT / "configs"))}
     has_can = (Path(env["TTCBENCH_DATA"]) / "real" / "byu_can" / "gt.csv").is_file()

@@ -36,13 +36,25 @@ def _chromium(browser: str, *args: str) -> subprocess.CompletedProcess[str]:
                           timeout=120, check=False)
 
 
+def _have(kind: str, name: str) -> bool:
+    from ttcbench._api.host import load_plugins
+
+    return name in load_plugins().names(kind)
+
+
+#: with the built-in plugins, a warnings table (policies) and a segmenters table of two rows;
+#: the core alone (its own test environment) has the reference plugins only
+BUILT_INS = _have("segmenter", "color") and _have("policy", "threshold")
+
+
 @pytest.fixture(scope="module")
 def report(tmp_path_factory) -> Path:
     root = tmp_path_factory.mktemp("html")
     cfg = write_config(root / "c.yaml", {
         "name": "html", "description": "three short <scenes> & a check",
-        "segmenters": ["saturated", "color"], "models": ["inverse-line", "twopoint"],
-        "policies": ["threshold", "hysteresis"],
+        "segmenters": ["saturated", "color" if BUILT_INS else {"saturated": {"s_min": 60}}],
+        "models": ["inverse-line", "twopoint"],
+        "policies": ["threshold", "hysteresis"] if BUILT_INS else [],
         "sequences": [{"name": f"s{i}", "synthetic": short_scene(seed=i, frames=30)}
                       for i in range(3)]})
     res = run_cli("run", str(cfg), "--out", str(root / "out"), "--quiet", "--workers", "1")
@@ -148,7 +160,8 @@ def test_every_table_sorts_by_a_click_with_no_console_error(report: Path, tmp_pa
     parsed = _Tables()
     parsed.feed(dom)
     assert parsed.errors == [], parsed.errors
-    expected = {"leaderboard", "leaderboard-all", "heatmap", "warnings", "segmenters"}
+    expected = {"leaderboard", "leaderboard-all", "heatmap", "segmenters",
+                *(["warnings"] if BUILT_INS else [])}
     assert expected <= set(parsed.tables), sorted(parsed.tables)
     for table_id, table in parsed.tables.items():
         rows = [r for r in table["rows"] if r]

@@ -14,20 +14,19 @@ from .conftest import run_cli, short_scene, write_config
 DOC = {"name": "sel",
        "sequences": [{"name": "cyl", "synthetic": short_scene()},
                      {"name": "many", "seeds": [1, 2, 3], "synthetic": short_scene()}],
-       "segmenters": ["saturated", {"color": {}}],
-       "models": ["inverse-line", {"inverse-kalman": {}},
-                  {"inverse-kalman": {"motion": "ca"}}]}
+       "segmenters": ["saturated", {"saturated": {"s_min": 60}}],
+       "models": ["inverse-line", {"twopoint": {}}, {"twopoint": {"gap": 3}}]}
 
 
 def test_a_set_walks_keys_indices_sequence_names_and_plugin_names():
     out = apply_overrides(DOC, ["metrics.rank_by=rte_median", "sequences.cyl.synthetic.frames=30",
-                                "sequences.1.seeds=[7]", "segmenters.saturated.min_area=5",
-                                "models.2.inverse-kalman.motion=cv"])
+                                "sequences.1.seeds=[7]", "models.inverse-line.window=5",
+                                "models.2.twopoint.gap=4"])
     assert out["metrics"] == {"rank_by": "rte_median"}
     assert out["sequences"][0]["synthetic"]["frames"] == 30
     assert out["sequences"][1]["seeds"] == [7]
-    assert out["segmenters"][0] == {"saturated": {"min_area": 5}}
-    assert out["models"][2] == {"inverse-kalman": {"motion": "cv"}}
+    assert out["models"][0] == {"inverse-line": {"window": 5}}
+    assert out["models"][2] == {"twopoint": {"gap": 4}}
     assert DOC["sequences"][0]["synthetic"]["frames"] == 40  # the document is not changed
 
 
@@ -35,7 +34,7 @@ def test_a_set_walks_keys_indices_sequence_names_and_plugin_names():
     ("metrics", "expected KEY.PATH=VALUE"),
     ("sequences.cyll.synthetic.frames=3", "no item 'cyll' in sequences (items: cyl, many) "
                                           "(did you mean 'cyl'?)"),
-    ("models.inverse-kalman.motion=ca", "listed 2 times in models; use its index"),
+    ("models.twopoint.gap=2", "listed 2 times in models; use its index"),
     ("sequences.5.name=x", "sequences has 2 items (got index 5)"),
     ("name.x=1", "name is a value, not a section"),
     ("metrics.rank_by=[1", "--set 'metrics.rank_by=[1'"),
@@ -54,27 +53,27 @@ def test_an_override_meets_the_configs_own_checks(host):
 
 def test_selection_keeps_matching_items_and_records_the_subset(host):
     config = parse_config(DOC, host)
-    sub = select(config, Selection(sequences=("cyl", "many-s2"), segmenters=("sat*",),
-                                   models=("inverse-kalman*",)))
+    sub = select(config, Selection(sequences=("cyl", "many-s2"), segmenters=("*s_min*",),
+                                   models=("twopoint*",)))
     assert [s.name for s in sub.sequences] == ["cyl", "many-s2"]
-    assert [s.label for s in sub.segmenters] == ["saturated"]
-    assert [m.label for m in sub.models] == ["inverse-kalman", "inverse-kalman(motion=ca)"]
+    assert [s.label for s in sub.segmenters] == ["saturated(s_min=60)"]
+    assert [m.label for m in sub.models] == ["twopoint", "twopoint(gap=3)"]
     # the recorded config is the one that runs: resume and compare see the subset
     assert sub.raw["sequences"][1]["seeds"] == [2]
-    assert sub.raw["segmenters"] == ["saturated"]
+    assert sub.raw["segmenters"] == [{"saturated": {"s_min": 60}}]
     assert len(sub.raw["models"]) == 2 and len(config.raw["models"]) == 3
 
 
 def test_a_pattern_that_matches_nothing_is_refused_with_the_names(host):
     config = parse_config(DOC, host)
     with pytest.raises(ConfigError, match=r"--models 'imm' matches none of: inverse-line, "):
-        select(config, Selection(models=("imm",)))
+        select(config, Selection(models=("imm",)))  # not configured here
 
 
 def test_run_selects_overrides_and_writes_under_runs_by_default(tmp_path: Path):
     cfg = write_config(tmp_path / "c.yaml", DOC)
     res = run_cli("run", str(cfg), "--sequences", "cyl", "--segmenters", "saturated",
-                  "--models", "inverse-line,inverse-kalman", "--set",
+                  "--models", "inverse-line,twopoint", "--set",
                   "sequences.cyl.synthetic.frames=30", "--no-plots", cwd=tmp_path)
     assert res.returncode == 0, res.stderr
     (out,) = (tmp_path / "runs").glob("sel-*")
