@@ -92,19 +92,24 @@ lint: install
 typecheck: install
 	$(BIN)/mypy
 
+# the suites run on TEST_WORKERS processes (pytest-xdist), a test file to a process
+TEST_WORKERS ?= 2
+PYTEST_PAR := -n $(TEST_WORKERS) --dist loadfile
+
 test: lint typecheck docs test-core
-	$(BIN)/python -m pytest -q
+	$(BIN)/python -m pytest -q $(PYTEST_PAR)
 
 # the core's tests again, in an environment without the built-in plugin distributions
 $(CORE_VENV)/.installed: pyproject.toml
 	$(PYTHON) -m venv $(CORE_VENV)
 	$(CORE_VENV)/bin/python -m pip install --quiet --upgrade pip
 	@$(CORE_VENV)/bin/pip uninstall --quiet --yes $(LEGACY_DISTS) >/dev/null 2>&1 || true
-	$(CORE_VENV)/bin/pip install --quiet -e ".[testing]" "setuptools>=77"
+	$(CORE_VENV)/bin/pip install --quiet -e ".[testing]" "setuptools>=77" "pytest-xdist>=3.5,<4"
 	touch $@
 
 test-core: $(CORE_VENV)/.installed
-	$(CORE_VENV)/bin/python -m pytest -q -p no:cacheprovider tests --ignore=tests/integration \
+	$(CORE_VENV)/bin/python -m pytest -q $(PYTEST_PAR) -p no:cacheprovider tests \
+		--ignore=tests/integration \
 		--ignore=tests/test_dist.py
 
 clean:

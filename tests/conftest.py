@@ -34,14 +34,34 @@ def install(dists: tuple[Path, ...], site: Path) -> Path:
     return site
 
 
+def _use_site(site: str) -> None:
+    sys.path.insert(0, site)
+    os.environ["PYTHONPATH"] = os.pathsep.join(
+        p for p in (site, os.environ.get("PYTHONPATH", "")) if p)
+
+
 def pytest_configure(config: pytest.Config) -> None:
-    """Install the reference plugins before collection; subprocesses see them too."""
-    if hasattr(config, "workerinput"):  # pragma: no cover - xdist workers inherit the env
+    """Install the reference plugins before collection; subprocesses see them too.
+
+    Under pytest-xdist the controller installs them once and hands the folder to each worker
+    (:func:`pytest_configure_node`).
+    """
+    worker = getattr(config, "workerinput", None)
+    if worker is not None:
+        _use_site(worker["ttcbench_site"])
         return
     site = install(REFERENCE_DISTS, Path(tempfile.mkdtemp(prefix="ttcbench-site-")))
-    sys.path.insert(0, str(site))
-    os.environ["PYTHONPATH"] = os.pathsep.join(
-        p for p in (str(site), os.environ.get("PYTHONPATH", "")) if p)
+    config.stash[_SITE] = str(site)
+    _use_site(str(site))
+
+
+_SITE = pytest.StashKey[str]()
+
+
+@pytest.hookimpl(optionalhook=True)  # an xdist hook: unknown where xdist is not installed
+def pytest_configure_node(node) -> None:
+    """Give an xdist worker the folder of the reference plugins."""
+    node.workerinput["ttcbench_site"] = node.config.stash[_SITE]
 
 
 @pytest.fixture(scope="session")
