@@ -175,3 +175,15 @@ def test_a_full_disk_is_one_line_exit_2_and_the_cells_resume(tmp_path: Path, mon
     assert main(["run", str(cfg), "--out", str(out), "--quiet", "--workers", "1",
                  "--resume"]) == 0
     assert (out / "run.json").is_file()
+
+
+def test_a_closed_stdout_is_a_note_not_an_internal_error(tmp_path):
+    import subprocess
+    import sys
+
+    res = subprocess.run([sys.executable, "-m", "ttcbench", "plugins"], stdout=subprocess.DEVNULL,
+                         stderr=subprocess.PIPE, text=True, check=False,
+                         preexec_fn=lambda: __import__("os").close(1))
+    assert res.returncode == 0, res.stderr
+    assert res.stderr.strip() == ("ttcbench: note: standard output is closed; what it would "
+                                  "show is lost (the files a command writes are not)")

@@ -218,6 +218,12 @@ def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the ``ttcbench`` command."""
     from ttcbench._cli.run import cmd_run
 
+    if sys.stdout is None:  # started with its output closed (`ttcbench plugins >&-`)
+        import os
+
+        sys.stdout = open(os.devnull, "w")  # noqa: SIM115 - for the life of the process
+        print("ttcbench: note: standard output is closed; what it would show is lost (the "
+              "files a command writes are not)", file=sys.stderr)
     args = _parser().parse_args(argv)
     args.argv = list(sys.argv[1:] if argv is None else argv)
     # the shared options default to SUPPRESS, so that a subcommand cannot reset them
