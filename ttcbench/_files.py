@@ -20,7 +20,7 @@ from typing import Any, BinaryIO
 import numpy as np
 
 __all__ = ["TMP_SUFFIX", "atomic_write", "atomic_write_text", "csv_field", "fmt", "lossless_column",
-           "write_csv", "write_json"]
+           "read_number", "write_csv", "write_json"]
 
 #: suffix of the temporary files that atomic writes rename into place
 TMP_SUFFIX = ".partial"
@@ -83,6 +83,14 @@ def fmt(value: Any, digits: int | None = 6) -> str:
             return str(int(v))
         return repr(v) if digits is None else f"{v:.{digits}g}"
     return str(value)
+
+
+def read_number(text: str | None) -> float:
+    """A CSV cell as :func:`fmt` wrote it, back as a number: nan when blank or not a number."""
+    try:
+        return float(text) if text not in (None, "") else math.nan
+    except ValueError:
+        return math.nan
 
 
 def lossless_column(values: np.ndarray[Any, Any], integer: bool = False) -> list[str]:

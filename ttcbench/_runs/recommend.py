@@ -17,6 +17,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
+from ttcbench._files import read_number
 from ttcbench._record import read_record
 from ttcbench.errors import DataError
 
@@ -48,13 +49,6 @@ class Standing:
         return sum(self.ranks) / len(self.ranks)
 
 
-def _number(text: str | None) -> float:
-    try:
-        return float(text) if text not in (None, "") else math.nan
-    except ValueError:
-        return math.nan
-
-
 def read_board(run: Path) -> SuiteBoard:
     """A finished run's board (``leaderboard.csv`` in rank order, ``run.json``'s ranking)."""
     try:
@@ -71,7 +65,7 @@ def read_board(run: Path) -> SuiteBoard:
     ok = [r for r in rows if r.get("status") == "ok"]
     order = [(r["segmenter"], r["model"]) for r in ok]
     return SuiteBoard(record.name or run.name, by, order,
-                      {(r["segmenter"], r["model"]): _number(r.get(by)) for r in ok})
+                      {(r["segmenter"], r["model"]): read_number(r.get(by)) for r in ok})
 
 
 def recommend(boards: Sequence[SuiteBoard]) -> list[Standing]:

@@ -17,11 +17,11 @@ from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
-from ttcbench._files import atomic_write_text
+from ttcbench._files import atomic_write_text, read_number
 from ttcbench._record import RunRecord
 from ttcbench._score.display import format_value, legend
 from ttcbench._score.html_figures import forest_svg, heat_map, higher_is_better
-from ttcbench._score.html_tables import as_float, html_table, read_csv
+from ttcbench._score.html_tables import html_table, read_csv
 from ttcbench._score.metrics import shown_in
 
 __all__ = ["write_report_html"]
@@ -38,14 +38,14 @@ def _uri(path: Path) -> str:
 
 def _composed(row: Mapping[str, str], ranked_by: str) -> dict[str, tuple[str, float]]:
     """The rank range and the ranking metric with its interval, as the tables show them."""
-    v = as_float(row.get(ranked_by))
-    lo, hi = as_float(row.get(f"{ranked_by}_ci_lo")), as_float(row.get(f"{ranked_by}_ci_hi"))
+    v = read_number(row.get(ranked_by))
+    lo, hi = read_number(row.get(f"{ranked_by}_ci_lo")), read_number(row.get(f"{ranked_by}_ci_hi"))
     text = html.escape(format_value(ranked_by, v))
     if math.isfinite(lo) and math.isfinite(hi):
         low, high = (html.escape(format_value(ranked_by, x, unit=False)) for x in (lo, hi))
         text += f' <span class="ci">[{low}, {high}]</span>'
     rank = row.get("rank_range") or row.get("rank") or ""
-    return {"rank": (html.escape(rank), as_float(row.get("rank"))), ranked_by: (text, v)}
+    return {"rank": (html.escape(rank), read_number(row.get("rank"))), ranked_by: (text, v)}
 
 
 def _boards(out_dir: Path, ranked_by: str) -> tuple[str, str, list[dict[str, str]], list[str]]:
@@ -97,7 +97,7 @@ def _best(rows: Sequence[Mapping[str, str]], ranked_by: str) -> str:
         return ""
     first = rows[0]
     tied = [r for r in rows if (r.get("rank_range") or "").split("-")[0] == "1"]
-    value = format_value(ranked_by, as_float(first.get(ranked_by)))
+    value = format_value(ranked_by, read_number(first.get(ranked_by)))
     more = (f"; {len(tied) - 1} more pair(s) share rank 1 within the intervals"
             if len(tied) > 1 else "")
     return (f"Best: {first.get('segmenter')} / {first.get('model')}, {ranked_by} {value}"

@@ -12,8 +12,8 @@ import html
 import math
 from collections.abc import Mapping, Sequence
 
+from ttcbench._files import read_number
 from ttcbench._score.display import format_number, format_value
-from ttcbench._score.html_tables import as_float
 from ttcbench._score.metrics import METRICS
 
 __all__ = ["forest_svg", "heat_map", "higher_is_better"]
@@ -46,12 +46,12 @@ def _ticks(hi: float) -> list[float]:
 
 def forest_svg(rows: Sequence[Mapping[str, str]], ranked_by: str, top: int = 12) -> str:
     """The best ``top`` rows' ``ranked_by`` with its interval, as an inline SVG ('' if none)."""
-    shown = [r for r in rows if math.isfinite(as_float(r.get(ranked_by)))][:top]
+    shown = [r for r in rows if math.isfinite(read_number(r.get(ranked_by)))][:top]
     if not shown:
         return ""
     factor, unit = _scale(ranked_by)
-    values = [(as_float(r.get(ranked_by)), as_float(r.get(f"{ranked_by}_ci_lo")),
-               as_float(r.get(f"{ranked_by}_ci_hi"))) for r in shown]
+    values = [(read_number(r.get(ranked_by)), read_number(r.get(f"{ranked_by}_ci_lo")),
+               read_number(r.get(f"{ranked_by}_ci_hi"))) for r in shown]
     finite = [x for v in values for x in v if math.isfinite(x)]
     top_value = max(finite) * factor * 1.05 or 1.0
     ticks = _ticks(top_value)
@@ -102,7 +102,7 @@ def heat_map(rows: Sequence[Mapping[str, str]], ranked_by: str) -> str:
     """A sortable table: segmenters down, models across, ``ranked_by`` in each cell."""
     best: dict[tuple[str, str], float] = {}
     for r in rows:  # a merged board may hold a pair twice: its best row (rows are ranked)
-        best.setdefault((r.get("segmenter", ""), r.get("model", "")), as_float(r.get(ranked_by)))
+        best.setdefault((r.get("segmenter", ""), r.get("model", "")), read_number(r.get(ranked_by)))
     segs = list(dict.fromkeys(k[0] for k in best))
     models = list(dict.fromkeys(k[1] for k in best))
     if len(segs) * len(models) < 2:

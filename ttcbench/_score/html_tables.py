@@ -13,10 +13,11 @@ import math
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 
+from ttcbench._files import read_number
 from ttcbench._score.display import format_value, header
 from ttcbench._score.metrics import METRICS
 
-__all__ = ["TEXT_COLUMNS", "as_float", "html_table", "read_csv"]
+__all__ = ["TEXT_COLUMNS", "html_table", "read_csv"]
 
 #: columns that hold text, not numbers
 TEXT_COLUMNS = frozenset({"rank", "rank_range", "segmenter", "model", "policy", "status", "run",
@@ -33,14 +34,6 @@ def read_csv(path: Path) -> tuple[list[str], list[dict[str, str]]]:
         return list(reader.fieldnames or []), list(reader)
 
 
-def as_float(text: str | None) -> float:
-    """A CSV cell as a number: nan when empty or not a number (``inf`` reads as inf)."""
-    try:
-        return float(text) if text not in (None, "") else math.nan
-    except ValueError:
-        return math.nan
-
-
 def _sort_key(v: float) -> str:
     return "" if math.isnan(v) else ("Infinity" if v > 0 else "-Infinity") if math.isinf(v) \
         else repr(v)
@@ -51,10 +44,10 @@ def _td(col: str, row: Mapping[str, str], shown: Mapping[str, tuple[str, float]]
         text, v = shown[col]
         return f'<td class="num" data-v="{_sort_key(v)}">{text}</td>'
     raw = row.get(col)
-    not_a_number = raw not in (None, "") and math.isnan(as_float(raw))
+    not_a_number = raw not in (None, "") and math.isnan(read_number(raw))
     if col in TEXT_COLUMNS or not_a_number:
         return f'<td class="text">{html.escape(str(raw or ""))}</td>'
-    v = as_float(raw)
+    v = read_number(raw)
     return f'<td class="num" data-v="{_sort_key(v)}">{html.escape(format_value(col, v))}</td>'
 
 
