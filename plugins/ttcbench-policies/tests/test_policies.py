@@ -84,6 +84,15 @@ def test_tau_rate_of_a_constant_speed_and_of_a_braking_approach():
     assert math.isnan(tau_rate(_est(15)))
 
 
+@pytest.mark.parametrize(("size", "rate", "accel"), [
+    (0.0, 1.3e-212, 0.0),  # the rate's square underflows to 0 (found by the kit's fuzzing)
+    (1e300, 1e-100, 1e300),  # the quotient overflows
+])
+def test_tau_rate_is_nan_not_an_error_where_it_cannot_be_computed(size, rate, accel):
+    est = Estimate(size=size, size_rate=rate, ttc_frames=30.0, size_accel=accel)
+    assert math.isnan(tau_rate(est))
+
+
 def test_stop_aware_keeps_quiet_for_a_robot_that_will_stop_short():
     d, v, k = 2.0, 0.12, 100.0
     s, ds = k / d, k * v / d ** 2

@@ -93,7 +93,11 @@ def tau_rate(est: Estimate) -> float:
     s, v, a = est.size, est.size_rate, est.size_accel
     if not (math.isfinite(s) and math.isfinite(v) and math.isfinite(a)) or v <= 0:
         return math.nan
-    return 1.0 - s * a / (v * v)
+    v2 = v * v
+    if v2 == 0.0:  # a rate so small that its square underflows: no measurable approach
+        return math.nan
+    rate = 1.0 - s * a / v2
+    return rate if math.isfinite(rate) else math.nan
 
 
 class StopAwareParams(Params):
