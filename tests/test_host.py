@@ -64,3 +64,13 @@ def test_sys_exit_at_import_is_reported_and_skipped():
     assert "inverse-line" in host.names("model")
     (failure,) = [f for f in host.failures if f.entry_point == "refuses"]
     assert "SystemExit: this plugin refuses to load" in str(failure)
+
+
+def test_what_a_plugin_prints_while_loading_goes_to_stderr(capfd):
+    """stdout holds the tables (``ttcbench leaderboard > board.txt``): a plugin's print at
+    import or in its hook is not part of them."""
+    host = load_plugins(strict=False, entry_points=[_ep("chatty", "prints_at_import")])
+    assert not host.failures
+    out, err = capfd.readouterr()
+    assert out == ""
+    assert "hello from a plugin's import" in err and "hello from a plugin's hook" in err

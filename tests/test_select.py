@@ -93,3 +93,19 @@ def test_shipped_suites_run_by_name_and_are_listed():
     bad = run_cli("run", "quik")
     assert bad.returncode == 2
     assert "no shipped suite of that name" in bad.stderr and "did you mean 'quick'" in bad.stderr
+
+
+def test_a_segmenter_left_out_is_not_asked_about_the_sequences(tmp_path: Path):
+    """``--segmenters direct`` on a config whose ``color`` cannot measure one sequence (no
+    colour given): the run goes on with the segmenter chosen; without the choice, one line."""
+    pytest.importorskip("ttcbench_segmenters")
+    wall = short_scene(obstacle={"shape": "wall", "texture": "print", "distance_m": 1.2})
+    doc = {"name": "sel", "sequences": [{"name": "wall", "synthetic": wall,
+                                         "target": {"roi": [20, 20, 40, 40]}}],
+           "segmenters": ["color", "saturated"], "models": ["inverse-line"]}
+    path = write_config(tmp_path / "c.yaml", doc)
+    res = run_cli("run", str(path), "--out", str(tmp_path / "all"), "--no-plots", "--quiet")
+    assert res.returncode == 2 and "segmenters[0] on sequence 'wall'" in res.stderr
+    res = run_cli("run", str(path), "--out", str(tmp_path / "one"), "--no-plots", "--quiet",
+                  "--segmenters", "saturated")
+    assert res.returncode == 0, res.stderr

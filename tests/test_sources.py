@@ -142,3 +142,18 @@ def test_a_ground_truth_csv_with_a_utf8_bom_is_read(tmp_path):
     path.write_bytes("\ufeffframe,ttc_frames\n0,10\n1,9\n".encode())
     gt = read_ground_truth(path, 2)
     assert list(gt.ttc_frames) == [10.0, 9.0]
+
+
+def test_a_damaged_video_is_one_line_without_ffmpegs_own(tmp_path: Path):
+    """FFmpeg printed '[mov,mp4,...] moov atom not found' on stderr before the error line."""
+    from .conftest import run_cli, write_config
+
+    (tmp_path / "bad.mp4").write_bytes(np.random.default_rng(0).bytes(20_000))
+    path = write_config(tmp_path / "c.yaml", {
+        "name": "v", "sequences": [{"name": "v", "video": {"path": "bad.mp4", "focal_px": 500}}],
+        "segmenters": ["saturated"], "models": ["inverse-line"]})
+    res = run_cli("run", str(path), "--out", str(tmp_path / "out"))
+    lines = res.stderr.strip().splitlines()
+    assert res.returncode == 2 and len(lines) == 1, res.stderr
+    assert "cannot open" in lines[0] and "bad.mp4" in lines[0]
+    assert not (tmp_path / "out").exists()

@@ -2,6 +2,8 @@ import math
 
 import numpy as np
 import pytest
+from hypothesis import HealthCheck, example, given, settings
+from hypothesis import strategies as st
 
 from ttcbench._sources.motion import Motion, Phase
 from ttcbench._sources.render import Renderer
@@ -180,3 +182,61 @@ def test_a_door_stands_in_its_wall_and_is_the_nearest_surface():
     row = img[60].astype(int)
     brown = np.flatnonzero((row[:, 2] > row[:, 0] + 40) & (row[:, 1] < 120))
     assert brown.size == pytest.approx(150 * 0.9 / 4.0, abs=3)  # the leaf's width
+
+
+_EXTREME = dict(
+    distance_m=st.floats(1e-300, 1e4), speed_mps=st.floats(-1e3, 1e3),
+    size_m=st.floats(1e-300, 1e3), fps=st.floats(1e-3, 1e6), focal_px=st.floats(1.0, 1e6),
+    camera_height_m=st.floats(1e-300, 1e3), accel=st.floats(-1e3, 1e3),
+    lateral_m=st.floats(-1e4, 1e4), shape=st.sampled_from(["cylinder", "sphere", "box", "car",
+                                                           "door", "wall"]))
+
+
+@settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(**_EXTREME)
+@example(distance_m=2.8, speed_mps=1e-310, size_m=0.3, fps=30.0, focal_px=500.0,  # subnormal
+         camera_height_m=0.15, accel=0.0, lateral_m=0.0, shape="cylinder")
+def test_scenes_at_the_bounds_render_without_a_numpy_warning(distance_m, speed_mps, size_m, fps,
+                                                              focal_px, camera_height_m, accel,
+                                                              lateral_m, shape):
+    """Every value the parameters accept renders quietly: an overflow in the float32 renderer
+    printed numpy's RuntimeWarnings (and frames of noise) before the bounds."""
+    import warnings
+
+    scene = SceneParams(
+        frames=3, fps=fps, focal_px=focal_px, width=48, height=32,
+        camera_height_m=camera_height_m,
+        obstacle={"shape": shape, "distance_m": distance_m, "lateral_m": lateral_m,
+                  "radius_m": size_m, "height_m": size_m, "width_m": size_m,
+                  "texture": "print"},
+        motion={"speed_mps": speed_mps, "phases": [{"start_s": 0.0, "accel_mps2": accel}]},
+        noise={"sensor_std": 255.0, "bob_m": size_m, "blur_px": 50.0})
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        renderer = Renderer(scene)
+        frames = [renderer.render(k) for k in range(scene.frames)]
+        gt = scene.ground_truth()
+    assert all(f.dtype == np.uint8 and f.shape == (32, 48, 3) for f in frames)
+    assert not np.isinf(gt.ttc_frames).any()
+
+
+@pytest.mark.parametrize("change, message", [
+    ({"fps": 1e300}, r"'fps' must be <= 1e\+06"),
+    ({"focal_px": 1e7}, r"'focal_px' must be <= 1e\+06"),
+    ({"obstacle": {"distance_m": 1e300}}, "'obstacle.distance_m' must be <= 10000"),
+    ({"motion": {"speed_mps": -1e5}}, "'motion.speed_mps' must be >= -1000")])
+def test_scenes_beyond_what_a_camera_sees_are_refused_naming_the_key(change, message):
+    from ttcbench._api.params import validate_params
+    from ttcbench.errors import ConfigError
+
+    with pytest.raises(ConfigError, match=message):
+        validate_params(SceneParams, change, where="synthetic")
+
+
+def test_a_camera_beyond_real_rates_or_focal_lengths_is_refused():
+    from ttcbench import Camera
+
+    for kw, message in (({"fps": 1e-300}, "'fps' must be in"),
+                        ({"focal_px": 1e9}, "'focal_px' must be in")):
+        with pytest.raises(ValueError, match=message):
+            Camera(**{"focal_px": 500.0, "fps": 30.0, **kw})

@@ -33,7 +33,9 @@ def test_gaps_become_missing_frames_and_duplicates_are_dropped():
 @pytest.mark.parametrize("times, fps, message", [
     ([], None, "no images"), ([0.0, float("nan")], None, "finite"),
     ([1.0, 1.0, 1.0], None, "do not increase"), ([0.0, 1.0], -3.0, "'fps' must be > 0"),
-    ([0.0, 1e9], 30.0, "not one recording")])
+    ([0.0, 1e9], 30.0, "not one recording"),
+    ([0.0, 1e-9, 2e-9], None, "give 1e\\+09 fps, not a camera's rate"),  # ns read as s
+    ([0.0, 1e5, 2e5], None, "give 1e-05 fps")])
 def test_bad_timings_are_named(times, fps, message):
     with pytest.raises(DataError, match=message):
         frame_grid(times, fps)

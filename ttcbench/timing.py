@@ -28,6 +28,7 @@ from typing import TypeVar
 import numpy as np
 from numpy.typing import NDArray
 
+from ttcbench._api.values import MAX_FPS, MIN_FPS
 from ttcbench.errors import DataError
 
 __all__ = ["FrameGrid", "frame_grid"]
@@ -124,7 +125,8 @@ def frame_grid(times_s: Sequence[float] | NDArray[np.float64], fps: float | None
     Raises
     ------
     DataError
-        No images, non-finite times, or no rate to be had.
+        No images, non-finite times, no rate to be had, or a rate outside a camera's
+        (``MIN_FPS`` to ``MAX_FPS``: a clock in the wrong unit).
     """
     fps_given = fps
     times = np.asarray(times_s, dtype=float)
@@ -137,6 +139,9 @@ def frame_grid(times_s: Sequence[float] | NDArray[np.float64], fps: float | None
     if not (math.isfinite(fps) and fps > 0):
         raise DataError(f"frame timing: 'fps' must be > 0 (got {fps})")
     slot_of, offset, fps = _fit_grid(times, float(fps), fit_rate=fps_given is None)
+    if not MIN_FPS <= fps <= MAX_FPS:  # a clock in another unit (ns read as s, or ms)
+        raise DataError(f"frame timing: the timestamps give {fps:g} fps, not a camera's rate "
+                        f"({MIN_FPS:g} to {MAX_FPS:g}); check their unit or give 'fps'")
     last = int(slot_of.max())
     if last >= MAX_GAP_FRAMES * max(times.size, 1):
         raise DataError(f"frame timing: {times.size} images span {last + 1} frames at "

@@ -8,7 +8,9 @@ failure fatal.
 
 from __future__ import annotations
 
+import contextlib
 import os
+import sys
 from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field
 from importlib import metadata
@@ -198,8 +200,11 @@ def load_plugins(strict: bool | None = None,
                  key=lambda e: (_dist_of(e)[0], e.name))
     for ep in eps:
         try:
-            module = ep.load()
-            _register_module(host, manager, module, ep)
+            # stdout is the tables' (``ttcbench leaderboard ... > board.txt``): a plugin's
+            # prints while it loads go to stderr
+            with contextlib.redirect_stdout(sys.stderr):
+                module = ep.load()
+                _register_module(host, manager, module, ep)
         except BaseException as exc:  # import errors of third-party code are isolated
             if isinstance(exc, KeyboardInterrupt):  # the user's, not the plugin's
                 raise

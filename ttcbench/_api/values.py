@@ -10,11 +10,17 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-__all__ = ["MAX_SIZE_PX", "MIN_SIZE_PX", "Camera", "Detection", "Estimate", "GroundTruth",
-           "Measurement", "Target", "usable_size"]
+__all__ = ["MAX_FOCAL_PX", "MAX_FPS", "MAX_SIZE_PX", "MIN_FOCAL_PX", "MIN_FPS", "MIN_SIZE_PX",
+           "Camera", "Detection", "Estimate", "GroundTruth", "Measurement", "Target",
+           "usable_size"]
 
 #: sizes outside this range are not measurements of anything a camera sees (overflow guard)
 MIN_SIZE_PX, MAX_SIZE_PX = 1e-3, 1e6
+#: what a real camera can be: from one frame in ~17 min (time-lapse) to a million frames a
+#: second; a focal length from 1 px (a 180-degree view) to a million px (a telescope). Beyond
+#: them the models' arithmetic under- or overflows (frame times of 1e300 s).
+MIN_FPS, MAX_FPS = 1e-3, 1e6
+MIN_FOCAL_PX, MAX_FOCAL_PX = 1.0, 1e6
 
 FloatArray = NDArray[np.float64]
 
@@ -26,9 +32,10 @@ class Camera:
     Parameters
     ----------
     focal_px : float
-        Focal length f in pixels (> 0).
+        Focal length f in pixels, in [``MIN_FOCAL_PX``, ``MAX_FOCAL_PX``] = [1, 1e6].
     fps : float
-        Frame rate in frames per second (> 0); the TTC unit is the frame, seconds = frames / fps.
+        Frame rate in frames per second, in [``MIN_FPS``, ``MAX_FPS``] = [1e-3, 1e6]; the TTC
+        unit is the frame, seconds = frames / fps.
     width, height : int
         Image size in pixels (0 when unknown).
     """
@@ -39,10 +46,12 @@ class Camera:
     height: int = 0
 
     def __post_init__(self) -> None:
-        for key in ("focal_px", "fps"):
+        for key, lo, hi in (("focal_px", MIN_FOCAL_PX, MAX_FOCAL_PX), ("fps", MIN_FPS, MAX_FPS)):
             value = getattr(self, key)
             if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
                 raise ValueError(f"'{key}' must be > 0 (got {value!r})")
+            if not lo <= value <= hi:
+                raise ValueError(f"'{key}' must be in [{lo:g}, {hi:g}] (got {value!r})")
 
 
 @dataclass(frozen=True, slots=True, kw_only=True)

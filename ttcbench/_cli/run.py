@@ -98,7 +98,7 @@ def cmd_run(args: argparse.Namespace) -> int:
     from ttcbench._run.progress import Progress
     from ttcbench._run.resolve import load_config
     from ttcbench._run.runner import run
-    from ttcbench._run.select import Selection, select
+    from ttcbench._run.select import Selection
     from ttcbench._run.suites import config_path
     from ttcbench._score.terminal import check_columns
     from ttcbench.errors import ConfigError
@@ -106,9 +106,9 @@ def cmd_run(args: argparse.Namespace) -> int:
     if args.columns and check_columns(args.columns):
         raise ConfigError(f"--columns: unknown metric(s) {', '.join(check_columns(args.columns))}")
     host = load_plugins(strict=args.strict_plugins or None)
-    config = load_config(config_path(args.config), host, overrides=args.overrides)
-    config = select(config, Selection(_flat(args.sequences), _flat(args.segmenters),
-                                      _flat(args.models)))
+    config = load_config(config_path(args.config), host, overrides=args.overrides,
+                         selection=Selection(_flat(args.sequences), _flat(args.segmenters),
+                                             _flat(args.models)))
     if args.resume and args.out is None and not config.output.dir:
         raise ConfigError("--resume needs --out: the folder of the run to resume")
     out = args.out or (_config_relative(config.path, config.output.dir)

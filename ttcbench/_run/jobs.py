@@ -215,9 +215,10 @@ def _source_failed(job: SequenceJob, exc: BaseException) -> JobResult:
     from ttcbench.errors import TTCBenchError
 
     out = JobResult(job.sequence)
-    who = f"source '{job.source.name}'"
+    # a source that failed while the run was set up stands in as a BrokenSource
+    who = f"source '{getattr(job.source, 'source_name', job.source.name)}'"
     text = str(exc) if isinstance(exc, TTCBenchError) else f"{type(exc).__name__}: {exc}"
-    tb = "".join(traceback.format_exception(exc))
+    tb = getattr(exc, "original", None) or "".join(traceback.format_exception(exc))
     out.failures = [CellFailure(CellKey(job.sequence, s.label, m.label), who,
                                 " ".join(text.split())[:300], tb)
                     for s in job.segmenters for m in job.models]

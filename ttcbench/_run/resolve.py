@@ -8,11 +8,12 @@ work. Every error is a :class:`~ttcbench.ConfigError` naming the key path at fau
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from functools import partial
 from pathlib import Path
-from typing import Any, Generic, TypeVar
+from typing import Any, Generic, TypeVar, cast
 
 from ttcbench._api.contract import build_plugin
 from ttcbench._api.host import PluginHost
@@ -21,6 +22,7 @@ from ttcbench._api.params import validate_params
 from ttcbench._api.suggest import did_you_mean
 from ttcbench._api.values import Target
 from ttcbench._cell import CellMeta
+from ttcbench._run.broken import BrokenSource
 from ttcbench._run.schema import (
     OutputOptions,
     PluginEntry,
@@ -30,7 +32,7 @@ from ttcbench._run.schema import (
     prepare,
     validate_document,
 )
-from ttcbench._run.select import apply_overrides
+from ttcbench._run.select import Selection, apply_overrides, select
 from ttcbench._score.isolated import IsolatedError, call_isolated
 from ttcbench._score.metrics import MetricsOptions
 from ttcbench._yaml import MAX_NODES, load_yaml
@@ -123,23 +125,27 @@ def read_yaml(path: Path) -> Any:
     return load_yaml(text, str(path), ConfigError)
 
 
-def load_config(path: str | Path, host: PluginHost, overrides: Sequence[str] = ()) -> RunConfig:
+def load_config(path: str | Path, host: PluginHost, overrides: Sequence[str] = (),
+                selection: Selection | None = None) -> RunConfig:
     """Read, validate and resolve the YAML config at ``path``.
 
     ``overrides`` are ``KEY.PATH=VALUE`` edits applied before validation
-    (:func:`~ttcbench._run.select.apply_overrides`).
+    (:func:`~ttcbench._run.select.apply_overrides`); ``selection`` keeps the items it matches
+    before the checks that pair segmenters with sequences (a segmenter left out is not asked
+    whether it can measure a sequence).
     """
     path = Path(path)
     data = apply_overrides(read_yaml(path), overrides)
-    config = parse_config(data, host, base_dir=path.parent)
+    config = parse_config(data, host, base_dir=path.parent, selection=selection)
     config.path = path
     return config
 
 
-def parse_config(data: Any, host: PluginHost, base_dir: Path = Path(".")) -> RunConfig:
-    """Validate a config already parsed from YAML and resolve it."""
+def parse_config(data: Any, host: PluginHost, base_dir: Path = Path("."),
+                 selection: Selection | None = None) -> RunConfig:
+    """Validate a config already parsed from YAML and resolve it (see :func:`resolve`)."""
     raw = prepare(data, base_dir)
-    return resolve(validate_document(raw), host, base_dir, raw=raw)
+    return resolve(validate_document(raw), host, base_dir, raw=raw, selection=selection)
 
 
 def plugin_spec(host: PluginHost, kind: str, name: str, params: dict[str, Any], where: str,
@@ -223,12 +229,8 @@ def _sequence(name: str, scenario: str, seed: int | None, src_name: str,
         if key in cls.Params.model_fields and key not in params and default is not None:
             params[key] = default
     spec: PluginSpec[Source] = plugin_spec(host, "source", src_name, params, where, label=name)
-    try:
-        source = spec.build(base_dir=base_dir)
-    except DataError as exc:
-        raise ConfigError(f"{where}.{src_name}: {exc}") from None
+    source, own, fps = _built_source(spec, src_name, where, base_dir)
     target = entry.target
-    own = source.target
     detections = target.detections if target and target.detections else own.detections
     if detections is not None:
         detections = str((base_dir / detections).resolve())
@@ -236,7 +238,34 @@ def _sequence(name: str, scenario: str, seed: int | None, src_name: str,
                  roi=target.roi if target and target.roi is not None else own.roi,
                  detections=detections)
     return SequenceSpec(name, source, eff, spec,
-                        CellMeta(fps=float(source.camera.fps), scenario=scenario, seed=seed))
+                        CellMeta(fps=fps, scenario=scenario, seed=seed))
+
+
+def _built_source(spec: PluginSpec[Source], src_name: str, where: str, base_dir: Path
+                  ) -> tuple[Source, Target, float]:
+    """The source, its own target and frame rate; a :class:`BrokenSource` for a plugin fault.
+
+    Bad input the source reports (:class:`~ttcbench.DataError`) or bad parameters are a
+    configuration error; anything else it raises (or ``sys.exit``) fails the sequence's cells.
+    """
+    during = "construction"
+    try:
+        source = spec.build(base_dir=base_dir)
+        during = "its target"
+        own = source.target
+        during = "its camera"
+        fps = float(source.camera.fps)
+        during = "len()"
+        len(source)
+    except DataError as exc:
+        raise ConfigError(f"{where}.{src_name}: {exc}") from None
+    except ConfigError:
+        raise
+    except BaseException as exc:  # a third-party source may raise anything
+        if isinstance(exc, KeyboardInterrupt):  # the user's, not the source's
+            raise
+        return BrokenSource(src_name, exc, during), Target(), math.nan
+    return source, own, fps
 
 
 def _builds(policy: PluginSpec[Policy]) -> None:
@@ -245,20 +274,31 @@ def _builds(policy: PluginSpec[Policy]) -> None:
 
 
 def _check_segmenters(config: RunConfig) -> None:
-    """Build every segmenter against every sequence's target, so errors come before work."""
+    """Build every segmenter against every sequence's target, so errors come before work.
+
+    Its own checks (a :class:`~ttcbench.ConfigError`) are the user's to fix: exit 2. Anything
+    else it raises is a fault of the plugin: its cells fail, with that line, when the job
+    builds it again.
+    """
     for seq in config.sequences:
         for j, seg in enumerate(config.segmenters):
             try:
                 seg.build(target=seq.target)
             except ConfigError as exc:
                 raise ConfigError(f"segmenters[{j}] on sequence '{seq.name}': {exc}") from None
+            except BaseException as exc:  # a third-party segmenter may raise anything
+                if isinstance(exc, KeyboardInterrupt):
+                    raise
 
 
 def resolve(doc: RunDocument, host: PluginHost, base_dir: Path = Path("."),
-            raw: dict[str, Any] | None = None) -> RunConfig:
+            raw: dict[str, Any] | None = None, selection: Selection | None = None
+            ) -> RunConfig:
     """Build the run a validated document describes, against the installed plugins.
 
-    ``raw`` is the document as written (recorded in ``run.json``).
+    ``raw`` is the document as written (recorded in ``run.json``); ``selection`` the items
+    kept (:func:`~ttcbench._run.select.select`), before the policies and segmenters check
+    their parameters against the run.
     """
     sequences = [s for i, e in enumerate(doc.sequences)
                  for s in _sequences(e, i, host, doc, base_dir)]
@@ -273,6 +313,8 @@ def resolve(doc: RunDocument, host: PluginHost, base_dir: Path = Path("."),
         metrics=doc.metrics, output=doc.output, run=doc.run,
         policies=_plugin_list(doc.policies, "policy", "policies", host),
         raw=raw if raw is not None else doc.model_dump(mode="json", exclude_defaults=True))
+    _check_filter_figures(config)  # before the selection drops the figures it leaves out
+    config = cast(RunConfig, select(config, selection or Selection()))
     for i, policy in enumerate(config.policies):  # its own checks, before any work
         try:
             call_isolated(partial(_builds, policy), timeout_s=60.0,
@@ -282,7 +324,6 @@ def resolve(doc: RunDocument, host: PluginHost, base_dir: Path = Path("."),
         except IsolatedError:
             pass  # not its parameters: its rows fail, with this line, when it is run
     _check_segmenters(config)
-    _check_filter_figures(config)
     return config
 
 

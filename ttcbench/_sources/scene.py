@@ -31,13 +31,18 @@ from numpy.typing import NDArray
 from pydantic import Field
 
 from ttcbench._api.params import Params
-from ttcbench._api.values import GroundTruth
+from ttcbench._api.values import MAX_FOCAL_PX, MAX_FPS, GroundTruth
 from ttcbench._sources.motion import Motion, Phase, ProfileMotion
 from ttcbench._sources.shapes import Box, Cylinder, Shape, Sphere
 from ttcbench.errors import DataError
 
 __all__ = ["COLORS_BGR", "DistractorParams", "MotionParams", "NoiseParams", "ObstacleParams",
            "OccluderParams", "SceneParams"]
+
+# Bounds of a scene a camera can see (the renderer works in float32: beyond them its
+# arithmetic overflows and the frames are noise): 10 km, objects and heights up to 1 km,
+# speeds up to 1 km/s, 100 g, a day.
+MAX_M, MAX_SIZE_M, MAX_SPEED, MAX_ACCEL, MAX_S = 1e4, 1e3, 1e3, 1e3, 86_400.0
 
 #: obstacle base colours (BGR) of the synthetic scenes; each matches the segmenter preset
 COLORS_BGR: dict[str, tuple[int, int, int]] = {
@@ -57,13 +62,14 @@ class ObstacleParams(Params):
     shape: Literal["cylinder", "sphere", "box", "car", "wall", "door"] = "cylinder"
     color: Literal["red", "green", "blue", "yellow", "grey", "brown", "white"] = "red"
     texture: Literal["none", "print"] = Field("none", description="print: a printed pattern")
-    distance_m: float = Field(2.8, gt=0, description="nearest surface's depth at frame 0")
-    lateral_m: float = Field(0.0, description="offset of the obstacle from the path (m)")
-    radius_m: float = Field(0.08, gt=0, description="cylinder or sphere radius")
-    height_m: float = Field(0.30, gt=0, description="cylinder or box height")
-    width_m: float = Field(0.30, gt=0, description="box width")
-    depth_m: float = Field(0.30, gt=0, description="box depth")
-    elevation_m: float | None = Field(None, gt=0, description="sphere centre height")
+    distance_m: float = Field(2.8, gt=0, le=MAX_M, description="nearest surface's depth at frame 0")
+    lateral_m: float = Field(0.0, ge=-MAX_M, le=MAX_M,
+                             description="offset of the obstacle from the path (m)")
+    radius_m: float = Field(0.08, gt=0, le=MAX_SIZE_M, description="cylinder or sphere radius")
+    height_m: float = Field(0.30, gt=0, le=MAX_SIZE_M, description="cylinder or box height")
+    width_m: float = Field(0.30, gt=0, le=MAX_SIZE_M, description="box width")
+    depth_m: float = Field(0.30, gt=0, le=MAX_SIZE_M, description="box depth")
+    elevation_m: float | None = Field(None, gt=0, le=MAX_SIZE_M, description="sphere centre height")
 
     def parts(self) -> list[tuple[Shape, str]]:
         """The renderable parts and their colour names (a car: body and two lamps)."""
@@ -105,15 +111,16 @@ class ObstacleParams(Params):
 class DistractorParams(ObstacleParams):
     """A second, static object of a similar colour, beside the path by default."""
 
-    lateral_m: float = Field(0.8, description="offset of the distractor from the path (m)")
+    lateral_m: float = Field(0.8, ge=-MAX_M, le=MAX_M,
+                             description="offset of the distractor from the path (m)")
     shade: float = Field(0.85, gt=0, le=1.2, description="brightness relative to the colour")
 
 
 class OccluderParams(Params):
     """A near object that sweeps across the view from left to right (a passer-by)."""
 
-    start_s: float = Field(2.0, ge=0, description="when it enters the view")
-    duration_s: float = Field(1.0, gt=0, description="time to cross the view")
+    start_s: float = Field(2.0, ge=0, le=MAX_S, description="when it enters the view")
+    duration_s: float = Field(1.0, gt=0, le=MAX_S, description="time to cross the view")
     width_frac: float = Field(0.25, gt=0, le=1, description="its width, fraction of the image")
     grey: int = Field(70, ge=0, le=255, description="its grey level")
     color: Literal["red", "green", "blue", "yellow", "grey"] | None = Field(
@@ -124,8 +131,8 @@ class OccluderParams(Params):
 class PhaseParams(Params):
     """From ``start_s`` on, accelerate at ``accel_mps2`` (negative: brake)."""
 
-    start_s: float = Field(0.0, ge=0)
-    accel_mps2: float = 0.0
+    start_s: float = Field(0.0, ge=0, le=MAX_S)
+    accel_mps2: float = Field(0.0, ge=-MAX_ACCEL, le=MAX_ACCEL)
 
 
 class MotionParams(Params):
@@ -137,11 +144,12 @@ class MotionParams(Params):
     samples. Phases apply only to the constant-acceleration profile.
     """
 
-    speed_mps: float = Field(0.35, description="initial closing speed; negative recedes")
+    speed_mps: float = Field(0.35, ge=-MAX_SPEED, le=MAX_SPEED,
+                             description="initial closing speed; negative recedes")
     phases: list[PhaseParams] = Field(default_factory=list)
     swing: float = Field(0.0, ge=0, lt=1, description="relative amplitude of a smooth speed "
                          "oscillation")
-    swing_period_s: float = Field(3.0, gt=0, description="its period")
+    swing_period_s: float = Field(3.0, gt=0, le=MAX_S, description="its period")
     profile: str | None = Field(None, description="CSV of time_s, speed_mps to replay "
                                 "(relative to the config)")
 
@@ -187,14 +195,15 @@ def read_speed_profile(path: Path) -> tuple[NDArray[np.float64], NDArray[np.floa
 class NoiseParams(Params):
     """Image and camera disturbances (all 0 = a noiseless scene)."""
 
-    sensor_std: float = Field(0.0, ge=0, description="Gaussian sensor noise, grey levels")
+    sensor_std: float = Field(0.0, ge=0, le=255, description="Gaussian sensor noise, grey levels")
     light_flicker: float = Field(0.0, ge=0, le=0.5, description="relative std of frame gain")
     light_drift: float = Field(0.0, ge=-0.5, le=0.5, description="gain change over the run")
-    bob_m: float = Field(0.0, ge=0, description="std of camera height jitter (uneven floor)")
+    bob_m: float = Field(0.0, ge=0, le=MAX_SIZE_M,
+                         description="std of camera height jitter (uneven floor)")
     pitch_deg: float = Field(0.0, ge=0, le=10, description="std of camera pitch jitter")
     sway_deg: float = Field(0.0, ge=0, le=30, description="amplitude of a slow camera yaw "
                             "sweep: the obstacle drifts sideways in the image")
-    sway_period_s: float = Field(4.0, gt=0, description="period of the yaw sweep")
+    sway_period_s: float = Field(4.0, gt=0, le=MAX_S, description="period of the yaw sweep")
     drop_rate: float = Field(0.0, ge=0, le=1, description="share of frames lost (None)")
     yaw_deg: float = Field(0.0, ge=0, le=10, description="std of camera yaw jitter per frame "
                            "(a hand-held or flying camera)")
@@ -202,7 +211,8 @@ class NoiseParams(Params):
                            "frame a streak of |N(0, blur_px)| px in a random direction")
     exposure_step: float = Field(0.0, ge=0, le=1, description="auto-exposure: std of the "
                                  "log-gain step the camera takes now and then")
-    exposure_every_s: float = Field(2.0, gt=0, description="mean time between exposure steps")
+    exposure_every_s: float = Field(2.0, gt=0, le=MAX_S,
+                                    description="mean time between exposure steps")
     jpeg_quality: int | None = Field(None, ge=5, le=100, description="JPEG compression of "
                                      "every frame at this quality (None: none)")
 
@@ -211,13 +221,15 @@ class SceneParams(Params):
     """A synthetic scene: camera, obstacle, motion, disturbances and seed."""
 
     frames: int = Field(210, ge=2, le=1_000_000)
-    fps: float = Field(30.0, gt=0)
-    focal_px: float = Field(500.0, gt=0)
+    # the lower bounds of a camera (MIN_FPS, MIN_FOCAL_PX) are its Camera's to check
+    fps: float = Field(30.0, gt=0, le=MAX_FPS)
+    focal_px: float = Field(500.0, gt=0, le=MAX_FOCAL_PX)
     width: int = Field(640, ge=16, le=8192)
     height: int = Field(480, ge=16, le=8192)
-    camera_height_m: float = Field(0.15, gt=0)
-    robot_half_width_m: float = Field(0.20, ge=0)
-    wall_distance_m: float = Field(3.0, gt=0, description="background wall behind the obstacle")
+    camera_height_m: float = Field(0.15, gt=0, le=MAX_SIZE_M)
+    robot_half_width_m: float = Field(0.20, ge=0, le=MAX_SIZE_M)
+    wall_distance_m: float = Field(3.0, gt=0, le=MAX_M,
+                                   description="background wall behind the obstacle")
     obstacle: ObstacleParams = Field(default_factory=ObstacleParams)
     motion: MotionParams = Field(default_factory=MotionParams)
     noise: NoiseParams = Field(default_factory=NoiseParams)
@@ -239,8 +251,9 @@ class SceneParams(Params):
         dist = self.obstacle.distance_m - travelled
         shape = self.obstacle.shape_at_origin()
         closing = (speed > 0) & (dist > 0) & self.on_path()
-        with np.errstate(divide="ignore", invalid="ignore"):
-            ttc = np.where(closing, dist / (speed / self.fps), np.nan)
+        with np.errstate(all="ignore"):  # a speed of 1e-310 m/s: not closing in
+            ttc = dist / (speed / self.fps)
+        ttc = np.where(closing & np.isfinite(ttc), ttc, np.nan)
         t_contact = motion.time_to_travel(self.obstacle.distance_m) if self.on_path() else math.inf
         collision = t_contact * self.fps if math.isfinite(t_contact) else math.nan
         size = np.array([math.nan if self.obstacle.shape == "wall" else

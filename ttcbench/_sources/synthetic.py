@@ -35,6 +35,8 @@ class SyntheticSource(Source):
     def __init__(self, base_dir: Any = ".", **params: Any) -> None:
         super().__init__(base_dir, **params)
         self._gt: GroundTruth | None = None
+        p = self.params  # its camera checked now (a rate beyond a camera's is a bad parameter)
+        self._camera = Camera(focal_px=p.focal_px, fps=p.fps, width=p.width, height=p.height)
         profile = self.params.motion.profile
         if profile is not None:  # resolve against the config, and check it now
             path = str(self.resolve(profile).resolve())
@@ -45,8 +47,7 @@ class SyntheticSource(Source):
     @property
     def camera(self) -> Camera:
         """The scene's pinhole camera."""
-        p = self.params
-        return Camera(focal_px=p.focal_px, fps=p.fps, width=p.width, height=p.height)
+        return self._camera
 
     @property
     def target(self) -> Target:

@@ -6,6 +6,7 @@ Frame times are the presentation timestamps, mapped onto the grid of the nominal
 
 from __future__ import annotations
 
+import os
 from collections.abc import Iterator
 from typing import Any
 
@@ -23,6 +24,8 @@ from ttcbench.errors import DataError
 from ttcbench.timing import FrameGrid, frame_grid
 
 __all__ = ["VideoSource"]
+
+_AV_LOG_QUIET = -8
 
 
 class VideoParams(Params):
@@ -59,10 +62,15 @@ class VideoSource(Source):
         self.path = self.resolve(p.path)
         if not self.path.is_file():  # also keeps OpenCV from reading 'img%03d.png' as a pattern
             raise DataError(f"video source: no such file '{self.path}'")
+        # FFmpeg writes its own lines to the process's stderr ("moov atom not found") before
+        # the one line that names the file; the level is read when the backend starts
+        os.environ.setdefault("OPENCV_FFMPEG_LOGLEVEL", str(_AV_LOG_QUIET))
         cap = cv2.VideoCapture(str(self.path))
         try:
             if not cap.isOpened():
-                raise DataError(f"video source: cannot open '{self.path}'")
+                raise DataError(f"video source: cannot open '{self.path}' (damaged, or not a "
+                                "video OpenCV's FFmpeg reads; OPENCV_FFMPEG_LOGLEVEL=16 shows "
+                                "FFmpeg's reason)")
             file_fps = cap.get(cv2.CAP_PROP_FPS)
             w, h = int(cap.get(cv2.CAP_PROP_FRAME_WIDTH)), int(cap.get(cv2.CAP_PROP_FRAME_HEIGHT))
             stamps: list[float] = []

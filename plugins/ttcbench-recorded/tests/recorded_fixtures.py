@@ -155,7 +155,7 @@ def image_message(store, ros1: bool, t: float, img: np.ndarray, encoding: str):
 def write_bag(path: Path, *, ros1: bool, compressed: bool = False, encoding: str = "bgr8",
               n: int = 30, gap_after: int | None = 12, duplicate: int | None = 20,
               storage: str = "sqlite3", malformed: tuple[int, ...] = (),
-              range_lost: bool = False) -> list[float]:
+              range_lost: bool = False, resized: tuple[int, ...] = ()) -> list[float]:
     """A bag with ``/cam/image_raw`` (or ``.../compressed``), ``/cam/camera_info`` and
     ``/range`` (10 Hz camera, 20 Hz range), the plate approaching; returns the image times."""
     from rosbags.typesys import Stores, get_typestore
@@ -204,6 +204,8 @@ def write_bag(path: Path, *, ros1: bool, compressed: bool = False, encoding: str
                 slot += 1
             t = t0 + slot / FPS
             img = render(Z0 - SPEED * (t - t0), rng)
+            if i in resized:  # a camera that changes its resolution mid-recording
+                img = cv2.resize(img, (W // 2, H // 2))
             if compressed:
                 Comp = store.types["sensor_msgs/msg/CompressedImage"]
                 msg = Comp(header=_header(store, ros1, t), format="png",

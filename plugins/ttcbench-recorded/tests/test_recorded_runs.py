@@ -109,3 +109,24 @@ def test_a_bad_bag_sequence_is_exit_2_with_one_line(recordings, tmp_path, change
     lines = res.stderr.strip().splitlines()
     assert res.returncode == 2 and len(lines) == 1 and re.search(message, lines[0]), res.stderr
     assert not (tmp_path / "out").exists()
+
+
+def test_images_that_change_size_mid_bag_are_missing_frames_in_a_pool(tmp_path):
+    """A camera switched to another resolution in mid-recording: those frames are missing
+    measurements (said in a note), with worker processes as in one."""
+    write_bag(tmp_path / "w", ros1=False, n=16, gap_after=None, duplicate=None,
+              resized=(5, 6, 7))
+    config = {"name": "w", "sequences": [
+        {"name": "bag", "rosbag": {"path": "w", "topic": "/cam/image_raw",
+                                   "range_topic": "/range"},
+         "target": {"roi": [270, 120, 100, 60]}}],
+        "segmenters": [{"expansion": {}}], "models": [{"imm": {}}],
+        "metrics": {"rank_by": "rte_median"}}
+    (tmp_path / "c.yaml").write_text(yaml.safe_dump(config))
+    res = _cli("run", "c.yaml", "--out", "out", "--workers", "2", "--no-plots", "--quiet",
+               cwd=tmp_path)
+    assert res.returncode == 0, res.stderr
+    assert "Traceback" not in res.stderr
+    assert "3 of 16 frames unreadable or of another size" in res.stderr
+    rows = list(csv.DictReader((tmp_path / "out" / "leaderboard.csv").open()))
+    assert [r["status"] for r in rows] == ["ok"]
