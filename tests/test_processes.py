@@ -201,3 +201,41 @@ def test_a_dask_worker_that_dies_or_is_interrupted_fails_only_its_sequence(
     with (tmp_path / "out" / "predictions.csv").open() as fh:
         done = {(r["sequence"], r["model"]) for r in csv.DictReader(fh)}
     assert ("good-s0", "inverse-line") in done and ("good-s1", model) in done
+
+
+def test_a_result_right_behind_a_progress_message_is_not_missed(tmp_path):
+    """A worker whose progress message and result reach the pipe together: the pool read
+    both into its file buffer, its selector saw nothing more, and it waited for the result it
+    had until the time limit stopped the worker (one run in a few, a job that fails at once)."""
+    import types
+
+    from ttcbench._run import pool as pool_mod
+    from ttcbench._run.jobs import JobResult
+
+    script = tmp_path / "worker.py"
+    script.write_text(
+        "import os, sys\n"
+        "from ttcbench._run.jobs import JobResult\n"
+        "from ttcbench._run.pool import _HEADER, read_message\n"
+        "import pickle\n"
+        "def frame(obj):\n"
+        "    data = pickle.dumps(obj)\n"
+        "    return _HEADER.pack(len(data)) + data\n"
+        "i, job = read_message(sys.stdin.buffer)\n"
+        "os.write(1, frame(('frames', 3)) + frame(('done', JobResult(job.sequence))))\n"
+        "sys.stdin.buffer.read()\n")
+
+    class OneShotPool(pool_mod.WorkerPool):
+        def _spawn(self):
+            proc = subprocess.Popen([sys.executable, str(script)], stdin=subprocess.PIPE,
+                                    stdout=subprocess.PIPE)
+            worker = pool_mod._Worker(proc)
+            self.workers.append(worker)
+            return worker
+
+    job = types.SimpleNamespace(sequence="s", cell_timeout_s=20.0, segmenters=[], models=[])
+    start = time.monotonic()
+    with OneShotPool(1) as pool:
+        results = pool.run([job])
+    assert isinstance(results[0], JobResult) and not results[0].failures
+    assert time.monotonic() - start < 10

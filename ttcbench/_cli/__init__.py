@@ -129,12 +129,13 @@ def _cmd_suites() -> int:
 
 
 def _cmd_report(args: argparse.Namespace) -> int:
+    from ttcbench._cli.run import policies_failed
     from ttcbench._runs.rebuild import rebuild
     from ttcbench._score.terminal import summary_table, terminal_width
 
     board = rebuild(args.dir, plots=args.plots)
     print(summary_table(board, board.ranked_by, width=terminal_width(), limit=20), end="")
-    return 0
+    return 1 if policies_failed(board, args.dir) else 0
 
 
 def _cmd_leaderboard(args: argparse.Namespace) -> int:
@@ -158,14 +159,20 @@ def _cmd_compare(args: argparse.Namespace) -> int:
             raise ConfigError(f"--fail-on-regression: unknown metric '{name}'"
                               f"{did_you_mean(name, metric_names())}")
     changes = compare_runs(args.run_a, args.run_b, args.pair)
+    compared = list(dict.fromkeys(c.metric for c in changes))
+    unchecked = [m for m in args.fail_on_regression if m not in compared]
+    if unchecked:  # a gate that checks nothing must not pass
+        raise ConfigError(f"--fail-on-regression {', '.join(unchecked)}: not among the "
+                          f"compared metrics ({', '.join(compared)})")
     print(format_changes(changes, args.run_a, args.run_b), end="")
-    failing = {c.metric for c in changes if c.verdict == "regressed"}
-    unchecked = [m for m in args.fail_on_regression
-                 if not any(c.metric == m for c in changes)]
-    if unchecked:
-        print(f"ttcbench: note: --fail-on-regression {', '.join(unchecked)}: not among the "
-              "compared metrics", file=sys.stderr)
-    return 1 if failing & set(args.fail_on_regression) else 0
+    gate = [c for c in changes if c.verdict == "regressed" and c.metric in
+            args.fail_on_regression]
+    if gate:
+        pairs = list(dict.fromkeys(c.label for c in gate))
+        print(f"ttcbench: regressed on {', '.join(dict.fromkeys(c.metric for c in gate))}: "
+              f"{len(pairs)} pair(s) ({', '.join(pairs[:5])}{', ...' if len(pairs) > 5 else ''})",
+              file=sys.stderr)
+    return 1 if gate else 0
 
 
 def _cmd_recommend(args: argparse.Namespace) -> int:

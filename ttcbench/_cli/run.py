@@ -140,8 +140,16 @@ def cmd_run(args: argparse.Namespace) -> int:
         more = f" and {len(result.failures) - 10} more" if len(result.failures) > 10 else ""
         print(f"ttcbench: {len(result.failures)} cell(s) failed: {names}{more}; "
               f"tracebacks in {out / 'errors.log'}", file=sys.stderr)
-        return 1
-    return 0
+    return 1 if policies_failed(result.leaderboard, out) or result.failures else 0
+
+
+def policies_failed(board: Any, out: Path) -> bool:
+    """Say which policies failed (a CI gate must not pass them); whether any did."""
+    failed = board.failed_policies
+    if failed:
+        print(f"ttcbench: {len(failed)} policy(ies) failed: {', '.join(failed)}; the status "
+              f"column of {out / 'warnings.csv'} says why", file=sys.stderr)
+    return bool(failed)
 
 
 def _summary(result: Any, out: Path, args: argparse.Namespace, *, plots: bool) -> None:

@@ -48,16 +48,35 @@ def write_message(fh: IO[bytes], obj: Any) -> None:
     fh.flush()
 
 
-def read_message(fh: IO[bytes]) -> Any:
-    """Receive one pickled object (EOFError when the other side is gone)."""
-    head = fh.read(_HEADER.size)
+def read_message(fh: IO[bytes] | int) -> Any:
+    """Receive one pickled object (EOFError when the other side is gone).
+
+    ``fh`` is a file, or a file descriptor read without a buffer: the pool waits on its
+    workers' pipes with a selector, which cannot see a second message already pulled into a
+    file's buffer with the first (a job's last progress message and its result, written a
+    moment apart, and the pool waited for a result it had).
+    """
+    read = (lambda n: _read_fd(fh, n)) if isinstance(fh, int) else fh.read
+    head = read(_HEADER.size)
     if len(head) < _HEADER.size:
         raise EOFError
     (n,) = _HEADER.unpack(head)
-    data = fh.read(n)
+    data = read(n)
     if len(data) < n:
         raise EOFError
     return pickle.loads(data)
+
+
+def _read_fd(fd: int, n: int) -> bytes:
+    """``n`` bytes from ``fd`` (fewer at the end of the input)."""
+    parts, got = [], 0
+    while got < n:
+        chunk = os.read(fd, n - got)
+        if not chunk:
+            break
+        parts.append(chunk)
+        got += len(chunk)
+    return b"".join(parts)
 
 
 def _ignore_sigint() -> None:
@@ -164,7 +183,7 @@ class WorkerPool:
                 assert worker.job is not None and worker.proc.stdout is not None
                 i = worker.job
                 try:
-                    tag, payload = read_message(worker.proc.stdout)
+                    tag, payload = read_message(worker.proc.stdout.fileno())
                 except (EOFError, OSError, pickle.UnpicklingError, ValueError, TypeError):
                     self.selector.unregister(worker.proc.stdout)
                     code = worker.proc.wait()

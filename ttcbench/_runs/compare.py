@@ -24,7 +24,7 @@ import numpy as np
 from ttcbench._cell import Cell
 from ttcbench._files import fmt
 from ttcbench._runs.load import LoadedRun, load_run, recorded_policies
-from ttcbench._runs.suite import sequence_fingerprints
+from ttcbench._runs.suite import failed_sequences, sequence_fingerprints
 from ttcbench._score.bootstrap import replicate_draws, replicates
 from ttcbench._score.metrics import metric, shown_in
 from ttcbench._score.policies import Warnings, first_warnings, policy_warnings
@@ -104,11 +104,13 @@ def compare_runs(path_a: Path, path_b: Path, pairs: Sequence[str] = ()) -> list[
     """
     a, b = load_run(path_a), load_run(path_b)
     fa, fb = sequence_fingerprints(a), sequence_fingerprints(b)
-    shared = sorted(set(fa) & set(fb))
+    # a sequence B was configured with but lost entirely (its source failed) is compared:
+    # every pair of B lost it
+    shared = sorted(set(fa) & (set(fb) | failed_sequences(b)))
     if not shared:
         raise DataError(f"'{path_a}' and '{path_b}' share no sequence")
     for name in shared:
-        if fa[name] != fb[name]:
+        if name in fb and fa[name] != fb[name]:
             raise DataError(f"sequence '{name}' differs between '{path_a}' and '{path_b}' "
                             "(source, parameters or ground truth): not comparable")
     matched: list[tuple[Pair, Pair]] = (

@@ -19,7 +19,7 @@ from ttcbench._cell import COLLISION_FRAME_TRUE, DISTANCE_TRUE, SIZE_TRUE, TTC_T
 from ttcbench._runs.load import LoadedRun
 from ttcbench.errors import DataError
 
-__all__ = ["check_same_suite", "sequence_fingerprints"]
+__all__ = ["check_same_suite", "failed_sequences", "sequence_fingerprints"]
 
 #: metric options that change how a cell scores (rank_by and the bootstrap do not)
 _SCORING = ("horizon_frames", "convergence_rte", "warmup_frames", "warn_ttc_s",
@@ -34,7 +34,11 @@ def _truth_digest(cell: Cell) -> str:
 
 
 def sequence_fingerprints(run: LoadedRun) -> dict[str, dict[str, Any]]:
-    """Each sequence's source, parameters and ground-truth digest."""
+    """Each sequence's source, parameters and ground-truth digest.
+
+    A sequence without a finished cell (its source failed) has none; :func:`failed_sequences`
+    names those.
+    """
     out: dict[str, dict[str, Any]] = {}
     for key, cell in run.cells.items():
         if key.sequence in out:
@@ -44,6 +48,12 @@ def sequence_fingerprints(run: LoadedRun) -> dict[str, dict[str, Any]]:
                              "params": info.params if info else None,
                              "frames": len(cell), "truth": _truth_digest(cell)}
     return out
+
+
+def failed_sequences(run: LoadedRun) -> set[str]:
+    """The sequences the run was configured with but has no finished cell of."""
+    done = {k.sequence for k in run.cells}
+    return {s.name for s in run.record.sequences if s.name not in done}
 
 
 def _describe(fp: Mapping[str, Any]) -> str:
@@ -60,8 +70,11 @@ def check_same_suite(base: LoadedRun, other: LoadedRun) -> None:
     fa, fb = sequence_fingerprints(base), sequence_fingerprints(other)
     for name in sorted(set(fa) | set(fb)):
         if name not in fb or name not in fa:
-            where = other.path if name not in fb else base.path
-            raise DataError(f"sequence '{name}' is missing from '{where}': not the same suite")
+            run = other if name not in fb else base
+            if run.record.sequence(name) is not None:
+                continue  # configured, and every cell of it failed (its rows say so)
+            raise DataError(f"sequence '{name}' is missing from '{run.path}': not the same "
+                            "suite")
         if fa[name] != fb[name]:
             diff = next(k for k in fa[name] if fa[name][k] != fb[name][k])
             raise DataError(f"sequence '{name}' differs between '{base.path}' and "

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, overload
 
@@ -116,6 +116,8 @@ class Board(Sequence[Mapping[str, Any]]):
     rows: tuple[Mapping[str, Any], ...]
     ranked_by: str
     notes: tuple[str, ...] = ()
+    #: label -> why, of each policy that failed (its rows of warnings.csv say so too)
+    failed_policies: Mapping[str, str] = field(default_factory=dict)
 
     @overload
     def __getitem__(self, i: int) -> Mapping[str, Any]: ...

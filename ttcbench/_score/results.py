@@ -9,6 +9,7 @@ from __future__ import annotations
 import math
 import sys
 from collections.abc import Mapping, Sequence
+from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
@@ -72,7 +73,8 @@ def write_results(out_dir: Path, cells: Cells, options: MetricsOptions,
         print(f"ttcbench: warning: {message}", file=sys.stderr)
     labels = [label for label, _ in policies]
     first = first_warnings(warn, labels)
-    board = build_leaderboard(cells, options, segmenters, models, failed, first, provenance)
+    board = replace(build_leaderboard(cells, options, segmenters, models, failed, first,
+                                      provenance), failed_policies=policy_failed)
     for message in board.notes:
         print(f"ttcbench: warning: {message}", file=sys.stderr)
     per_sequence = build_per_sequence(cells, options, first)
