@@ -150,13 +150,18 @@ DATA = [Case("data", "a binary registry", ("data", "list", "--registry", "{w}/bi
         Case("data", "an unknown dataset", ("data", "fetch", "no-such-set"), 2,
              "no-such-set")]
 
+OTHER = [Case("recommend", "a folder that holds no run", ("recommend", "{w}/empty"), 2,
+              "not a finished run"),
+         Case("synth", "an unknown scene", ("synth", "no-such-scene", "--out", "{w}/out/syn"),
+              2, "no-such-scene", absent="out/syn")]
+
 BENCH = [Case("bench", "--frames 0", ("bench", "--frames", "0", "--out", "{w}/out/bench"), 2,
               "--frames", absent="out/bench"),
          Case("bench", "a config that does not exist",
               ("bench", "--config", "{w}/nowhere.yaml", "--out", "{w}/out/bench"), 2,
               "nowhere.yaml", absent="out/bench")]
 
-CASES = SOURCE + POLICY + PLUGIN + RUN + REPORT + BOARD + COMPARE + DATA + BENCH
+CASES = SOURCE + POLICY + PLUGIN + RUN + REPORT + BOARD + COMPARE + DATA + BENCH + OTHER
 
 
 def build_world(w: Path, env: dict[str, str]) -> None:
@@ -215,7 +220,7 @@ def run_case(case: Case, w: Path, env: dict[str, str]) -> subprocess.CompletedPr
     if case.stdout_closed:  # the shell's `>&-`: the command starts without a stdout
         cmd = ["sh", "-c", 'exec "$@" >&-', "sh", *cmd]
     return subprocess.run(cmd, env={**env, "TTCBENCH_DATA_CACHE": str(w / "cache"),
-                                    "COLUMNS": "100"},
+                                    "COLUMNS": "100", "TTCBENCH_FAULT_KINDS_PRINT": "1"},
                           capture_output=True, text=True, timeout=300, check=False, cwd=w)
 
 

@@ -1,7 +1,8 @@
 """Plugins of every kind that fail where their ``fault`` parameter says, the way third-party
 code fails: a raise, ``sys.exit``, ``os._exit``, a hang, a print.
 
-``fault: none`` makes each one work, so one config can hold good and bad instances.
+``fault: none`` makes each one work, so one config can hold good and bad instances. With
+``TTCBENCH_FAULT_KINDS_PRINT`` set the module prints a line when it is imported.
 """
 
 import math
@@ -27,7 +28,8 @@ from ttcbench import (
     hookimpl,
 )
 
-print("ttcbench-fault-kinds: a line printed at import")
+if os.environ.get("TTCBENCH_FAULT_KINDS_PRINT"):  # the hostile catalog's; other tests count lines
+    print("ttcbench-fault-kinds: a line printed at import")
 
 HOW = Literal["none", "raise", "exit", "os-exit", "hang"]
 
