@@ -267,8 +267,10 @@ def _table(root: Path) -> str:
     lines = ["| kind | case | exit | stderr (first line) |", "|---|---|---|---|"]
     for case in CASES:
         res = run_case(case, root, env)
-        first = next((x for x in res.stderr.splitlines() if PLUGIN_PRINT not in x), "")
-        first = first.replace("|", "\\|")[:140]
+        said = [x for x in res.stderr.replace(str(root), "W").splitlines()
+                if x.strip() and PLUGIN_PRINT not in x]
+        first = next((x for x in said if "error" in x), said[0] if said else "")
+        first = first.replace("|", "\\|")[:160]
         lines.append(f"| {case.kind} | {case.name} | {res.returncode} | {first} |")
     return "\n".join(lines)
 

@@ -257,10 +257,8 @@ def _built_source(spec: PluginSpec[Source], src_name: str, where: str, base_dir:
         fps = float(source.camera.fps)
         during = "len()"
         len(source)
-    except DataError as exc:
+    except (DataError, ConfigError) as exc:
         raise ConfigError(f"{where}.{src_name}: {exc}") from None
-    except ConfigError:
-        raise
     except BaseException as exc:  # a third-party source may raise anything
         if isinstance(exc, KeyboardInterrupt):  # the user's, not the source's
             raise
