@@ -71,7 +71,7 @@ def check_same_suite(base: LoadedRun, other: LoadedRun) -> None:
     for name in sorted(set(fa) | set(fb)):
         if name not in fb or name not in fa:
             run = other if name not in fb else base
-            if run.record.sequence(name) is not None:
+            if name in failed_sequences(run):
                 continue  # configured, and every cell of it failed (its rows say so)
             raise DataError(f"sequence '{name}' is missing from '{run.path}': not the same "
                             "suite")
