@@ -11,7 +11,7 @@ STAMP  := $(VENV)/.installed
 
 CORE_VENV := .venv-core
 
-.PHONY: install demo results test test-core lint typecheck docs screenshot clean dist
+.PHONY: install demo results test test-core lint typecheck docs screenshot clean dist fuzz
 
 $(BIN)/python:
 	$(PYTHON) -m venv $(VENV)
@@ -92,9 +92,13 @@ lint: install
 typecheck: install
 	$(BIN)/mypy
 
-# the suites run on TEST_WORKERS processes (pytest-xdist), a test file to a process
+# the suites run on TEST_WORKERS processes (pytest-xdist), a test file to a process. The
+# property tests draw their examples from one seed, so a gate passes or fails on the code, not
+# on the draw; `make fuzz` draws them afresh.
 TEST_WORKERS ?= 2
-PYTEST_PAR := -n $(TEST_WORKERS) --dist loadfile
+HYPOTHESIS_SEED ?= 0
+PYTEST_PAR := -n $(TEST_WORKERS) --dist loadfile --hypothesis-seed=$(HYPOTHESIS_SEED)
+FUZZ_RUNS ?= 10
 
 test: lint typecheck docs test-core
 	$(BIN)/python -m pytest -q $(PYTEST_PAR)
@@ -111,6 +115,12 @@ test-core: $(CORE_VENV)/.installed
 	$(CORE_VENV)/bin/python -m pytest -q $(PYTEST_PAR) -p no:cacheprovider tests \
 		--ignore=tests/integration \
 		--ignore=tests/test_dist.py
+
+# the property tests (hypothesis) FUZZ_RUNS times, each from a fresh random seed
+fuzz: install
+	for i in $$(seq $(FUZZ_RUNS)); do \
+		$(BIN)/python -m pytest -q -n $(TEST_WORKERS) --dist loadfile -p no:cacheprovider \
+			$$(grep -l "from hypothesis" tests/*.py plugins/*/tests/*.py) || exit 1; done
 
 clean:
 	rm -rf $(VENV) $(CORE_VENV) .pytest_cache .mypy_cache .ruff_cache

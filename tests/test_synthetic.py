@@ -185,9 +185,9 @@ def test_a_door_stands_in_its_wall_and_is_the_nearest_surface():
 
 
 _EXTREME = dict(
-    distance_m=st.floats(1e-300, 1e4), speed_mps=st.floats(-1e3, 1e3),
-    size_m=st.floats(1e-300, 1e3), fps=st.floats(1e-3, 1e6), focal_px=st.floats(1.0, 1e6),
-    camera_height_m=st.floats(1e-300, 1e3), accel=st.floats(-1e3, 1e3),
+    distance_m=st.floats(1e-6, 1e4), speed_mps=st.floats(-1e3, 1e3),
+    size_m=st.floats(1e-6, 1e3), fps=st.floats(1e-3, 1e6), focal_px=st.floats(1.0, 1e6),
+    camera_height_m=st.floats(1e-6, 1e3), accel=st.floats(-1e3, 1e3),
     lateral_m=st.floats(-1e4, 1e4), shape=st.sampled_from(["cylinder", "sphere", "box", "car",
                                                            "door", "wall"]))
 
@@ -196,6 +196,10 @@ _EXTREME = dict(
 @given(**_EXTREME)
 @example(distance_m=2.8, speed_mps=1e-310, size_m=0.3, fps=30.0, focal_px=500.0,  # subnormal
          camera_height_m=0.15, accel=0.0, lateral_m=0.0, shape="cylinder")
+@example(distance_m=1.0, speed_mps=0.0, size_m=1e-6, fps=0.001, focal_px=1.0,  # a micron sphere
+         camera_height_m=1.0, accel=90.0, lateral_m=0.0, shape="sphere")
+@example(distance_m=1e4, speed_mps=0.0, size_m=1e-6, fps=0.0625, focal_px=1e6,
+         camera_height_m=1e-6, accel=-1.0, lateral_m=0.0, shape="sphere")
 def test_scenes_at_the_bounds_render_without_a_numpy_warning(distance_m, speed_mps, size_m, fps,
                                                               focal_px, camera_height_m, accel,
                                                               lateral_m, shape):
@@ -224,6 +228,7 @@ def test_scenes_at_the_bounds_render_without_a_numpy_warning(distance_m, speed_m
     ({"fps": 1e300}, r"'fps' must be <= 1e\+06"),
     ({"focal_px": 1e7}, r"'focal_px' must be <= 1e\+06"),
     ({"obstacle": {"distance_m": 1e300}}, "'obstacle.distance_m' must be <= 10000"),
+    ({"obstacle": {"radius_m": 1e-300}}, r"'obstacle.radius_m' must be >= 1e-06"),
     ({"motion": {"speed_mps": -1e5}}, "'motion.speed_mps' must be >= -1000")])
 def test_scenes_beyond_what_a_camera_sees_are_refused_naming_the_key(change, message):
     from ttcbench._api.params import validate_params

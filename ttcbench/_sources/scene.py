@@ -41,8 +41,10 @@ __all__ = ["COLORS_BGR", "DistractorParams", "MotionParams", "NoiseParams", "Obs
 
 # Bounds of a scene a camera can see (the renderer works in float32: beyond them its
 # arithmetic overflows and the frames are noise): 10 km, objects and heights up to 1 km,
-# speeds up to 1 km/s, 100 g, a day.
+# speeds up to 1 km/s, 100 g, a day. Lengths start at a micron: a smaller sphere's surface
+# normal, (hit - centre) / radius, overflows float32 and its shading is noise.
 MAX_M, MAX_SIZE_M, MAX_SPEED, MAX_ACCEL, MAX_S = 1e4, 1e3, 1e3, 1e3, 86_400.0
+MIN_M = 1e-6
 
 #: obstacle base colours (BGR) of the synthetic scenes; each matches the segmenter preset
 COLORS_BGR: dict[str, tuple[int, int, int]] = {
@@ -62,14 +64,16 @@ class ObstacleParams(Params):
     shape: Literal["cylinder", "sphere", "box", "car", "wall", "door"] = "cylinder"
     color: Literal["red", "green", "blue", "yellow", "grey", "brown", "white"] = "red"
     texture: Literal["none", "print"] = Field("none", description="print: a printed pattern")
-    distance_m: float = Field(2.8, gt=0, le=MAX_M, description="nearest surface's depth at frame 0")
+    distance_m: float = Field(2.8, ge=MIN_M, le=MAX_M,
+                              description="nearest surface's depth at frame 0")
     lateral_m: float = Field(0.0, ge=-MAX_M, le=MAX_M,
                              description="offset of the obstacle from the path (m)")
-    radius_m: float = Field(0.08, gt=0, le=MAX_SIZE_M, description="cylinder or sphere radius")
-    height_m: float = Field(0.30, gt=0, le=MAX_SIZE_M, description="cylinder or box height")
-    width_m: float = Field(0.30, gt=0, le=MAX_SIZE_M, description="box width")
-    depth_m: float = Field(0.30, gt=0, le=MAX_SIZE_M, description="box depth")
-    elevation_m: float | None = Field(None, gt=0, le=MAX_SIZE_M, description="sphere centre height")
+    radius_m: float = Field(0.08, ge=MIN_M, le=MAX_SIZE_M, description="cylinder or sphere radius")
+    height_m: float = Field(0.30, ge=MIN_M, le=MAX_SIZE_M, description="cylinder or box height")
+    width_m: float = Field(0.30, ge=MIN_M, le=MAX_SIZE_M, description="box width")
+    depth_m: float = Field(0.30, ge=MIN_M, le=MAX_SIZE_M, description="box depth")
+    elevation_m: float | None = Field(None, ge=MIN_M, le=MAX_SIZE_M,
+                                      description="sphere centre height")
 
     def parts(self) -> list[tuple[Shape, str]]:
         """The renderable parts and their colour names (a car: body and two lamps)."""
@@ -226,9 +230,9 @@ class SceneParams(Params):
     focal_px: float = Field(500.0, gt=0, le=MAX_FOCAL_PX)
     width: int = Field(640, ge=16, le=8192)
     height: int = Field(480, ge=16, le=8192)
-    camera_height_m: float = Field(0.15, gt=0, le=MAX_SIZE_M)
+    camera_height_m: float = Field(0.15, ge=MIN_M, le=MAX_SIZE_M)
     robot_half_width_m: float = Field(0.20, ge=0, le=MAX_SIZE_M)
-    wall_distance_m: float = Field(3.0, gt=0, le=MAX_M,
+    wall_distance_m: float = Field(3.0, ge=MIN_M, le=MAX_M,
                                    description="background wall behind the obstacle")
     obstacle: ObstacleParams = Field(default_factory=ObstacleParams)
     motion: MotionParams = Field(default_factory=MotionParams)
