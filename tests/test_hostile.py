@@ -59,7 +59,8 @@ def _run(config: str, *extra: str, out: str | None = None) -> tuple[str, ...]:
 
 
 #: (where the source fails, how, --workers)
-SOURCE_FAULTS = [("init", "raise", "0"), ("init", "exit", "2"), ("camera", "raise", "2"),
+SOURCE_FAULTS = [("init", "raise", "0"), ("init", "exit", "2"), ("init", "os-exit", "0"),
+                 ("camera", "os-exit", "2"), ("camera", "raise", "2"),
                  ("target", "exit", "0"), ("frames", "raise", "2"), ("frames", "os-exit", "2"),
                  ("ground_truth", "raise", "0"), ("ground_truth", "exit", "2"),
                  ("notes", "raise", "2")]
@@ -86,7 +87,7 @@ POLICY = [Case("policy", f"{how} in {at}", _run(f"pol-{at}-{how}"), 1,
           for at, how in POLICY_FAULTS]
 
 PLUGIN = [Case(kind, f"{how} in its constructor", _run(f"{kind}-{how}"), 1, "cell(s) failed")
-          for kind in ("segmenter", "model") for how in ("raise", "exit")]
+          for kind in ("segmenter", "model") for how in ("raise", "exit", "os-exit")]
 PLUGIN += [Case("plugin", "prints at import (stdout stays the table's)",
                 ("plugins",), 0, PLUGIN_PRINT)]
 
@@ -176,7 +177,7 @@ def build_world(w: Path, env: dict[str, str]) -> None:
     for at, how in POLICY_FAULTS:
         config(f"pol-{at}-{how}", _suite("p", policies=["fault-policy", {"fault-policy": {
             "fault": how, "at": at}}]))
-    for how in ("raise", "exit"):
+    for how in ("raise", "exit", "os-exit"):
         config(f"segmenter-{how}", _suite("g", segmenters=["fault-segmenter", {
             "fault-segmenter": {"fault": how}}]))
         config(f"model-{how}", _suite("m", models=["fault-model", {"fault-model": {

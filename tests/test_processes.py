@@ -88,17 +88,25 @@ def test_a_plugin_stuck_beyond_signals_is_stopped_by_the_pool(fault_env, tmp_pat
     assert ("good-s0", "hangs-hard") in done and ("good-s1", "inverse-line") in done
 
 
-def test_a_dying_worker_fails_only_its_sequence(fault_env, tmp_path):
+def test_a_dying_worker_fails_only_the_cells_of_the_plugin_that_kills_it(fault_env, tmp_path):
+    """Before the pool ran a twice-dead job cell by cell, the good model's cells of that
+    sequence were lost with the dying model's."""
     cfg = _config(tmp_path / "c.yaml", ["inverse-line", "dies"], seeds=3)
-    res = _run(fault_env, cfg, tmp_path / "out", "--workers", "2")
+    res = subprocess.run([sys.executable, "-m", "ttcbench", "run", str(cfg), "--out",
+                          str(tmp_path / "out"), "--quiet", "--workers", "2"],
+                         capture_output=True, text=True, env=fault_env, timeout=300, check=False)
     assert res.returncode == 1, res.stderr
     assert "BrokenProcessPool" not in res.stderr and "internal error" not in res.stderr
     board = _board(tmp_path / "out")
     assert "worker process died (exit code 7) on sequence 'bad', twice" in \
         board["dies"]["status"]
+    assert board["inverse-line"]["status"] == "ok"
     with (tmp_path / "out" / "predictions.csv").open() as fh:
-        seqs = {r["sequence"] for r in csv.DictReader(fh)}
-    assert seqs == {"good-s0", "good-s1", "good-s2"}
+        done = {(r["sequence"], r["model"]) for r in csv.DictReader(fh)}
+    assert {s for s, _ in done} == {"good-s0", "good-s1", "good-s2", "bad"}
+    assert ("bad", "inverse-line") in done and ("bad", "dies") not in done
+    figures = {p.name for p in (tmp_path / "out" / "plots").glob("*bad*")}
+    assert figures, "the sequence cut into cells still has its figures"
 
 
 def _start_busy_run(env, tmp_path: Path, model: str = "hangs") -> subprocess.Popen[str]:

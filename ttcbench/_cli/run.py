@@ -108,7 +108,8 @@ def cmd_run(args: argparse.Namespace) -> int:
     host = load_plugins(strict=args.strict_plugins or None)
     config = load_config(config_path(args.config), host, overrides=args.overrides,
                          selection=Selection(_flat(args.sequences), _flat(args.segmenters),
-                                             _flat(args.models)))
+                                             _flat(args.models)),
+                         cell_timeout_s=_options(args).cell_timeout_s)
     if args.resume and args.out is None and not config.output.dir:
         raise ConfigError("--resume needs --out: the folder of the run to resume")
     out = args.out or (_config_relative(config.path, config.output.dir)

@@ -9,7 +9,6 @@ the source fails later, in a job. Bad input the source reports as
 
 from __future__ import annotations
 
-import traceback
 from collections.abc import Iterator
 from typing import Any, ClassVar
 
@@ -32,16 +31,19 @@ class SourceSetupError(TTCBenchError):
 
 
 class BrokenSource(Source):
-    """Stands for source ``source_name``, which raised ``exc`` while the run was set up."""
+    """Stands for source ``source_name``, which failed while the run was set up.
+
+    ``message`` is the line its cells fail with; ``original`` the traceback (or what is
+    known of the failure) for ``errors.log``.
+    """
 
     name: ClassVar[str] = "broken"
 
-    def __init__(self, source_name: str, exc: BaseException, during: str) -> None:
+    def __init__(self, source_name: str, message: str, original: str = "") -> None:
         super().__init__(".")
         self.source_name = source_name
-        self.message = (f"failed while the run was set up ({during}): "
-                        f"{type(exc).__name__}: {exc}")
-        self.original = "".join(traceback.format_exception(exc))
+        self.message = message
+        self.original = original or message + "\n"
 
     def _fail(self) -> SourceSetupError:
         return SourceSetupError(self.message, self.original)

@@ -40,7 +40,8 @@ from ttcbench._run.store import (
     segmentation_key,
 )
 
-__all__ = ["CellFailure", "JobResult", "SequenceJob", "all_stored", "jobs_of", "run_job"]
+__all__ = ["CellFailure", "JobResult", "SequenceJob", "all_stored", "draw_sequence", "jobs_of",
+           "run_job"]
 
 
 @dataclass(frozen=True)
@@ -286,12 +287,15 @@ def _run_job(job: SequenceJob, on_frame: Callable[[int], None] | None = None) ->
             out.cells[key] = cell
     out.seconds["models"] = time.perf_counter() - t1
     if job.plots_dir is not None and out.cells:
-        _plot(job, out)
+        draw_sequence(job, out)
     return out
 
 
-def _plot(job: SequenceJob, out: JobResult) -> None:
-    """The sequence's figures, drawn here: in parallel with the other sequences' jobs."""
+def draw_sequence(job: SequenceJob, out: JobResult) -> None:
+    """The sequence's figures into ``job.plots_dir``, from ``out``'s cells and thumbnails.
+
+    Drawn by the job itself, in parallel with the other sequences' jobs; a failure is a note.
+    """
     from ttcbench._score.plots import sequence_plots
 
     assert job.plots_dir is not None

@@ -4,8 +4,9 @@ Each worker is ``python -m ttcbench._run.child`` talking over its stdin and stdo
 length-prefixed messages); a plugin's own prints go to stderr. The pool:
 
 - replaces a worker that dies (``os._exit``, an out-of-memory kill, a segfault): the job it
-  was running is retried once on a fresh worker (reusing the cells it had finished), then
-  fails with the cause named, and every other job completes;
+  was running is retried once on a fresh worker (reusing the cells it had finished); when it
+  dies again the job runs one cell to a worker (:mod:`ttcbench._run.split`), each retried
+  once, so only the cells whose plugin kills its process fail, with the cause named;
 - stops a job that runs past its time limit (a plugin stuck in native code, beyond the reach
   of the in-process limit of :mod:`ttcbench._run.deadline`) by killing its worker;
 - kills every worker on Ctrl-C or any error, and waits for them, so no process is left behind;
@@ -32,6 +33,7 @@ from typing import IO, Any
 
 from ttcbench._cell import CellKey
 from ttcbench._run.jobs import CellFailure, JobResult, SequenceJob
+from ttcbench._run.split import cells_of, joined
 
 __all__ = ["WorkerPool", "failed_job", "read_message", "write_message"]
 
@@ -108,6 +110,66 @@ def failed_job(job: SequenceJob, message: str) -> JobResult:
     return out
 
 
+class _Book:
+    """The pool's accounts: what is queued, each entry's deaths, which results are in.
+
+    Entries ``0..len(jobs)-1`` are the jobs; a job whose worker died twice is replaced by
+    entries for its cells (:func:`~ttcbench._run.split.cells_of`), and its result is joined
+    from theirs when the last is in.
+    """
+
+    def __init__(self, jobs: Sequence[SequenceJob],
+                 on_done: Callable[[JobResult], None] | None) -> None:
+        self.jobs, self.on_done = jobs, on_done
+        self.current = list(jobs)
+        self.owner = list(range(len(jobs)))
+        self.deaths = [0] * len(jobs)
+        self.queue: deque[int] = deque(range(len(jobs)))
+        self.parts: dict[int, list[int]] = {}
+        self.entries: dict[int, JobResult] = {}
+        self.done: dict[int, JobResult] = {}
+
+    def complete(self) -> bool:
+        return len(self.done) == len(self.jobs)
+
+    def results(self) -> list[JobResult]:
+        return [self.done[i] for i in range(len(self.jobs))]
+
+    def died(self, i: int, code: int | None) -> None:
+        """Entry ``i``'s worker died: run it again, then cell by cell, then fail it."""
+        self.deaths[i] += 1
+        job = self.current[i]
+        if self.deaths[i] == 1:  # once more, reusing the cells it had finished
+            self.current[i] = replace(job, resume=job.cells_dir is not None)
+            self.queue.appendleft(i)
+        elif i < len(self.jobs) and len(job.segmenters) * len(job.models) > 1:
+            first = len(self.current)
+            for cell in cells_of(job):
+                self.current.append(cell)
+                self.owner.append(i)
+                self.deaths.append(0)
+            self.parts[i] = list(range(first, len(self.current)))
+            self.queue.extendleft(reversed(self.parts[i]))
+        else:
+            self.finish(i, failed_job(job, f"worker process died ({_cause(code)}) on "
+                                           f"sequence '{job.sequence}', twice"))
+
+    def finish(self, i: int, res: JobResult) -> None:
+        top = self.owner[i]
+        if top == i:
+            self._done(i, res)
+            return
+        self.entries[i] = res
+        if all(p in self.entries for p in self.parts[top]):
+            self._done(top, joined(self.jobs[top], [self.entries.pop(p)
+                                                    for p in self.parts[top]]))
+
+    def _done(self, i: int, res: JobResult) -> None:
+        self.done[i] = res
+        if self.on_done is not None:
+            self.on_done(res)
+
+
 class WorkerPool:
     """``size`` worker processes running :class:`SequenceJob` s (use as a context manager)."""
 
@@ -161,23 +223,14 @@ class WorkerPool:
 
         ``on_frames(sequence, k)`` hears how many frames of a sequence were read so far.
         """
-        queue: deque[int] = deque(range(len(jobs)))
-        current = list(jobs)
-        deaths = [0] * len(jobs)
-        done: dict[int, JobResult] = {}
-
-        def finish(i: int, res: JobResult) -> None:
-            done[i] = res
-            if on_done is not None:
-                on_done(res)
-
-        while len(done) < len(jobs):
-            while queue and sum(w.job is not None for w in self.workers) < self.size:
+        book = _Book(jobs, on_done)
+        while not book.complete():
+            while book.queue and sum(w.job is not None for w in self.workers) < self.size:
                 idle = next((w for w in self.workers if w.job is None), None) or self._spawn()
-                i = queue.popleft()
-                if not self._start(idle, i, current[i]):
+                i = book.queue.popleft()
+                if not self._start(idle, i, book.current[i]):
                     self._retire(idle)
-                    queue.appendleft(i)
+                    book.queue.appendleft(i)
             for key, _ in self.selector.select(timeout=0.5):
                 worker: _Worker = key.data
                 assert worker.job is not None and worker.proc.stdout is not None
@@ -188,31 +241,24 @@ class WorkerPool:
                     self.selector.unregister(worker.proc.stdout)
                     code = worker.proc.wait()
                     self._retire(worker)
-                    deaths[i] += 1
-                    if deaths[i] == 1:  # once more, reusing the cells it had finished
-                        current[i] = replace(current[i], resume=current[i].cells_dir is not None)
-                        queue.appendleft(i)
-                    else:
-                        finish(i, failed_job(jobs[i], f"worker process died ({_cause(code)}) "
-                                                   f"on sequence '{jobs[i].sequence}', twice"))
+                    book.died(i, code)
                     continue
                 if tag == "frames":
                     if on_frames is not None:
-                        on_frames(jobs[i].sequence, int(payload))
+                        on_frames(book.current[i].sequence, int(payload))
                     continue
                 self.selector.unregister(worker.proc.stdout)
                 worker.job = None
-                finish(i, payload)
-            self._stop_overdue(jobs, finish)
-        return [done[i] for i in range(len(jobs))]
+                book.finish(i, payload)
+            self._stop_overdue(book)
+        return book.results()
 
-    def _stop_overdue(self, jobs: Sequence[SequenceJob],
-                      finish: Callable[[int, JobResult], None]) -> None:
+    def _stop_overdue(self, book: _Book) -> None:
         now = time.monotonic()
         for worker in list(self.workers):
             if worker.job is None:
                 continue
-            job = jobs[worker.job]
+            job = book.current[worker.job]
             if job.cell_timeout_s is None:
                 continue
             # every plugin's limit, and one more for reading the frames and writing the cells
@@ -220,9 +266,9 @@ class WorkerPool:
             if now - worker.started > limit:
                 i = worker.job
                 self._retire(worker)
-                finish(i, failed_job(job, f"timed out: the worker was stopped after {limit:g} s "
-                                       f"on sequence '{job.sequence}' (a plugin stuck outside "
-                                       "Python?)"))
+                book.finish(i, failed_job(job, f"timed out: the worker was stopped after "
+                                          f"{limit:g} s on sequence '{job.sequence}' (a plugin "
+                                          "stuck outside Python?)"))
 
     def close(self, graceful: bool = True) -> None:
         """Stop every worker: ask idle ones to exit, kill the rest; reap them all."""

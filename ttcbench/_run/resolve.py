@@ -8,7 +8,7 @@ work. Every error is a :class:`~ttcbench.ConfigError` naming the key path at fau
 
 from __future__ import annotations
 
-import math
+import contextlib
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from functools import partial
@@ -22,7 +22,7 @@ from ttcbench._api.params import validate_params
 from ttcbench._api.suggest import did_you_mean
 from ttcbench._api.values import Target
 from ttcbench._cell import CellMeta
-from ttcbench._run.broken import BrokenSource
+from ttcbench._run.options import CellTimeout
 from ttcbench._run.schema import (
     OutputOptions,
     PluginEntry,
@@ -33,10 +33,11 @@ from ttcbench._run.schema import (
     validate_document,
 )
 from ttcbench._run.select import Selection, apply_overrides, select
+from ttcbench._run.setup import built_source, setup_timeout
 from ttcbench._score.isolated import IsolatedError, call_isolated
 from ttcbench._score.metrics import MetricsOptions
 from ttcbench._yaml import MAX_NODES, load_yaml
-from ttcbench.errors import ConfigError, DataError, PluginError
+from ttcbench.errors import ConfigError, PluginError
 
 __all__ = ["PluginSpec", "RunConfig", "SequenceSpec", "load_config", "parse_config", "plugin_spec",
            "read_yaml", "resolve"]
@@ -126,7 +127,8 @@ def read_yaml(path: Path) -> Any:
 
 
 def load_config(path: str | Path, host: PluginHost, overrides: Sequence[str] = (),
-                selection: Selection | None = None) -> RunConfig:
+                selection: Selection | None = None, cell_timeout_s: CellTimeout = "config"
+                ) -> RunConfig:
     """Read, validate and resolve the YAML config at ``path``.
 
     ``overrides`` are ``KEY.PATH=VALUE`` edits applied before validation
@@ -136,16 +138,19 @@ def load_config(path: str | Path, host: PluginHost, overrides: Sequence[str] = (
     """
     path = Path(path)
     data = apply_overrides(read_yaml(path), overrides)
-    config = parse_config(data, host, base_dir=path.parent, selection=selection)
+    config = parse_config(data, host, base_dir=path.parent, selection=selection,
+                          cell_timeout_s=cell_timeout_s)
     config.path = path
     return config
 
 
 def parse_config(data: Any, host: PluginHost, base_dir: Path = Path("."),
-                 selection: Selection | None = None) -> RunConfig:
+                 selection: Selection | None = None, cell_timeout_s: CellTimeout = "config"
+                 ) -> RunConfig:
     """Validate a config already parsed from YAML and resolve it (see :func:`resolve`)."""
     raw = prepare(data, base_dir)
-    return resolve(validate_document(raw), host, base_dir, raw=raw, selection=selection)
+    return resolve(validate_document(raw), host, base_dir, raw=raw, selection=selection,
+                   cell_timeout_s=cell_timeout_s)
 
 
 def plugin_spec(host: PluginHost, kind: str, name: str, params: dict[str, Any], where: str,
@@ -201,17 +206,17 @@ def _source_key(entry: SequenceEntry, where: str, host: PluginHost) -> tuple[str
 
 
 def _sequences(entry: SequenceEntry, i: int, host: PluginHost, doc: RunDocument,
-               base_dir: Path) -> list[SequenceSpec]:
+               base_dir: Path, limit: float | None) -> list[SequenceSpec]:
     """The sequences of one entry: one, or one per seed (named ``<name>-s<seed>``)."""
     where = f"sequences[{i}]"
     src_name, params = _source_key(entry, where, host)
     name = entry.name if entry.name is not None else f"{src_name}-{i}"
     if entry.seeds is None:
         specs = [_sequence(name, name, None, src_name, params, entry, where, host, doc,
-                           base_dir)]
+                           base_dir, limit)]
     else:
         specs = [_sequence(f"{name}-s{seed}", name, seed, src_name, {**params, "seed": seed},
-                           entry, where, host, doc, base_dir) for seed in entry.seeds]
+                           entry, where, host, doc, base_dir, limit) for seed in entry.seeds]
     for spec in specs:
         spec.entry = i
     return specs
@@ -219,7 +224,7 @@ def _sequences(entry: SequenceEntry, i: int, host: PluginHost, doc: RunDocument,
 
 def _sequence(name: str, scenario: str, seed: int | None, src_name: str,
               params: dict[str, Any], entry: SequenceEntry, where: str, host: PluginHost,
-              doc: RunDocument, base_dir: Path) -> SequenceSpec:
+              doc: RunDocument, base_dir: Path, limit: float | None) -> SequenceSpec:
     try:
         cls = host.get("source", src_name).cls
     except PluginError as exc:
@@ -229,7 +234,8 @@ def _sequence(name: str, scenario: str, seed: int | None, src_name: str,
         if key in cls.Params.model_fields and key not in params and default is not None:
             params[key] = default
     spec: PluginSpec[Source] = plugin_spec(host, "source", src_name, params, where, label=name)
-    source, own, fps = _built_source(spec, src_name, where, base_dir)
+    built = built_source(partial(spec.build, base_dir=base_dir), src_name, where, limit)
+    source, own, fps = built.source, built.target, built.fps
     target = entry.target
     detections = target.detections if target and target.detections else own.detections
     if detections is not None:
@@ -241,31 +247,6 @@ def _sequence(name: str, scenario: str, seed: int | None, src_name: str,
                         CellMeta(fps=fps, scenario=scenario, seed=seed))
 
 
-def _built_source(spec: PluginSpec[Source], src_name: str, where: str, base_dir: Path
-                  ) -> tuple[Source, Target, float]:
-    """The source, its own target and frame rate; a :class:`BrokenSource` for a plugin fault.
-
-    Bad input the source reports (:class:`~ttcbench.DataError`) or bad parameters are a
-    configuration error; anything else it raises (or ``sys.exit``) fails the sequence's cells.
-    """
-    during = "construction"
-    try:
-        source = spec.build(base_dir=base_dir)
-        during = "its target"
-        own = source.target
-        during = "its camera"
-        fps = float(source.camera.fps)
-        during = "len()"
-        len(source)
-    except (DataError, ConfigError) as exc:
-        raise ConfigError(f"{where}.{src_name}: {exc}") from None
-    except BaseException as exc:  # a third-party source may raise anything
-        if isinstance(exc, KeyboardInterrupt):  # the user's, not the source's
-            raise
-        return BrokenSource(src_name, exc, during), Target(), math.nan
-    return source, own, fps
-
-
 def _builds(policy: PluginSpec[Policy]) -> None:
     """Build ``policy`` (in a child process: it may do anything); its object stays there."""
     policy.build(30.0)
@@ -274,32 +255,41 @@ def _builds(policy: PluginSpec[Policy]) -> None:
 def _check_segmenters(config: RunConfig) -> None:
     """Build every segmenter against every sequence's target, so errors come before work.
 
-    Its own checks (a :class:`~ttcbench.ConfigError`) are the user's to fix: exit 2. Anything
-    else it raises is a fault of the plugin: its cells fail, with that line, when the job
-    builds it again.
+    Each segmenter is built in a child process of its own (:func:`call_isolated`): its own
+    checks (a :class:`~ttcbench.ConfigError`) are the user's to fix, exit 2; anything else it
+    does (raise, exit, die, hang) is a fault of the plugin, and its cells fail with that line
+    when the job builds it again.
     """
-    for seq in config.sequences:
-        for j, seg in enumerate(config.segmenters):
-            try:
-                seg.build(target=seq.target)
-            except ConfigError as exc:
-                raise ConfigError(f"segmenters[{j}] on sequence '{seq.name}': {exc}") from None
-            except BaseException as exc:  # a third-party segmenter may raise anything
-                if isinstance(exc, KeyboardInterrupt):
-                    raise
+    for j, seg in enumerate(config.segmenters):
+        with contextlib.suppress(IsolatedError):  # not its parameters: its cells fail later
+            call_isolated(partial(_builds_on, seg, j, config.sequences), timeout_s=60.0,
+                          what=f"segmenter '{seg.label}'", passes=(ConfigError,))
+
+
+def _builds_on(seg: PluginSpec[Segmenter], j: int, sequences: list[SequenceSpec]) -> None:
+    """Build ``seg`` (the ``j``-th segmenter) on each sequence's target."""
+    for seq in sequences:
+        try:
+            seg.build(target=seq.target)
+        except ConfigError as exc:
+            raise ConfigError(f"segmenters[{j}] on sequence '{seq.name}': {exc}") from None
 
 
 def resolve(doc: RunDocument, host: PluginHost, base_dir: Path = Path("."),
-            raw: dict[str, Any] | None = None, selection: Selection | None = None
-            ) -> RunConfig:
+            raw: dict[str, Any] | None = None, selection: Selection | None = None,
+            cell_timeout_s: CellTimeout = "config") -> RunConfig:
     """Build the run a validated document describes, against the installed plugins.
 
     ``raw`` is the document as written (recorded in ``run.json``); ``selection`` the items
     kept (:func:`~ttcbench._run.select.select`), before the policies and segmenters check
-    their parameters against the run.
+    their parameters against the run; ``cell_timeout_s`` the run's cell limit (``config``:
+    the document's), which also sets the sources' set-up limit
+    (:func:`~ttcbench._run.setup.setup_timeout`).
     """
+    limit = setup_timeout(doc.run.cell_timeout_s if cell_timeout_s == "config"
+                          else cell_timeout_s)
     sequences = [s for i, e in enumerate(doc.sequences)
-                 for s in _sequences(e, i, host, doc, base_dir)]
+                 for s in _sequences(e, i, host, doc, base_dir, limit)]
     names = [s.name for s in sequences]
     dup = sorted({n for n in names if names.count(n) > 1})
     if dup:

@@ -59,9 +59,9 @@ def _describe(exc: BaseException) -> str:
     return f"{type(exc).__name__}: {exc}"
 
 
-def call_isolated(fn: Callable[[], T], *, timeout_s: float, what: str,
+def call_isolated(fn: Callable[[], T], *, timeout_s: float | None, what: str,
                   passes: tuple[type[BaseException], ...] = ()) -> T:
-    """``fn()`` in a forked child process, at most ``timeout_s`` seconds.
+    """``fn()`` in a forked child process, at most ``timeout_s`` seconds (None: no limit).
 
     Raises :class:`IsolatedError` naming ``what`` when ``fn`` raises (its own
     :class:`IsolatedError` message is kept as it is), exits, dies or takes longer; an

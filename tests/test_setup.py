@@ -1,0 +1,124 @@
+"""A source's set-up (constructor, target, camera, len()) in a child process of its own."""
+
+from __future__ import annotations
+
+import os
+import sys
+import threading
+import time
+from functools import partial
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from ttcbench import Camera, DataError, Params, Source, Target
+from ttcbench._run.broken import BrokenSource, SourceSetupError
+from ttcbench._run.resolve import PluginSpec
+from ttcbench._run.setup import SETUP_TIMEOUT_S, built_source, setup_timeout
+from ttcbench.errors import ConfigError
+
+pytestmark = pytest.mark.skipif(not sys.platform.startswith("linux"),
+                                reason="the child process is forked (Linux)")
+
+
+class _P(Params):
+    fault: str = "none"
+    at: str = "init"
+
+
+class _Source(Source):
+    """Two grey frames; fails where ``at`` says, as ``fault`` says."""
+
+    name = "set-up"
+    Params = _P
+
+    def __init__(self, base_dir=".", **params):
+        super().__init__(base_dir, **params)
+        self._at("init")
+        self.lock = threading.Lock() if self.params.fault == "unpicklable" else None
+
+    def _at(self, where):
+        if self.params.at != where:
+            return
+        fault = self.params.fault
+        if fault == "raise":
+            raise RuntimeError("broke in " + where)
+        if fault == "exit":
+            sys.exit(5)
+        if fault == "os-exit":
+            os._exit(7)
+        if fault == "hang":
+            time.sleep(3600)
+        if fault == "data":
+            raise DataError("no such drive")
+
+    @property
+    def camera(self):
+        self._at("camera")
+        return Camera(focal_px=100.0, fps=12.5, width=32, height=24)
+
+    @property
+    def target(self):
+        return Target(color="red")
+
+    def __len__(self):
+        return 2
+
+    def frames(self):
+        yield from (np.zeros((24, 32, 3), np.uint8) for _ in range(2))
+
+
+def _built(timeout_s=SETUP_TIMEOUT_S, **params):
+    spec = PluginSpec("s", _Source, params, "tests", "0")
+    return built_source(partial(spec.build, base_dir=Path(".")), "set-up", "sequences[0]",
+                        timeout_s)
+
+
+def test_a_good_source_comes_back_built_with_its_target_and_rate():
+    built = _built()
+    assert isinstance(built.source, _Source) and built.source.params.fault == "none"
+    assert built.target.color == "red" and built.fps == 12.5
+
+
+@pytest.mark.parametrize("fault, at, line", [
+    ("raise", "init", "(construction): RuntimeError: broke in init"),
+    ("raise", "camera", "(its camera): RuntimeError: broke in camera"),
+    ("exit", "init", "(construction): SystemExit: 5"),
+    ("os-exit", "init", "its set-up ended its process (exit code 7)"),
+    ("os-exit", "camera", "its set-up ended its process (exit code 7)")])
+def test_a_source_that_fails_in_set_up_stands_in_as_a_broken_source(fault, at, line):
+    """Before the child, os._exit in a constructor ended the whole run with code 7."""
+    built = _built(fault=fault, at=at)
+    assert isinstance(built.source, BrokenSource) and np.isnan(built.fps)
+    with pytest.raises(SourceSetupError, match=line.replace("(", r"\(").replace(")", r"\)")):
+        list(built.source.frames())
+
+
+def test_a_raise_keeps_its_traceback_for_the_errors_log():
+    built = _built(fault="raise", at="camera")
+    assert "Traceback" in built.source.original and "in camera" in built.source.original
+
+
+def test_a_source_that_hangs_in_set_up_is_stopped_at_the_limit():
+    t0 = time.monotonic()
+    built = _built(timeout_s=1.0, fault="hang")
+    assert time.monotonic() - t0 < 30
+    assert "did not finish within 1 s" in built.source.message
+
+
+def test_bad_input_stays_a_config_error_naming_the_entry():
+    with pytest.raises(ConfigError, match=r"^sequences\[0\]\.set-up: no such drive$"):
+        _built(fault="data")
+
+
+def test_a_source_that_does_not_pickle_is_built_in_this_process():
+    """Against the contract, but ``--workers 0`` ran it before the child: it still does."""
+    built = _built(fault="unpicklable")
+    assert isinstance(built.source, _Source) and built.fps == 12.5
+
+
+@pytest.mark.parametrize("cell, setup", [("none", None), ("auto", SETUP_TIMEOUT_S),
+                                         (30.0, SETUP_TIMEOUT_S), (7200.0, 7200.0)])
+def test_the_set_up_limit_follows_the_cell_limit_never_below_its_own(cell, setup):
+    assert setup_timeout(cell) == setup
