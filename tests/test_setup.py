@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import os
 import sys
 import threading
 import time
@@ -12,7 +11,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from ttcbench import Camera, DataError, Params, Source, Target
+from ttcbench import DataError
 from ttcbench._run.broken import BrokenSource, SourceSetupError
 from ttcbench._run.resolve import PluginSpec
 from ttcbench._run.setup import SETUP_TIMEOUT_S, built_source, setup_timeout
@@ -22,51 +21,23 @@ pytestmark = pytest.mark.skipif(not sys.platform.startswith("linux"),
                                 reason="the child process is forked (Linux)")
 
 
-class _P(Params):
-    fault: str = "none"
-    at: str = "init"
+sys.path.insert(0, str(Path(__file__).parent / "plugins" / "ttcbench-fault-kinds"))
+from ttcbench_fault_kinds import FaultSource  # noqa: E402  (the fault distribution's source)
 
 
-class _Source(Source):
-    """Two grey frames; fails where ``at`` says, as ``fault`` says."""
+class _Source(FaultSource):
+    """The fault-kinds source (a raise, exit, os-exit or hang where ``at`` says), and two
+    faults of its own: bad input (``data``) and an object that does not pickle."""
 
-    name = "set-up"
-    Params = _P
+    class Params(FaultSource.Params):
+        fault: str = "none"
+        at: str = "init"
 
     def __init__(self, base_dir=".", **params):
-        super().__init__(base_dir, **params)
-        self._at("init")
-        self.lock = threading.Lock() if self.params.fault == "unpicklable" else None
-
-    def _at(self, where):
-        if self.params.at != where:
-            return
-        fault = self.params.fault
-        if fault == "raise":
-            raise RuntimeError("broke in " + where)
-        if fault == "exit":
-            sys.exit(5)
-        if fault == "os-exit":
-            os._exit(7)
-        if fault == "hang":
-            time.sleep(3600)
-        if fault == "data":
+        if params.get("fault") == "data":
             raise DataError("no such drive")
-
-    @property
-    def camera(self):
-        self._at("camera")
-        return Camera(focal_px=100.0, fps=12.5, width=32, height=24)
-
-    @property
-    def target(self):
-        return Target(color="red")
-
-    def __len__(self):
-        return 2
-
-    def frames(self):
-        yield from (np.zeros((24, 32, 3), np.uint8) for _ in range(2))
+        super().__init__(base_dir, **params)
+        self.lock = threading.Lock() if self.params.fault == "unpicklable" else None
 
 
 def _built(timeout_s=SETUP_TIMEOUT_S, **params):
@@ -78,12 +49,12 @@ def _built(timeout_s=SETUP_TIMEOUT_S, **params):
 def test_a_good_source_comes_back_built_with_its_target_and_rate():
     built = _built()
     assert isinstance(built.source, _Source) and built.source.params.fault == "none"
-    assert built.target.color == "red" and built.fps == 12.5
+    assert built.target.color == "red" and built.fps == 10.0
 
 
 @pytest.mark.parametrize("fault, at, line", [
-    ("raise", "init", "(construction): RuntimeError: broke in init"),
-    ("raise", "camera", "(its camera): RuntimeError: broke in camera"),
+    ("raise", "init", "(construction): RuntimeError: fault-kinds: raised in the source's init"),
+    ("raise", "camera", "(its camera): RuntimeError: fault-kinds: raised in the source's came"),
     ("exit", "init", "(construction): SystemExit: 5"),
     ("os-exit", "init", "its set-up ended its process (exit code 7)"),
     ("os-exit", "camera", "its set-up ended its process (exit code 7)")])
@@ -115,7 +86,7 @@ def test_bad_input_stays_a_config_error_naming_the_entry():
 def test_a_source_that_does_not_pickle_is_built_in_this_process():
     """Against the contract, but ``--workers 0`` ran it before the child: it still does."""
     built = _built(fault="unpicklable")
-    assert isinstance(built.source, _Source) and built.fps == 12.5
+    assert isinstance(built.source, _Source) and built.fps == 10.0
 
 
 @pytest.mark.parametrize("cell, setup", [("none", None), ("auto", SETUP_TIMEOUT_S),
