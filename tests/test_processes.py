@@ -81,11 +81,15 @@ def test_a_plugin_stuck_beyond_signals_is_stopped_by_the_pool(fault_env, tmp_pat
     res = _run(fault_env, cfg, tmp_path / "out", "--workers", workers, "--cell-timeout", "1")
     assert res.returncode == 1, res.stderr
     board = _board(tmp_path / "out")
-    assert "timed out: the worker was stopped after 4 s on sequence 'bad'" in \
+    # stopped at the job's limit (1 s for each plugin and for the frames: 4 s), then at its
+    # cell's (3 s) when the job runs one cell to a worker: the other model's cell is kept
+    assert "timed out: the worker was stopped after 3 s on sequence 'bad'" in \
         board["hangs-hard"]["status"]
+    assert board["inverse-line"]["status"] == "ok"
     with (tmp_path / "out" / "predictions.csv").open() as fh:
         done = {(r["sequence"], r["model"]) for r in csv.DictReader(fh)}
     assert ("good-s0", "hangs-hard") in done and ("good-s1", "inverse-line") in done
+    assert ("bad", "inverse-line") in done and ("bad", "hangs-hard") not in done
 
 
 def test_a_dying_worker_fails_only_the_cells_of_the_plugin_that_kills_it(fault_env, tmp_path):

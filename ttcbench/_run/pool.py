@@ -8,7 +8,8 @@ length-prefixed messages); a plugin's own prints go to stderr. The pool:
   dies again the job runs one cell to a worker (:mod:`ttcbench._run.split`), each retried
   once, so only the cells whose plugin kills its process fail, with the cause named;
 - stops a job that runs past its time limit (a plugin stuck in native code, beyond the reach
-  of the in-process limit of :mod:`ttcbench._run.deadline`) by killing its worker;
+  of the in-process limit of :mod:`ttcbench._run.deadline`) by killing its worker, and runs
+  it again one cell to a worker, so that only the stuck plugin's cells fail;
 - kills every worker on Ctrl-C or any error, and waits for them, so no process is left behind;
 - starts workers with SIGINT ignored (Ctrl-C is the parent's to handle), and each worker
   exits by itself within a second when its parent dies (it watches its parent's pid and its
@@ -142,17 +143,28 @@ class _Book:
         if self.deaths[i] == 1:  # once more, reusing the cells it had finished
             self.current[i] = replace(job, resume=job.cells_dir is not None)
             self.queue.appendleft(i)
-        elif i < len(self.jobs) and len(job.segmenters) * len(job.models) > 1:
-            first = len(self.current)
-            for cell in cells_of(job):
-                self.current.append(cell)
-                self.owner.append(i)
-                self.deaths.append(0)
-            self.parts[i] = list(range(first, len(self.current)))
-            self.queue.extendleft(reversed(self.parts[i]))
-        else:
+        elif not self._split(i):
             self.finish(i, failed_job(job, f"worker process died ({_cause(code)}) on "
                                            f"sequence '{job.sequence}', twice"))
+
+    def overdue(self, i: int, message: str) -> None:
+        """Entry ``i``'s worker was stopped at its limit: run it cell by cell, or fail it."""
+        if not self._split(i):
+            self.finish(i, failed_job(self.current[i], message))
+
+    def _split(self, i: int) -> bool:
+        """Run job ``i`` again one cell to an entry; False for an entry that is one cell."""
+        job = self.current[i]
+        if i >= len(self.jobs) or len(job.segmenters) * len(job.models) == 1:
+            return False
+        first = len(self.current)
+        for cell in cells_of(job):
+            self.current.append(cell)
+            self.owner.append(i)
+            self.deaths.append(0)
+        self.parts[i] = list(range(first, len(self.current)))
+        self.queue.extendleft(reversed(self.parts[i]))
+        return True
 
     def finish(self, i: int, res: JobResult) -> None:
         top = self.owner[i]
@@ -266,9 +278,8 @@ class WorkerPool:
             if now - worker.started > limit:
                 i = worker.job
                 self._retire(worker)
-                book.finish(i, failed_job(job, f"timed out: the worker was stopped after "
-                                          f"{limit:g} s on sequence '{job.sequence}' (a plugin "
-                                          "stuck outside Python?)"))
+                book.overdue(i, f"timed out: the worker was stopped after {limit:g} s on "
+                                f"sequence '{job.sequence}' (a plugin stuck outside Python?)")
 
     def close(self, graceful: bool = True) -> None:
         """Stop every worker: ask idle ones to exit, kill the rest; reap them all."""
