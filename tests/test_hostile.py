@@ -86,7 +86,9 @@ POLICY = [Case("policy", f"{how} in {at}", _run(f"pol-{at}-{how}"), 1,
                "1 policy(ies) failed")
           for at, how in POLICY_FAULTS]
 
-PLUGIN = [Case(kind, f"{how} in its constructor", _run(f"{kind}-{how}"), 1, "cell(s) failed")
+# two cells, the faulty plugin's on each sequence: the good plugin's cells are kept (an os._exit
+# in a worker lost them with the faulty ones before a twice-dead job ran cell by cell)
+PLUGIN = [Case(kind, f"{how} in its constructor", _run(f"{kind}-{how}"), 1, "2 cell(s) failed")
           for kind in ("segmenter", "model") for how in ("raise", "exit", "os-exit")]
 PLUGIN += [Case("plugin", "prints at import (stdout stays the table's)",
                 ("plugins",), 0, PLUGIN_PRINT)]
