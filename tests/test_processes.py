@@ -213,6 +213,8 @@ def test_a_dask_worker_that_dies_or_is_interrupted_fails_only_its_sequence(
     with (tmp_path / "out" / "predictions.csv").open() as fh:
         done = {(r["sequence"], r["model"]) for r in csv.DictReader(fh)}
     assert ("good-s0", "inverse-line") in done and ("good-s1", model) in done
+    if model == "dies":  # run again one cell to a task: the good model's cell is kept
+        assert ("bad", "inverse-line") in done and ("bad", "dies") not in done
 
 
 def test_a_result_right_behind_a_progress_message_is_not_missed(tmp_path):

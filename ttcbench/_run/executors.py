@@ -16,6 +16,7 @@ from typing import Any
 
 from ttcbench._run.jobs import JobResult, SequenceJob, all_stored, run_job
 from ttcbench._run.pool import WorkerPool, failed_job
+from ttcbench._run.split import cells_of, joined
 
 __all__ = ["default_workers", "execute"]
 
@@ -167,18 +168,7 @@ def _execute_dask(jobs: Sequence[SequenceJob], workers: int,
                 raise ConfigError(f"--dask-address {address}: {why} ({type(exc).__name__}: "
                                   f"{str(exc).splitlines()[0] if str(exc) else ''})") from None
         client.run(_init_worker)
-        futures = {client.submit(_dask_job, job, pure=False): i for i, job in enumerate(jobs)}
-        done: dict[int, JobResult] = {}
-        try:
-            for fut in as_completed(futures):
-                i = futures[fut]
-                done[i] = _dask_result(fut, jobs[i])
-                if on_done is not None:
-                    on_done(done[i])
-        except BaseException:
-            client.cancel(list(futures))
-            raise
-    return [done[i] for i in range(len(jobs))]
+        return _DaskRun(client, as_completed(), jobs, on_done).results()
 
 
 def _dask_job(job: SequenceJob) -> JobResult:
@@ -190,13 +180,60 @@ def _dask_job(job: SequenceJob) -> JobResult:
                                f"'{job.sequence}'")
 
 
-def _dask_result(fut: Any, job: SequenceJob) -> JobResult:
-    """A future's result; a worker that died (twice: the scheduler retried) fails its job."""
-    from distributed.scheduler import KilledWorker
+class _DaskRun:
+    """The jobs on a Dask cluster, as the process pool runs them.
 
-    try:
-        result: JobResult = fut.result()
-    except KilledWorker:
-        return failed_job(job, f"worker process died on sequence '{job.sequence}', twice "
-                               "(retried once on another worker)")
-    return result
+    A job whose worker died twice (the scheduler retried it once) runs again one cell to a
+    task (:func:`~ttcbench._run.split.cells_of`), so only the cells whose plugin kills its
+    process fail; its result is joined from theirs.
+    """
+
+    def __init__(self, client: Any, pending: Any, jobs: Sequence[SequenceJob],
+                 on_done: Callable[[JobResult], None] | None) -> None:
+        self.client, self.pending, self.jobs, self.on_done = client, pending, jobs, on_done
+        #: a future -> (its job, its cell's place in the split job, or None)
+        self.futures: dict[Any, tuple[int, int | None]] = {}
+        self.parts: dict[int, list[JobResult | None]] = {}
+        self.done: dict[int, JobResult] = {}
+
+    def _submit(self, job: SequenceJob, i: int, cell: int | None) -> None:
+        fut = self.client.submit(_dask_job, job, pure=False)
+        self.futures[fut] = (i, cell)
+        self.pending.add(fut)
+
+    def results(self) -> list[JobResult]:
+        for i, job in enumerate(self.jobs):
+            self._submit(job, i, None)
+        try:
+            for fut in self.pending:
+                i, cell = self.futures.pop(fut)
+                self._settle(fut, i, cell)
+        except BaseException:
+            self.client.cancel(list(self.futures))
+            raise
+        return [self.done[i] for i in range(len(self.jobs))]
+
+    def _settle(self, fut: Any, i: int, cell: int | None) -> None:
+        from distributed.scheduler import KilledWorker
+
+        job = self.jobs[i] if cell is None else cells_of(self.jobs[i])[cell]
+        try:
+            res: JobResult = fut.result()
+        except KilledWorker:
+            if cell is None and len(job.segmenters) * len(job.models) > 1:
+                cells = cells_of(job)
+                self.parts[i] = [None] * len(cells)
+                for c, sub in enumerate(cells):
+                    self._submit(sub, i, c)
+                return
+            res = failed_job(job, f"worker process died on sequence '{job.sequence}', twice "
+                                  "(retried once on another worker)")
+        if cell is not None:
+            self.parts[i][cell] = res
+            parts = self.parts[i]
+            if any(p is None for p in parts):
+                return
+            res = joined(self.jobs[i], [p for p in parts if p is not None])
+        self.done[i] = res
+        if self.on_done is not None:
+            self.on_done(res)
