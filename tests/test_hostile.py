@@ -72,6 +72,8 @@ SOURCE = [Case("source", f"{at} {how}, {w} workers", _run(f"src-{at}-{how}", "--
                                                           out=f"{{w}}/out/src-{at}-{how}-{w}"),
                1, "1 cell(s) failed: bad/")
           for at, how, w in SOURCE_FAULTS]
+SOURCE += [Case("source", "fingerprint raise, --resume (asked in the parent)",
+                _run("src-fingerprint-raise", "--resume"), 1, "1 cell(s) failed: bad/")]
 SOURCE += [Case("source", f"{truth} ground truth found in a job, 2 workers",
                 _run(f"truth-{truth}", "--workers", "2"), 1, "1 cell(s) failed: bad/")
            for truth in ("negative", "short")]
@@ -174,6 +176,7 @@ def build_world(w: Path, env: dict[str, str]) -> None:
 
     for at, how, _ in SOURCE_FAULTS:
         config(f"src-{at}-{how}", _suite("s", {"fault": how, "at": at}))
+    config("src-fingerprint-raise", _suite("s", {"fault": "raise", "at": "fingerprint"}))
     for truth in ("negative", "short"):
         config(f"truth-{truth}", _suite("t", {"truth": truth}))
     for at, how in POLICY_FAULTS:

@@ -39,6 +39,12 @@ class _Source(FaultSource):
         super().__init__(base_dir, **params)
         self.lock = threading.Lock() if self.params.fault == "unpicklable" else None
 
+    @property
+    def target(self):
+        if self.params.fault == "dict-target":
+            return {"color": "red"}
+        return super().target
+
 
 def _built(timeout_s=SETUP_TIMEOUT_S, **params):
     spec = PluginSpec("s", _Source, params, "tests", "0")
@@ -57,7 +63,8 @@ def test_a_good_source_comes_back_built_with_its_target_and_rate():
     ("raise", "camera", "(its camera): RuntimeError: fault-kinds: raised in the source's came"),
     ("exit", "init", "(construction): SystemExit: 5"),
     ("os-exit", "init", "its set-up ended its process (exit code 7)"),
-    ("os-exit", "camera", "its set-up ended its process (exit code 7)")])
+    ("os-exit", "camera", "its set-up ended its process (exit code 7)"),
+    ("dict-target", "init", "(its target): TypeError: it returned dict, not a ttcbench.Target")])
 def test_a_source_that_fails_in_set_up_stands_in_as_a_broken_source(fault, at, line):
     """Before the child, os._exit in a constructor ended the whole run with code 7."""
     built = _built(fault=fault, at=at)

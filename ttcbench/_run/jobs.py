@@ -192,7 +192,10 @@ def all_stored(job: SequenceJob) -> bool:
     """Whether ``--resume`` finds every cell of ``job`` finished (nothing to compute)."""
     if not job.resume or job.cells_dir is None:
         return False
-    _, store_keys = _keys(job)
+    try:  # the source's fingerprint is its code: a fault fails its cells in the job, not here
+        _, store_keys = _keys(job)
+    except Exception:
+        return False
     return all((job.cells_dir / f"cell-{k}.npz").is_file() for k in store_keys.values())
 
 

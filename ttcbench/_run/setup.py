@@ -73,6 +73,8 @@ def _build(build: Callable[[], Source]) -> BuiltSource:
         source = build()
         during = "its target"
         own = source.target
+        if not isinstance(own, Target):  # read in this process: an AttributeError there
+            raise TypeError(f"it returned {type(own).__name__}, not a ttcbench.Target")
         during = "its camera"
         fps = float(source.camera.fps)
         during = "len()"

@@ -47,7 +47,8 @@ def _fail(how: str, where: str) -> None:
 
 class FaultSourceParams(Params):
     fault: HOW = "none"
-    at: Literal["init", "camera", "target", "frames", "ground_truth", "notes"] = "frames"
+    at: Literal["init", "camera", "target", "frames", "ground_truth", "notes",
+                "fingerprint"] = "frames"
     frames: int = 30
     truth: Literal["good", "negative", "short"] = "good"
 
@@ -103,6 +104,10 @@ class FaultSource(Source):
     def notes(self):
         self._at("notes")
         return []
+
+    def fingerprint(self):
+        self._at("fingerprint")
+        return super().fingerprint()
 
 
 class FaultPolicyParams(Params):
