@@ -1,4 +1,5 @@
-"""A source's set-up (constructor, target, camera, len()) in a child process of its own."""
+"""The run's set-up in child processes: each source (constructor, target, camera, len()) and
+each segmenter's check against the sequences' targets."""
 
 from __future__ import annotations
 
@@ -11,7 +12,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from ttcbench import DataError
+from ttcbench import DataError, ParamError, Segmenter, Target
 from ttcbench._run.broken import BrokenSource, SourceSetupError
 from ttcbench._run.resolve import PluginSpec
 from ttcbench._run.setup import SETUP_TIMEOUT_S, built_source, setup_timeout
@@ -100,3 +101,34 @@ def test_a_source_that_does_not_pickle_is_built_in_this_process():
                                          (30.0, SETUP_TIMEOUT_S), (7200.0, 7200.0)])
 def test_the_set_up_limit_follows_the_cell_limit_never_below_its_own(cell, setup):
     assert setup_timeout(cell) == setup
+
+
+class _Picky(Segmenter):
+    """Crashes on a red target and refuses (its own check) a target with no colour."""
+
+    name = "picky"
+
+    def __init__(self, target=None, **params):
+        super().__init__(target, **params)
+        if target.color == "red":
+            raise RuntimeError("crashed on red")
+        if target.color is None:
+            raise ParamError("segmenter 'picky': needs a colour")
+
+    def segment(self, frame):
+        return None
+
+
+def test_a_segmenters_crash_on_one_sequence_still_lets_its_checks_refuse_the_next():
+    """The check in the child stopped at the first crash: the next sequence's refusal came
+    only as failed cells instead of exit 2."""
+    from types import SimpleNamespace
+
+    from ttcbench._run.resolve import _check_segmenters
+
+    config = SimpleNamespace(
+        segmenters=[PluginSpec("picky", _Picky, {}, "tests", "0")],
+        sequences=[SimpleNamespace(name="a", target=Target(color="red")),
+                   SimpleNamespace(name="b", target=Target())])
+    with pytest.raises(ConfigError, match=r"segmenters\[0\] on sequence 'b': .*needs a colour"):
+        _check_segmenters(config)

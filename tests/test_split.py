@@ -52,3 +52,16 @@ def test_a_stored_cells_jobs_resume_from_the_cells_an_attempt_finished(job, tmp_
     stored = replace(job, cells_dir=tmp_path)
     assert all(c.resume and c.cells_dir == tmp_path for c in cells_of(stored))
     assert not any(c.resume for c in cells_of(job))
+
+
+def test_pieces_join_a_cut_job_when_its_last_cell_is_in(job):
+    from ttcbench._run.split import Pieces
+
+    pieces = Pieces([job, cells_of(job)[0]])
+    assert pieces.cut(1) is None  # one cell already: nothing to cut
+    cells = pieces.cut(0)
+    assert cells is not None and len(cells) == 6 and pieces.cell(0, 5) == cells[5]
+    results = [run_job(c) for c in cells]
+    assert all(pieces.add(0, c, r) is None for c, r in enumerate(results[:-1]))
+    whole = pieces.add(0, 5, results[-1])
+    assert whole is not None and len(whole.cells) == 6

@@ -16,7 +16,7 @@ from typing import Any
 
 from ttcbench._run.jobs import JobResult, SequenceJob, all_stored, run_job
 from ttcbench._run.pool import WorkerPool, failed_job
-from ttcbench._run.split import cells_of, joined
+from ttcbench._run.split import Pieces
 
 __all__ = ["default_workers", "execute"]
 
@@ -184,16 +184,16 @@ class _DaskRun:
     """The jobs on a Dask cluster, as the process pool runs them.
 
     A job whose worker died twice (the scheduler retried it once) runs again one cell to a
-    task (:func:`~ttcbench._run.split.cells_of`), so only the cells whose plugin kills its
+    task (:class:`~ttcbench._run.split.Pieces`), so only the cells whose plugin kills its
     process fail; its result is joined from theirs.
     """
 
     def __init__(self, client: Any, pending: Any, jobs: Sequence[SequenceJob],
                  on_done: Callable[[JobResult], None] | None) -> None:
         self.client, self.pending, self.jobs, self.on_done = client, pending, jobs, on_done
-        #: a future -> (its job, its cell's place in the split job, or None)
+        #: a future -> (its job, its cell's place in the cut job, or None)
         self.futures: dict[Any, tuple[int, int | None]] = {}
-        self.parts: dict[int, list[JobResult | None]] = {}
+        self.pieces = Pieces(jobs)
         self.done: dict[int, JobResult] = {}
 
     def _submit(self, job: SequenceJob, i: int, cell: int | None) -> None:
@@ -216,24 +216,19 @@ class _DaskRun:
     def _settle(self, fut: Any, i: int, cell: int | None) -> None:
         from distributed.scheduler import KilledWorker
 
-        job = self.jobs[i] if cell is None else cells_of(self.jobs[i])[cell]
+        job = self.jobs[i] if cell is None else self.pieces.cell(i, cell)
         try:
             res: JobResult = fut.result()
         except KilledWorker:
-            if cell is None and len(job.segmenters) * len(job.models) > 1:
-                cells = cells_of(job)
-                self.parts[i] = [None] * len(cells)
+            cells = self.pieces.cut(i) if cell is None else None
+            if cells is not None:
                 for c, sub in enumerate(cells):
                     self._submit(sub, i, c)
                 return
             res = failed_job(job, f"worker process died on sequence '{job.sequence}', twice "
                                   "(retried once on another worker)")
-        if cell is not None:
-            self.parts[i][cell] = res
-            parts = self.parts[i]
-            if any(p is None for p in parts):
-                return
-            res = joined(self.jobs[i], [p for p in parts if p is not None])
-        self.done[i] = res
-        if self.on_done is not None:
-            self.on_done(res)
+        whole = res if cell is None else self.pieces.add(i, cell, res)
+        if whole is not None:
+            self.done[i] = whole
+            if self.on_done is not None:
+                self.on_done(whole)

@@ -34,7 +34,7 @@ from typing import IO, Any
 
 from ttcbench._cell import CellKey
 from ttcbench._run.jobs import CellFailure, JobResult, SequenceJob
-from ttcbench._run.split import cells_of, joined
+from ttcbench._run.split import Pieces
 
 __all__ = ["WorkerPool", "failed_job", "read_message", "write_message"]
 
@@ -114,20 +114,20 @@ def failed_job(job: SequenceJob, message: str) -> JobResult:
 class _Book:
     """The pool's accounts: what is queued, each entry's deaths, which results are in.
 
-    Entries ``0..len(jobs)-1`` are the jobs; a job whose worker died twice is replaced by
-    entries for its cells (:func:`~ttcbench._run.split.cells_of`), and its result is joined
-    from theirs when the last is in.
+    Entries ``0..len(jobs)-1`` are the jobs; a job whose worker died twice, or was stopped at
+    its limit, is replaced by entries for its cells (:class:`~ttcbench._run.split.Pieces`),
+    and its result is joined from theirs when the last is in.
     """
 
     def __init__(self, jobs: Sequence[SequenceJob],
                  on_done: Callable[[JobResult], None] | None) -> None:
         self.jobs, self.on_done = jobs, on_done
         self.current = list(jobs)
-        self.owner = list(range(len(jobs)))
+        #: the cell entries: entry -> (its job, its cell's place)
+        self.cell_of: dict[int, tuple[int, int]] = {}
         self.deaths = [0] * len(jobs)
         self.queue: deque[int] = deque(range(len(jobs)))
-        self.parts: dict[int, list[int]] = {}
-        self.entries: dict[int, JobResult] = {}
+        self.pieces = Pieces(jobs)
         self.done: dict[int, JobResult] = {}
 
     def complete(self) -> bool:
@@ -143,43 +143,35 @@ class _Book:
         if self.deaths[i] == 1:  # once more, reusing the cells it had finished
             self.current[i] = replace(job, resume=job.cells_dir is not None)
             self.queue.appendleft(i)
-        elif not self._split(i):
+        elif not self._cut(i):
             self.finish(i, failed_job(job, f"worker process died ({_cause(code)}) on "
                                            f"sequence '{job.sequence}', twice"))
 
     def overdue(self, i: int, message: str) -> None:
         """Entry ``i``'s worker was stopped at its limit: run it cell by cell, or fail it."""
-        if not self._split(i):
+        if not self._cut(i):
             self.finish(i, failed_job(self.current[i], message))
 
-    def _split(self, i: int) -> bool:
-        """Run job ``i`` again one cell to an entry; False for an entry that is one cell."""
-        job = self.current[i]
-        if i >= len(self.jobs) or len(job.segmenters) * len(job.models) == 1:
+    def _cut(self, i: int) -> bool:
+        """Queue job ``i`` again one cell to an entry; False for a cell's entry or job."""
+        cells = self.pieces.cut(i) if i < len(self.jobs) else None
+        if cells is None:
             return False
         first = len(self.current)
-        for cell in cells_of(job):
-            self.current.append(cell)
-            self.owner.append(i)
-            self.deaths.append(0)
-        self.parts[i] = list(range(first, len(self.current)))
-        self.queue.extendleft(reversed(self.parts[i]))
+        self.current += cells
+        self.deaths += [0] * len(cells)
+        self.cell_of.update({first + c: (i, c) for c in range(len(cells))})
+        self.queue.extendleft(reversed(range(first, len(self.current))))
         return True
 
     def finish(self, i: int, res: JobResult) -> None:
-        top = self.owner[i]
-        if top == i:
-            self._done(i, res)
-            return
-        self.entries[i] = res
-        if all(p in self.entries for p in self.parts[top]):
-            self._done(top, joined(self.jobs[top], [self.entries.pop(p)
-                                                    for p in self.parts[top]]))
-
-    def _done(self, i: int, res: JobResult) -> None:
-        self.done[i] = res
-        if self.on_done is not None:
-            self.on_done(res)
+        """Entry ``i`` is done: its job is, unless it is a cell whose job has more to come."""
+        top, c = self.cell_of.pop(i, (i, None))
+        whole = res if c is None else self.pieces.add(top, c, res)
+        if whole is not None:
+            self.done[top] = whole
+            if self.on_done is not None:
+                self.on_done(whole)
 
 
 class WorkerPool:

@@ -273,6 +273,8 @@ def _builds_on(seg: PluginSpec[Segmenter], j: int, sequences: list[SequenceSpec]
             seg.build(target=seq.target)
         except ConfigError as exc:
             raise ConfigError(f"segmenters[{j}] on sequence '{seq.name}': {exc}") from None
+        except Exception:  # a fault, not its checks: the next sequence may still be refused
+            continue
 
 
 def resolve(doc: RunDocument, host: PluginHost, base_dir: Path = Path("."),

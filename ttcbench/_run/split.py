@@ -10,12 +10,13 @@ cache make the reruns cheap, only the cells whose plugin kills its process fail,
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import replace
 
 from ttcbench._cell import CellKey
 from ttcbench._run.jobs import JobResult, SequenceJob, draw_sequence
 
-__all__ = ["cells_of", "joined"]
+__all__ = ["Pieces", "cells_of", "joined"]
 
 
 def cells_of(job: SequenceJob) -> list[SequenceJob]:
@@ -26,6 +27,38 @@ def cells_of(job: SequenceJob) -> list[SequenceJob]:
     resume = job.cells_dir is not None  # a cell finished by an earlier attempt is loaded
     return [replace(job, segmenters=(s,), models=(m,), resume=resume, plots_dir=None)
             for s in job.segmenters for m in job.models]
+
+
+class Pieces:
+    """The jobs an executor cut into cells, and their cells' results as they arrive."""
+
+    def __init__(self, jobs: Sequence[SequenceJob]) -> None:
+        self.jobs = jobs
+        self._cells: dict[int, list[SequenceJob]] = {}
+        self._results: dict[int, list[JobResult | None]] = {}
+
+    def cut(self, i: int) -> list[SequenceJob] | None:
+        """Job ``i`` as its cells' jobs (to run now); None when it is one cell already."""
+        job = self.jobs[i]
+        if len(job.segmenters) * len(job.models) == 1:
+            return None
+        self._cells[i] = cells_of(job)
+        self._results[i] = [None] * len(self._cells[i])
+        return self._cells[i]
+
+    def cell(self, i: int, c: int) -> SequenceJob:
+        """The ``c``-th cell's job of job ``i``."""
+        return self._cells[i][c]
+
+    def add(self, i: int, c: int, res: JobResult) -> JobResult | None:
+        """Cell ``c`` of job ``i`` is done: job ``i``'s joined result once its last is in."""
+        results = self._results[i]
+        results[c] = res
+        done = [r for r in results if r is not None]
+        if len(done) < len(results):
+            return None
+        del self._results[i], self._cells[i]
+        return joined(self.jobs[i], done)
 
 
 def joined(job: SequenceJob, parts: list[JobResult]) -> JobResult:
