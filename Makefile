@@ -116,11 +116,13 @@ test-core: $(CORE_VENV)/.installed
 		--ignore=tests/integration \
 		--ignore=tests/test_dist.py
 
-# the property tests (hypothesis) FUZZ_RUNS times, each from a fresh random seed
+# the property tests (hypothesis, and the conformance kit's random streams) FUZZ_RUNS times,
+# each from a fresh random seed
 fuzz: install
 	for i in $$(seq $(FUZZ_RUNS)); do \
 		$(BIN)/python -m pytest -q -n $(TEST_WORKERS) --dist loadfile -p no:cacheprovider \
-			$$(grep -l "from hypothesis" tests/*.py plugins/*/tests/*.py) || exit 1; done
+			$$(grep -l -E "hypothesis|ttcbench.testing" tests/*.py plugins/*/tests/*.py) \
+			|| exit 1; done
 
 clean:
 	rm -rf $(VENV) $(CORE_VENV) .pytest_cache .mypy_cache .ruff_cache
