@@ -132,3 +132,11 @@ def test_a_segmenters_crash_on_one_sequence_still_lets_its_checks_refuse_the_nex
                    SimpleNamespace(name="b", target=Target())])
     with pytest.raises(ConfigError, match=r"segmenters\[0\] on sequence 'b': .*needs a colour"):
         _check_segmenters(config)
+
+
+def test_an_isolated_call_whose_answer_does_not_pickle_says_so():
+    """It ended its child silently before: 'ended its process (exit code 0)'."""
+    from ttcbench._score.isolated import UnpicklableResultError, call_isolated
+
+    with pytest.raises(UnpicklableResultError, match="the call returned what does not pickle"):
+        call_isolated(threading.Lock, timeout_s=30, what="the call")

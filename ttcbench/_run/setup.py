@@ -13,7 +13,6 @@ cells fail with that line and the other sequences run. Bad input the source repo
 from __future__ import annotations
 
 import math
-import pickle
 import traceback
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -22,7 +21,7 @@ from functools import partial
 from ttcbench._api.interfaces import Source
 from ttcbench._api.values import Target
 from ttcbench._run.broken import BrokenSource
-from ttcbench._score.isolated import IsolatedError, call_isolated
+from ttcbench._score.isolated import IsolatedError, UnpicklableResultError, call_isolated
 from ttcbench.errors import ConfigError, DataError
 
 __all__ = ["SETUP_TIMEOUT_S", "BuiltSource", "built_source", "setup_timeout"]
@@ -41,10 +40,6 @@ class BuiltSource:
     fps: float
 
 
-class _UnpicklableError(Exception):
-    """The source was built but cannot come back from the child (see :func:`built_source`)."""
-
-
 class _SetupFaultError(Exception):
     """The source raised in a set-up step: the cells' line and the traceback, from the child."""
 
@@ -54,7 +49,7 @@ class _SetupFaultError(Exception):
 
 
 #: what the child raises that the parent raises again as it is
-_PASSES = (DataError, ConfigError, _UnpicklableError, _SetupFaultError)
+_PASSES = (DataError, ConfigError, _SetupFaultError)
 
 
 def setup_timeout(cell_timeout_s: float | str) -> float | None:
@@ -85,18 +80,9 @@ def _build(build: Callable[[], Source]) -> BuiltSource:
         if isinstance(exc, KeyboardInterrupt):  # the user's, not the source's
             raise
         raise _SetupFaultError(f"failed while the run was set up ({during}): "
-                          f"{type(exc).__name__}: {exc}",
-                          "".join(traceback.format_exception(exc))) from None
+                               f"{type(exc).__name__}: {exc}",
+                               "".join(traceback.format_exception(exc))) from None
     return BuiltSource(source, own, fps)
-
-
-def _build_in_child(build: Callable[[], Source]) -> BuiltSource:
-    built = _build(build)
-    try:
-        pickle.dumps(built)
-    except Exception as exc:  # a third-party object may fail to pickle any way
-        raise _UnpicklableError(str(exc)) from None
-    return built
 
 
 def built_source(build: Callable[[], Source], src_name: str, where: str,
@@ -111,9 +97,9 @@ def built_source(build: Callable[[], Source], src_name: str, where: str,
     """
     try:
         try:
-            return call_isolated(partial(_build_in_child, build), timeout_s=timeout_s,
+            return call_isolated(partial(_build, build), timeout_s=timeout_s,
                                  what="its set-up", passes=_PASSES)
-        except _UnpicklableError:
+        except UnpicklableResultError:
             return _build(build)
     except (DataError, ConfigError) as exc:
         raise ConfigError(f"{where}.{src_name}: {exc}") from None

@@ -19,13 +19,17 @@ import sys
 from collections.abc import Callable
 from typing import Any, TypeVar
 
-__all__ = ["IsolatedError", "call_isolated"]
+__all__ = ["IsolatedError", "UnpicklableResultError", "call_isolated"]
 
 T = TypeVar("T")
 
 
 class IsolatedError(Exception):
     """The isolated call raised, exited, died or ran out of time; the message says which."""
+
+
+class UnpicklableResultError(IsolatedError):
+    """The isolated call finished, but what it returned cannot come back through the pipe."""
 
 
 def _forks() -> bool:
@@ -48,7 +52,10 @@ def _child(fn: Callable[[], Any], send: Any, passes: tuple[type[BaseException], 
             answer = ("error", _describe(exc))
     try:
         sys.stderr.flush()
-        send.send(answer)
+        try:
+            send.send(answer)  # pickled whole before a byte is written
+        except Exception as exc:  # a third-party object may fail to pickle any way
+            send.send(("unpicklable", f"{type(exc).__name__}: {exc}"))
     finally:
         os._exit(0)  # no atexit handlers or buffers of the parent run twice
 
@@ -96,6 +103,8 @@ def call_isolated(fn: Callable[[], T], *, timeout_s: float | None, what: str,
         if proc.is_alive():
             proc.kill()
         proc.join()
+    if kind == "unpicklable":
+        raise UnpicklableResultError(f"{what} returned what does not pickle ({payload})")
     if kind == "raise":
         raise payload
     if kind != "ok":
