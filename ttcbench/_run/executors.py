@@ -185,7 +185,9 @@ class _DaskRun:
 
     A job whose worker died twice (the scheduler retried it once) runs again one cell to a
     task (:class:`~ttcbench._run.split.Pieces`), so only the cells whose plugin kills its
-    process fail; its result is joined from theirs.
+    process fail; its result is joined from theirs. Its cells run one after another: the
+    scheduler counts a worker's death against every task assigned to that worker, queued ones
+    too, so a good cell queued behind the killing one would be failed with it.
     """
 
     def __init__(self, client: Any, pending: Any, jobs: Sequence[SequenceJob],
@@ -222,11 +224,12 @@ class _DaskRun:
         except KilledWorker:
             cells = self.pieces.cut(i) if cell is None else None
             if cells is not None:
-                for c, sub in enumerate(cells):
-                    self._submit(sub, i, c)
+                self._submit(cells[0], i, 0)
                 return
             res = failed_job(job, f"worker process died on sequence '{job.sequence}', twice "
                                   "(retried once on another worker)")
+        if cell is not None and cell + 1 < self.pieces.size(i):
+            self._submit(self.pieces.cell(i, cell + 1), i, cell + 1)
         whole = res if cell is None else self.pieces.add(i, cell, res)
         if whole is not None:
             self.done[i] = whole

@@ -50,6 +50,10 @@ class Pieces:
         """The ``c``-th cell's job of job ``i``."""
         return self._cells[i][c]
 
+    def size(self, i: int) -> int:
+        """How many cells job ``i`` was cut into."""
+        return len(self._cells[i])
+
     def add(self, i: int, c: int, res: JobResult) -> JobResult | None:
         """Cell ``c`` of job ``i`` is done: job ``i``'s joined result once its last is in."""
         results = self._results[i]
