@@ -44,6 +44,10 @@ class _Source(FaultSource):
     def target(self):
         if self.params.fault == "dict-target":
             return {"color": "red"}
+        if self.params.fault == "float-roi":
+            return Target(color="red", roi=(1.5, 2.5, 50, 50))
+        if self.params.fault == "int-color":
+            return Target(color=5)
         return super().target
 
 
@@ -65,7 +69,12 @@ def test_a_good_source_comes_back_built_with_its_target_and_rate():
     ("exit", "init", "(construction): SystemExit: 5"),
     ("os-exit", "init", "its set-up ended its process (exit code 7)"),
     ("os-exit", "camera", "its set-up ended its process (exit code 7)"),
-    ("dict-target", "init", "(its target): TypeError: it returned dict, not a ttcbench.Target")])
+    ("dict-target", "init", "(its target): TypeError: it returned dict, not a ttcbench.Target"),
+    # a target no config could give: the record refused it after every cell had run, once
+    ("float-roi", "init", "(its target): TypeError: its roi (1.5, 2.5, 50, 50) is none a config "
+     "could give (Input should be a valid integer, got a number with a fractional part)"),
+    ("int-color", "init", "(its target): TypeError: its color 5 is none a config could give "
+     "(Input should be a valid string)")])
 def test_a_source_that_fails_in_set_up_stands_in_as_a_broken_source(fault, at, line):
     """Before the child, os._exit in a constructor ended the whole run with code 7."""
     built = _built(fault=fault, at=at)

@@ -21,14 +21,15 @@ from pydantic import BaseModel, ConfigDict, Field
 from ttcbench.errors import DataError
 
 __all__ = ["RECORD_FORMAT", "ExecutorInfo", "Failure", "Machine", "PluginEntry", "RunRecord",
-           "SequenceEntry", "TargetEntry", "read_record"]
+           "SequenceEntry", "TargetSpec", "read_record"]
 
 #: the format of ``run.json``; a reader refuses any other
 RECORD_FORMAT: Final = 2
 
 
 class _Strict(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True)
+    # nan and inf stay numbers in run.json (NaN, Infinity), so a record reads back as written
+    model_config = ConfigDict(extra="forbid", frozen=True, ser_json_inf_nan="constants")
 
 
 class PluginEntry(_Strict):
@@ -41,12 +42,24 @@ class PluginEntry(_Strict):
     version: str | None = None
 
 
-class TargetEntry(_Strict):
-    """A sequence's target as the segmenters saw it."""
+class TargetSpec(_Strict):
+    """A sequence's target: what the config's ``target`` accepts and what ``run.json`` records.
 
-    color: str | None = None
-    roi: list[int] | None = None
-    detections: str | None = None
+    One type for both, so that every target a config or a source gives round-trips through
+    the record (a second, hand-written type once refused a custom colour after all the cells
+    had run). A source's own :class:`~ttcbench.Target` is checked against it when the run is
+    set up: one that does not fit fails that source's sequences only.
+    """
+
+    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False,
+                              ser_json_inf_nan="constants")
+
+    color: str | dict[str, Any] | None = Field(
+        None, description="a colour name or a mapping the segmenters read (e.g. {ranges: ...})")
+    roi: tuple[int, int, pydantic.PositiveInt, pydantic.PositiveInt] | None = Field(
+        None, description="the obstacle's box in the first frame: x, y, w, h in pixels")
+    detections: str | None = Field(None, description="per-frame boxes of an external "
+                                   "detector (MOT Challenge or plain CSV), relative to the config")
 
 
 class SequenceEntry(PluginEntry):
@@ -56,7 +69,7 @@ class SequenceEntry(PluginEntry):
     scenario: str
     seed: int | None = None
     fps: float | None = None
-    target: TargetEntry = Field(default_factory=TargetEntry)
+    target: TargetSpec = Field(default_factory=TargetSpec)
 
 
 class Failure(_Strict):
@@ -86,7 +99,12 @@ class ExecutorInfo(_Strict):
 
 
 class RunRecord(_Strict):
-    """What produced a run folder's tables (``run.json``)."""
+    """What produced a run folder's tables (``run.json``).
+
+    Non-finite numbers in the config and parameters stay numbers (``NaN``, ``Infinity`` in
+    the file, as Python's ``json`` reads them), not ``null``: a record read back equals the
+    one written.
+    """
 
     format: Literal[2] = RECORD_FORMAT
     name: str

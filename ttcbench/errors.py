@@ -9,6 +9,7 @@ from __future__ import annotations
 __all__ = [
     "ConfigError",
     "DataError",
+    "OutputError",
     "ParamError",
     "PluginContractError",
     "PluginError",
@@ -40,3 +41,12 @@ class PluginContractError(TTCBenchError):
 
 class DataError(TTCBenchError):
     """Input data (images, video, ground truth) is missing, empty or inconsistent."""
+
+
+class OutputError(TTCBenchError):
+    """An output failed after every cell had run: the cells are kept, the rest can be rebuilt.
+
+    Exit status 1 (the run's work is done and on disk; one of its outputs is not).
+    """
+
+    exit_code = 1

@@ -27,8 +27,9 @@ class Params(pydantic.BaseModel):
     """Base of every plugin's parameter set: keyword-only, typed, immutable, no unknown keys."""
 
     # inf and nan are never a sensible parameter ('fps: .inf' would pass a > 0 check)
+    # a non-finite value an ``Any`` field holds stays a number when dumped (run.json)
     model_config = pydantic.ConfigDict(extra="forbid", frozen=True, validate_default=True,
-                                       allow_inf_nan=False)
+                                       allow_inf_nan=False, ser_json_inf_nan="constants")
 
 
 _CONSTRAINTS = {

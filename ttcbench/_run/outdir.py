@@ -31,7 +31,7 @@ from types import TracebackType
 from typing import IO, Any
 
 from ttcbench._files import atomic_write_text
-from ttcbench.errors import ConfigError, TTCBenchError
+from ttcbench.errors import ConfigError, OutputError, TTCBenchError
 
 __all__ = ["OUTPUT_FILES", "OutputFolder", "first_difference"]
 
@@ -83,7 +83,10 @@ class OutputFolder:
 
     def __exit__(self, kind: type[BaseException] | None, exc: BaseException | None,
                  tb: TracebackType | None) -> None:
-        if kind is not None and issubclass(kind, TTCBenchError):
+        # bad input leaves nothing half-written; an output that failed after the cells keeps
+        # them (OutputError): they are the run's work, and --resume finishes from them
+        if kind is not None and issubclass(kind, TTCBenchError) and not issubclass(
+                kind, OutputError):
             if self.created:
                 shutil.rmtree(self.path, ignore_errors=True)
             elif self._previous is not None:

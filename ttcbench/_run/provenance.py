@@ -15,7 +15,7 @@ from typing import Any
 
 from ttcbench import __version__
 from ttcbench._paths import data_cache_dir, data_dir
-from ttcbench._record import ExecutorInfo, RunRecord
+from ttcbench._record import ExecutorInfo, RunRecord, TargetSpec
 from ttcbench._run.executors import default_workers
 from ttcbench._run.resolve import PluginSpec, RunConfig
 
@@ -93,8 +93,8 @@ def _record(config: RunConfig, timings: dict[str, float], versions: dict[str, st
         "config": config.raw,
         "sequences": [{"name": s.name, **_spec(s.source_spec), "scenario": s.meta.scenario,
                        "seed": s.meta.seed, "fps": s.meta.fps,
-                       "target": {"color": s.target.color, "roi": s.target.roi,
-                                  "detections": s.target.detections}}
+                       "target": TargetSpec(color=s.target.color, roi=s.target.roi,
+                                            detections=s.target.detections)}
                       for s in config.sequences],
         "segmenters": [_spec(s) for s in config.segmenters],
         "models": [_spec(m) for m in config.models],

@@ -8,8 +8,9 @@ the same predictions.
 
 from __future__ import annotations
 
+import contextlib
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -27,7 +28,8 @@ from ttcbench._score.html import write_report_html
 from ttcbench._score.leaderboard import Board
 from ttcbench._score.plots import figure_stem, filter_stem
 from ttcbench._score.results import write_results
-from ttcbench.errors import ConfigError
+from ttcbench._yaml import clip
+from ttcbench.errors import ConfigError, OutputError, TTCBenchError
 
 __all__ = ["RunResult", "run"]
 
@@ -112,32 +114,66 @@ def _run_locked(config: RunConfig, folder: OutputFolder, done: Callable[[JobResu
     t_cells = time.perf_counter()
     on_step("scoring" + (" and summary plots" if o.plots and config.output.plots != "none"
                          else ""))
-    drawn = o.plots and config.output.plots == "all"
-    folder.clear_stale(_figure_stems(config, cells) if drawn else None,
-                       summary=o.plots and config.output.plots != "none")
-    _write_errors(out_dir / "errors.log", failures)
+    with _kept(out_dir, len(cells), "the tables and plots"):
+        board = _write_tables(config, folder, o, cells, results, failures, in_jobs)
     failed = _failed_status(failures, len(config.sequences))
-    board = write_results(out_dir, cells, config.metrics, [s.label for s in config.segmenters],
-                          [m.label for m in config.models],
-                          plots=config.output.plots if o.plots else "none",
-                          failed=failed,
-                          thumbnails={r.sequence: r.thumbnails for r in results
-                                      if r.thumbnails}, sequences_drawn=in_jobs,
-                          policies=[(p.label, p.build) for p in config.policies])
     timings = {
         "segmentation": round(sum(r.seconds.get("segmentation", 0.0) for r in results), 3),
         "models": round(sum(r.seconds.get("models", 0.0) for r in results), 3),
         "cells_wall": round(t_cells - t_start, 3),
         "total": round(time.perf_counter() - t_start, 3),
     }
-    record = provenance(config, timings, versions or {}, o.workers, ranked_by=board.ranked_by,
-                        notes=notes + list(board.notes), failed=failed,
-                        executor=ExecutorInfo(kind=o.executor, workers=o.workers,
-                                              resume=o.resume, cached_measurements=o.use_cache))
+    with _kept(out_dir, len(cells), "run.json"):
+        record = provenance(config, timings, versions or {}, o.workers,
+                            ranked_by=board.ranked_by, notes=notes + list(board.notes),
+                            failed=failed,
+                            executor=ExecutorInfo(kind=o.executor, workers=o.workers,
+                                                  resume=o.resume,
+                                                  cached_measurements=o.use_cache))
+        write_json(out_dir / "run.json", record.to_json())
     on_step("report.html")
-    write_json(out_dir / "run.json", record.to_json())
-    write_report_html(out_dir, record)
+    with _kept(out_dir, len(cells), "report.html", rebuild=True):
+        write_report_html(out_dir, record)
     return RunResult(out_dir, cells, board, timings, failures, notes)
+
+
+def _write_tables(config: RunConfig, folder: OutputFolder, o: ExecOptions,
+                  cells: dict[CellKey, Cell], results: list[JobResult],
+                  failures: list[CellFailure], in_jobs: bool) -> Board:
+    """The tables and plots of the finished cells (stale figures removed first)."""
+    out_dir = folder.path
+    drawn = o.plots and config.output.plots == "all"
+    folder.clear_stale(_figure_stems(config, cells) if drawn else None,
+                       summary=o.plots and config.output.plots != "none")
+    _write_errors(out_dir / "errors.log", failures)
+    return write_results(out_dir, cells, config.metrics, [s.label for s in config.segmenters],
+                         [m.label for m in config.models],
+                         plots=config.output.plots if o.plots else "none",
+                         failed=_failed_status(failures, len(config.sequences)),
+                         thumbnails={r.sequence: r.thumbnails for r in results
+                                     if r.thumbnails}, sequences_drawn=in_jobs,
+                         policies=[(p.label, p.build) for p in config.policies])
+
+
+@contextlib.contextmanager
+def _kept(out_dir: Path, n_cells: int, what: str, *, rebuild: bool = False) -> Iterator[None]:
+    """An output written after the cells: if it fails, say which, and keep the cells.
+
+    A defect in an output (a value a table cannot hold, a plot that fails) must not lose the
+    run's work: the cells stay in ``cells/`` and the error says how to finish without running
+    them again. Bad input (a :class:`~ttcbench.TTCBenchError`), a full disk (``OSError``:
+    the CLI's own line) and an interrupt pass as they are.
+    """
+    try:
+        yield
+    except (TTCBenchError, OSError, KeyboardInterrupt):
+        raise
+    except Exception as exc:
+        how = (f"'ttcbench report {out_dir}' rebuilds it" if rebuild else
+               "rerun with --resume: no cell runs again")
+        raise OutputError(f"writing {what} failed ({type(exc).__name__}: "
+                          f"{clip(str(exc), 160)}); the {n_cells} finished cell(s) are kept "
+                          f"in {out_dir / 'cells'}: {how}") from exc
 
 
 def _warm_up() -> None:

@@ -33,6 +33,8 @@ from pydantic import Field, field_validator, model_validator
 
 from ttcbench._api.params import Params, format_validation_error, schema_error
 from ttcbench._paths import data_cache_dir, data_dir
+from ttcbench._record import TargetSpec
+from ttcbench._run.canonical import canonical
 from ttcbench._score.metrics import MetricsOptions
 from ttcbench.errors import ConfigError
 
@@ -91,15 +93,6 @@ class RunOptions(Params):
             raise ValueError(f"'cell_timeout_s' must be at most {MAX_CELL_TIMEOUT_S:g} s (a "
                              f"day), 'auto' or 'none' (got {value:g})")
         return value
-
-
-class TargetSpec(Params):
-    """A sequence's target description."""
-
-    color: str | dict[str, Any] | None = None
-    roi: tuple[int, int, pydantic.PositiveInt, pydantic.PositiveInt] | None = None
-    detections: str | None = Field(None, description="per-frame boxes of an external "
-                                   "detector (MOT Challenge or plain CSV), relative to the config")
 
 
 class PluginEntry(Params):
@@ -208,13 +201,17 @@ def _expand(value: Any, base: Path | None) -> Any:
 
 
 def prepare(data: Any, base: Path | None = None) -> dict[str, Any]:
-    """The document as validated: ``x-`` keys dropped, ``${TTCBENCH_DATA}`` expanded."""
+    """The document as validated: ``x-`` keys dropped, plain data, ``${TTCBENCH_DATA}`` expanded.
+
+    Plain data (:func:`~ttcbench._run.canonical.canonical`): what ``run.json`` can record and
+    read back as it is, refused here otherwise, before any work.
+    """
     if not isinstance(data, dict):
         raise ConfigError("a config must be a mapping with keys "
                           f"{', '.join(RunDocument.model_fields)} (got {type(data).__name__})")
     # keys starting with "x-" hold YAML anchors for reuse (as in docker-compose files)
-    expanded: dict[str, Any] = _expand({k: v for k, v in data.items()
-                                        if not str(k).startswith("x-")}, base)
+    kept = {k: v for k, v in data.items() if not (isinstance(k, str) and k.startswith("x-"))}
+    expanded: dict[str, Any] = _expand(canonical(kept), base)
     return expanded
 
 

@@ -18,8 +18,11 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from functools import partial
 
+import pydantic
+
 from ttcbench._api.interfaces import Source
 from ttcbench._api.values import Target
+from ttcbench._record import TargetSpec
 from ttcbench._run.broken import BrokenSource
 from ttcbench._score.isolated import IsolatedError, UnpicklableResultError, call_isolated
 from ttcbench.errors import ConfigError, DataError
@@ -61,6 +64,17 @@ def setup_timeout(cell_timeout_s: float | str) -> float | None:
     return SETUP_TIMEOUT_S
 
 
+def _check_target(target: Target) -> None:
+    """A source's target must be one a config could give (the record holds it as such)."""
+    try:
+        TargetSpec(color=target.color, roi=target.roi, detections=target.detections)
+    except pydantic.ValidationError as exc:
+        err = exc.errors()[0]
+        field = str(err["loc"][0])
+        raise TypeError(f"its {field} {getattr(target, field)!r} is none a config could give "
+                        f"({err['msg']})") from None
+
+
 def _build(build: Callable[[], Source]) -> BuiltSource:
     """Build and ask the source; a fault of the plugin is a :class:`_SetupFaultError`."""
     during = "construction"
@@ -70,6 +84,7 @@ def _build(build: Callable[[], Source]) -> BuiltSource:
         own = source.target
         if not isinstance(own, Target):  # read in this process: an AttributeError there
             raise TypeError(f"it returned {type(own).__name__}, not a ttcbench.Target")
+        _check_target(own)
         during = "its camera"
         fps = float(source.camera.fps)
         during = "len()"

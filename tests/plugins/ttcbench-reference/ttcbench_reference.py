@@ -11,6 +11,7 @@ from __future__ import annotations
 import math
 import time
 from collections import deque
+from typing import Any
 
 import cv2
 import numpy as np
@@ -29,6 +30,8 @@ class Saturated(Segmenter):
         s_min: int = Field(100, ge=0, le=255, description="least HSV saturation")
         v_min: int = Field(40, ge=0, le=255, description="least HSV value")
         min_area_px: int = Field(12, ge=1, description="smaller regions are no detection")
+        notes: dict[str, Any] = Field({}, description="free-form values, recorded with the "
+                                      "run and otherwise unused")
 
     def segment(self, frame):
         if frame.shape[0] < 2 or frame.shape[1] < 2:
