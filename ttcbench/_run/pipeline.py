@@ -18,7 +18,7 @@ from numpy.typing import NDArray
 
 from ttcbench._api.contract import check_detection, check_estimate, check_ground_truth
 from ttcbench._api.interfaces import Segmenter, SizeModel, Source
-from ttcbench._api.values import Measurement
+from ttcbench._api.values import Estimate, Measurement
 from ttcbench._cell import (
     BOX_H_TRUE,
     BOX_W_TRUE,
@@ -177,6 +177,24 @@ def _contact_in(model: SizeModel, contact_in: float | None, horizon: int) -> flo
     return c if c <= horizon else math.inf
 
 
+def beyond_horizon(est: Estimate, horizon: int) -> Estimate:
+    """``est`` with a TTC (and interval ends) beyond ``horizon`` frames as ``inf``.
+
+    A model whose rate estimate is near zero reports TTCs of 1e14 frames; past the longest
+    forecast the run searches, that is "no contact in sight", as the contact already is.
+    """
+    ttc, iv = est.ttc_frames, est.ttc_interval
+    far_iv = iv is not None and any(math.isfinite(v) and v > horizon for v in iv)
+    if not (math.isfinite(ttc) and ttc > horizon) and not far_iv:
+        return est
+    if iv is not None:
+        iv = (iv[0] if iv[0] <= horizon else math.inf, iv[1] if iv[1] <= horizon else math.inf)
+    return Estimate(size=est.size, size_rate=est.size_rate,
+                    ttc_frames=ttc if ttc <= horizon else math.inf, contact_in=est.contact_in,
+                    ttc_interval=iv, contact_interval=est.contact_interval, level=est.level,
+                    size_accel=est.size_accel, extra=est.extra)
+
+
 def run_model(series: MeasurementSeries, model: SizeModel, horizon: int) -> ModelSeries:
     """Feed ``series`` to ``model`` frame by frame; derive the collision frame forecast."""
     n = len(series)
@@ -189,7 +207,8 @@ def run_model(series: MeasurementSeries, model: SizeModel, horizon: int) -> Mode
     model.reset()
     for k in range(n):
         t0 = time.perf_counter_ns()
-        est = check_estimate(model.update(series.measurement(k)), model.name)
+        est = beyond_horizon(check_estimate(model.update(series.measurement(k)), model.name),
+                             horizon)
         contact = (_contact_in(model, est.contact_in, horizon)
                    if math.isfinite(est.ttc_frames) else math.inf)
         us[k] = (time.perf_counter_ns() - t0) / 1e3

@@ -27,9 +27,12 @@ def test_noisy_constant_speed_ttc_and_contact():
     assert 149 + contact_from_path(m.forecast(300)) == pytest.approx(240, rel=0.05)
 
 
-def test_no_estimate_before_min_frames_and_gaps_are_tolerated():
+def test_before_min_frames_the_start_up_line_answers_and_gaps_are_tolerated():
     m = ArimaModel(CAM, min_frames=15)
-    assert math.isnan(_run(m, frames=10).ttc_frames)
+    early = _run(m, frames=10)
+    assert m._filter is None  # not fitted yet: the start-up line's estimate
+    lo, hi = early.ttc_interval
+    assert lo <= 240 - 9 <= hi  # wide, not absent
     gappy = _run(ArimaModel(CAM), frames=150, missing=set(range(120, 135)))
     assert gappy.ttc_frames == pytest.approx(240 - 149, rel=0.1)
 
@@ -83,3 +86,22 @@ def test_the_trend_memory_bounds_the_ma_coefficient():
     theta = {m: m._params[0] for m in (held, free)}  # (ma.L1, sigma2)
     assert theta[held] == pytest.approx(-(1 - 1 / (30 * 0.33)))
     assert theta[free] < theta[held]
+
+
+@pytest.mark.parametrize("fps", [5.0, 30.0])
+def test_it_forecasts_from_the_third_usable_measurement_with_an_interval(fps):
+    """A 20-frame approach at 5 fps was silent until the first fit (half of it, or all)."""
+    cam = Camera(focal_px=537.0, fps=fps)
+    m = ArimaModel(cam)
+    rng = np.random.default_rng(0)
+    for k in range(20):
+        z = 5.0 - (1.0 / fps) * k  # 1 m/s toward a wall from 5 m
+        size = 537.0 * 0.9 / z + rng.normal(0, 0.5)
+        est = m.update(None if k == 1 else Measurement(size=size))
+        usable = k + 1 - (k >= 1)
+        if usable < 3:
+            continue
+        assert math.isfinite(est.ttc_frames), k
+        lo, hi = est.ttc_interval
+        assert lo <= est.ttc_frames <= hi, k
+        assert est.ttc_frames == pytest.approx(z * fps, rel=0.5), k

@@ -67,3 +67,22 @@ def test_closed_form_contact_matches_the_simulated_statespace():
     for k in range(120):
         est = _feed(m, k, 1.0, rng)
     assert est.contact_in == pytest.approx(contact_from_path(m.forecast(400)), rel=1e-6)
+
+
+@pytest.mark.parametrize("fps", [5.0, 30.0])
+def test_it_forecasts_from_the_third_usable_measurement_with_an_interval(fps):
+    """A 20-frame approach at 5 fps was silent until the first fit (half of it, or all)."""
+    cam = Camera(focal_px=537.0, fps=fps)
+    m = SysIdModel(cam)
+    rng = np.random.default_rng(0)
+    for k in range(20):
+        z = 5.0 - (1.0 / fps) * k  # 1 m/s toward a wall from 5 m
+        size = 537.0 * 0.9 / z + rng.normal(0, 0.5)
+        est = m.update(None if k == 1 else Measurement(size=size))
+        usable = k + 1 - (k >= 1)
+        if usable < 3:
+            continue
+        assert math.isfinite(est.ttc_frames), k
+        lo, hi = est.ttc_interval
+        assert lo <= est.ttc_frames <= hi, k
+        assert est.ttc_frames == pytest.approx(z * fps, rel=0.5), k

@@ -19,6 +19,7 @@ from ttcbench.intervals import (
     relative_rate,
     with_intervals,
 )
+from ttcbench.startup import startup_estimate, startup_forecast
 
 from .statespace import StateSpaceFilter
 from .transforms import Transform, from_size, to_size
@@ -66,6 +67,10 @@ class ArimaModel(SizeModel):
     braking hard stops within half a second); the other fitted parameters are kept and the
     model refiltered. Missing frames enter as nan (the state-space Kalman filter skips them).
 
+    Until the first fit, from the third usable measurement on, it answers with the weighted
+    line through the inverse sizes so far and its interval
+    (:func:`ttcbench.startup.startup_estimate`): a short approach is not silent.
+
     Cost: the model is fitted once ``min_frames`` valid frames exist, refitted every
     ``refit_every`` frames on the last ``fit_window`` frames starting from the previous
     parameters, and between refits extended by one observation: one step of the Kalman filter
@@ -102,6 +107,7 @@ class ArimaModel(SizeModel):
         self._since_fit = 0
         self._innovations = InnovationWindow()
         self._last = Estimate.unknown()
+        self._sizes: list[float] = []  # S' per frame until the first fit (nan: none)
 
     def _observe(self, z: Measurement | None) -> float:
         size = self.usable(z)
@@ -169,7 +175,13 @@ class ArimaModel(SizeModel):
         self._history.append(y)
         self._advance(y)
         if self._filter is None:
+            # before the first fit: the line through the first sizes, from the third one
+            size = self.usable(z)
+            self._sizes.append(math.nan if size is None else size)
+            self._last = startup_estimate(self._sizes, self.camera.focal_px,
+                                          self.params.interval_level)
             return self._last
+        self._sizes = []
         self._last = self._estimate()
         return self._last
 
@@ -218,6 +230,6 @@ class ArimaModel(SizeModel):
     def forecast(self, steps: int) -> NDArray[np.float64]:
         """S' along the ARIMA forecast of y (negative or inf past contact)."""
         if self._filter is None:
-            return np.full(steps, np.nan)
+            return startup_forecast(self._last, steps, self.camera.focal_px)
         return np.asarray(to_size(self._path(steps), self.params.transform,
                                   self.camera.focal_px), float)

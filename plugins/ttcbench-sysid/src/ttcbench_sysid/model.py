@@ -12,6 +12,7 @@ from pydantic import Field
 from ttcbench import Estimate, Measurement, SizeModel, SizeModelParams
 from ttcbench.geometry import contact_from_path, inverse_size_estimate
 from ttcbench.intervals import InnovationWindow, inverse_size_rate, rate_interval, with_intervals
+from ttcbench.startup import startup_estimate, startup_forecast
 
 from .era import StabilisedModel, identify
 
@@ -50,6 +51,10 @@ class SysIdModel(SizeModel):
     :meth:`forecast` simulates the identified ``StateSpace`` forward with
     ``control.initial_response``, and the contact is computed from the same response in closed
     form (C A^j x), so that no simulation is needed per frame.
+
+    Until the first model, from the third usable measurement on, it answers with the weighted
+    line through the inverse sizes so far and its interval
+    (:func:`ttcbench.startup.startup_estimate`): a short approach is not silent.
 
     Intervals: the refit's state covariance :math:`s^2 (B^T B)^{-1}` (s² the residual
     variance of the identified model on its window, B its basis), moved to the newest frame,
@@ -107,6 +112,10 @@ class SysIdModel(SizeModel):
                                        snap=p.snap)
         if self._model is not None:
             self._last = self._estimate(self._model)
+        else:  # before the first model: the line through the first sizes, from the third
+            f = self.camera.focal_px
+            self._last = startup_estimate(f / np.asarray(self._window, float), f,
+                                          self.params.interval_level)
         return self._last
 
     def _estimate(self, model: StabilisedModel) -> Estimate:
@@ -134,7 +143,7 @@ class SysIdModel(SizeModel):
     def forecast(self, steps: int) -> NDArray[np.float64]:
         """Simulate the identified ``StateSpace`` forward; S' = f / y (negative past contact)."""
         if self._model is None:
-            return np.full(steps, np.nan)
+            return startup_forecast(self._last, steps, self.camera.focal_px)
         import control
 
         m = self._model
