@@ -3,6 +3,9 @@
 # 0.30 m) with moderate noise, 150 frames (5 s), three seeds each; ground truth is exact under
 # the stated motion (distance to the nearest surface, TTC = distance / closing speed, the true
 # contact frame or none).
+# Splits: seed 1 of each scenario is dev (what estimators may be tuned on), seeds 2 and 3
+# are test; four families are held back entirely (test): distractor-passes, stop-and-go-near,
+# swing and odometry. The board ranks by test.
 name: hard
 description: braking, accelerating, stopping, receding, static, flicker, bob, occlusion and
   dropouts, growth out of the image, a distractor, an obstacle beside the path; for the
@@ -22,12 +25,14 @@ sequences:
   # at about frame 180
   - name: braking
     seeds: [1, 2, 3]
+    split: {dev: [1]}
     synthetic:
       <<: *scene
       motion: {speed_mps: 0.5, phases: [{start_s: 1.5, accel_mps2: -0.05}]}
   # 0.2 m/s, accelerating at 0.08 m/s^2 from 1 s, from 2.0 m: contact about 0.6 s after the end
   - name: accelerating
     seeds: [1, 2, 3]
+    split: {dev: [1]}
     synthetic:
       <<: *scene
       obstacle: {<<: *cylinder, distance_m: 2.0}
@@ -35,6 +40,7 @@ sequences:
   # 0.5 m/s, braking at 0.25 m/s^2 from 2 s: stops at 4 s, 0.5 m short (no contact)
   - name: stop-short
     seeds: [1, 2, 3]
+    split: {dev: [1]}
     synthetic:
       <<: *scene
       obstacle: {<<: *cylinder, distance_m: 2.0}
@@ -42,6 +48,7 @@ sequences:
   # the obstacle recedes at 0.3 m/s from 1.0 m (no contact)
   - name: receding
     seeds: [1, 2, 3]
+    split: {dev: [1]}
     synthetic:
       <<: *scene
       obstacle: {<<: *cylinder, distance_m: 1.0}
@@ -49,6 +56,7 @@ sequences:
   # the robot stands still 1.5 m away (no contact)
   - name: static
     seeds: [1, 2, 3]
+    split: {dev: [1]}
     synthetic:
       <<: *scene
       obstacle: {<<: *cylinder, distance_m: 1.5}
@@ -56,6 +64,7 @@ sequences:
   # 0.4 m/s with strong light flicker (15 % per frame) and a 30 % darkening over the run
   - name: flicker
     seeds: [1, 2, 3]
+    split: {dev: [1]}
     synthetic:
       <<: *scene
       motion: {speed_mps: 0.4}
@@ -63,6 +72,7 @@ sequences:
   # 0.4 m/s over an uneven floor: camera height jitter 1 cm, pitch jitter 1.5 degrees
   - name: bob
     seeds: [1, 2, 3]
+    split: {dev: [1]}
     synthetic:
       <<: *scene
       motion: {speed_mps: 0.4}
@@ -71,6 +81,7 @@ sequences:
   # and 5 % of the frames are lost
   - name: occlusion
     seeds: [1, 2, 3]
+    split: {dev: [1]}
     synthetic:
       <<: *scene
       motion: {speed_mps: 0.4}
@@ -80,6 +91,7 @@ sequences:
   # cut by the border from then on; contact at about frame 160
   - name: out-of-frame
     seeds: [1, 2, 3]
+    split: {dev: [1]}
     synthetic:
       <<: *scene
       obstacle: {<<: *cylinder, height_m: 0.6, distance_m: 1.6}
@@ -87,6 +99,7 @@ sequences:
   # 0.4 m/s with a red box of similar size 0.5 m beside the path, nearer than the obstacle
   - name: distractor
     seeds: [1, 2, 3]
+    split: {dev: [1]}
     synthetic:
       <<: *scene
       motion: {speed_mps: 0.4}
@@ -95,6 +108,7 @@ sequences:
   # 0.4 m/s toward an obstacle 0.5 m to the side: it grows, but the robot passes it
   - name: beside-path
     seeds: [1, 2, 3]
+    split: {dev: [1]}
     synthetic:
       <<: *scene
       obstacle: {<<: *cylinder, lateral_m: 0.5}
@@ -104,6 +118,7 @@ sequences:
   # keypoints and flow see texture
   - name: printed-box
     seeds: [1, 2, 3]
+    split: {dev: [1]}
     synthetic:
       <<: *scene
       obstacle: {shape: box, color: yellow, texture: print, width_m: 0.3, height_m: 0.3,
@@ -113,6 +128,7 @@ sequences:
   # the target colour is the lamps'
   - name: car-rear
     seeds: [1, 2, 3]
+    split: {dev: [1]}
     synthetic:
       <<: *scene
       obstacle: {shape: car, width_m: 0.6, height_m: 0.45, depth_m: 0.5, distance_m: 3.0,
@@ -122,6 +138,7 @@ sequences:
   # across a third of the image
   - name: drift
     seeds: [1, 2, 3]
+    split: {dev: [1]}
     synthetic:
       <<: *scene
       motion: {speed_mps: 0.4}
@@ -130,6 +147,7 @@ sequences:
   # colour segmenter is told red and finds nothing)
   - name: wall
     seeds: [1, 2, 3]
+    split: {dev: [1]}
     synthetic:
       <<: *scene
       obstacle: {shape: wall, distance_m: 2.5, texture: print}
@@ -139,6 +157,7 @@ sequences:
   # 2.5 s (a full-height band a fifth of the image wide): the track must not follow it
   - name: distractor-passes
     seeds: [1, 2, 3]
+    split: test
     synthetic:
       <<: *scene
       motion: {speed_mps: 0.4}
@@ -147,6 +166,7 @@ sequences:
   # 0.4 m/s swinging +-30 % with a period of 3 s (a platform that keeps changing speed)
   - name: swing
     seeds: [1, 2, 3]
+    split: test
     synthetic:
       <<: *scene
       motion: {speed_mps: 0.4, swing: 0.3, swing_period_s: 3.0}
@@ -154,6 +174,7 @@ sequences:
   # at 0.5 m/s^2 from 2 s up to 0.4 m/s
   - name: stop-and-go
     seeds: [1, 2, 3]
+    split: {dev: [1]}
     synthetic:
       <<: *scene
       motion: {speed_mps: 0.4, phases: [{start_s: 1.0, accel_mps2: -0.8},
@@ -164,6 +185,7 @@ sequences:
   # only its last 0.6 s, 1.6 s after it)
   - name: stop-and-go-near
     seeds: [1, 2, 3]
+    split: test
     synthetic:
       <<: *scene
       obstacle: {<<: *cylinder, distance_m: 1.8}
@@ -174,6 +196,7 @@ sequences:
   # m/s slowing to 0.3 around 2 s, then up to 0.6 m/s
   - name: odometry
     seeds: [1, 2, 3]
+    split: test
     synthetic:
       <<: *scene
       motion: {profile: profiles/odometry-example.csv}

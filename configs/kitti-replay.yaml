@@ -7,11 +7,13 @@
 # which also prints the first distance (7.7 m). The camera is KITTI's (f = 721.5 px, 10 Hz,
 # 1242x375, 1.65 m above the road); the obstacle a red car's rear 1.7 m wide, 1.45 m tall,
 # measured by its lamps (color) and by the scale of the whole rear (expansion, direct).
+# Splits: seed 1 is dev, seeds 2 and 3 test.
 name: kitti-replay
 description: the KITTI sample drive's closing speed replayed on a rendered car
 sequences:
   - name: kitti-replay
     seeds: [1, 2, 3]
+    split: {dev: [1]}
     synthetic:
       frames: 77
       fps: 10

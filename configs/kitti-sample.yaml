@@ -10,10 +10,13 @@
 # frame (segmenters.csv scores each segmenter's size against its width or height and its box
 # by IoU) and, in frame 0, the target ROI. The only other thing the sequence says: its colour
 # cue is red (the tail lamps).
+# Split: dev. Defaults were chosen looking at this drive, so it is development data: the
+# board says it has no test data (configs/kitti.yaml's two drives are test).
 name: kitti-sample
 description: a real KITTI drive behind a braking car, lidar ground truth of distance and box
 sequences:
   - name: kitti-sfnd
+    split: dev
     kitti:
       drive: ${TTCBENCH_DATA}/real/kitti_sfnd/2011_09_26/2011_09_26_drive_0000_sync
     target: {color: red}

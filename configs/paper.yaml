@@ -1,12 +1,14 @@
 # The paper's experiments, replicated: a robot approaches, at constant speed, (1) an opaque red
 # cylinder and (2) a bright green sphere; 210 frames (7 s at 30 fps); noisy measurements from
 # lighting changes and an uneven floor.
+# Splits: the red cylinder is dev (what estimators may be tuned on), the green sphere test.
 name: paper
 description: >
   "Predicting Collisions in Mobile Robot Navigation by Kalman Filter" (2018), Figs. 8-9:
   colour segmentation, bounding-box height, Kalman filter, tau margin.
 sequences:
   - name: red-cylinder
+    split: dev
     synthetic:
       frames: 210
       fps: 30
@@ -17,6 +19,7 @@ sequences:
       noise: {sensor_std: 4.0, light_flicker: 0.04, light_drift: -0.15, bob_m: 0.004, pitch_deg: 0.4}
       seed: 1
   - name: green-sphere
+    split: test
     synthetic:
       frames: 210
       fps: 30

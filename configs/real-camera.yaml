@@ -9,6 +9,9 @@
 # target.roi is the car's box in the first frame, as a lidar gives it.
 # Corridors: a drone's camera (f = 537 px, 856x480, 1.2 m up, 5 fps, JPEG) flying at 0.5-1
 # m/s toward a painted wall or a door and stopping about 1 m short: no outline but the door's.
+#
+# Splits: seed 1 of each scene is dev, seed 2 test; the 15 Hz drive and the slow corridor
+# flight are held back entirely (test). The board ranks by test.
 name: real-camera
 description: rendered drives and corridor flights with JPEG, blur, exposure steps, jitter and
   low frame rates
@@ -42,28 +45,34 @@ x-corridor: &corridor
 sequences:
   - name: drive-10hz
     seeds: [1, 2]
+    split: {dev: [1]}
     synthetic: {<<: *drive}
     target: {color: red, roi: [544, 205, 153, 131]}
   - name: drive-5hz
     seeds: [1, 2]
+    split: {dev: [1]}
     synthetic: {<<: *drive, frames: 40, fps: 5}
     target: {color: red, roi: [544, 205, 153, 131]}
   - name: drive-15hz
     seeds: [1, 2]
+    split: test
     synthetic: {<<: *drive, frames: 120, fps: 15}
     target: {color: red, roi: [544, 205, 153, 131]}
   - name: corridor-wall
     seeds: [1, 2]
+    split: {dev: [1]}
     synthetic: {<<: *corridor}
     target: {color: red}
   - name: corridor-door
     seeds: [1, 2]
+    split: {dev: [1]}
     synthetic:
       <<: *corridor
       obstacle: {shape: door, color: brown, width_m: 0.9, height_m: 2.0, distance_m: 6.0}
     target: {color: red}
   - name: corridor-slow
     seeds: [1, 2]
+    split: test
     synthetic:
       <<: *corridor
       motion: {speed_mps: 0.5, phases: [{start_s: 4.0, accel_mps2: -0.05}]}

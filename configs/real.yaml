@@ -3,9 +3,12 @@
 # timestamps: the time unit is the frame (fps: 30 is only a label for the seconds columns).
 # Ground truth: the TTC to the can's axis plane per frame (gt.csv) and the contact with that
 # plane at 0-based frame 43.4 (the front surface is reached at 41.2).
+# Split: dev. The can was looked at when defaults were chosen, so it is development data:
+# the board says it has no test data.
 name: real
 sequences:
   - name: byu-can
+    split: dev
     folder:
       path: ${TTCBENCH_DATA}/real/byu_can/images
       pattern: "T*.jpg"

@@ -4,6 +4,9 @@
 # the disturbances of a small flying camera: pitch and yaw jitter, bob, a sideways sway,
 # shake blur, auto-exposure steps and JPEG. A model must forecast from its first few
 # measurements here: a 5 fps approach is over in 4 s.
+#
+# Splits: seed 1 of each scene is dev (what estimators may be tuned on), seeds 2 and 3 are
+# test, and the car family is held back entirely (test): the board ranks by test.
 name: short
 description: short fast approaches at 5 and 10 fps (15-40 frames) with drone shake, blur,
   exposure steps and JPEG
@@ -20,6 +23,7 @@ x-drone: &drone
 sequences:
   - name: wall-5fps
     seeds: [1, 2, 3]
+    split: {dev: [1]}
     synthetic:
       <<: *drone
       frames: 20
@@ -28,6 +32,7 @@ sequences:
     target: {color: red}
   - name: door-5fps
     seeds: [1, 2, 3]
+    split: {dev: [1]}
     synthetic:
       <<: *drone
       frames: 16
@@ -36,6 +41,7 @@ sequences:
     target: {color: red}
   - name: wall-10fps
     seeds: [1, 2, 3]
+    split: {dev: [1]}
     synthetic:
       <<: *drone
       fps: 10
@@ -45,6 +51,7 @@ sequences:
     target: {color: red}
   - name: box-10fps
     seeds: [1, 2, 3]
+    split: {dev: [1]}
     synthetic:
       <<: *drone
       fps: 10
@@ -56,6 +63,7 @@ sequences:
     target: {color: red}
   - name: car-5fps
     seeds: [1, 2, 3]
+    split: test
     synthetic:
       frames: 25
       fps: 5

@@ -11,7 +11,7 @@ from hypothesis import strategies as st
 
 from ttcbench import Estimate
 from ttcbench._run.pipeline import beyond_horizon
-from ttcbench.startup import MIN_STARTUP_POINTS, startup_estimate, startup_forecast
+from ttcbench.startup import MIN_STARTUP_POINTS, startup_estimate, startup_forecast, t_quantile
 
 F = 500.0
 
@@ -83,3 +83,11 @@ def test_a_ttc_beyond_the_horizon_is_never_a_fifteen_digit_number():
     near = Estimate(size=100.0, size_rate=1.0, ttc_frames=100.0, ttc_interval=(50.0, 1e9))
     assert beyond_horizon(near, 300).ttc_interval == (50.0, math.inf)
     assert beyond_horizon(near, 300).ttc_frames == 100.0
+
+
+@pytest.mark.parametrize(("q", "dof", "table"), [
+    (0.95, 1, 6.3138), (0.95, 2, 2.9200), (0.95, 3, 2.3534), (0.95, 4, 2.1318),
+    (0.95, 10, 1.8125), (0.975, 5, 2.5706), (0.975, 30, 2.0423), (0.995, 3, 5.8409)])
+def test_the_t_quantile_matches_the_tables(q, dof, table):
+    tol = 0.001 if q < 0.99 else 0.01  # the expansion is coarsest far in the tail at 3 dof
+    assert t_quantile(q, dof) == pytest.approx(table, rel=tol)

@@ -8,10 +8,11 @@ registered through the ``ttcbench`` entry-point group, one hook per kind
 
 The stable API for plugin authors is this module's ``__all__`` plus the public modules
 :mod:`ttcbench.geometry` (pinhole relations and the inverse-size estimate),
-:mod:`ttcbench.intervals`, :mod:`ttcbench.timing`, :mod:`ttcbench.truth`,
+:mod:`ttcbench.intervals`, :mod:`ttcbench.startup` (a forecast from the first
+measurements), :mod:`ttcbench.timing`, :mod:`ttcbench.truth`,
 :mod:`ttcbench.testing` (the conformance kit), :mod:`ttcbench.bench` (bench items) and
 :mod:`ttcbench.errors`. Everything in a module or package whose name starts with ``_`` is
-internal.
+internal. :func:`tunable` declares a parameter's search space for ``ttcbench tune``.
 """
 
 from __future__ import annotations
@@ -21,6 +22,7 @@ from importlib.metadata import PackageNotFoundError, version
 from ttcbench._api.hookspecs import hookimpl
 from ttcbench._api.interfaces import Policy, Segmenter, SizeModel, SizeModelParams, Source
 from ttcbench._api.params import Params
+from ttcbench._api.tuning import tunable
 from ttcbench._api.values import (
     Camera,
     Detection,
@@ -65,5 +67,6 @@ __all__ = [
     "Target",
     "__version__",
     "hookimpl",
+    "tunable",
     "usable_size",
 ]

@@ -228,11 +228,15 @@ class CellMeta:
         The configured sequence the cell belongs to; seeds of one scenario share it.
     seed : int or None
         The seed of a seeded sequence.
+    split : {"dev", "test"}
+        The data split the sequence belongs to: ``dev`` sequences are what estimators may be
+        tuned on, ``test`` sequences what the board ranks by.
     """
 
     fps: float
     scenario: str
     seed: int | None = None
+    split: str = "test"
 
 
 @dataclass(frozen=True)

@@ -63,11 +63,12 @@ class TargetSpec(_Strict):
 
 
 class SequenceEntry(PluginEntry):
-    """A sequence: its source plugin entry plus its name, scenario, seed, frame rate, target."""
+    """A sequence: its source plugin entry plus its name, scenario, seed, split, rate, target."""
 
     name: str
     scenario: str
     seed: int | None = None
+    split: Literal["dev", "test"] = "test"
     fps: float | None = None
     target: TargetSpec = Field(default_factory=TargetSpec)
 
@@ -115,6 +116,8 @@ class RunRecord(_Strict):
     segmenters: list[PluginEntry] = Field(default_factory=list)
     models: list[PluginEntry] = Field(default_factory=list)
     policies: list[PluginEntry] = Field(default_factory=list)
+    #: "segmenter/model" -> the model's parameters on that segmenter (``--params``)
+    pair_params: dict[str, dict[str, Any]] = Field(default_factory=dict)
     metrics: dict[str, Any] = Field(default_factory=dict)
     seeds: dict[str, int] = Field(default_factory=dict)
     versions: dict[str, str | None] = Field(default_factory=dict)

@@ -1,9 +1,9 @@
 """The ``ttcbench`` command line.
 
-Commands: ``run``, ``report``, ``leaderboard``, ``compare``, ``plugins``, ``synth``, ``bench``,
-``data``. Exit status: 0 success, 2 bad input (config, data, plugin), 130 interrupted; ``compare
---fail-on-regression`` exits 1 on a significant regression. Errors print one
-line without a traceback unless ``--debug`` is given.
+Commands: ``run``, ``tune``, ``report``, ``leaderboard``, ``compare``, ``plugins``, ``synth``,
+``bench``, ``data``. Exit status: 0 success, 2 bad input (config, data, plugin), 130
+interrupted; ``compare --fail-on-regression`` exits 1 on a significant regression. Errors print
+one line without a traceback unless ``--debug`` is given.
 """
 
 from __future__ import annotations
@@ -22,6 +22,7 @@ __all__ = ["main"]
 def _parser() -> argparse.ArgumentParser:
     from ttcbench import __version__
     from ttcbench._cli.run import add_run_parser
+    from ttcbench._cli.tune import add_tune_parser
     from ttcbench._data.cli import add_data_parser
 
     # accepted before or after the command; SUPPRESS keeps a subcommand from resetting them
@@ -43,6 +44,7 @@ def _parser() -> argparse.ArgumentParser:
 
     sub.add_parser = add_parser  # type: ignore[method-assign]
     add_run_parser(sub, _timeout)
+    add_tune_parser(sub)
     sub.add_parser("suites", help="list the suites shipped with ttcbench (ttcbench run NAME)")
     rep = sub.add_parser("report", help="rebuild leaderboard and plots from predictions.csv")
     rep.add_argument("dir", type=Path, help="a run's output folder")
@@ -215,6 +217,12 @@ def _cmd_bench(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_tune(args: argparse.Namespace) -> int:
+    from ttcbench._cli.tune import cmd_tune
+
+    return cmd_tune(args)
+
+
 def _cmd_data(args: argparse.Namespace) -> int:
     from ttcbench._data.cli import cmd_data
 
@@ -242,7 +250,8 @@ def main(argv: Sequence[str] | None = None) -> int:
                 "synth": lambda: _cmd_synth(args), "data": lambda: _cmd_data(args),
                 "leaderboard": lambda: _cmd_leaderboard(args),
                 "compare": lambda: _cmd_compare(args),
-                "recommend": lambda: _cmd_recommend(args)}
+                "recommend": lambda: _cmd_recommend(args),
+                "tune": lambda: _cmd_tune(args)}
     try:
         code = commands[args.command]()
         sys.stdout.flush()  # a closed pipe shows here, not at interpreter exit

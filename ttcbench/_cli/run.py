@@ -36,6 +36,9 @@ def add_run_parser(sub: Any, timeout: Any) -> None:
     sel.add_argument("--set", action="append", default=[], metavar="KEY.PATH=VALUE",
                      dest="overrides", help="override a config value (YAML), e.g. "
                      "metrics.rank_by=rte_median or sequences.red-cylinder.synthetic.frames=60")
+    run.add_argument("--params", type=Path, metavar="TUNED_YAML",
+                     help="parameters chosen by 'ttcbench tune' (its tuned.yaml), by segmenter "
+                     "and by pair")
     run.add_argument("--columns", type=patterns, metavar="METRIC,...",
                      help="metrics of the terminal summary (default: the key ones)")
     run.add_argument("--quiet", action="store_true", help="no progress or leaderboard output")
@@ -110,6 +113,10 @@ def cmd_run(args: argparse.Namespace) -> int:
                          selection=Selection(_flat(args.sequences), _flat(args.segmenters),
                                              _flat(args.models)),
                          cell_timeout_s=_options(args).cell_timeout_s)
+    if args.params is not None:
+        from ttcbench._run.tuned import apply_tuned
+
+        config = apply_tuned(config, args.params)
     if args.resume and args.out is None and not config.output.dir:
         raise ConfigError("--resume needs --out: the folder of the run to resume")
     out = args.out or (_config_relative(config.path, config.output.dir)

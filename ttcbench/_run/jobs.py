@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import time
 import traceback
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -69,6 +69,12 @@ class SequenceJob:
     plots_dir: Path | None = None
     #: (segmenter, model) labels drawn as the paper draws its filter (four panels)
     filter_figures: tuple[tuple[str, str], ...] = ()
+    #: a model's parameters for one segmenter (``ttcbench run --params``: tuned per pair)
+    pair_models: Mapping[tuple[str, str], PluginSpec[SizeModel]] = field(default_factory=dict)
+
+    def model_for(self, segmenter: str, model: PluginSpec[SizeModel]) -> PluginSpec[SizeModel]:
+        """The spec of ``model`` on ``segmenter``'s series (its pair's own, where tuned)."""
+        return self.pair_models.get((segmenter, model.label), model)
 
 
 @dataclass(frozen=True)
@@ -108,7 +114,8 @@ def jobs_of(config: RunConfig, *, cache_dir: Path | None = None, cells_dir: Path
     return [SequenceJob(seq.name, seq.meta, seq.source, seq.target, segs, models,
                         config.metrics.horizon_frames, cache_dir, cells_dir, resume,
                         _seconds(limit, len(seq.source)), plots_dir,
-                        tuple((f.segmenter, f.model) for f in config.output.filter_figures))
+                        tuple((f.segmenter, f.model) for f in config.output.filter_figures),
+                        dict(config.pair_models))
             for seq in config.sequences]
 
 
@@ -181,7 +188,8 @@ def _keys(job: SequenceJob) -> tuple[dict[str, str], dict[tuple[str, str], str]]
     seg_keys = {s.label: segmentation_key(job.source, job.target, s.cls.name, s.params,
                                           f"{s.version}+{code_digest(s.cls.__module__)}")
                 for s in job.segmenters}
-    store_keys = {(s.label, m.label): cell_key(seg_keys[s.label], m.cls.name, m.params,
+    store_keys = {(s.label, m.label): cell_key(seg_keys[s.label], m.cls.name,
+                                              job.model_for(s.label, m).params,
                                               f"{m.version}+{code_digest(m.cls.__module__)}",
                                               job.horizon)
                   for s in job.segmenters for m in job.models}
@@ -278,7 +286,8 @@ def _run_job(job: SequenceJob, on_frame: Callable[[int], None] | None = None) ->
                 continue  # its segmenter failed
             try:
                 with Budget(job.cell_timeout_s, f"model '{model.label}'").running():
-                    res = run_model(series[seg.label], model.build(camera), job.horizon)
+                    res = run_model(series[seg.label],
+                                    job.model_for(seg.label, model).build(camera), job.horizon)
             except BaseException as exc:  # a third-party plugin may raise anything
                 if isinstance(exc, KeyboardInterrupt):  # the user's, not the plugin's
                     raise

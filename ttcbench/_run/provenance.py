@@ -92,13 +92,15 @@ def _record(config: RunConfig, timings: dict[str, float], versions: dict[str, st
         "created": datetime.now(timezone.utc).isoformat(timespec="seconds"),
         "config": config.raw,
         "sequences": [{"name": s.name, **_spec(s.source_spec), "scenario": s.meta.scenario,
-                       "seed": s.meta.seed, "fps": s.meta.fps,
+                       "seed": s.meta.seed, "split": s.meta.split, "fps": s.meta.fps,
                        "target": TargetSpec(color=s.target.color, roi=s.target.roi,
                                             detections=s.target.detections)}
                       for s in config.sequences],
         "segmenters": [_spec(s) for s in config.segmenters],
         "models": [_spec(m) for m in config.models],
         "policies": [_spec(p) for p in config.policies],
+        "pair_params": {f"{seg}/{model}": spec.params
+                        for (seg, model), spec in config.pair_models.items()},
         "metrics": config.metrics.model_dump(mode="json"),
         "seeds": {s.name: s.meta.seed for s in config.sequences if s.meta.seed is not None},
         "versions": {"ttcbench": __version__, "python": sys.version.split()[0],

@@ -101,6 +101,8 @@ class RunConfig:
     policies: list[PluginSpec[Policy]] = field(default_factory=list)
     path: Path | None = None
     raw: dict[str, Any] = field(default_factory=dict)
+    #: (segmenter label, model label) -> the model as tuned for that segmenter (--params)
+    pair_models: dict[tuple[str, str], PluginSpec[SizeModel]] = field(default_factory=dict)
 
 
 #: a config larger than this, or expanding (through YAML aliases) to more nodes, is refused
@@ -244,7 +246,8 @@ def _sequence(name: str, scenario: str, seed: int | None, src_name: str,
                  roi=target.roi if target and target.roi is not None else own.roi,
                  detections=detections)
     return SequenceSpec(name, source, eff, spec,
-                        CellMeta(fps=fps, scenario=scenario, seed=seed))
+                        CellMeta(fps=fps, scenario=scenario, seed=seed,
+                                 split=entry.split_of(seed)))
 
 
 def _builds(policy: PluginSpec[Policy]) -> None:

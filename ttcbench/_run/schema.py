@@ -118,14 +118,24 @@ class PluginEntry(Params):
                            f"{{plugin-name: {{params}}}} (got {item!r})")
 
 
+Split = Literal["dev", "test"]
+
+
 class SequenceEntry(Params):
-    """One ``sequences`` item: a name, one source key with its parameters, a target, seeds."""
+    """One ``sequences`` item: a name, one source key with its parameters, a target, seeds.
+
+    ``split`` says which data split the sequence belongs to: ``dev`` (what estimators may be
+    tuned on) or ``test`` (what the board ranks by; the default: footage of one's own is
+    test). A seeded entry may split its seeds: ``{dev: [1]}`` makes seed 1 dev and the
+    others test.
+    """
 
     model_config = pydantic.ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
 
     name: str | None = None
     target: TargetSpec | None = None
     seeds: list[int] | None = None
+    split: Split | dict[Split, list[int]] = "test"
     #: every other key: exactly one should name a source (checked against the plugins)
     source: dict[str, Any] = {}
 
@@ -135,7 +145,7 @@ class SequenceEntry(Params):
         if not isinstance(item, dict):
             raise schema_error("{where}: expected a mapping with 'name' and a source key "
                                f"(got {item!r})")
-        own = {k: item[k] for k in ("name", "target", "seeds") if k in item}
+        own = {k: item[k] for k in ("name", "target", "seeds", "split") if k in item}
         return {**own, "source": {k: v for k, v in item.items() if k not in own}}
 
     @field_validator("name", mode="before")
@@ -145,6 +155,39 @@ class SequenceEntry(Params):
             raise schema_error("{where}: must be 1-80 letters, digits, '.', '-', '_' and "
                                f"start with a letter or digit (got {name!r})")
         return name
+
+    @field_validator("split", mode="before")
+    @classmethod
+    def _split_shape(cls, split: Any) -> Any:
+        ok = split in ("dev", "test") or (isinstance(split, dict) and split and all(
+            k in ("dev", "test") and isinstance(v, list)
+            and all(isinstance(x, int) and not isinstance(x, bool) for x in v)
+            for k, v in split.items()))
+        if not ok:
+            raise schema_error("{where}: expected dev, test or a split of the seeds such as "
+                               f"{{dev: [1]}} (got {split!r})")
+        return split
+
+    @model_validator(mode="after")
+    def _split_seeds(self) -> SequenceEntry:
+        if isinstance(self.split, dict):
+            listed = [s for seeds in self.split.values() for s in seeds]
+            if self.seeds is None:
+                raise schema_error("{where}.split: a split by seed needs 'seeds' (got "
+                                   f"{self.split!r}); write split: dev or split: test")
+            unknown = sorted(set(listed) - set(self.seeds))
+            twice = sorted({s for s in listed if listed.count(s) > 1})
+            if unknown or twice:
+                what = (f"seeds {unknown} are not in seeds {self.seeds}" if unknown
+                        else f"seeds {twice} are in both splits")
+                raise schema_error(f"{{where}}.split: {what}")
+        return self
+
+    def split_of(self, seed: int | None) -> str:
+        """The split of this entry's sequence with ``seed`` (unlisted seeds are test)."""
+        if isinstance(self.split, str):
+            return self.split
+        return next((k for k, seeds in self.split.items() if seed in seeds), "test")
 
     @field_validator("seeds", mode="before")
     @classmethod

@@ -38,7 +38,7 @@ def _meta_reader(record: RunRecord) -> Callable[[str, float], CellMeta]:
         info = record.sequence(sequence)
         seed = info.seed if info is not None else record.seeds.get(sequence)
         return CellMeta(fps=fps, scenario=info.scenario if info is not None else sequence,
-                        seed=seed)
+                        seed=seed, split=info.split if info is not None else "test")
 
     return meta_of
 

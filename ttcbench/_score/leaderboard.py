@@ -50,7 +50,7 @@ LEADERBOARD_KEYS = ("rank", "rank_range", "segmenter", "model", "sequences", "st
                     "p_worse_than_best")
 #: where a row of a merged board comes from (``ttcbench leaderboard``)
 PROVENANCE_COLUMNS = ("run", "created", "segmenter_distribution", "model_distribution")
-PER_SEQUENCE_KEYS = ("sequence", "segmenter", "model")
+PER_SEQUENCE_KEYS = ("sequence", "split", "segmenter", "model")
 _ROW_KEYS = ("rank", "segmenter", "model")
 
 
@@ -116,6 +116,10 @@ class Board(Sequence[Mapping[str, Any]]):
     rows: tuple[Mapping[str, Any], ...]
     ranked_by: str
     notes: tuple[str, ...] = ()
+    #: the split the rows' metrics are computed on (``test``, or ``dev`` when the run has no
+    #: test sequences); ``has_dev``: the rows also carry the dev score and the gap
+    split: str = "test"
+    has_dev: bool = False
     #: label -> why, of each policy that failed (its rows of warnings.csv say so too)
     failed_policies: Mapping[str, str] = field(default_factory=dict)
 
@@ -166,14 +170,17 @@ def build_leaderboard(cells: Cells, options: MetricsOptions, segmenters: Sequenc
     adds columns to each segmenter x model row (a merged board: where it comes from).
     """
     from ttcbench._score.bootstrap import add_confidence
+    from ttcbench._score.splits import add_gap, split_cells
 
+    split = split_cells(cells)
+    everything, cells = cells, split.scored
     rows: list[dict[str, Any]] = []
     failed = failed or {}
     for seg in segmenters:
         for model in models:
             mine = grid.row(cells, seg, model)
             status = failed.get((seg, model), "ok")
-            if not mine and status == "ok":
+            if not grid.row(everything, seg, model) and status == "ok":
                 continue
             rows.append({"segmenter": seg, "model": model, "sequences": len(mine),
                          "status": status, **aggregate(mine, options, warn_of(mine, warn))})
@@ -186,9 +193,11 @@ def build_leaderboard(cells: Cells, options: MetricsOptions, segmenters: Sequenc
     cells_of = {(r["segmenter"], r["model"]): grid.row(cells, r["segmenter"], r["model"])
                 for r in ok}
     ci_note = add_confidence(ok, cells_of, by, options, warn)
+    add_gap(ok + bad, split, by, options, warn)
     for row in ok + bad:
         row.update((provenance or {}).get((row["segmenter"], row["model"]), {}))
-    return Board(tuple(ok + bad), by, tuple(n for n in (note, ci_note) if n))
+    return Board(tuple(ok + bad), by, tuple(n for n in (split.note, note, ci_note) if n),
+                 split=split.name, has_dev=bool(split.dev))
 
 
 def build_segmenter_table(cells: Cells, options: MetricsOptions,
@@ -209,8 +218,9 @@ def build_segmenter_table(cells: Cells, options: MetricsOptions,
 def build_per_sequence(cells: Cells, options: MetricsOptions,
                        warn: Warnings | None = None) -> list[dict[str, Any]]:
     """One row per cell (sequence x segmenter x model), in run order."""
-    return [{"sequence": k.sequence, "segmenter": k.segmenter, "model": k.model,
-             **aggregate([c], options, warn_of([c], warn))} for k, c in cells.items()]
+    return [{"sequence": k.sequence, "split": c.meta.split, "segmenter": k.segmenter,
+             "model": k.model, **aggregate([c], options, warn_of([c], warn))}
+            for k, c in cells.items()]
 
 
 def _md_cell(col: str, v: Any) -> str:
@@ -269,11 +279,14 @@ def board_markdown(board: Sequence[Mapping[str, Any]], ranked_by: str,
 def write_tables(out_dir: Path, board: Board, per_sequence: Sequence[Mapping[str, Any]],
                  segmenters: Sequence[Mapping[str, Any]] = ()) -> None:
     """Write leaderboard.csv/.md, metrics.json, summary.txt, per_sequence.csv, segmenters.*."""
+    from ttcbench._score.splits import GAP_COLUMNS
     from ttcbench._score.typed import write_typed
 
     ranked_by = board.ranked_by
     provenance = tuple(c for c in PROVENANCE_COLUMNS if any(c in r for r in board))
-    board_cols = (*LEADERBOARD_KEYS, *provenance, *metric_names(), *ci_columns(ranked_by))
+    gap = (f"dev_{ranked_by}", *GAP_COLUMNS) if board.has_dev else ()
+    board_cols = (*LEADERBOARD_KEYS, *provenance, *metric_names(), *ci_columns(ranked_by),
+                  *gap)
     seq_cols = (*PER_SEQUENCE_KEYS, *metric_names())
     write_csv(out_dir / "leaderboard.csv", board_cols,
               ([int(r["rank"]) if c == "rank" else r.get(c) for c in board_cols]

@@ -33,6 +33,7 @@ from ttcbench._score.leaderboard import (
 )
 from ttcbench._score.metrics import MetricsOptions
 from ttcbench._score.policies import PolicyMaker, first_warnings, policy_warnings
+from ttcbench._score.splits import split_cells
 from ttcbench._score.warning_tables import (
     build_warnings,
     build_warnings_per_sequence,
@@ -78,7 +79,8 @@ def write_results(out_dir: Path, cells: Cells, options: MetricsOptions,
     for message in board.notes:
         print(f"ttcbench: warning: {message}", file=sys.stderr)
     per_sequence = build_per_sequence(cells, options, first)
-    write_tables(out_dir, board, per_sequence, build_segmenter_table(cells, options, segmenters))
+    write_tables(out_dir, board, per_sequence,
+                 build_segmenter_table(split_cells(cells).scored, options, segmenters))
     if policies:
         write_warnings(out_dir, build_warnings(cells, options, segmenters, models, warn, labels,
                                                policy_failed),

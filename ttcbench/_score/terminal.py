@@ -92,14 +92,19 @@ def summary_table(board: Sequence[Mapping[str, Any]], ranked_by: str, *,
     table.add_column("model", overflow="fold")
     table.add_column(_two_lines(header(ranked_by, short=True), "[CI]"), justify="right",
                      overflow="fold")
+    dev = f"dev_{ranked_by}" if any(f"dev_{ranked_by}" in r for r in rows) else None
+    if dev:
+        table.add_column("dev\nsplit", justify="right", overflow="fold")
     for col in kept:
         table.add_column(_two_lines(header(col, short=True)), justify="right",
                          overflow="fold")
     for r in rows:
         rank = str(r.get("rank_range") or format_value("rank", r.get("rank")))
         mark = " !" if r in failed else ""
+        dev_cell = ([format_value(ranked_by, r.get(dev), unit=False)
+                     + (" *" if r.get("gap_flag") else "")] if dev else [])
         table.add_row(rank + mark, str(r.get("segmenter", "")), str(r.get("model", "")),
-                      _ranked_text(r, ranked_by),
+                      _ranked_text(r, ranked_by), *dev_cell,
                       *(format_value(c, r.get(c), unit=False) for c in kept))
     buf = io.StringIO()
     console = Console(file=buf, width=width, color_system="standard" if color else None,
@@ -109,6 +114,10 @@ def summary_table(board: Sequence[Mapping[str, Any]], ranked_by: str, *,
             "the places no significant difference separates. RTE: relative TTC error; "
             "contact err: error of the forecast collision frame.",
             legend([ranked_by, *kept]) + "."]
+    if dev:
+        foot.append(f"Scored on the test split; dev split: {ranked_by} on the dev sequences "
+                    "(what estimators may be tuned on); *: the test score is much worse than "
+                    "the dev score (gap, gap_ci_lo, gap_ci_hi in leaderboard.csv).")
     if limit and len(board) > limit:
         foot.append(f"The best {limit} of {len(board)} rows; all in leaderboard.csv.")
     if failed:

@@ -10,7 +10,7 @@ import numpy as np
 from numpy.typing import NDArray
 from pydantic import Field, field_validator
 
-from ttcbench import Estimate, Measurement, SizeModel, SizeModelParams
+from ttcbench import Estimate, Measurement, SizeModel, SizeModelParams, tunable
 from ttcbench.geometry import contact_from_path, inverse_size_estimate
 from ttcbench.intervals import (
     InnovationWindow,
@@ -35,13 +35,15 @@ class ArimaParams(SizeModelParams):
 
     order: tuple[int, int, int] = Field((0, 2, 1), description="ARIMA (p, d, q)")
     transform: Transform = Field("inverse", description="fit on f/S' (inverse), S', or theta")
-    min_frames: int = Field(15, ge=5, description="valid frames before the first fit")
+    min_frames: int = Field(15, ge=5, description="valid frames before the first fit",
+                            json_schema_extra=tunable(5, 40))
     refit_every: int = Field(30, ge=1, description="frames between refits (1 = naive)")
     fit_window: int = Field(150, ge=10, description="most recent frames used by a refit")
     warm_start: bool = Field(True, description="start each refit from the last fit's optimum")
     trend_memory_s: float = Field(
         0.33, gt=0, description="orders (p, 2, 1): longest memory of the trend (the closing "
-        "speed), s; the MA coefficient is held >= -(1 - 1/(fps x trend_memory_s))")
+        "speed), s; the MA coefficient is held >= -(1 - 1/(fps x trend_memory_s))",
+        json_schema_extra=tunable(0.1, 3.0, log=True))
 
     @field_validator("order")
     @classmethod

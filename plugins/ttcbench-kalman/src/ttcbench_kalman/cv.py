@@ -9,7 +9,7 @@ import numpy as np
 from numpy.typing import NDArray
 from pydantic import Field
 
-from ttcbench import Estimate, SizeModelParams
+from ttcbench import Estimate, SizeModelParams, tunable
 from ttcbench.geometry import angle_to_size
 from ttcbench.intervals import rate_interval, relative_rate
 
@@ -24,11 +24,13 @@ __all__ = ["CVKalman", "CVKalmanParams"]
 class CVKalmanParams(SizeModelParams):
     """Options of ``cv-kalman``."""
 
-    sigma_px: float = Field(1.0, gt=0, description="measurement noise std of S', px")
+    sigma_px: float = Field(1.0, gt=0, description="measurement noise std of S', px",
+                            json_schema_extra=tunable(0.2, 5.0, log=True))
     accel_floor: float = Field(
         1e-4, ge=0, description="least acceleration std, fraction of theta per frame^2")
     accel_scale: float = Field(
-        3.0, gt=0, description="acceleration std in units of the constant-speed acceleration")
+        3.0, gt=0, description="acceleration std in units of the constant-speed acceleration",
+        json_schema_extra=tunable(0.3, 30.0, log=True))
 
 
 class CVKalman(LinearKalmanModel):

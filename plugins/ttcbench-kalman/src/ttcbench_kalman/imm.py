@@ -10,7 +10,7 @@ import numpy as np
 from numpy.typing import NDArray
 from pydantic import Field
 
-from ttcbench import Estimate, Measurement, SizeModel, SizeModelParams
+from ttcbench import Estimate, Measurement, SizeModel, SizeModelParams, tunable
 from ttcbench.geometry import inverse_size_estimate
 from ttcbench.intervals import InnovationWindow
 
@@ -41,21 +41,27 @@ class ImmParams(SizeModelParams):
     """Options of ``imm``."""
 
     sigma_px: float = Field(0.41, gt=0, description="measurement noise std of S', px (the "
-                            "least, by default: two box edges each quantised to a pixel)")
+                            "least, by default: two box edges each quantised to a pixel)",
+                            json_schema_extra=tunable(0.2, 3.0, log=True))
     steady: float = Field(0.01, ge=0, description="steady regimes: std of the closing-speed "
                           "change (cv) or of the acceleration change (ca) over one second, "
-                          "fraction of the speed (per second): a speed-controlled cruise")
+                          "fraction of the speed (per second): a speed-controlled cruise",
+                          json_schema_extra=tunable(0.002, 0.05, log=True))
     agile: float = Field(0.3, ge=0, description="agile regime: the same, for a platform "
-                         "changing speed by tens of percent within a second or two")
+                         "changing speed by tens of percent within a second or two",
+                         json_schema_extra=tunable(0.05, 1.0, log=True))
     jerk: float = Field(0.5, ge=0, description="manoeuvring regime: std of the change of "
-                        "acceleration over one second, fraction of the speed per second")
+                        "acceleration over one second, fraction of the speed per second",
+                        json_schema_extra=tunable(0.05, 3.0, log=True))
     noise: Literal["at-least", "learnt", "fixed"] = Field(
         "at-least", description="measurement noise: learnt from the measurements' scatter but "
         "at least sigma_px (at-least), learnt with sigma_px its prior (learnt), or sigma_px")
     hold_s: float = Field(5.0, gt=0, description="mean time a held regime lasts (the steady "
-                          "cruise, a steady braking or speeding up), s")
+                          "cruise, a steady braking or speeding up), s",
+                          json_schema_extra=tunable(1.0, 20.0, log=True))
     regime_s: float = Field(2.0, gt=0, description="mean time a changing regime lasts "
-                            "(agile, manoeuvring), s")
+                            "(agile, manoeuvring), s",
+                            json_schema_extra=tunable(0.5, 5.0, log=True))
     floor: float = Field(1e-5, ge=0, description="least process std, fraction of y per frame "
                          "(only for a nearly static scene: above it the regimes' noise rules)")
     accel: float = Field(0.0, ge=0, description="least closing acceleration every regime "

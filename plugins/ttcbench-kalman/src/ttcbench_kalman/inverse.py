@@ -10,7 +10,7 @@ import numpy as np
 from numpy.typing import NDArray
 from pydantic import Field
 
-from ttcbench import Estimate, Measurement, SizeModelParams
+from ttcbench import Estimate, Measurement, SizeModelParams, tunable
 from ttcbench.geometry import inverse_size_estimate
 
 from .base import LinearKalmanModel, make_filter, white_noise_q
@@ -32,11 +32,14 @@ class InverseKalmanParams(SizeModelParams):
 
     motion: Literal["cv", "ca"] = Field(
         "cv", description="constant closing speed (cv) or constant acceleration (ca)")
-    sigma_px: float = Field(1.0, gt=0, description="measurement noise std of S', px")
+    sigma_px: float = Field(1.0, gt=0, description="measurement noise std of S', px",
+                            json_schema_extra=tunable(0.2, 5.0, log=True))
     speed_change: float = Field(
-        0.02, ge=0, description="cv: std of the closing-speed change per frame, fraction")
+        0.02, ge=0, description="cv: std of the closing-speed change per frame, fraction",
+        json_schema_extra=tunable(0.002, 0.3, log=True))
     jerk: float = Field(
-        0.002, ge=0, description="ca: std of the acceleration change per frame, fraction of speed")
+        0.002, ge=0, description="ca: std of the acceleration change per frame, fraction of "
+        "speed", json_schema_extra=tunable(1e-4, 0.05, log=True))
     floor: float = Field(1e-4, ge=0, description="least process std, fraction of y per frame")
     adaptive: bool = Field(False, description="scale the process noise by the recent "
                            "normalised innovations (covariance matching)")

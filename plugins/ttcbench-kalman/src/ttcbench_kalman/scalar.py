@@ -8,7 +8,7 @@ import numpy as np
 from numpy.typing import NDArray
 from pydantic import Field
 
-from ttcbench import Estimate, Measurement, SizeModel, SizeModelParams
+from ttcbench import Estimate, Measurement, SizeModel, SizeModelParams, tunable
 from ttcbench.geometry import tau
 from ttcbench.intervals import rate_interval
 
@@ -20,11 +20,14 @@ __all__ = ["ScalarKalman", "ScalarKalmanParams"]
 class ScalarKalmanParams(SizeModelParams):
     """Options of ``scalar-kalman``."""
 
-    sigma_px: float = Field(1.0, gt=0, description="measurement noise std of S', px")
+    sigma_px: float = Field(1.0, gt=0, description="measurement noise std of S', px",
+                            json_schema_extra=tunable(0.2, 5.0, log=True))
     process_std: float = Field(
-        0.02, ge=0, description="process noise std per frame, as a fraction of theta")
+        0.02, ge=0, description="process noise std per frame, as a fraction of theta",
+        json_schema_extra=tunable(0.001, 0.3, log=True))
     mu_p: float = Field(0.0, description="drift of the state model (Eq. 5), rad per frame")
-    rate_window: int = Field(10, ge=2, le=1000, description="frames in the size-rate fit")
+    rate_window: int = Field(10, ge=2, le=1000, description="frames in the size-rate fit",
+                             json_schema_extra=tunable(3, 30))
 
 
 class ScalarKalman(SizeModel):

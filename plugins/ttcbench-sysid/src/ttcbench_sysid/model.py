@@ -9,7 +9,7 @@ import numpy as np
 from numpy.typing import NDArray
 from pydantic import Field
 
-from ttcbench import Estimate, Measurement, SizeModel, SizeModelParams
+from ttcbench import Estimate, Measurement, SizeModel, SizeModelParams, tunable
 from ttcbench.geometry import contact_from_path, inverse_size_estimate
 from ttcbench.intervals import InnovationWindow, inverse_size_rate, rate_interval, with_intervals
 from ttcbench.startup import startup_estimate, startup_forecast
@@ -25,12 +25,16 @@ _CONTACT_STEPS = 1024
 class SysIdParams(SizeModelParams):
     """Options of ``sysid``."""
 
-    window: int = Field(30, ge=8, le=2000, description="frames in the identification window")
-    min_frames: int = Field(10, ge=6, description="valid frames before the first model")
+    window: int = Field(30, ge=8, le=2000, description="frames in the identification window",
+                        json_schema_extra=tunable(10, 90))
+    min_frames: int = Field(10, ge=6, description="valid frames before the first model",
+                            json_schema_extra=tunable(6, 30))
     max_order: int = Field(3, ge=2, le=10, description="largest model order")
     sv_factor: float = Field(5.0, gt=1, description="Hankel singular values above this x "
-                             "their median count toward the order")
-    snap: float = Field(0.1, gt=0, lt=1, description="poles within this of 1 are set to 1")
+                             "their median count toward the order",
+                             json_schema_extra=tunable(2.0, 20.0, log=True))
+    snap: float = Field(0.1, gt=0, lt=1, description="poles within this of 1 are set to 1",
+                        json_schema_extra=tunable(0.02, 0.3, log=True))
 
 
 class SysIdModel(SizeModel):

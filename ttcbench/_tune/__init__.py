@@ -1,0 +1,1 @@
+"""``ttcbench tune``: one tuning protocol for every estimator, on the dev split only."""
