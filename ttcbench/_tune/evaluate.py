@@ -12,14 +12,16 @@ import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
+from typing import cast
 
-from ttcbench._api.interfaces import Segmenter, SizeModel
+from ttcbench._api.interfaces import Segmenter, SizeModel, Source
 from ttcbench._cell import Cell, CellKey
-from ttcbench._run.executors import execute
-from ttcbench._run.jobs import SequenceJob
+from ttcbench._run.jobs import SequenceJob, run_job
+from ttcbench._run.pool import WorkerPool
 from ttcbench._run.resolve import PluginSpec, RunConfig, SequenceSpec
 from ttcbench._run.tuned import with_params
 from ttcbench._score.metrics import MetricsOptions, aggregate
+from ttcbench._tune.frames import StoredFrames
 
 __all__ = ["Evaluator", "with_params"]
 
@@ -29,14 +31,16 @@ class Evaluator:
     """Runs plugins on ``sequences`` and scores them by ``metric``.
 
     ``cache_dir`` keeps the measurement series, keyed by the segmenter's parameters: the
-    trials of a model reuse one segmentation.
+    trials of a model reuse one segmentation. ``pool`` runs the sequences of a trial in its
+    worker processes (kept for the whole tune: starting interpreters per trial would cost
+    more than most trials); without one they run in this process.
     """
 
     sequences: Sequence[SequenceSpec]
     config: RunConfig
     metric: str
     cache_dir: Path
-    workers: int = 0
+    pool: WorkerPool | None = None
 
     @property
     def options(self) -> MetricsOptions:
@@ -47,13 +51,19 @@ class Evaluator:
               sequences: Sequence[SequenceSpec] | None = None) -> dict[CellKey, Cell]:
         """The cells of ``segmenter`` x ``models`` on ``sequences`` (default: all)."""
         seqs = self.sequences if sequences is None else sequences
-        jobs = [SequenceJob(s.name, s.meta, s.source, s.target, (segmenter,), tuple(models),
-                            self.options.horizon_frames, self.cache_dir)
+        jobs = [SequenceJob(s.name, s.meta, self._stored(s), s.target, (segmenter,),
+                            tuple(models), self.options.horizon_frames, self.cache_dir)
                 for s in seqs]
         cells: dict[CellKey, Cell] = {}
-        for res in execute(jobs, self.workers):
+        results = self.pool.run(jobs) if self.pool is not None else [run_job(j) for j in jobs]
+        for res in results:
             cells.update(res.cells)
         return cells
+
+    def _stored(self, seq: SequenceSpec) -> Source:
+        """The sequence's source, its frames kept for the tune (:class:`StoredFrames`)."""
+        path = self.cache_dir / "frames" / f"{seq.name}.npy"
+        return cast(Source, StoredFrames(seq.source, path))
 
     def score(self, cells: dict[CellKey, Cell], segmenter: str, model: str) -> float:
         """The metric of ``segmenter`` x ``model`` over ``cells`` (nan: no frames or failed)."""

@@ -9,6 +9,7 @@ tuned: the config, the budget, the seed). The protocol is :mod:`ttcbench._tune.s
 
 from __future__ import annotations
 
+import contextlib
 import json
 import math
 import time
@@ -18,6 +19,7 @@ from pathlib import Path
 from typing import Any
 
 from ttcbench._files import atomic_write_text, write_csv, write_json
+from ttcbench._run.pool import WorkerPool
 from ttcbench._run.resolve import PluginSpec, RunConfig, SequenceSpec
 from ttcbench._score.leaderboard import ranking_metric
 from ttcbench._score.metrics import aggregate
@@ -94,10 +96,22 @@ def tune(config: RunConfig, out_dir: Path, *, trials: int, seed: int = 0, worker
                           "parameters on the dev split only (mark sequences 'split: dev', or "
                           "a seeded entry's seeds 'split: {dev: [1]}')")
     _begin(out_dir, config, seed)
-    ev = Evaluator(dev, config, config.metrics.rank_by, out_dir / "cache", workers)
+    size = min(workers, max(len(dev), len(test)))
+    with contextlib.ExitStack() as stack:
+        pool = stack.enter_context(WorkerPool(size)) if size > 0 else None
+        ev = Evaluator(dev, config, config.metrics.rank_by, out_dir / "cache", pool)
+        result = _tune(ev, config, dev, test, trials, seed, storage_url(out_dir), on_trial)
+    result.seconds = time.perf_counter() - t0
+    _write(out_dir, config, result, trials, seed, command)
+    return result
+
+
+def _tune(ev: Evaluator, config: RunConfig, dev: list[SequenceSpec], test: list[SequenceSpec],
+          trials: int, seed: int, storage: str,
+          on_trial: Callable[[str], None] | None) -> TuneResult:
+    """The two stages of :mod:`ttcbench._tune.study`, then every pair scored on dev and test."""
     ev.metric, why = _metric(ev, config)
     notes = [why] if why else []
-    storage = storage_url(out_dir)
     segs = {}
     for i, seg in enumerate(config.segmenters):
         res = run_study(segmenter_stage(ev, seg, config.models), dev, trials, seed + i, storage,
@@ -117,9 +131,7 @@ def tune(config: RunConfig, out_dir: Path, *, trials: int, seed: int = 0, worker
                              "nothing (its parameters as configured)")
             pairs.append(_pair(ev, config, test, config.segmenters[j], seg, model,
                                with_params(model, res.best_params), seg_res, res))
-    result = TuneResult(ev.metric, pairs, notes, time.perf_counter() - t0)
-    _write(out_dir, config, result, trials, seed, command)
-    return result
+    return TuneResult(ev.metric, pairs, notes)
 
 
 def _told(on_trial: Callable[[str], None] | None, name: str) -> Callable[[], None] | None:

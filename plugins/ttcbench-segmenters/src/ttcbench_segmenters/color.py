@@ -9,7 +9,7 @@ import numpy as np
 from numpy.typing import NDArray
 from pydantic import Field, field_validator
 
-from ttcbench import ParamError, Params, Target
+from ttcbench import ParamError, Params, Target, tunable
 
 from .lamps import PairGeometry, lamp_pairs
 from .regions import Dimension, clean_mask, size_of
@@ -55,8 +55,10 @@ class ColorParams(TrackingParams):
     color: str | dict[str, Any] | None = Field(
         None, description="preset name or {ranges: ...}; default: the sequence's target.color")
     dimension: Dimension = Field("height", description="measured size: height, width, sqrt_area")
-    open_px: int = Field(3, ge=0, le=31, description="opening kernel (removes specks), 0 = off")
-    close_px: int = Field(3, ge=0, le=31, description="closing kernel (fills holes), 0 = off")
+    open_px: int = Field(3, ge=0, le=31, description="opening kernel (removes specks), 0 = off",
+                         json_schema_extra=tunable(0, 7))
+    close_px: int = Field(3, ge=0, le=31, description="closing kernel (fills holes), 0 = off",
+                          json_schema_extra=tunable(0, 7))
     min_area_px: int = Field(12, ge=1, description="smaller regions count as no detection")
     regions: Literal["auto", "tracked", "largest", "union", "pair"] = Field(
         "auto", description="the region that continues the track, the largest region, the "

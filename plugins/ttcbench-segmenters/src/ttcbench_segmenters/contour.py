@@ -10,6 +10,8 @@ import numpy as np
 from numpy.typing import NDArray
 from pydantic import Field
 
+from ttcbench import tunable
+
 from .regions import Dimension, clean_mask, robust_extent
 from .tracked import Candidate, TrackedSegmenter, touches_image_border
 from .tracking import Box, TrackingParams
@@ -27,9 +29,11 @@ class ContourParams(TrackingParams):
     polarity: Literal["dark", "light"] = Field(
         "dark", description="the obstacle is darker (dark) or lighter than its surroundings")
     block_frac: float = Field(0.3, gt=0, le=1,
-                              description="adaptive block size, fraction of the shorter side")
+                              description="adaptive block size, fraction of the shorter side",
+                              json_schema_extra=tunable(0.1, 0.6))
     offset: float = Field(25.0, ge=0, le=255,
-                          description="adaptive: grey levels beyond the local mean")
+                          description="adaptive: grey levels beyond the local mean",
+                          json_schema_extra=tunable(5.0, 60.0))
     blur_px: int = Field(5, ge=0, le=31, description="Gaussian blur before thresholding, 0 = off")
     open_px: int = Field(5, ge=0, le=31, description="opening kernel (cuts thin links)")
     min_area_frac: float = Field(0.0005, ge=0, lt=1, description="smallest region, of the image")

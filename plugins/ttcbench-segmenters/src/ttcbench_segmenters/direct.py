@@ -8,6 +8,8 @@ import numpy as np
 from numpy.typing import NDArray
 from pydantic import Field
 
+from ttcbench import tunable
+
 from .photometric import Pyramid, align
 from .relative import RelativeParams, RelativeScaleSegmenter, Similarity
 from .tracking import Box
@@ -36,11 +38,12 @@ class DirectParams(RelativeParams):
                           "77-degree lens); a periodic texture aliases beyond half its "
                           "period")
     min_ncc: float = Field(0.5, ge=0, lt=1, description="least correlation of the aligned "
-                           "intensities: below it the frame is not measured")
+                           "intensities: below it the frame is not measured",
+                           json_schema_extra=tunable(0.3, 0.8))
     max_scale_std: float = Field(0.01, gt=0, description="largest standard error of the "
                                  "scale change (residual scatter through the normal matrix): "
                                  "a box with too little texture to fix its scale is not "
-                                 "measured")
+                                 "measured", json_schema_extra=tunable(0.003, 0.03, log=True))
 
 
 class DirectSegmenter(RelativeScaleSegmenter):

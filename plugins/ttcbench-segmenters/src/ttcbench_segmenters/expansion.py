@@ -9,6 +9,8 @@ import numpy as np
 from numpy.typing import NDArray
 from pydantic import Field
 
+from ttcbench import tunable
+
 from .relative import RelativeParams, RelativeScaleSegmenter, Similarity
 from .tracking import Box
 
@@ -26,10 +28,12 @@ class ExpansionParams(RelativeParams):
         "fast", description="cv2.DISOpticalFlow preset (speed against accuracy)")
     step_px: int = Field(2, ge=1, le=16, description="flow vectors used: every n-th pixel")
     min_gradient: float = Field(4.0, ge=0, description="ignore flow where the image has no "
-                                "texture (grey-level gradient below this)")
+                                "texture (grey-level gradient below this)",
+                                json_schema_extra=tunable(1.0, 16.0, log=True))
     rekey_scale: float = Field(0.05, gt=0, lt=1, description="|log scale| since the key "
                                "frame after which the current frame becomes the key (the "
-                               "flow is local: keys are kept close)")
+                               "flow is local: keys are kept close)",
+                               json_schema_extra=tunable(0.02, 0.3, log=True))
 
 
 class ExpansionSegmenter(RelativeScaleSegmenter):

@@ -10,6 +10,8 @@ import numpy as np
 from numpy.typing import NDArray
 from pydantic import Field
 
+from ttcbench import tunable
+
 from .relative import RelativeParams, RelativeScaleSegmenter, Similarity
 from .tracking import Box
 
@@ -21,7 +23,8 @@ class KeypointsParams(RelativeParams):
 
     detector: Literal["orb", "sift", "akaze"] = Field("orb", description="OpenCV detector")
     max_features: int = Field(500, ge=10, le=20000, description="keypoints per frame (orb, sift)")
-    ratio: float = Field(0.75, gt=0, lt=1, description="Lowe's ratio test of the two best matches")
+    ratio: float = Field(0.75, gt=0, lt=1, description="Lowe's ratio test of the two best "
+                         "matches", json_schema_extra=tunable(0.6, 0.9))
     min_matches: int = Field(8, ge=3, description="fewer matches: no measurement this frame")
     scale_method: Literal["ransac", "median_ratio"] = Field(
         "ransac", description="ransac: a RANSAC similarity (cv2.estimateAffinePartial2D); "

@@ -27,7 +27,7 @@ import numpy as np
 from numpy.typing import NDArray
 from pydantic import Field
 
-from ttcbench import Detection, Params, Segmenter
+from ttcbench import Detection, Params, Segmenter, tunable
 
 from .regions import Dimension
 from .tracking import Box
@@ -47,7 +47,8 @@ class RelativeParams(Params):
     max_scale_step: float = Field(0.25, gt=0, lt=1, description="largest |log scale| change "
                                   "accepted in one frame")
     rekey_scale: float = Field(0.2, gt=0, lt=1, description="|log scale| since the key frame "
-                               "after which the current frame becomes the key")
+                               "after which the current frame becomes the key",
+                               json_schema_extra=tunable(0.02, 0.4, log=True))
     dimension: Dimension = Field("height", description="reported size: box height, width or "
                                  "sqrt_area (all scale alike)")
     inset: float = Field(0.1, ge=0, lt=0.5, description="measure the scale on the box less "
