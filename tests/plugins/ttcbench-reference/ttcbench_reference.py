@@ -17,7 +17,15 @@ import cv2
 import numpy as np
 from pydantic import Field
 
-from ttcbench import Detection, Params, Segmenter, SizeModel, SizeModelParams, hookimpl
+from ttcbench import (
+    Detection,
+    Params,
+    Segmenter,
+    SizeModel,
+    SizeModelParams,
+    hookimpl,
+    tunable,
+)
 from ttcbench.geometry import inverse_size_estimate
 
 
@@ -27,7 +35,8 @@ class Saturated(Segmenter):
     name = "saturated"
 
     class Params(Params):
-        s_min: int = Field(100, ge=0, le=255, description="least HSV saturation")
+        s_min: int = Field(100, ge=0, le=255, description="least HSV saturation",
+                           json_schema_extra=tunable(40, 200))
         v_min: int = Field(40, ge=0, le=255, description="least HSV value")
         min_area_px: int = Field(12, ge=1, description="smaller regions are no detection")
         notes: dict[str, Any] = Field({}, description="free-form values, recorded with the "
@@ -58,7 +67,9 @@ class InverseLine(SizeModel):
     name = "inverse-line"
 
     class Params(SizeModelParams):
-        window: int = Field(10, ge=2, le=1000, description="frames in the line fit")
+        # a search space, declared as any plugin does: ttcbench tune gives it the same budget
+        window: int = Field(10, ge=2, le=1000, description="frames in the line fit",
+                            json_schema_extra=tunable(3, 30))
 
     def reset(self):
         self.y = deque(maxlen=self.params.window)
