@@ -118,6 +118,10 @@ class SizeModelParams(Params):
         "skip", description="border-cut detections: skip (predict only) or use")
     interval_level: float = Field(
         0.9, ge=0.5, le=0.999, description="nominal coverage of the predictive intervals")
+    interval_scale: float = Field(
+        1.0, gt=0, le=1000, description="calibration: factor on the spread of the model's "
+        "belief on the expansion rate 1/TTC, which its TTC intervals are read as; chosen on "
+        "dev data by split-conformal calibration (ttcbench tune), applied by the runner")
 
 
 class SizeModel(Plugin, abc.ABC):

@@ -33,6 +33,7 @@ from ttcbench._cell import (
     columns_of,
 )
 from ttcbench._run.deadline import Budget
+from ttcbench.calibration import scaled
 from ttcbench.geometry import contact_from_path
 
 __all__ = ["THUMB_WIDTH", "MeasurementSeries", "ModelSeries", "SegmenterError", "run_model",
@@ -204,11 +205,12 @@ def run_model(series: MeasurementSeries, model: SizeModel, horizon: int) -> Mode
     coll = out[COLLISION_FRAME_PRED.name]
     coll_lo, coll_hi = out[COLLISION_FRAME_LO.name], out[COLLISION_FRAME_HI.name]
     us = np.full(n, np.nan)
+    scale = float(getattr(model.params, "interval_scale", 1.0))
     model.reset()
     for k in range(n):
         t0 = time.perf_counter_ns()
-        est = beyond_horizon(check_estimate(model.update(series.measurement(k)), model.name),
-                             horizon)
+        est = beyond_horizon(scaled(check_estimate(model.update(series.measurement(k)),
+                                                   model.name), scale), horizon)
         contact = (_contact_in(model, est.contact_in, horizon)
                    if math.isfinite(est.ttc_frames) else math.inf)
         us[k] = (time.perf_counter_ns() - t0) / 1e3

@@ -14,14 +14,17 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import cast
 
+import numpy as np
+
 from ttcbench._api.interfaces import Segmenter, SizeModel, Source
-from ttcbench._cell import Cell, CellKey
+from ttcbench._cell import INTERVAL_LEVEL, TTC_HI, TTC_LO, TTC_PRED, TTC_TRUE, Cell, CellKey
 from ttcbench._run.jobs import SequenceJob, run_job
 from ttcbench._run.pool import WorkerPool
 from ttcbench._run.resolve import PluginSpec, RunConfig, SequenceSpec
 from ttcbench._run.tuned import with_params
 from ttcbench._score.metrics import MetricsOptions, aggregate
 from ttcbench._tune.frames import StoredFrames
+from ttcbench.calibration import conformal_scale, nonconformity
 
 __all__ = ["Evaluator", "with_params"]
 
@@ -64,6 +67,19 @@ class Evaluator:
         """The sequence's source, its frames kept for the tune (:class:`StoredFrames`)."""
         path = self.cache_dir / "frames" / f"{seq.name}.npy"
         return cast(Source, StoredFrames(seq.source, path))
+
+    def coverage(self, cells: dict[CellKey, Cell], segmenter: str, model: str) -> float:
+        """The share of the pair's approaching frames whose TTC interval holds the truth."""
+        mine = [c for k, c in cells.items() if (k.segmenter, k.model) == (segmenter, model)]
+        return float(aggregate(mine, self.options)["interval_coverage"]) if mine else math.nan
+
+    def calibration(self, cells: dict[CellKey, Cell], segmenter: str, model: str,
+                    level: float) -> float:
+        """The split-conformal ``interval_scale`` of the pair from ``cells`` (nan: too few)."""
+        scores = [nonconformity(c[TTC_TRUE], c[TTC_PRED], c[TTC_LO], c[TTC_HI],
+                                c[INTERVAL_LEVEL])
+                  for k, c in cells.items() if (k.segmenter, k.model) == (segmenter, model)]
+        return conformal_scale(np.concatenate(scores) if scores else [], level)
 
     def score(self, cells: dict[CellKey, Cell], segmenter: str, model: str) -> float:
         """The metric of ``segmenter`` x ``model`` over ``cells`` (nan: no frames or failed)."""

@@ -32,7 +32,9 @@ __all__ = ["TUNED_FORMAT", "PairResult", "TuneResult", "tune"]
 #: the format of ``tuned.yaml``
 TUNED_FORMAT = 1
 _COLUMNS = ("segmenter", "model", "metric", "default_dev", "tuned_dev", "default_test",
-            "tuned_test", "segmenter_trials", "model_trials", "pruned", "seconds", "params")
+            "tuned_test", "segmenter_trials", "model_trials", "pruned", "seconds",
+            "interval_scale", "coverage_default_dev", "coverage_tuned_dev",
+            "coverage_default_test", "coverage_tuned_test", "params")
 
 
 @dataclass
@@ -47,6 +49,17 @@ class PairResult:
     tuned_test: float
     seg_study: StudyResult
     model_study: StudyResult
+    #: the split-conformal interval_scale on dev (nan: too few frames with an interval)
+    interval_scale: float = math.nan
+    #: interval coverage on dev and test: (default, tuned and calibrated)
+    coverage_dev: tuple[float, float] = (math.nan, math.nan)
+    coverage_test: tuple[float, float] = (math.nan, math.nan)
+
+    def params(self) -> dict[str, Any]:
+        """The pair's model parameters as tuned, with its calibration."""
+        extra = {} if math.isnan(self.interval_scale) else {
+            "interval_scale": round(self.interval_scale, 4)}
+        return {**self.model_study.best_params, **extra}
 
     def row(self, metric: str) -> dict[str, Any]:
         """The pair's row of ``tune.csv``."""
@@ -56,8 +69,13 @@ class PairResult:
                 "segmenter_trials": self.seg_study.trials, "model_trials": self.model_study.trials,
                 "pruned": self.seg_study.pruned + self.model_study.pruned,
                 "seconds": round(self.seg_study.seconds + self.model_study.seconds, 1),
-                "params": json.dumps({**self.seg_study.best_params,
-                                      **self.model_study.best_params}, sort_keys=True)}
+                "interval_scale": self.interval_scale,
+                "coverage_default_dev": self.coverage_dev[0],
+                "coverage_tuned_dev": self.coverage_dev[1],
+                "coverage_default_test": self.coverage_test[0],
+                "coverage_tuned_test": self.coverage_test[1],
+                "params": json.dumps({**self.seg_study.best_params, **self.params()},
+                                     sort_keys=True)}
 
 
 @dataclass
@@ -142,14 +160,27 @@ def _told(on_trial: Callable[[str], None] | None, name: str) -> Callable[[], Non
 def _pair(ev: Evaluator, config: RunConfig, test: list[SequenceSpec], seg0: PluginSpec[Any],
           seg: PluginSpec[Any], model0: PluginSpec[Any], model: PluginSpec[Any],
           seg_res: StudyResult, model_res: StudyResult) -> PairResult:
-    """Score the pair with default and with tuned parameters, on dev and on test."""
-    def on(seqs: list[SequenceSpec] | None, s: PluginSpec[Any], m: PluginSpec[Any]) -> float:
-        if seqs == []:
-            return math.nan
-        return ev.score(ev.cells(s, [m], seqs), s.label, m.label)
+    """Score the pair with default and tuned parameters on dev and test; calibrate on dev.
 
-    return PairResult(seg0.label, model0.label, on(None, seg0, model0), on(None, seg, model),
-                      on(test, seg0, model0), on(test, seg, model), seg_res, model_res)
+    The calibration (:mod:`ttcbench.calibration`) is computed on the tuned pair's dev cells
+    and checked on its test cells, with the tuned parameters.
+    """
+    def cells(seqs: list[SequenceSpec] | None, s: PluginSpec[Any],
+              m: PluginSpec[Any]) -> dict[Any, Any]:
+        return {} if seqs == [] else ev.cells(s, [m], seqs)
+
+    label = (seg0.label, model0.label)
+    d0, d1 = cells(None, seg0, model0), cells(None, seg, model)
+    t0 = cells(test, seg0, model0)
+    scale = ev.calibration(d1, seg.label, model.label, model.params["interval_level"])
+    calibrated = with_params(model, {"interval_scale": scale}) if math.isfinite(scale) \
+        else model
+    d2, t2 = cells(None, seg, calibrated), cells(test, seg, calibrated)
+    pair = PairResult(*label, ev.score(d0, *label), ev.score(d1, *label), ev.score(t0, *label),
+                      ev.score(t2, *label), seg_res, model_res, scale)
+    pair.coverage_dev = (ev.coverage(d0, *label), ev.coverage(d2, *label))
+    pair.coverage_test = (ev.coverage(t0, *label), ev.coverage(t2, *label))
+    return pair
 
 
 def _begin(out_dir: Path, config: RunConfig, seed: int) -> None:
@@ -175,6 +206,14 @@ def _fmt(v: float) -> str:
     return "-" if math.isnan(v) else f"{100 * v:.2f}" if abs(v) < 10 else f"{v:.3g}"
 
 
+def _num(v: float) -> str:
+    return "-" if math.isnan(v) else f"{v:.3g}"
+
+
+def _cov(pair: tuple[float, float]) -> str:
+    return " -> ".join("-" if math.isnan(v) else f"{100 * v:.0f} %" for v in pair)
+
+
 def _write(out_dir: Path, config: RunConfig, result: TuneResult, trials: int, seed: int,
            command: str) -> None:
     rows = [p.row(result.metric) for p in result.pairs]
@@ -197,8 +236,8 @@ def tuned_yaml(config: RunConfig, result: TuneResult, trials: int, seed: int,
     for p in result.pairs:
         if p.seg_study.best_params:
             segs[p.segmenter] = p.seg_study.best_params
-        if p.model_study.best_params:
-            models[f"{p.segmenter}/{p.model}"] = p.model_study.best_params
+        if p.params():
+            models[f"{p.segmenter}/{p.model}"] = p.params()
     head = (f"# parameters chosen on the dev split of '{config.name}' by: {command}\n"
             f"# ({trials} trials per stage, seed {seed}); use: ttcbench run CONFIG --params "
             "tuned.yaml\n")
@@ -218,12 +257,18 @@ def tune_markdown(config: RunConfig, result: TuneResult, trials: int, seed: int,
              f"`{metric}` in % (lower is better); a pair's trials: its segmenter's and its "
              "own.", "",
              "| segmenter | model | default dev | tuned dev | default test | tuned test | "
-             "trials | pruned | s |", "|---|---|---|---|---|---|---|---|---|"]
+             "trials | pruned | s | scale | coverage dev | coverage test |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for p in result.pairs:
         lines.append(f"| {p.segmenter} | {p.model} | {_fmt(p.default_dev)} | "
                      f"{_fmt(p.tuned_dev)} | {_fmt(p.default_test)} | {_fmt(p.tuned_test)} | "
                      f"{p.seg_study.trials}+{p.model_study.trials} | "
                      f"{p.seg_study.pruned + p.model_study.pruned} | "
-                     f"{p.seg_study.seconds + p.model_study.seconds:.0f} |")
-    lines += ["", *(f"- {n}" for n in result.notes)]
+                     f"{p.seg_study.seconds + p.model_study.seconds:.0f} | "
+                     f"{_num(p.interval_scale)} | {_cov(p.coverage_dev)} | "
+                     f"{_cov(p.coverage_test)} |")
+    lines += ["", "scale: the split-conformal `interval_scale` on dev (the spread of the TTC "
+              "interval in 1/TTC); coverage: the share of approaching frames whose 90 % TTC "
+              "interval holds the truth, default -> tuned and calibrated.", "",
+              *(f"- {n}" for n in result.notes)]
     return "\n".join(lines).rstrip() + "\n"
