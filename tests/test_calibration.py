@@ -33,7 +33,7 @@ def test_a_calibrated_scale_covers_the_level_on_new_frames_like_the_old(seed, ra
     dev = _frames(rng, 2000, model_std * ratio, model_std)
     c = conformal_scale(nonconformity(*dev), 0.9)
     assert c == pytest.approx(ratio, rel=0.15)  # the model's spread was off by that much
-    ttc_true, ttc, lo, hi, level = _frames(rng, 2000, model_std * ratio, model_std)
+    ttc_true, ttc, lo, hi, _ = _frames(rng, 2000, model_std * ratio, model_std)
     covered = []
     for k in range(len(ttc)):
         est = scaled(Estimate(size=100.0, size_rate=1.0, ttc_frames=float(ttc[k]),
