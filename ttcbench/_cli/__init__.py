@@ -1,9 +1,9 @@
 """The ``ttcbench`` command line.
 
-Commands: ``run``, ``tune``, ``report``, ``leaderboard``, ``compare``, ``plugins``, ``synth``,
-``bench``, ``data``. Exit status: 0 success, 2 bad input (config, data, plugin), 130
-interrupted; ``compare --fail-on-regression`` exits 1 on a significant regression. Errors print
-one line without a traceback unless ``--debug`` is given.
+Commands: ``run``, ``tune``, ``calibrate``, ``report``, ``leaderboard``, ``compare``,
+``plugins``, ``synth``, ``bench``, ``data``. Exit status: 0 success, 2 bad input (config,
+data, plugin), 130 interrupted; ``compare --fail-on-regression`` exits 1 on a significant
+regression. Errors print one line without a traceback unless ``--debug`` is given.
 """
 
 from __future__ import annotations
@@ -64,6 +64,10 @@ def _parser() -> argparse.ArgumentParser:
     rec = sub.add_parser("recommend", help="the pair whose rank holds up over several suites")
     rec.add_argument("runs", type=Path, nargs="+", metavar="RUN_DIR", help="finished runs")
     rec.add_argument("--out", type=Path, help="also write this markdown file")
+    cal = sub.add_parser("calibrate", help="interval scales from the dev cells of finished runs")
+    cal.add_argument("runs", type=Path, nargs="+", metavar="RUN_DIR", help="finished runs")
+    cal.add_argument("--out", type=Path, help="also write the pairs' scales here (a --params "
+                     "file)")
     sub.add_parser("plugins", help="list installed segmenters, size models, sources, policies")
     ben = sub.add_parser("bench", help="measure speed ratios on this machine, write bench.csv")
     ben.add_argument("--out", type=Path, default=Path("."), help="folder for bench.csv")
@@ -217,6 +221,21 @@ def _cmd_bench(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_calibrate(args: argparse.Namespace) -> int:
+    import shlex
+
+    from ttcbench._files import atomic_write_text
+    from ttcbench._runs.calibrate import calibrate, calibration_markdown, calibration_yaml
+
+    pairs, models = calibrate(args.runs)
+    print(calibration_markdown(pairs, models), end="")
+    if args.out is not None:
+        atomic_write_text(args.out, calibration_yaml(
+            pairs, args.runs, shlex.join(["ttcbench", *args.argv])))
+        print(f"wrote {args.out}")
+    return 0
+
+
 def _cmd_tune(args: argparse.Namespace) -> int:
     from ttcbench._cli.tune import cmd_tune
 
@@ -251,7 +270,8 @@ def main(argv: Sequence[str] | None = None) -> int:
                 "leaderboard": lambda: _cmd_leaderboard(args),
                 "compare": lambda: _cmd_compare(args),
                 "recommend": lambda: _cmd_recommend(args),
-                "tune": lambda: _cmd_tune(args)}
+                "tune": lambda: _cmd_tune(args),
+                "calibrate": lambda: _cmd_calibrate(args)}
     try:
         code = commands[args.command]()
         sys.stdout.flush()  # a closed pipe shows here, not at interpreter exit

@@ -1,0 +1,113 @@
+"""``ttcbench calibrate RUN...``: interval scales from the dev cells of finished runs.
+
+The split-conformal factor of :mod:`ttcbench.calibration`, computed on the **dev** sequences
+of one or more runs (the test sequences are never read): per segmenter x model pair, and per
+model over every segmenter and run (what a model's default can be, for footage whose
+segmenter is not known). The factor multiplies the ``interval_scale`` the cells ran with.
+The output file has the form of ``tuned.yaml``: ``ttcbench run CONFIG --params FILE`` applies
+the pairs' scales.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass, replace
+from pathlib import Path
+
+import numpy as np
+
+from ttcbench._cell import INTERVAL_LEVEL, TTC_HI, TTC_LO, TTC_PRED, TTC_TRUE, Cell
+from ttcbench._runs.load import load_run
+from ttcbench._score.coverage import interval_scores
+from ttcbench.calibration import conformal_scale, nonconformity
+from ttcbench.errors import DataError
+
+__all__ = ["Calibration", "calibrate", "calibration_markdown", "calibration_yaml"]
+
+
+@dataclass(frozen=True)
+class Calibration:
+    """A scale, the frames it came from, and the coverage before it (of one pair or model).
+
+    ``typical``: for a model, the median of its pairs' scales (a model's default: what suits
+    a typical segmenter, not the one whose measurements are broken).
+    """
+
+    label: str
+    frames: int
+    coverage: float
+    scale: float
+    typical: float = math.nan
+
+
+def _scale_of(record_models: dict[str, float], model: str) -> float:
+    return record_models.get(model, 1.0)
+
+
+def calibrate(runs: Sequence[Path], level: float = 0.9
+              ) -> tuple[list[Calibration], list[Calibration]]:
+    """The scales of every pair and of every model, from the runs' dev cells."""
+    pairs: dict[str, list[tuple[Cell, float]]] = {}
+    models: dict[str, list[tuple[Cell, float]]] = {}
+    for run in runs:
+        loaded = load_run(run)
+        ran = {m.label: float(m.params.get("interval_scale", 1.0)) for m in loaded.record.models}
+        dev = [c for c in loaded.cells.values() if c.meta.split == "dev"]
+        for c in dev:
+            entry = (c, _scale_of(ran, c.key.model))
+            pairs.setdefault(f"{c.key.segmenter}/{c.key.model}", []).append(entry)
+            models.setdefault(c.key.model, []).append(entry)
+    if not pairs:
+        raise DataError("no dev sequences in " + ", ".join(map(str, runs)) + ": calibration "
+                        "reads the dev split only (mark sequences 'split: dev')")
+    by_pair = [_one(k, v, level) for k, v in pairs.items()]
+    by_model = []
+    for model, cells in models.items():
+        one = _one(model, cells, level)
+        mine = [p.scale for p in by_pair
+                if p.label.split("/", 1)[1] == model and math.isfinite(p.scale)]
+        by_model.append(replace(one, typical=float(np.median(mine)) if mine else math.nan))
+    return by_pair, by_model
+
+
+def _one(label: str, cells: list[tuple[Cell, float]], level: float) -> Calibration:
+    scores, covered = [], []
+    for c, ran in cells:
+        s = nonconformity(c[TTC_TRUE], c[TTC_PRED], c[TTC_LO], c[TTC_HI], c[INTERVAL_LEVEL])
+        scores.append(s * ran)  # in units of the unscaled spread
+        covered.append(interval_scores(c).covered)
+    cov = np.concatenate(covered) if covered else np.empty(0)
+    all_scores = np.concatenate(scores) if scores else np.empty(0)
+    return Calibration(label, len(all_scores), float(cov.mean()) if cov.size else math.nan,
+                       conformal_scale(all_scores, level))
+
+
+def calibration_yaml(pairs: Sequence[Calibration], runs: Sequence[Path], command: str) -> str:
+    """The pairs' scales in the form of ``tuned.yaml`` (for ``--params``)."""
+    import yaml
+
+    doc = {"format": 1, "suite": ",".join(p.name for p in runs), "metric": "interval_coverage",
+           "segmenters": {},
+           "models": {p.label: {"interval_scale": round(p.scale, 4)} for p in pairs
+                      if math.isfinite(p.scale)}}
+    return (f"# interval scales calibrated on the dev cells of {len(runs)} run(s) by: "
+            f"{command}\n" + yaml.safe_dump(doc, sort_keys=False))
+
+
+def calibration_markdown(pairs: Sequence[Calibration], models: Sequence[Calibration]) -> str:
+    """The scales per model (pooled) and per pair, with the coverage the cells had."""
+    def num(v: float) -> str:
+        return "-" if math.isnan(v) else f"{v:.3g}"
+
+    def rows(items: Sequence[Calibration], typical: bool) -> list[str]:
+        return [f"| {c.label} | {c.frames} | "
+                f"{'-' if math.isnan(c.coverage) else f'{100 * c.coverage:.0f} %'} | "
+                f"{num(c.scale)} |" + (f" {num(c.typical)} |" if typical else "")
+                for c in items]
+
+    return "\n".join([
+        "| model | dev frames | coverage as run | interval_scale, all frames | median of its "
+        "pairs |", "|---|---|---|---|---|", *rows(models, True), "",
+        "| pair | dev frames | coverage as run | interval_scale |", "|---|---|---|---|",
+        *rows(pairs, False)]) + "\n"
