@@ -21,6 +21,7 @@ nav:
   - Overview: index.md
   - The method and its estimators: method.md
   - Results: results.md
+  - Splits, tuning and calibration: protocol.md
   - Metrics, confidence and warnings: metrics.md
   - Configuration: configuration.md
   - Data sources and datasets: data.md

@@ -172,7 +172,9 @@ def _pair(ev: Evaluator, config: RunConfig, test: list[SequenceSpec], seg0: Plug
     label = (seg0.label, model0.label)
     d0, d1 = cells(None, seg0, model0), cells(None, seg, model)
     t0 = cells(test, seg0, model0)
-    scale = ev.calibration(d1, seg.label, model.label, model.params["interval_level"])
+    # the factor found is relative to the scale the cells ran with (a model's default)
+    scale = ev.calibration(d1, seg.label, model.label, model.params["interval_level"]) \
+        * float(model.params.get("interval_scale", 1.0))
     calibrated = with_params(model, {"interval_scale": scale}) if math.isfinite(scale) \
         else model
     d2, t2 = cells(None, seg, calibrated), cells(test, seg, calibrated)

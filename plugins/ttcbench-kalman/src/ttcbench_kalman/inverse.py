@@ -30,6 +30,10 @@ _F = {
 class InverseKalmanParams(SizeModelParams):
     """Options of ``inverse-kalman``."""
 
+    interval_scale: float = Field(
+        2.1, gt=0, le=1000, description="calibration of the intervals (SizeModelParams): the "
+        "split-conformal factor on the shipped suites' dev splits, the median over the "
+        "segmenters (ttcbench calibrate, docs/protocol.md)")
     motion: Literal["cv", "ca"] = Field(
         "cv", description="constant closing speed (cv) or constant acceleration (ca)")
     sigma_px: float = Field(1.0, gt=0, description="measurement noise std of S', px",

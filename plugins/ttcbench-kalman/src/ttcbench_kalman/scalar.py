@@ -20,6 +20,10 @@ __all__ = ["ScalarKalman", "ScalarKalmanParams"]
 class ScalarKalmanParams(SizeModelParams):
     """Options of ``scalar-kalman``."""
 
+    interval_scale: float = Field(
+        6.5, gt=0, le=1000, description="calibration of the intervals (SizeModelParams): the "
+        "split-conformal factor on the shipped suites' dev splits, the median over the "
+        "segmenters (ttcbench calibrate, docs/protocol.md)")
     sigma_px: float = Field(1.0, gt=0, description="measurement noise std of S', px",
                             json_schema_extra=tunable(0.2, 5.0, log=True))
     process_std: float = Field(
