@@ -11,7 +11,8 @@ STAMP  := $(VENV)/.installed
 
 CORE_VENV := .venv-core
 
-.PHONY: install demo results test test-core lint typecheck docs screenshot clean dist fuzz
+.PHONY: install demo results tune-results test test-core lint typecheck docs screenshot clean dist \
+	fuzz
 
 $(BIN)/python:
 	$(PYTHON) -m venv $(VENV)
@@ -56,17 +57,31 @@ results:
 	$(TTC) run configs/quick.yaml --out $(RESULTS)/quick --quiet
 	$(TTC) run configs/hard.yaml --out $(RESULTS)/hard --quiet
 	$(TTC) run configs/real-camera.yaml --out $(RESULTS)/real-camera --quiet
+	$(TTC) run configs/short.yaml --out $(RESULTS)/short --quiet
 	@if [ -d "$(KITTI_SAMPLE)" ]; then \
 		$(BIN)/python -m ttcbench_recorded.profile "$(KITTI_SAMPLE)" \
 			"$$($(BIN)/python -c 'from ttcbench._paths import data_cache_dir as d; print(d())')/profiles/kitti-sfnd.csv" && \
 		$(TTC) run configs/kitti-replay.yaml --out $(RESULTS)/kitti-replay --quiet; \
 	else echo "skipping configs/kitti-replay.yaml: no KITTI sample under $(DATA)/real"; fi
-	$(TTC) recommend $(RESULTS)/paper $(RESULTS)/hard $(RESULTS)/real-camera \
+	$(TTC) recommend $(RESULTS)/paper $(RESULTS)/hard $(RESULTS)/real-camera $(RESULTS)/short \
 		$(if $(wildcard $(KITTI_SAMPLE)),$(RESULTS)/kitti-sample) --out $(RESULTS)/recommendation.md
+	$(MAKE) tune-results
 	@if $(TTC) data path $(KITTI_DRIVES) >/dev/null 2>&1; then \
 		$(TTC) run configs/kitti.yaml --out $(RESULTS)/kitti --quiet; \
 	else echo "skipping configs/kitti.yaml: fetch the drives with: $(TTC) data fetch $(KITTI_DRIVES)"; fi
 	$(MAKE) screenshot
+
+# the tuning protocol on the shipped suites' dev splits (docs/protocol.md), and the interval
+# calibration the built-in models' defaults come from (their dev cells only)
+TUNE_TRIALS ?= 10
+tune-results:
+	$(TTC) tune configs/quick.yaml --trials 20 --out $(RESULTS)/tune/quick
+	$(TTC) tune configs/short.yaml --trials $(TUNE_TRIALS) --out $(RESULTS)/tune/short
+	$(TTC) tune configs/real-camera.yaml --trials $(TUNE_TRIALS) --out $(RESULTS)/tune/real-camera
+	$(TTC) calibrate $(RESULTS)/hard $(RESULTS)/real-camera $(RESULTS)/short \
+		$(if $(wildcard $(KITTI_SAMPLE)),$(RESULTS)/kitti-sample) \
+		$(if $(wildcard $(DATA)/real/byu_can/gt.csv),$(RESULTS)/real) \
+		--out $(RESULTS)/calibration.yaml
 
 # the first screen of the paper suite's report.html, for the README (needs Chromium)
 CHROMIUM ?= chromium

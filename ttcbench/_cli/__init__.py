@@ -67,7 +67,7 @@ def _parser() -> argparse.ArgumentParser:
     cal = sub.add_parser("calibrate", help="interval scales from the dev cells of finished runs")
     cal.add_argument("runs", type=Path, nargs="+", metavar="RUN_DIR", help="finished runs")
     cal.add_argument("--out", type=Path, help="also write the pairs' scales here (a --params "
-                     "file)")
+                     "file) and the tables beside it (the same name, .md)")
     sub.add_parser("plugins", help="list installed segmenters, size models, sources, policies")
     ben = sub.add_parser("bench", help="measure speed ratios on this machine, write bench.csv")
     ben.add_argument("--out", type=Path, default=Path("."), help="folder for bench.csv")
@@ -228,11 +228,15 @@ def _cmd_calibrate(args: argparse.Namespace) -> int:
     from ttcbench._runs.calibrate import calibrate, calibration_markdown, calibration_yaml
 
     pairs, models = calibrate(args.runs)
-    print(calibration_markdown(pairs, models), end="")
+    command = shlex.join(["ttcbench", *args.argv])
+    text = calibration_markdown(pairs, models)
+    print(text, end="")
     if args.out is not None:
-        atomic_write_text(args.out, calibration_yaml(
-            pairs, args.runs, shlex.join(["ttcbench", *args.argv])))
-        print(f"wrote {args.out}")
+        atomic_write_text(args.out, calibration_yaml(pairs, args.runs, command))
+        md = args.out.with_suffix(".md")
+        atomic_write_text(md, f"Written by `{command}` from the dev cells of "
+                          f"{len(args.runs)} run(s).\n\n{text}")
+        print(f"wrote {args.out} and {md}")
     return 0
 
 
