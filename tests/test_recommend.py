@@ -69,3 +69,34 @@ def test_an_old_or_foreign_run_json_is_one_line_naming_the_field(tmp_path, capsy
     assert main(["recommend", str(run)]) == 2
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and says in err, err
+
+
+def _ranged(folder: Path, rows: list[tuple[str, str, str, float]], split: str) -> Path:
+    """A finished run whose board has rank ranges and costs, its sequences of ``split``."""
+    folder.mkdir()
+    (folder / "run.json").write_text(json.dumps({
+        "format": 2, "name": folder.name, "ranked_by": "rte_median",
+        "sequences": [{"name": "s", "label": "s", "scenario": "s", "split": split}]}))
+    with (folder / "leaderboard.csv").open("w", newline="") as fh:
+        w = csv.writer(fh)
+        w.writerow(["rank", "rank_range", "segmenter", "model", "status", "rte_median",
+                    "us_per_frame"])
+        for i, (seg, model, ranks, cost) in enumerate(rows, 1):
+            w.writerow([i, ranks, seg, model, "ok", 0.01 * i, cost])
+    return folder
+
+
+def test_the_cheapest_of_the_pairs_sharing_rank_1_breaks_the_tie_and_dev_only_is_named(tmp_path):
+    from ttcbench._runs.recommend import recommendation_markdown
+
+    a = _ranged(tmp_path / "rendered", [("direct", "imm", "1-2", 40000.0),
+                                        ("color", "imm", "1-2", 4000.0),
+                                        ("keypoints", "imm", "3", 9000.0)], "test")
+    b = _ranged(tmp_path / "drive", [("color", "imm", "1-3", 5000.0),
+                                     ("direct", "imm", "1-3", 42000.0),
+                                     ("keypoints", "imm", "1-3", 9000.0)], "dev")
+    boards = [read_board(a), read_board(b)]
+    text = recommendation_markdown(boards, recommend(boards))
+    assert "drive (dev only): rank" in text and "rendered: rank" in text
+    assert "Tie-breaker: 2 pairs share rank 1 on every board" in text
+    assert "the cheapest is color / imm (4.5 ms a frame)" in text

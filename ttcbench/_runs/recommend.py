@@ -14,7 +14,7 @@ from __future__ import annotations
 import csv
 import math
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 from ttcbench._files import read_number
@@ -32,6 +32,12 @@ class SuiteBoard:
     ranked_by: str
     order: list[tuple[str, str]]
     value: dict[tuple[str, str], float]
+    #: the split the board is scored on: "test", or "dev" for a run with no test data
+    split: str = "test"
+    #: the pairs no significant difference separates from the first (rank range from 1)
+    first: frozenset[tuple[str, str]] = frozenset()
+    #: each pair's cost, microseconds per frame
+    cost: dict[tuple[str, str], float] = field(default_factory=dict)
 
 
 @dataclass(frozen=True)
@@ -64,8 +70,15 @@ def read_board(run: Path) -> SuiteBoard:
         raise DataError(f"{run}: run.json names no ranking metric of its leaderboard")
     ok = [r for r in rows if r.get("status") == "ok"]
     order = [(r["segmenter"], r["model"]) for r in ok]
+    split = "test" if any(q.split == "test" for q in record.sequences) or not \
+        record.sequences else "dev"
+    first = frozenset((r["segmenter"], r["model"]) for r in ok
+                      if str(r.get("rank_range", "")).split("-")[0] == "1")
     return SuiteBoard(record.name or run.name, by, order,
-                      {(r["segmenter"], r["model"]): read_number(r.get(by)) for r in ok})
+                      {(r["segmenter"], r["model"]): read_number(r.get(by)) for r in ok},
+                      split, first,
+                      {(r["segmenter"], r["model"]): read_number(r.get("us_per_frame"))
+                       for r in ok})
 
 
 def recommend(boards: Sequence[SuiteBoard]) -> list[Standing]:
@@ -87,7 +100,8 @@ def _fmt(v: float) -> str:
 def recommendation_markdown(boards: Sequence[SuiteBoard], rows: Sequence[Standing]) -> str:
     """The table: mean rank, then each suite's rank and ranking metric."""
     head = ["rank", "segmenter", "model", "mean rank",
-            *(f"{b.name}: rank ({b.ranked_by})" for b in boards)]
+            *(f"{b.name}{'' if b.split == 'test' else ' (dev only)'}: rank ({b.ranked_by})"
+              for b in boards)]
     lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
     for i, s in enumerate(rows, 1):
         cells = [str(i), s.segmenter, s.model, f"{s.mean_rank:.2f}",
@@ -95,5 +109,24 @@ def recommendation_markdown(boards: Sequence[SuiteBoard], rows: Sequence[Standin
         lines.append("| " + " | ".join(cells) + " |")
     n = len(rows)
     note = (f"\n{n} pairs that every run ranks; each run's rank is among them, by its own "
-            "ranking metric; ordered by the mean rank (ties: the worst rank).\n")
-    return "\n".join(lines) + "\n" + note
+            "ranking metric on its test split (a run marked 'dev only' has no test data: its "
+            "defaults were chosen looking at it); ordered by the mean rank (ties: the worst "
+            "rank).\n")
+    return "\n".join(lines) + "\n" + note + _tie_breaker(boards, rows)
+
+
+def _tie_breaker(boards: Sequence[SuiteBoard], rows: Sequence[Standing]) -> str:
+    """The cheapest of the pairs that share rank 1 on every board, when several do."""
+    shared = [s for s in rows if all((s.segmenter, s.model) in b.first for b in boards)]
+    if len(shared) < 2:
+        return ""
+
+    def cost(s: Standing) -> float:
+        values = [b.cost.get((s.segmenter, s.model), math.nan) for b in boards]
+        finite = [v for v in values if math.isfinite(v)]
+        return sum(finite) / len(finite) if finite else math.inf
+
+    best = min(shared, key=cost)
+    return (f"\nTie-breaker: {len(shared)} pairs share rank 1 on every board (no significant "
+            f"difference separates them); the cheapest is {best.segmenter} / {best.model} "
+            f"({cost(best) / 1000:.3g} ms a frame).\n")
