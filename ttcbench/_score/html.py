@@ -91,8 +91,8 @@ def _table_of(out_dir: Path, name: str, table_id: str) -> str:
     return html_table(rows, fields, table_id) if rows else ""
 
 
-def _best(rows: Sequence[Mapping[str, str]], ranked_by: str) -> str:
-    """One sentence: the best pair and how many share its place."""
+def _best(rows: Sequence[Mapping[str, str]], ranked_by: str, split: str = "") -> str:
+    """One sentence: the best pair, on which split, and how many share its place."""
     if not rows:
         return ""
     first = rows[0]
@@ -100,8 +100,19 @@ def _best(rows: Sequence[Mapping[str, str]], ranked_by: str) -> str:
     value = format_value(ranked_by, read_number(first.get(ranked_by)))
     more = (f"; {len(tied) - 1} more pair(s) share rank 1 within the intervals"
             if len(tied) > 1 else "")
-    return (f"Best: {first.get('segmenter')} / {first.get('model')}, {ranked_by} {value}"
-            f"{more}.")
+    dev = first.get(f"dev_{ranked_by}")
+    beside = (f" (dev split: {format_value(ranked_by, read_number(dev))})"
+              if dev not in (None, "") else "")
+    return (f"Best{split}: {first.get('segmenter')} / {first.get('model')}, {ranked_by} "
+            f"{value}{beside}{more}.")
+
+
+def _split_of(record: RunRecord) -> str:
+    """' on the test split', ' on the dev split' (no test data), or '' (no split declared)."""
+    splits = {s.split for s in record.sequences}
+    if splits == {"dev"}:
+        return " on the dev split"
+    return " on the test split" if "dev" in splits else ""
 
 
 def write_report_html(out_dir: Path, record: RunRecord) -> Path:
@@ -121,7 +132,7 @@ def write_report_html(out_dir: Path, record: RunRecord) -> Path:
         name=record.name or out_dir.name, description=record.description,
         ranked_by=ranked_by, better="higher" if higher_is_better(ranked_by) else "lower",
         ci_percent=f"{level * 100:g}", notes=list(record.notes),
-        best=_best(rows, ranked_by), forest=forest_svg(rows, ranked_by),
+        best=_best(rows, ranked_by, _split_of(record)), forest=forest_svg(rows, ranked_by),
         heat=heat_map(rows, ranked_by), legend=legend(columns), tables=tables,
         summary=[(title, _uri(plots / name)) for name, title in _SUMMARY
                  if (plots / name).is_file()],
