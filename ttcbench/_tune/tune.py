@@ -252,7 +252,7 @@ def tune_markdown(config: RunConfig, result: TuneResult, trials: int, seed: int,
                   command: str) -> str:
     """``tune.md``: default vs tuned per pair, on dev and on test."""
     metric = result.metric
-    lines = [f"# Tune of `{config.name}`", "",
+    lines = [f"### Tune of `{config.name}`", "",
              f"`{command}`: {trials} trials per segmenter and per pair (seed {seed}), on the "
              f"dev split ({len(_split(config, 'dev'))} sequences); checked on the test split "
              f"({len(_split(config, 'test'))} sequences); {result.seconds:.0f} s in all.", "",
