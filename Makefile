@@ -115,8 +115,14 @@ HYPOTHESIS_SEED ?= 0
 PYTEST_PAR := -n $(TEST_WORKERS) --dist loadfile --hypothesis-seed=$(HYPOTHESIS_SEED)
 FUZZ_RUNS ?= 10
 
+# the core's tests run once, in the core's own environment (test-core: the reference plugins
+# only); the full environment runs the built-in plugins' tests, the integration tests and the
+# core tests that need the built-ins (the README's commands, a selection and a policy of them)
+FULL_TESTS := plugins tests/integration tests/test_dist.py tests/test_readme.py \
+	tests/test_select.py tests/test_runner.py
+
 test: lint typecheck docs test-core
-	$(BIN)/python -m pytest -q $(PYTEST_PAR)
+	$(BIN)/python -m pytest -q $(PYTEST_PAR) $(FULL_TESTS)
 
 # the core's tests again, in an environment without the built-in plugin distributions
 $(CORE_VENV)/.installed: pyproject.toml
