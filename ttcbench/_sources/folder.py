@@ -17,8 +17,9 @@ from ttcbench._api.params import Params
 from ttcbench._api.values import Camera, GroundTruth, Target
 from ttcbench._sources.gtcsv import read_ground_truth
 from ttcbench._sources.imageio import natural_key, read_bgr8
-from ttcbench._yaml import clip, load_yaml
+from ttcbench._yaml import load_yaml
 from ttcbench.errors import DataError
+from ttcbench.inputs import read_text
 
 __all__ = ["FolderSource"]
 
@@ -82,11 +83,8 @@ class FolderSource(Source):
         cam_path: Path | None = None
         if p.camera_file:
             cam_path = self.resolve(p.camera_file)
-            try:
-                text = cam_path.read_text(encoding="utf-8-sig")
-            except (OSError, UnicodeDecodeError) as exc:
-                raise DataError(f"folder source: cannot read camera file '{cam_path}': "
-                                f"{clip(str(exc))}") from None
+            # a camera file is a few lines: a megabyte is far beyond any
+            text = read_text(cam_path, "folder source: camera file", max_bytes=1 << 20)
             extra = load_yaml(text, f"camera file '{cam_path}'", DataError) or {}
             if not isinstance(extra, dict):
                 raise DataError(f"folder source: camera file '{cam_path}' must be a mapping "

@@ -79,3 +79,23 @@ def test_bad_files_exit_2_naming_file_and_line(tmp_path: Path, capsys, text, mes
 def test_no_detections_file_is_a_parameter_error():
     with pytest.raises(ParamError, match=r"target\.detections"):
         BoxesSegmenter(Target())
+
+
+def test_detections_that_are_a_device_are_refused_before_any_work(tmp_path):
+    """``target.detections: /dev/zero`` read until 24 GB of memory were gone."""
+    import subprocess
+    import sys
+
+    import yaml
+
+    cfg = tmp_path / "c.yaml"
+    cfg.write_text(yaml.safe_dump({
+        "name": "dz", "segmenters": ["boxes"], "models": ["imm"],
+        "sequences": [{"name": "a", "synthetic": {"frames": 5},
+                       "target": {"detections": "/dev/zero"}}]}))
+    res = subprocess.run([sys.executable, "-m", "ttcbench", "run", str(cfg), "--out",
+                          str(tmp_path / "out")], capture_output=True, text=True, timeout=120,
+                         check=False)
+    assert res.returncode == 2
+    assert "detections '/dev/zero' is not a regular file" in res.stderr
+    assert not (tmp_path / "out").exists()

@@ -24,7 +24,8 @@ import numpy as np
 from numpy.typing import NDArray
 from pydantic import Field
 
-from ttcbench import Detection, ParamError, Segmenter, Target
+from ttcbench import DataError, Detection, ParamError, Segmenter, Target
+from ttcbench.inputs import read_text
 
 from .regions import Dimension
 from .tracked import touches_image_border
@@ -85,9 +86,9 @@ def _is_number(text: str) -> bool:
 def read_boxes(path: Path, fmt: str = "auto") -> Rows:
     """Boxes by 0-based frame: ``[(id, box, conf), ...]``; errors name the file and line."""
     try:
-        text = path.read_text(encoding="utf-8-sig")
-    except (OSError, UnicodeDecodeError) as exc:
-        raise ParamError(f"cannot read detections '{path}': {exc}") from None
+        text = read_text(path, "detections")
+    except DataError as exc:  # not a file, too large, not text: the config's to fix
+        raise ParamError(str(exc)) from None
     lines = [ln for ln in text.splitlines() if ln.strip()]
     if not lines:
         raise ParamError(f"{path}: no boxes in the file")
