@@ -47,7 +47,12 @@ def test_every_plugin_with_a_space_gets_the_same_budget_and_the_table_says_so(tm
     line = rows["inverse-line"]
     assert line["segmenter_trials"] == "3" and line["model_trials"] == "3"
     assert rows["twopoint"]["model_trials"] == "0"  # declares no space: tuned over nothing
-    assert float(line["tuned_dev"]) <= float(line["default_dev"])  # the default is trial 0
+    import optuna
+
+    study = optuna.load_study(study_name="model/saturated/inverse-line",
+                              storage=f"sqlite:///{out / 'study.db'}")
+    assert study.trials[0].params == {"window": 10}  # the default is trial 0
+    assert study.best_value <= study.trials[0].value
     assert line["default_test"] and line["tuned_test"]  # checked on test
     md = (out / "tune.md").read_text()
     assert "model 'twopoint' declares no search space" in md
