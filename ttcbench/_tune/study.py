@@ -24,7 +24,8 @@ dev and never looked at by a trial.
 
 **Search.** Optuna's TPE sampler, seeded (the study of stage item i uses ``seed + i``); the
 first trial of every study is the default, so a study's best is never worse on dev than its
-default (a pair's can be: its segmenter was chosen for the median model, not for it). Trials with several dev scenarios report the metric on the first half of them, and
+default (a pair's can be: its segmenter was chosen for the median model, not for it).
+Trials with several dev scenarios report the metric on the first half of them, and
 the median pruner stops a trial whose half is worse than the median of the earlier trials
 there (a hopeless parameter set costs half a trial). Studies live in an SQLite storage
 (``study.db`` in the output folder): an interrupted tune resumes where it stopped, counting the
