@@ -125,3 +125,36 @@ def test_tunable_declares_a_space_and_refuses_an_empty_one():
     for bad in ({"low": 1, "high": 1}, {"low": 0, "high": 1, "log": True}, {"choices": []}):
         with pytest.raises(ValueError):
             tunable(**bad)
+
+
+def test_a_tune_stopped_by_ctrl_c_says_how_to_resume_and_resumes(tmp_path):
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    cfg, out = _suite(tmp_path), tmp_path / "tune"
+    cmd = [sys.executable, "-m", "ttcbench", "tune", str(cfg), "--trials", "40", "--out",
+           str(out), "--workers", "0"]
+    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    deadline = time.monotonic() + 120
+    while time.monotonic() < deadline and _finished(out, "segmenter/saturated") < 2:
+        time.sleep(0.2)
+    proc.send_signal(signal.SIGINT)
+    _, err = proc.communicate(timeout=120)
+    assert proc.returncode == 130, err
+    assert "interrupted; the studies are kept in" in err and "Traceback" not in err
+    done = _finished(out, "segmenter/saturated")
+    assert 2 <= done < 40
+    res = run_cli("tune", str(cfg), "--trials", "40", "--out", str(out), "--workers", "0")
+    assert res.returncode == 0, res.stderr
+    assert _trials(out, "segmenter/saturated") == 40  # the finished ones were kept
+
+
+def _finished(out: Path, study: str) -> int:
+    if not (out / "study.db").is_file():
+        return 0
+    try:
+        return _trials(out, study)
+    except Exception:  # the study is not written yet
+        return 0

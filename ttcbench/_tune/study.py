@@ -34,10 +34,13 @@ finished and pruned trials.
 
 from __future__ import annotations
 
+import contextlib
 import math
+import signal
 import statistics
+import threading
 import time
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -123,7 +126,7 @@ def run_study(stage: Stage, sequences: Sequence[SequenceSpec], trials: int, seed
     import optuna
     from optuna.trial import TrialState
 
-    optuna.logging.set_verbosity(optuna.logging.WARNING)
+    optuna.logging.set_verbosity(optuna.logging.ERROR)  # an interrupt is ours to report
     dims = search_space(stage.spec.cls.Params)
     t0 = time.perf_counter()
     if not dims:
@@ -150,14 +153,46 @@ def run_study(stage: Stage, sequences: Sequence[SequenceSpec], trials: int, seed
 
     left = trials - len(study.get_trials(deepcopy=False, states=finished))
     if left > 0:
-        study.optimize(objective, n_trials=left,
-                       callbacks=[lambda *_: on_trial()] if on_trial else None)
+        with _interruptible() as stop:
+            def after(study: Any, _trial: Any) -> None:
+                if on_trial is not None:
+                    on_trial()
+                if stop.is_set():
+                    study.stop()  # the trial that ran is finished and stored
+
+            study.optimize(objective, n_trials=left, callbacks=[after])
+        if stop.is_set():
+            raise KeyboardInterrupt
     done = study.get_trials(deepcopy=False, states=finished)
     complete = [t for t in done if t.state == TrialState.COMPLETE]
     best = min(complete, key=lambda t: (_value(t), t.number))
     default = min(complete, key=lambda t: t.number)
     return StudyResult(stage.name, dict(best.params), _value(best), _value(default),
                        len(done), len(done) - len(complete), time.perf_counter() - t0, dims)
+
+
+@contextlib.contextmanager
+def _interruptible() -> Iterator[threading.Event]:
+    """Ctrl-C stops the study after the running trial (a second one stops it at once).
+
+    An interrupt inside Optuna's bookkeeping can leave it half-done (an internal error of
+    Optuna's); so the first Ctrl-C only asks the study to stop once the running trial is
+    stored, and a second one is the ordinary KeyboardInterrupt.
+    """
+    stop = threading.Event()
+    if threading.current_thread() is not threading.main_thread():
+        yield stop
+        return
+
+    def handler(_sig: int, _frame: Any) -> None:
+        stop.set()
+        signal.signal(signal.SIGINT, previous)
+
+    previous = signal.signal(signal.SIGINT, handler)
+    try:
+        yield stop
+    finally:
+        signal.signal(signal.SIGINT, previous)
 
 
 def _value(trial: Any) -> float:
