@@ -92,8 +92,13 @@ class CVKalman(LinearKalmanModel):
         half = math.tan(theta / 2.0) if math.isfinite(theta) else math.nan
         size = 2.0 * f * half  # geometry.angle_to_size on a float
         size_rate = f * (1.0 + half * half) * rate
-        if not (math.isfinite(theta) and math.isfinite(rate)) or theta <= 0:
+        if not (math.isfinite(theta) and math.isfinite(rate)):
             return Estimate(size=size, size_rate=size_rate, ttc_frames=math.nan)
+        if theta <= 0:  # extrapolated through a gap to no size at all: nothing is near
+            return Estimate(size=max(size, 0.0), size_rate=size_rate, ttc_frames=math.inf,
+                            contact_in=math.inf, ttc_interval=(math.inf, math.inf),
+                            contact_interval=(math.inf, math.inf),
+                            level=self.params.interval_level)
         ttc = theta / rate if rate > 0 else math.inf
         Ps = P.tolist()
         r, s = relative_rate(theta, rate, Ps[0][0], Ps[0][1], Ps[1][1])
