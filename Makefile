@@ -75,6 +75,7 @@ results:
 # calibration the built-in models' defaults come from (their dev cells only)
 TUNE_TRIALS ?= 10
 tune-results:
+	rm -rf $(RESULTS)/tune  # a tune resumes its studies: the reference ones start afresh
 	$(TTC) tune configs/quick.yaml --trials 20 --out $(RESULTS)/tune/quick
 	$(TTC) tune configs/short.yaml --trials $(TUNE_TRIALS) --out $(RESULTS)/tune/short
 	$(TTC) tune configs/real-camera.yaml --trials $(TUNE_TRIALS) --out $(RESULTS)/tune/real-camera

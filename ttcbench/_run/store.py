@@ -88,8 +88,11 @@ def _file_facts(path: str | None) -> Any:
 def segmentation_key(source: Source, target: Target, segmenter: str, params: dict[str, Any],
                      version: str) -> str:
     """Content key of one segmenter's measurements of one sequence."""
+    # a source that stands in for another (the tune's stored frames) is keyed by the code of
+    # the source it holds: a change of that plugin's code must not reuse its measurements
+    code_of = type(getattr(source, "inner", source)).__module__
     return _digest({"format": FORMAT, "ttcbench": __version__,
-                    "code": [code_digest("ttcbench"), code_digest(type(source).__module__)],
+                    "code": [code_digest("ttcbench"), code_digest(code_of)],
                     "source": source.fingerprint(),
                     "target": {"color": target.color, "roi": target.roi,
                                "detections": _file_facts(target.detections)},

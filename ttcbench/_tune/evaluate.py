@@ -8,6 +8,8 @@ split's sequences).
 
 from __future__ import annotations
 
+import hashlib
+import json
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -21,6 +23,7 @@ from ttcbench._cell import INTERVAL_LEVEL, TTC_HI, TTC_LO, TTC_PRED, TTC_TRUE, C
 from ttcbench._run.jobs import SequenceJob, run_job
 from ttcbench._run.pool import WorkerPool
 from ttcbench._run.resolve import PluginSpec, RunConfig, SequenceSpec
+from ttcbench._run.store import code_digest
 from ttcbench._run.tuned import with_params
 from ttcbench._score.metrics import MetricsOptions, aggregate
 from ttcbench._tune.frames import StoredFrames
@@ -65,7 +68,11 @@ class Evaluator:
 
     def _stored(self, seq: SequenceSpec) -> Source:
         """The sequence's source, its frames kept for the tune (:class:`StoredFrames`)."""
-        path = self.cache_dir / "frames" / f"{seq.name}.npy"
+        # keyed by what the frames are made of: the source's fingerprint and code
+        key = hashlib.sha256(json.dumps(
+            [seq.source.fingerprint(), code_digest(type(seq.source).__module__)],
+            sort_keys=True, default=str).encode()).hexdigest()[:16]
+        path = self.cache_dir / "frames" / f"{seq.name}-{key}.npy"
         return cast(Source, StoredFrames(seq.source, path))
 
     def coverage(self, cells: dict[CellKey, Cell], segmenter: str, model: str) -> float:
