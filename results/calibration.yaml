@@ -23,7 +23,7 @@ models:
   contour/scalar-kalman:
     interval_scale: 6.1404
   contour/cv-kalman:
-    interval_scale: 2.3407
+    interval_scale: 2.599
   contour/inverse-kalman:
     interval_scale: 2.0462
   contour/inverse-kalman(motion=ca):
