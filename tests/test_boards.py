@@ -149,7 +149,7 @@ def test_a_fallback_ranking_reaches_the_plot_the_tables_and_the_page(tmp_path, m
     """The configured metric is empty for every row (true TTC > 3 s throughout): the board is
     ranked by the fallback, and so are leaderboard.md, run.json, report.html and the chart."""
     from ttcbench._cli import main
-    from ttcbench._score import plots
+    from ttcbench._report import plots
 
     charted = []
     real = plots._leaderboard
@@ -168,5 +168,5 @@ def test_a_fallback_ranking_reaches_the_plot_the_tables_and_the_page(tmp_path, m
     assert json.loads((out / "run.json").read_text())["ranked_by"] == "rte_median"
     assert "Ranked by `rte_median`" in (out / "leaderboard.md").read_text()
     head = (out / "leaderboard.md").read_text().splitlines()[0].split(" | ")
-    assert head[3] == "rte_median (ratio)"  # the ranking column, beside the model
+    assert head[3] == "rte_median (%) [CI]"  # the ranking column, beside the model
     assert "Ranked by <code>rte_median</code>;" in (out / "report.html").read_text()

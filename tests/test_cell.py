@@ -74,8 +74,9 @@ def test_a_new_column_and_metric_touch_only_the_cell_and_metrics_modules(monkeyp
         warned, = csv.DictReader(fh)
     assert warned["alarm_onsets"] == "1"  # from frame 5, where the column reads 0.5: read
     assert {"confidence_mean_ci_lo", "confidence_mean_ci_hi"} <= set(board)
-    head = (tmp_path / "leaderboard.md").read_text().splitlines()[0].split(" | ")
-    assert head[-1] == "confidence_mean (ratio) |"
+    full = (tmp_path / "leaderboard.md").read_text().split("## The board's metrics")[1]
+    head = full.strip().splitlines()[0].split(" | ")
+    assert head[-1] == "confidence_mean (%) |"
     assert re.search(r'<th class="num"[^>]*>confidence_mean</th>',
                      (tmp_path / "report.html").read_text())
 

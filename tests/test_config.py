@@ -125,7 +125,7 @@ def test_non_finite_numbers_and_bad_names_are_refused(host, data, message):
 
 
 def test_long_plugin_labels_give_short_plot_names():
-    from ttcbench._score.plots import _safe
+    from ttcbench._report.plots import _safe
 
     label = "color(color={'ranges': " + "[[0, 90, 50], [10, 255, 255]], " * 17 + "})"
     assert len(_safe(label)) == 60 and _safe(label) != _safe(label + "x")

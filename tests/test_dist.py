@@ -61,7 +61,7 @@ def test_the_wheels_install_into_a_fresh_venv_and_register(wheels: Path, tmp_pat
     assert "Load failures" not in plugins.stdout
     # the installed package, not this checkout: the templates and registry are in the wheel
     where = _run(py, "-c", "import ttcbench, importlib.resources as r; print(ttcbench.__file__);"
-                 "print(r.files('ttcbench._score').joinpath('templates/report.html.j2')"
+                 "print(r.files('ttcbench._report').joinpath('templates/report.html.j2')"
                  ".is_file(), r.files('ttcbench._data').joinpath('registry.yaml').is_file())",
                  cwd=tmp_path)
     assert str(env) in where.stdout and "True True" in where.stdout, where.stderr

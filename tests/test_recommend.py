@@ -1,24 +1,26 @@
 """ttcbench recommend: the pair whose rank holds up over several finished runs."""
 
-import csv
 import json
 from pathlib import Path
 
 import pytest
 
 from ttcbench._cli import main
-from ttcbench._runs.recommend import read_board, recommend
+from ttcbench._finished.recommend import recommend, suite_board
+from ttcbench._score.board import Board, BoardRow, write_board
+
+
+def _write(folder: Path, rows: list[BoardRow]) -> None:
+    write_board(folder, Board(tuple(rows), "rte_median"))
 
 
 def _run(folder: Path, name: str, rows: list[tuple[str, str, float, str]]) -> Path:
     folder.mkdir()
     (folder / "run.json").write_text(json.dumps({"format": 2, "name": name,
                                                       "ranked_by": "rte_median"}))
-    with (folder / "leaderboard.csv").open("w", newline="") as fh:
-        w = csv.writer(fh)
-        w.writerow(["rank", "segmenter", "model", "status", "rte_median"])
-        for i, (seg, model, v, status) in enumerate(sorted(rows, key=lambda r: r[2]), 1):
-            w.writerow([i, seg, model, status, v])
+    _write(folder, [BoardRow(seg, model, status, i, str(i), metrics={"rte_median": v})
+                    for i, (seg, model, v, status) in
+                    enumerate(sorted(rows, key=lambda r: r[2]), 1)])
     return folder
 
 
@@ -29,7 +31,7 @@ def test_the_mean_rank_over_the_common_pairs_wins(tmp_path, capsys):
                                       ("k", "x", 0.2, "ok")])
     c = _run(tmp_path / "c", "drive", [("c", "x", 0.3, "ok"), ("c", "y", 0.2, "ok"),
                                        ("k", "x", 0.1, "failed on 1 of 2 sequences")])
-    rows = recommend([read_board(p) for p in (a, b, c)])
+    rows = recommend([suite_board(p) for p in (a, b, c)])
     # only-a is not everywhere, k/x failed somewhere; c/y: ranks 2, 1, 1 beats c/x: 1, 2, 2
     assert [(s.segmenter, s.model, s.ranks) for s in rows] == [("c", "y", (2, 1, 1)),
                                                                ("c", "x", (1, 2, 2))]
@@ -46,12 +48,12 @@ def test_a_folder_that_is_not_a_finished_run_is_one_line_exit_2(tmp_path, capsys
     assert err.count("\n") == 1 and "not a finished run" in err
 
 
-def test_a_run_json_without_the_ranking_metric_is_refused(tmp_path):
+def test_a_board_ranked_by_no_metric_is_refused_with_the_nearest_name(tmp_path):
     run = _run(tmp_path / "a", "x", [("c", "x", 0.1, "ok")])
-    (run / "run.json").write_text(json.dumps({"format": 2, "name": "x",
-                                                   "ranked_by": "nope"}))
-    with pytest.raises(Exception, match="names no ranking metric"):
-        read_board(run)
+    doc = json.loads((run / "metrics.json").read_text())
+    (run / "metrics.json").write_text(json.dumps({**doc, "ranked_by": "rte_medain"}))
+    with pytest.raises(Exception, match="no metric 'rte_medain'; did you mean rte_median"):
+        suite_board(run)
 
 
 @pytest.mark.parametrize(("record", "says"), [
@@ -77,17 +79,14 @@ def _ranged(folder: Path, rows: list[tuple[str, str, str, float]], split: str) -
     (folder / "run.json").write_text(json.dumps({
         "format": 2, "name": folder.name, "ranked_by": "rte_median",
         "sequences": [{"name": "s", "label": "s", "scenario": "s", "split": split}]}))
-    with (folder / "leaderboard.csv").open("w", newline="") as fh:
-        w = csv.writer(fh)
-        w.writerow(["rank", "rank_range", "segmenter", "model", "status", "rte_median",
-                    "us_per_frame"])
-        for i, (seg, model, ranks, cost) in enumerate(rows, 1):
-            w.writerow([i, ranks, seg, model, "ok", 0.01 * i, cost])
+    _write(folder, [BoardRow(seg, model, "ok", i, ranks,
+                             metrics={"rte_median": 0.01 * i, "us_per_frame": cost})
+                    for i, (seg, model, ranks, cost) in enumerate(rows, 1)])
     return folder
 
 
 def test_the_cheapest_of_the_pairs_sharing_rank_1_breaks_the_tie_and_dev_only_is_named(tmp_path):
-    from ttcbench._runs.recommend import recommendation_markdown
+    from ttcbench._finished.recommend import recommendation_markdown
 
     a = _ranged(tmp_path / "rendered", [("direct", "imm", "1-2", 40000.0),
                                         ("color", "imm", "1-2", 4000.0),
@@ -95,7 +94,7 @@ def test_the_cheapest_of_the_pairs_sharing_rank_1_breaks_the_tie_and_dev_only_is
     b = _ranged(tmp_path / "drive", [("color", "imm", "1-3", 5000.0),
                                      ("direct", "imm", "1-3", 42000.0),
                                      ("keypoints", "imm", "1-3", 9000.0)], "dev")
-    boards = [read_board(a), read_board(b)]
+    boards = [suite_board(a), suite_board(b)]
     text = recommendation_markdown(boards, recommend(boards))
     assert "drive (dev only): rank" in text and "rendered: rank" in text
     assert "Tie-breaker: 2 pairs share rank 1 on every board" in text

@@ -6,10 +6,10 @@ import numpy as np
 import pytest
 
 from ttcbench._api.host import load_plugins
+from ttcbench._finished.rebuild import rebuild
 from ttcbench._run.options import ExecOptions
 from ttcbench._run.resolve import parse_config
 from ttcbench._run.runner import run
-from ttcbench._runs.rebuild import rebuild
 
 from .conftest import short_scene
 

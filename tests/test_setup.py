@@ -15,7 +15,7 @@ import pytest
 from ttcbench import DataError, ParamError, Segmenter, Target
 from ttcbench._run.broken import BrokenSource, SourceSetupError
 from ttcbench._run.resolve import PluginSpec
-from ttcbench._run.setup import SETUP_TIMEOUT_S, built_source, setup_timeout
+from ttcbench._run.source_setup import SETUP_TIMEOUT_S, built_source, setup_timeout
 from ttcbench.errors import ConfigError
 
 pytestmark = pytest.mark.skipif(not sys.platform.startswith("linux"),
@@ -145,7 +145,7 @@ def test_a_segmenters_crash_on_one_sequence_still_lets_its_checks_refuse_the_nex
 
 def test_an_isolated_call_whose_answer_does_not_pickle_says_so():
     """It ended its child silently before: 'ended its process (exit code 0)'."""
-    from ttcbench._score.isolated import UnpicklableResultError, call_isolated
+    from ttcbench._process.isolated import UnpicklableResultError, call_isolated
 
     with pytest.raises(UnpicklableResultError, match="the call returned what does not pickle"):
         call_isolated(threading.Lock, timeout_s=30, what="the call")

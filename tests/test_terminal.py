@@ -6,8 +6,9 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from ttcbench._score.display import format_number, format_value
-from ttcbench._score.terminal import summary_table
+from ttcbench._report.display import format_number, format_value
+from ttcbench._report.terminal import summary_table
+from ttcbench._score.board import BoardRow
 
 
 @pytest.mark.parametrize(("v", "text"), [(0.030644, "0.0306"), (12345.0, "12300"),
@@ -35,11 +36,12 @@ def test_values_read_in_their_units(name: str, v, text: str):
 
 
 def _row(rank, seg, model, rte, **extra):
-    return {"rank": float(rank), "rank_range": str(rank), "segmenter": seg, "model": model,
+    return BoardRow.from_columns({
+            "rank": float(rank), "rank_range": str(rank), "segmenter": seg, "model": model,
             "status": "ok", "rte_median_1_3s": rte, "rte_median_1_3s_ci_lo": rte / 2,
             "rte_median_1_3s_ci_hi": rte * 2, "rte_median": rte, "cf_err_median_2s": 2.0 * rank,
             "missed_warnings": 0.0, "us_per_frame": 1500.0 * rank,
-            "convergence_frames": math.inf, **extra}
+            "convergence_frames": math.inf, **extra})
 
 
 def test_the_summary_fits_100_columns_and_leaves_constant_columns_out_with_a_note():

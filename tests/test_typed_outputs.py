@@ -6,10 +6,12 @@ import math
 from pathlib import Path
 
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from ttcbench._files import fmt
-from ttcbench._score.metrics import METRICS
-from ttcbench._score.typed import metrics_document
+from ttcbench._score.board import Board, BoardRow, read_board, write_board
+from ttcbench._score.metrics import METRICS, metric_names
 
 from .conftest import run_cli, short_scene, write_config
 
@@ -23,7 +25,7 @@ def test_metrics_json_types_every_value_and_declares_every_metric():
     row = {"rank": 1.0, "rank_range": "1-2", "segmenter": "color", "model": "imm",
            "status": "ok", "rte_median": 0.03, "convergence_frames": math.inf,
            "rte_median_1_3s": math.nan, "rte_median_ci_lo": 0.01, "rte_median_ci_hi": 0.05}
-    doc = metrics_document([row], "rte_median")
+    doc = Board((BoardRow.from_columns(row),), "rte_median").document()
     json.dumps(doc, allow_nan=False)  # strict JSON: no NaN or Infinity tokens
     (out,) = doc["rows"]
     assert out["rank"] == 1 and out["rank_range"] == "1-2"
@@ -33,6 +35,54 @@ def test_metrics_json_types_every_value_and_declares_every_metric():
     assert out["intervals"] == {"rte_median": [0.01, 0.05]}
     assert set(doc["metrics"]) == {m.name for m in METRICS}
     assert doc["metrics"]["iou_median"]["higher_is_better"] is True
+
+
+_VALUES = st.one_of(st.floats(allow_nan=True, allow_infinity=True, width=64),
+                    st.integers(-10**6, 10**6).map(float))
+
+
+@settings(max_examples=40, deadline=None)
+@given(rows=st.lists(st.tuples(st.text(min_size=1, max_size=12), st.text(min_size=1, max_size=12),
+                               st.dictionaries(st.sampled_from(metric_names()), _VALUES),
+                               st.booleans(), st.floats(allow_nan=True)), max_size=4),
+       has_dev=st.booleans())
+def test_a_board_comes_back_from_metrics_json_as_it_was_written(tmp_path_factory, rows,
+                                                                   has_dev):
+    def same(a: float, b: float) -> bool:
+        return (math.isnan(a) and math.isnan(b)) or a == b
+
+    board = Board(tuple(
+        BoardRow(seg, model, "ok" if ok else "failed on 1 of 2 sequences (x: boom)", i,
+                 f"{i}-{i + 1}", 3, metrics=values,
+                 intervals={n: (v, v) for n, v in values.items()},
+                 dev={"dev_rte_median": gap, "gap": gap} if has_dev else {},
+                 provenance={"run": seg})
+        for i, (seg, model, values, ok, gap) in enumerate(rows, 1)),
+        "rte_median", ("a note",), split="dev" if has_dev else "test", has_dev=has_dev)
+    folder = tmp_path_factory.mktemp("board")
+    write_board(folder, board)
+    back = read_board(folder)
+    assert (back.ranked_by, back.notes, back.split, back.has_dev) == \
+        (board.ranked_by, board.notes, board.split, board.has_dev)
+    for a, b in zip(board, back, strict=True):
+        assert (a.segmenter, a.model, a.status, a.rank, a.rank_range, a.sequences,
+                dict(a.provenance)) == (b.segmenter, b.model, b.status, b.rank,
+                                        b.rank_range, b.sequences, dict(b.provenance))
+        assert set(a.metrics) == set(b.metrics) and set(a.dev) == set(b.dev)
+        assert all(same(a.metrics[n], b.metrics[n]) for n in a.metrics)
+        assert all(same(x, y) for n in a.intervals
+                   for x, y in zip(a.intervals[n], b.intervals[n], strict=True))
+        assert all(same(a.dev[k], b.dev[k]) for k in a.dev)
+
+
+def test_a_foreign_metrics_json_is_one_line(tmp_path: Path):
+    from ttcbench.errors import DataError
+
+    (tmp_path / "metrics.json").write_text('{"format": 9, "rows": []}')
+    with pytest.raises(DataError, match="format 9"):
+        read_board(tmp_path)
+    with pytest.raises(DataError, match="not a finished run"):
+        read_board(tmp_path / "nothing")
 
 
 def test_a_run_writes_metrics_json_and_summary_txt_that_agree_with_the_csv(tmp_path: Path):
@@ -57,6 +107,8 @@ def test_a_run_writes_metrics_json_and_summary_txt_that_agree_with_the_csv(tmp_p
                 assert text == "inf", name
             else:
                 assert float(text) == pytest.approx(value, rel=1e-5), name
+    board = read_board(out)  # the one reader: the same rows, values as numbers
+    assert [(r.segmenter, r.model) for r in board] == [(r["segmenter"], r["model"]) for r in rows]
     summary = (out / "summary.txt").read_text()
     assert summary.splitlines()[0] in res.stdout  # the same table as the terminal's
     assert max(map(len, summary.splitlines())) <= 100

@@ -136,8 +136,8 @@ def _cmd_suites() -> int:
 
 def _cmd_report(args: argparse.Namespace) -> int:
     from ttcbench._cli.run import policies_failed
-    from ttcbench._runs.rebuild import rebuild
-    from ttcbench._score.terminal import summary_table, terminal_width
+    from ttcbench._finished.rebuild import rebuild
+    from ttcbench._report.terminal import summary_table, terminal_width
 
     board = rebuild(args.dir, plots=args.plots)
     print(summary_table(board, board.ranked_by, width=terminal_width(), limit=20), end="")
@@ -145,8 +145,8 @@ def _cmd_report(args: argparse.Namespace) -> int:
 
 
 def _cmd_leaderboard(args: argparse.Namespace) -> int:
-    from ttcbench._runs.merge import merge_runs
-    from ttcbench._score.terminal import summary_table, terminal_width
+    from ttcbench._finished.merge import merge_runs
+    from ttcbench._report.terminal import summary_table, terminal_width
 
     board = merge_runs(args.runs, args.out)
     print(summary_table(board, board.ranked_by, width=terminal_width(), limit=20), end="")
@@ -156,7 +156,7 @@ def _cmd_leaderboard(args: argparse.Namespace) -> int:
 
 def _cmd_compare(args: argparse.Namespace) -> int:
     from ttcbench._api.suggest import did_you_mean
-    from ttcbench._runs.compare import compare_runs, format_changes
+    from ttcbench._finished.compare import compare_runs, format_changes
     from ttcbench._score.metrics import metric_names
     from ttcbench.errors import ConfigError
 
@@ -183,9 +183,9 @@ def _cmd_compare(args: argparse.Namespace) -> int:
 
 def _cmd_recommend(args: argparse.Namespace) -> int:
     from ttcbench._files import atomic_write_text
-    from ttcbench._runs.recommend import read_board, recommend, recommendation_markdown
+    from ttcbench._finished.recommend import recommend, recommendation_markdown, suite_board
 
-    boards = [read_board(run) for run in args.runs]
+    boards = [suite_board(run) for run in args.runs]
     text = recommendation_markdown(boards, recommend(boards))
     if args.out is not None:
         atomic_write_text(args.out, text)
@@ -225,7 +225,7 @@ def _cmd_calibrate(args: argparse.Namespace) -> int:
     import shlex
 
     from ttcbench._files import atomic_write_text
-    from ttcbench._runs.calibrate import calibrate, calibration_markdown, calibration_yaml
+    from ttcbench._finished.calibrate import calibrate, calibration_markdown, calibration_yaml
 
     pairs, models = calibrate(args.runs)
     command = shlex.join(["ttcbench", *args.argv])

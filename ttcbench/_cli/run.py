@@ -98,12 +98,12 @@ def _options(args: argparse.Namespace) -> Any:
 def cmd_run(args: argparse.Namespace) -> int:
     """Run a config; print its summary; exit 1 if cells failed."""
     from ttcbench._api.host import load_plugins
+    from ttcbench._report.terminal import check_columns
     from ttcbench._run.progress import Progress
     from ttcbench._run.resolve import load_config
     from ttcbench._run.runner import run
     from ttcbench._run.select import Selection
     from ttcbench._run.suites import config_path
-    from ttcbench._score.terminal import check_columns
     from ttcbench.errors import ConfigError
 
     if args.columns and check_columns(args.columns):
@@ -161,7 +161,7 @@ def policies_failed(board: Any, out: Path) -> bool:
 
 
 def _summary(result: Any, out: Path, args: argparse.Namespace, *, plots: bool) -> None:
-    from ttcbench._score.terminal import summary_table, terminal_width
+    from ttcbench._report.terminal import summary_table, terminal_width
 
     board = result.leaderboard
     print(summary_table(board, board.ranked_by, columns=args.columns, width=terminal_width(),

@@ -18,7 +18,7 @@ from numpy.typing import NDArray
 from ttcbench._api.interfaces import Segmenter, SizeModel, Source
 from ttcbench._api.values import Target
 from ttcbench._cell import SIZE_MEAS, Cell, CellKey, CellMeta, Costs
-from ttcbench._run.deadline import Budget, auto_cell_timeout
+from ttcbench._process.deadline import Budget, auto_cell_timeout
 from ttcbench._run.options import CellTimeout
 from ttcbench._run.pipeline import (
     MeasurementSeries,
@@ -308,7 +308,7 @@ def draw_sequence(job: SequenceJob, out: JobResult) -> None:
 
     Drawn by the job itself, in parallel with the other sequences' jobs; a failure is a note.
     """
-    from ttcbench._score.plots import sequence_plots
+    from ttcbench._report.plots import sequence_plots
 
     assert job.plots_dir is not None
     t0 = time.perf_counter()

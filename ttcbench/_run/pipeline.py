@@ -32,7 +32,7 @@ from ttcbench._cell import (
     TOUCHES_BORDER,
     columns_of,
 )
-from ttcbench._run.deadline import Budget
+from ttcbench._process.deadline import Budget
 from ttcbench.calibration import scaled
 from ttcbench.geometry import contact_from_path
 
@@ -113,7 +113,7 @@ def segment_sequence(source: Source, segmenters: list[Segmenter],
 
     ``thumbnails``, when given, receives the frames of :func:`thumbnail_frames` (downscaled,
     with their scale), for the plots of what was measured. ``budgets`` limit each segmenter's
-    time on the sequence (:mod:`ttcbench._run.deadline`); ``on_frame(k)`` is told of each
+    time on the sequence (:mod:`ttcbench._process.deadline`); ``on_frame(k)`` is told of each
     frame read (k frames so far), for progress.
     """
     budgets = budgets or [Budget(None, seg.name) for seg in segmenters]

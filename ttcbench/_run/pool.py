@@ -8,7 +8,7 @@ length-prefixed messages); a plugin's own prints go to stderr. The pool:
   dies again the job runs one cell to a worker (:mod:`ttcbench._run.split`), each retried
   once, so only the cells whose plugin kills its process fail, with the cause named;
 - stops a job that runs past its time limit (a plugin stuck in native code, beyond the reach
-  of the in-process limit of :mod:`ttcbench._run.deadline`) by killing its worker, and runs
+  of the in-process limit of :mod:`ttcbench._process.deadline`) by killing its worker, and runs
   it again one cell to a worker, so that only the stuck plugin's cells fail;
 - kills every worker on Ctrl-C or any error, and waits for them, so no process is left behind;
 - starts workers with SIGINT ignored (Ctrl-C is the parent's to handle), and each worker

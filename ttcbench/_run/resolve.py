@@ -22,6 +22,7 @@ from ttcbench._api.params import validate_params
 from ttcbench._api.suggest import did_you_mean
 from ttcbench._api.values import Target
 from ttcbench._cell import CellMeta
+from ttcbench._process.isolated import IsolatedError, call_isolated
 from ttcbench._run.options import CellTimeout
 from ttcbench._run.schema import (
     OutputOptions,
@@ -33,8 +34,7 @@ from ttcbench._run.schema import (
     validate_document,
 )
 from ttcbench._run.select import Selection, apply_overrides, select
-from ttcbench._run.setup import built_source, setup_timeout
-from ttcbench._score.isolated import IsolatedError, call_isolated
+from ttcbench._run.source_setup import built_source, setup_timeout
 from ttcbench._score.metrics import MetricsOptions
 from ttcbench._yaml import MAX_NODES, load_yaml
 from ttcbench.errors import ConfigError, PluginError
@@ -289,7 +289,7 @@ def resolve(doc: RunDocument, host: PluginHost, base_dir: Path = Path("."),
     kept (:func:`~ttcbench._run.select.select`), before the policies and segmenters check
     their parameters against the run; ``cell_timeout_s`` the run's cell limit (``config``:
     the document's), which also sets the sources' set-up limit
-    (:func:`~ttcbench._run.setup.setup_timeout`).
+    (:func:`~ttcbench._run.source_setup.setup_timeout`).
     """
     limit = setup_timeout(doc.run.cell_timeout_s if cell_timeout_s == "config"
                           else cell_timeout_s)

@@ -17,6 +17,9 @@ from pathlib import Path
 from ttcbench._cell import Cell, CellKey
 from ttcbench._files import atomic_write_text, write_json
 from ttcbench._record import ExecutorInfo
+from ttcbench._report.html import write_report_html
+from ttcbench._report.plots import figure_stem, filter_stem
+from ttcbench._report.writing import write_results
 from ttcbench._run.executors import execute
 from ttcbench._run.jobs import CellFailure, JobResult, jobs_of
 from ttcbench._run.options import ExecOptions
@@ -24,10 +27,7 @@ from ttcbench._run.outdir import OutputFolder
 from ttcbench._run.provenance import provenance
 from ttcbench._run.resolve import RunConfig
 from ttcbench._run.store import clean_partial_files
-from ttcbench._score.html import write_report_html
-from ttcbench._score.leaderboard import Board
-from ttcbench._score.plots import figure_stem, filter_stem
-from ttcbench._score.results import write_results
+from ttcbench._score.board import Board
 from ttcbench._yaml import clip
 from ttcbench.errors import ConfigError, OutputError, TTCBenchError
 
@@ -177,7 +177,7 @@ def _kept(out_dir: Path, n_cells: int, what: str, *, rebuild: bool = False) -> I
 
 
 def _warm_up() -> None:
-    from ttcbench._score.plots import warm_up
+    from ttcbench._report.plots import warm_up
 
     warm_up()
 

@@ -1,1 +1,1 @@
-"""Scoring: metrics, leaderboard tables, reports and plots."""
+"""Scoring: per-frame scores, metrics, policies' warnings, ranking, intervals, the typed board."""

@@ -39,7 +39,7 @@ from ttcbench._cell import (
     Column,
     columns_of,
 )
-from ttcbench._score.isolated import IsolatedError, call_isolated
+from ttcbench._process.isolated import IsolatedError, call_isolated
 from ttcbench.errors import PluginContractError
 
 __all__ = [
@@ -157,7 +157,7 @@ def policy_warnings(cells: Cells, policies: Sequence[tuple[str, PolicyMaker]]
                     ) -> tuple[dict[str, Warnings], dict[str, str]]:
     """Every policy's warnings on every cell, and the failure of each policy that failed.
 
-    Each policy runs in a child process of its own (:mod:`ttcbench._score.isolated`) with a
+    Each policy runs in a child process of its own (:mod:`ttcbench._process.isolated`) with a
     time limit (:func:`policy_timeout_s`): one that raises, breaks its contract, exits, dies
     or hangs fails its own rows only, with one line naming it. A failed policy has no
     warnings; its message is the first failure's.

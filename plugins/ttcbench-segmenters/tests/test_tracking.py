@@ -6,7 +6,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from ttcbench_segmenters.tracking import Box, Tracker, TrackingParams
+from ttcbench_segmenters.tracker import Box, Tracker, TrackingParams
 
 
 def _params(**kw):

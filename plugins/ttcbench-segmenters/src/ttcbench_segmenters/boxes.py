@@ -8,7 +8,7 @@ Two formats, told apart by the first line (``format: auto``):
   0-based frames.
 
 The file is the sequence's ``target.detections``. With ``track_id`` the boxes of that id are
-the obstacle; otherwise the shared tracker (see :mod:`ttcbench_segmenters.tracking`) picks,
+the obstacle; otherwise the shared tracker (see :mod:`ttcbench_segmenters.tracker`) picks,
 frame by frame, the box that continues the track, starting from ``target.roi`` (or the
 centre of the image). Boxes of frames past the end of the sequence are never asked for.
 """
@@ -28,8 +28,8 @@ from ttcbench import DataError, Detection, ParamError, Segmenter, Target
 from ttcbench.inputs import read_text
 
 from .regions import Dimension
-from .tracked import touches_image_border
-from .tracking import Box, Tracker, TrackingParams
+from .tracker import Box, Tracker, TrackingParams
+from .windowed import touches_image_border
 
 __all__ = ["BoxesParams", "BoxesSegmenter", "read_boxes"]
 

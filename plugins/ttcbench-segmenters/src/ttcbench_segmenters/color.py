@@ -13,8 +13,8 @@ from ttcbench import ParamError, Params, Target, tunable
 
 from .lamps import PairGeometry, lamp_pairs
 from .regions import Dimension, clean_mask, size_of
-from .tracked import Candidate, TrackedSegmenter, touches_image_border
-from .tracking import Box, TrackingParams
+from .tracker import Box, TrackingParams
+from .windowed import Candidate, TrackedSegmenter, touches_image_border
 
 __all__ = ["PRESETS", "ColorParams", "ColorSegmenter"]
 
@@ -96,7 +96,7 @@ def _resolve_ranges(color: str | dict[str, Any] | None) -> list[tuple[HSV, HSV]]
 class ColorSegmenter(TrackedSegmenter):
     """HSV colour thresholds in a tracked window; the obstacle's region and its extent.
 
-    The search window (see :mod:`ttcbench_segmenters.tracking`) is converted to HSV (OpenCV
+    The search window (see :mod:`ttcbench_segmenters.tracker`) is converted to HSV (OpenCV
     convention, H 0-179), thresholded by the union of the colour's ranges and cleaned by a light
     opening and closing (the paper, Sec. 3.1). ``regions``: ``tracked`` (default) takes the
     8-connected region that continues the track (at acquisition: the largest, weighted toward

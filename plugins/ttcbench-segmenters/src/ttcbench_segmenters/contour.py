@@ -13,8 +13,8 @@ from pydantic import Field
 from ttcbench import tunable
 
 from .regions import Dimension, clean_mask, robust_extent
-from .tracked import Candidate, TrackedSegmenter, touches_image_border
-from .tracking import Box, TrackingParams
+from .tracker import Box, TrackingParams
+from .windowed import Candidate, TrackedSegmenter, touches_image_border
 
 __all__ = ["ContourParams", "ContourSegmenter"]
 
@@ -53,7 +53,7 @@ class ContourSegmenter(TrackedSegmenter):
     """Grey-level threshold, external contours, the tracked obstacle's contour.
 
     For obstacles that colour cannot separate. Inside the tracker's search window (see
-    :mod:`ttcbench_segmenters.tracking`; with half a threshold block of context around it), the
+    :mod:`ttcbench_segmenters.tracker`; with half a threshold block of context around it), the
     frame is converted to grey, blurred and thresholded (adaptive local mean by default, which
     tolerates uneven lighting, or Otsu); the mask is opened to cut thin links, and each
     external contour is filled. The tracker picks the contour that continues the track (at

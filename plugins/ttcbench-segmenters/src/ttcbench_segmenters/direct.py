@@ -12,7 +12,7 @@ from ttcbench import tunable
 
 from .photometric import Pyramid, align
 from .relative import RelativeParams, RelativeScaleSegmenter, Similarity
-from .tracking import Box
+from .tracker import Box
 
 __all__ = ["DirectParams", "DirectSegmenter"]
 

@@ -12,7 +12,7 @@ from pydantic import Field
 from ttcbench import tunable
 
 from .relative import RelativeParams, RelativeScaleSegmenter, Similarity
-from .tracking import Box
+from .tracker import Box
 
 __all__ = ["ExpansionParams", "ExpansionSegmenter"]
 

@@ -18,7 +18,7 @@ import cv2
 import numpy as np
 from numpy.typing import NDArray
 
-from .tracking import Box
+from .tracker import Box
 
 __all__ = ["LampPair", "PairGeometry", "lamp_pairs", "merge_fragments"]
 

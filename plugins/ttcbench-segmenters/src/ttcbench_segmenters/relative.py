@@ -30,7 +30,7 @@ from pydantic import Field
 from ttcbench import Detection, Params, Segmenter, tunable
 
 from .regions import Dimension
-from .tracking import Box
+from .tracker import Box
 
 __all__ = ["RelativeParams", "RelativeScaleSegmenter", "Similarity"]
 

@@ -1,7 +1,7 @@
 """``ttcbench compare RUN_A RUN_B``: what changed, cell by cell, and whether it is significant.
 
 For every segmenter x model both runs have, on the sequences both have (they must be the same
-sequences by content: :mod:`ttcbench._runs.suite`), each metric of
+sequences by content: :mod:`ttcbench._finished.comparable`), each metric of
 metric shown with intervals (and the ranking metric) is computed for both runs
 on the same bootstrap draws of the scenarios (a paired bootstrap, fixed seed). A change is
 *improved* or *regressed* when B is better, or worse, than A in at least ``ci_level`` of the
@@ -23,8 +23,8 @@ import numpy as np
 
 from ttcbench._cell import Cell
 from ttcbench._files import fmt
-from ttcbench._runs.load import LoadedRun, load_run, recorded_policies
-from ttcbench._runs.suite import failed_sequences, sequence_fingerprints
+from ttcbench._finished.comparable import failed_sequences, sequence_fingerprints
+from ttcbench._finished.load import LoadedRun, load_run, recorded_policies
 from ttcbench._score.bootstrap import replicate_draws, replicates
 from ttcbench._score.metrics import metric, shown_in
 from ttcbench._score.policies import Warnings, first_warnings, policy_warnings

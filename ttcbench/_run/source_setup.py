@@ -22,9 +22,9 @@ import pydantic
 
 from ttcbench._api.interfaces import Source
 from ttcbench._api.values import Target
+from ttcbench._process.isolated import IsolatedError, UnpicklableResultError, call_isolated
 from ttcbench._record import TargetSpec
 from ttcbench._run.broken import BrokenSource
-from ttcbench._score.isolated import IsolatedError, UnpicklableResultError, call_isolated
 from ttcbench.errors import ConfigError, DataError
 
 __all__ = ["SETUP_TIMEOUT_S", "BuiltSource", "built_source", "setup_timeout"]

@@ -34,12 +34,12 @@ from ttcbench._cell import (
     Cells,
 )
 from ttcbench._files import atomic_write
+from ttcbench._report.thumbnails import boxes_figure
 from ttcbench._score.frames import cell_frame_errors
 from ttcbench._score.grid import select
-from ttcbench._score.thumbnails import boxes_figure
 
 if TYPE_CHECKING:  # the workers draw sequence figures without the scoring tables
-    from ttcbench._score.leaderboard import Board
+    from ttcbench._score.board import Board
 
 FloatArray = NDArray[np.float64]
 

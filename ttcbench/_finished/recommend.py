@@ -1,8 +1,9 @@
 """One recommendation over several suites: the pair whose rank holds up everywhere.
 
 A pair (segmenter x model) that wins one suite may fail another (rendered scenes against a
-real drive). ``ttcbench recommend RUN ...`` reads each finished run's ``leaderboard.csv`` and
-``run.json``, keeps the pairs every run has (by label, ``ok`` in all), ranks them within each
+real drive). ``ttcbench recommend RUN ...`` reads each finished run's board (``metrics.json``,
+:func:`~ttcbench._score.board.read_board`) and ``run.json``, keeps the pairs every run has
+(by label, ``ok`` in all), ranks them within each
 run by that run's own ranking metric (``ranked_by``: the order of its leaderboard), and orders
 them by the **mean of those ranks**, ties broken by the worst rank. The first row is the
 recommendation for footage of unknown kind; the table shows each run's rank and metric so that
@@ -11,17 +12,16 @@ a reader sees where a pair is weak.
 
 from __future__ import annotations
 
-import csv
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from ttcbench._files import read_number
 from ttcbench._record import read_record
+from ttcbench._score.board import read_board
 from ttcbench.errors import DataError
 
-__all__ = ["Standing", "SuiteBoard", "read_board", "recommend", "recommendation_markdown"]
+__all__ = ["Standing", "SuiteBoard", "recommend", "recommendation_markdown", "suite_board"]
 
 
 @dataclass(frozen=True)
@@ -55,30 +55,21 @@ class Standing:
         return sum(self.ranks) / len(self.ranks)
 
 
-def read_board(run: Path) -> SuiteBoard:
-    """A finished run's board (``leaderboard.csv`` in rank order, ``run.json``'s ranking)."""
-    try:
-        with (run / "leaderboard.csv").open(newline="") as fh:
-            rows = list(csv.DictReader(fh))
-    except (OSError, ValueError) as exc:
-        raise DataError(f"{run}: not a finished run ({exc})") from None
+def suite_board(run: Path) -> SuiteBoard:
+    """A finished run's ranking (its board from ``metrics.json``, its name from ``run.json``)."""
     if not (run / "run.json").is_file():
         raise DataError(f"{run}: not a finished run (no run.json)")
     record = read_record(run / "run.json")
-    by = record.ranked_by
-    if not rows or by not in rows[0]:
-        raise DataError(f"{run}: run.json names no ranking metric of its leaderboard")
-    ok = [r for r in rows if r.get("status") == "ok"]
-    order = [(r["segmenter"], r["model"]) for r in ok]
+    board = read_board(run)
+    by = board.ranked_by
+    ok = [r for r in board if r.status == "ok"]
+    pairs = [(r.segmenter, r.model) for r in ok]
     split = "test" if any(q.split == "test" for q in record.sequences) or not \
         record.sequences else "dev"
-    first = frozenset((r["segmenter"], r["model"]) for r in ok
-                      if str(r.get("rank_range", "")).split("-")[0] == "1")
-    return SuiteBoard(record.name or run.name, by, order,
-                      {(r["segmenter"], r["model"]): read_number(r.get(by)) for r in ok},
-                      split, first,
-                      {(r["segmenter"], r["model"]): read_number(r.get("us_per_frame"))
-                       for r in ok})
+    first = frozenset((r.segmenter, r.model) for r in ok if r.rank_range.split("-")[0] == "1")
+    return SuiteBoard(record.name or run.name, by, pairs,
+                      {(r.segmenter, r.model): r.value(by) for r in ok}, split, first,
+                      {(r.segmenter, r.model): r.value("us_per_frame") for r in ok})
 
 
 def recommend(boards: Sequence[SuiteBoard]) -> list[Standing]:

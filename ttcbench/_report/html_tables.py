@@ -1,7 +1,7 @@
 """The tables of ``report.html``: CSV rows as sortable HTML, numbers as people read them.
 
 Every number cell carries its exact value in ``data-v`` (what the page sorts by) and shows
-it as :func:`~ttcbench._score.display.format_value` formats it (3 significant figures, units,
+it as :func:`~ttcbench._report.display.format_value` formats it (3 significant figures, units,
 percent). Every text is escaped.
 """
 
@@ -12,9 +12,10 @@ import html
 import math
 from collections.abc import Mapping, Sequence
 from pathlib import Path
+from typing import Any
 
 from ttcbench._files import read_number
-from ttcbench._score.display import format_value, header
+from ttcbench._report.display import format_value, header
 from ttcbench._score.metrics import METRICS
 
 __all__ = ["TEXT_COLUMNS", "html_table", "read_csv"]
@@ -39,19 +40,19 @@ def _sort_key(v: float) -> str:
         else repr(v)
 
 
-def _td(col: str, row: Mapping[str, str], shown: Mapping[str, tuple[str, float]]) -> str:
+def _td(col: str, row: Mapping[str, Any], shown: Mapping[str, tuple[str, float]]) -> str:
     if col in shown:
         text, v = shown[col]
         return f'<td class="num" data-v="{_sort_key(v)}">{text}</td>'
     raw = row.get(col)
-    not_a_number = raw not in (None, "") and math.isnan(read_number(raw))
+    not_a_number = isinstance(raw, str) and raw != "" and math.isnan(read_number(raw))
     if col in TEXT_COLUMNS or not_a_number:
-        return f'<td class="text">{html.escape(str(raw or ""))}</td>'
-    v = read_number(raw)
+        return f'<td class="text">{html.escape("" if raw is None else str(raw))}</td>'
+    v = float(raw) if isinstance(raw, (int, float)) else read_number(raw)
     return f'<td class="num" data-v="{_sort_key(v)}">{html.escape(format_value(col, v))}</td>'
 
 
-def html_table(rows: Sequence[Mapping[str, str]], columns: Sequence[str], table_id: str, *,
+def html_table(rows: Sequence[Mapping[str, Any]], columns: Sequence[str], table_id: str, *,
                heads: Mapping[str, str] | None = None, short: bool = True,
                shown: Sequence[Mapping[str, tuple[str, float]]] | None = None) -> str:
     """A sortable table of CSV rows.

@@ -2,7 +2,7 @@
 
 Columns: the rank range, segmenter, model, the ranking metric with its bootstrap interval,
 then the metrics declared for the ``terminal`` (:func:`~ttcbench._score.metrics.shown_in`)
-or those ``--columns`` names. Numbers as :mod:`ttcbench._score.display` formats them. A
+or those ``--columns`` names. Numbers as :mod:`ttcbench._report.display` formats them. A
 column whose value is missing or the same in every row says nothing to compare by: it is left
 out, and a note under the table names it with its common value.
 """
@@ -10,12 +10,12 @@ out, and a note under the table names it with its common value.
 from __future__ import annotations
 
 import io
-import math
 import textwrap
 from collections.abc import Mapping, Sequence
 from typing import Any
 
-from ttcbench._score.display import format_value, header, legend
+from ttcbench._report.display import composed, format_value, header, legend
+from ttcbench._score.board import BoardRow
 from ttcbench._score.metrics import metric_names, shown_in
 
 __all__ = ["WIDTH", "check_columns", "summary_table", "terminal_width"]
@@ -32,13 +32,8 @@ def check_columns(names: Sequence[str]) -> list[str]:
     return [n for n in names if n not in known]
 
 
-def _ranked_text(row: Mapping[str, Any], by: str) -> str:
-    lo, hi = row.get(f"{by}_ci_lo"), row.get(f"{by}_ci_hi")
-    text = format_value(by, row.get(by), unit=False)
-    if isinstance(lo, float) and isinstance(hi, float) and math.isfinite(lo) \
-            and math.isfinite(hi):
-        text += f" [{format_value(by, lo, unit=False)}, {format_value(by, hi, unit=False)}]"
-    return text
+def _ranked_text(row: BoardRow, by: str) -> str:
+    return " ".join(t for t in composed(row, by, unit=False) if t)
 
 
 def _two_lines(text: str, extra: str = "") -> str:
@@ -63,7 +58,7 @@ def _constant(rows: Sequence[Mapping[str, Any]], col: str) -> str | None:
     return texts.pop() if len(texts) == 1 and len(rows) > 1 else None
 
 
-def summary_table(board: Sequence[Mapping[str, Any]], ranked_by: str, *,
+def summary_table(board: Sequence[BoardRow], ranked_by: str, *,
                   columns: Sequence[str] | None = None, width: int = WIDTH,
                   limit: int | None = None, color: bool = False) -> str:
     """The board as text: a table of at most ``width`` columns and the notes under it.
@@ -85,25 +80,25 @@ def summary_table(board: Sequence[Mapping[str, Any]], ranked_by: str, *,
             kept.append(col)
         else:
             notes.append(f"{col}: {common} in every row")
-    failed = [r for r in rows if r.get("status") not in (None, "", "ok")]
+    failed = [r for r in rows if r.status != "ok"]
     table = Table(box=box.SIMPLE_HEAD, pad_edge=False, show_edge=False, padding=(0, 1))
     table.add_column("rank", no_wrap=True)
     table.add_column("segmenter", overflow="fold")
     table.add_column("model", overflow="fold")
     table.add_column(_two_lines(header(ranked_by, short=True), "[CI]"), justify="right",
                      overflow="fold")
-    dev = f"dev_{ranked_by}" if any(f"dev_{ranked_by}" in r for r in rows) else None
+    dev = f"dev_{ranked_by}" if any(f"dev_{ranked_by}" in r.dev for r in rows) else None
     if dev:
         table.add_column("dev\nsplit", justify="right", overflow="fold")
     for col in kept:
         table.add_column(_two_lines(header(col, short=True)), justify="right",
                          overflow="fold")
     for r in rows:
-        rank = str(r.get("rank_range") or format_value("rank", r.get("rank")))
+        rank = r.rank_range or str(r.rank)
         mark = " !" if r in failed else ""
         dev_cell = ([format_value(ranked_by, r.get(dev), unit=False)
                      + (" *" if r.get("gap_flag") else "")] if dev else [])
-        table.add_row(rank + mark, str(r.get("segmenter", "")), str(r.get("model", "")),
+        table.add_row(rank + mark, r.segmenter, r.model,
                       _ranked_text(r, ranked_by), *dev_cell,
                       *(format_value(c, r.get(c), unit=False) for c in kept))
     buf = io.StringIO()

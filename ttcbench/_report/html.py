@@ -13,15 +13,15 @@ from __future__ import annotations
 import base64
 import html
 import math
-from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
-from ttcbench._files import atomic_write_text, read_number
+from ttcbench._files import atomic_write_text
 from ttcbench._record import RunRecord
-from ttcbench._score.display import format_value, legend
-from ttcbench._score.html_figures import forest_svg, heat_map, higher_is_better
-from ttcbench._score.html_tables import html_table, read_csv
+from ttcbench._report.display import composed, format_value, legend
+from ttcbench._report.html_figures import forest_svg, heat_map, higher_is_better
+from ttcbench._report.html_tables import html_table, read_csv
+from ttcbench._score.board import Board, BoardRow, read_board
 from ttcbench._score.metrics import shown_in
 
 __all__ = ["write_report_html"]
@@ -36,21 +36,20 @@ def _uri(path: Path) -> str:
     return f"data:image/{kind};base64," + base64.b64encode(path.read_bytes()).decode("ascii")
 
 
-def _composed(row: Mapping[str, str], ranked_by: str) -> dict[str, tuple[str, float]]:
+def _composed(row: BoardRow, ranked_by: str) -> dict[str, tuple[str, float]]:
     """The rank range and the ranking metric with its interval, as the tables show them."""
-    v = read_number(row.get(ranked_by))
-    lo, hi = read_number(row.get(f"{ranked_by}_ci_lo")), read_number(row.get(f"{ranked_by}_ci_hi"))
-    text = html.escape(format_value(ranked_by, v))
-    if math.isfinite(lo) and math.isfinite(hi):
-        low, high = (html.escape(format_value(ranked_by, x, unit=False)) for x in (lo, hi))
-        text += f' <span class="ci">[{low}, {high}]</span>'
-    rank = row.get("rank_range") or row.get("rank") or ""
-    return {"rank": (html.escape(rank), read_number(row.get("rank"))), ranked_by: (text, v)}
+    value, interval = composed(row, ranked_by)
+    text = html.escape(value)
+    if interval:
+        text += f' <span class="ci">{html.escape(interval)}</span>'
+    return {"rank": (html.escape(row.rank_range or str(row.rank)), float(row.rank)),
+            ranked_by: (text, row.value(ranked_by))}
 
 
-def _boards(out_dir: Path, ranked_by: str) -> tuple[str, str, list[dict[str, str]], list[str]]:
-    """The compact board, the full board, the rows and the compact board's metrics."""
-    fields, rows = read_csv(out_dir / "leaderboard.csv")
+def _boards(board: Board) -> tuple[str, str, list[str]]:
+    """The compact board, the full board and the compact board's metrics."""
+    ranked_by = board.ranked_by
+    fields, rows = board.columns(shown_in("intervals")), list(board)
     shown = [_composed(r, ranked_by) for r in rows]
     key = [c for c in ("rank", "segmenter", "model") if c in fields]
     metrics = [c for c in shown_in("terminal") if c != ranked_by and c in fields]
@@ -60,7 +59,7 @@ def _boards(out_dir: Path, ranked_by: str) -> tuple[str, str, list[dict[str, str
     rest = [c for c in fields if c not in (*key, ranked_by, "rank_range") and "_ci_" not in c]
     full = html_table(rows, [*key, ranked_by, *rest], "leaderboard-all", shown=shown,
                       short=False)
-    return compact, full, rows, [ranked_by, *metrics]
+    return compact, full, [ranked_by, *metrics]
 
 
 def _sequences(out_dir: Path, record: RunRecord) -> list[dict[str, Any]]:
@@ -91,19 +90,18 @@ def _table_of(out_dir: Path, name: str, table_id: str) -> str:
     return html_table(rows, fields, table_id) if rows else ""
 
 
-def _best(rows: Sequence[Mapping[str, str]], ranked_by: str, split: str = "") -> str:
+def _best(board: Board, split: str = "") -> str:
     """One sentence: the best pair, on which split, and how many share its place."""
-    if not rows:
+    if not board:
         return ""
-    first = rows[0]
-    tied = [r for r in rows if (r.get("rank_range") or "").split("-")[0] == "1"]
-    value = format_value(ranked_by, read_number(first.get(ranked_by)))
+    ranked_by, first = board.ranked_by, board[0]
+    tied = [r for r in board if r.rank_range.split("-")[0] == "1"]
+    value = format_value(ranked_by, first.value(ranked_by))
     more = (f"; {len(tied) - 1} more pair(s) share rank 1 within the intervals"
             if len(tied) > 1 else "")
-    dev = first.get(f"dev_{ranked_by}")
-    beside = (f" (dev split: {format_value(ranked_by, read_number(dev))})"
-              if dev not in (None, "") else "")
-    return (f"Best{split}: {first.get('segmenter')} / {first.get('model')}, {ranked_by} "
+    dev = first.dev.get(f"dev_{ranked_by}", math.nan)
+    beside = (f" (dev split: {format_value(ranked_by, dev)})" if not math.isnan(dev) else "")
+    return (f"Best{split}: {first.segmenter} / {first.model}, {ranked_by} "
             f"{value}{beside}{more}.")
 
 
@@ -115,15 +113,19 @@ def _split_of(record: RunRecord) -> str:
     return " on the test split" if "dev" in splits else ""
 
 
-def write_report_html(out_dir: Path, record: RunRecord) -> Path:
-    """Write ``out_dir/report.html`` from the run's tables, plots and ``record`` (run.json)."""
+def write_report_html(out_dir: Path, record: RunRecord, board: Board | None = None) -> Path:
+    """Write ``out_dir/report.html`` from the run's board, plots and ``record`` (run.json).
+
+    ``board``: the run's board (default: read back from its ``metrics.json``).
+    """
     import jinja2
 
-    env = jinja2.Environment(loader=jinja2.PackageLoader("ttcbench._score", "templates"),
+    env = jinja2.Environment(loader=jinja2.PackageLoader("ttcbench._report", "templates"),
                              autoescape=jinja2.select_autoescape(["html", "j2"]))
-    ranked_by = record.ranked_by
+    board = read_board(out_dir) if board is None else board
+    ranked_by = board.ranked_by
     plots = out_dir / "plots"
-    compact, full, rows, columns = _boards(out_dir, ranked_by)
+    compact, full, columns = _boards(board)
     level = float(record.metrics.get("ci_level", 0.95))
     tables = {"leaderboard": compact, "leaderboard_all": full,
               "warnings": _table_of(out_dir, "warnings.csv", "warnings"),
@@ -132,8 +134,8 @@ def write_report_html(out_dir: Path, record: RunRecord) -> Path:
         name=record.name or out_dir.name, description=record.description,
         ranked_by=ranked_by, better="higher" if higher_is_better(ranked_by) else "lower",
         ci_percent=f"{level * 100:g}", notes=list(record.notes),
-        best=_best(rows, ranked_by, _split_of(record)), forest=forest_svg(rows, ranked_by),
-        heat=heat_map(rows, ranked_by), legend=legend(columns), tables=tables,
+        best=_best(board, _split_of(record)), forest=forest_svg(board, ranked_by),
+        heat=heat_map(board, ranked_by), legend=legend(columns), tables=tables,
         summary=[(title, _uri(plots / name)) for name, title in _SUMMARY
                  if (plots / name).is_file()],
         sequences=_sequences(out_dir, record), provenance=_provenance(record))

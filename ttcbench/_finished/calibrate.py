@@ -18,7 +18,7 @@ from pathlib import Path
 import numpy as np
 
 from ttcbench._cell import INTERVAL_LEVEL, TTC_HI, TTC_LO, TTC_PRED, TTC_TRUE, Cell
-from ttcbench._runs.load import load_run
+from ttcbench._finished.load import load_run
 from ttcbench._score.coverage import interval_scores
 from ttcbench.calibration import conformal_scale, nonconformity
 from ttcbench.errors import DataError

@@ -9,11 +9,14 @@ as milliseconds; an infinite value reads as its metric says (``never``); a missi
 from __future__ import annotations
 
 import math
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from ttcbench._score import metrics as _metrics
 
-__all__ = ["UNIT_TEXT", "format_number", "format_value", "header", "legend"]
+if TYPE_CHECKING:
+    from ttcbench._score.board import BoardRow
+
+__all__ = ["UNIT_TEXT", "composed", "format_number", "format_value", "header", "legend"]
 
 #: the unit as a column header shows it (counts show none)
 UNIT_TEXT = {"ratio": "%", "frames": "frames", "s": "s", "us": "ms", "1/min": "/min"}
@@ -44,8 +47,8 @@ def format_value(name: str, value: Any, *, unit: bool = True) -> str:
     if math.isinf(v):
         return _metrics.inf_text(name)
     m = _find(name)
-    if m is None:
-        return format_number(v)
+    if m is None:  # a column that is no metric: a count such as ``sequences``, or a number
+        return f"{v:.0f}" if v.is_integer() else format_number(v)
     if m.count:
         return f"{v:.0f}"
     if m.unit == "ratio":
@@ -56,6 +59,20 @@ def format_value(name: str, value: Any, *, unit: bool = True) -> str:
         return format_number(v / 1000) + (" ms" if unit else "")
     suffix = {"frames": " fr", "s": " s", "1/min": "/min"}.get(m.unit, "")
     return format_number(v) + (suffix if unit else "")
+
+
+def composed(row: BoardRow, name: str, *, unit: bool = True) -> tuple[str, str]:
+    """Metric ``name`` of a board row as every output shows it: the value, and its interval.
+
+    The interval reads ``[lo, hi]`` without units ("" when the row has none): the one place
+    where "value [lo, hi]" is composed.
+    """
+    iv = row.interval(name)
+    text = format_value(name, row.value(name), unit=unit)
+    if iv is None:
+        return text, ""
+    lo, hi = (format_value(name, v, unit=False) for v in iv)
+    return text, f"[{lo}, {hi}]"
 
 
 def header(name: str, *, short: bool = False) -> str:

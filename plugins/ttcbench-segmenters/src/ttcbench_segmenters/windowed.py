@@ -10,7 +10,7 @@ from numpy.typing import NDArray
 
 from ttcbench import Detection, Segmenter
 
-from .tracking import Box, Tracker, TrackingParams
+from .tracker import Box, Tracker, TrackingParams
 
 __all__ = ["Candidate", "TrackedSegmenter", "touches_image_border"]
 
@@ -33,7 +33,7 @@ class TrackedSegmenter(Segmenter, abc.ABC):
     """Segment only inside the tracker's search window and keep to the tracked obstacle.
 
     Subclasses implement :meth:`candidates` for one window; the :class:`Tracker` (see
-    :mod:`ttcbench_segmenters.tracking`) chooses among them. ``target.roi`` is the initial
+    :mod:`ttcbench_segmenters.tracker`) chooses among them. ``target.roi`` is the initial
     search region (and, with ``track: false``, the region of every frame). Frames too small
     to segment give None, never an exception.
     """

@@ -15,8 +15,8 @@ from typing import Any
 
 from ttcbench._cell import Cell, Cells
 from ttcbench._files import atomic_write_text, write_csv
+from ttcbench._report.tables import markdown
 from ttcbench._score import grid
-from ttcbench._score.leaderboard import markdown
 from ttcbench._score.metrics import MetricsOptions, Scores, metric, shown_in
 from ttcbench._score.policies import Warnings
 

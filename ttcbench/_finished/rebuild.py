@@ -9,11 +9,11 @@ from __future__ import annotations
 
 from pathlib import Path
 
+from ttcbench._finished.load import load_run, missing_predictions_hint, recorded_policies
+from ttcbench._report.html import write_report_html
+from ttcbench._report.writing import write_results
 from ttcbench._run.outdir import OutputFolder
-from ttcbench._runs.load import load_run, missing_predictions_hint, recorded_policies
-from ttcbench._score.html import write_report_html
-from ttcbench._score.leaderboard import Board
-from ttcbench._score.results import write_results
+from ttcbench._score.board import Board
 from ttcbench.errors import DataError
 
 __all__ = ["rebuild"]

@@ -16,7 +16,7 @@ from typing import Any
 import numpy as np
 
 from ttcbench._cell import COLLISION_FRAME_TRUE, DISTANCE_TRUE, SIZE_TRUE, TTC_TRUE, Cell
-from ttcbench._runs.load import LoadedRun
+from ttcbench._finished.load import LoadedRun
 from ttcbench.errors import DataError
 
 __all__ = ["check_same_suite", "failed_sequences", "sequence_fingerprints"]

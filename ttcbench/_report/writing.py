@@ -1,7 +1,7 @@
 """Writing a run's tables and plots from its cells.
 
 The leaderboard, per-sequence table and plots are derived from the per-frame cells alone, so
-they can be rebuilt from ``predictions.csv`` (:mod:`ttcbench._runs.rebuild`).
+they can be rebuilt from ``predictions.csv`` (:mod:`ttcbench._finished.rebuild`).
 """
 
 from __future__ import annotations
@@ -24,21 +24,21 @@ from ttcbench._cell import (
     write_timings,
 )
 from ttcbench._files import atomic_write_text, fmt
-from ttcbench._score.leaderboard import (
-    Board,
-    build_leaderboard,
-    build_per_sequence,
-    build_segmenter_table,
-    write_tables,
-)
-from ttcbench._score.metrics import MetricsOptions
-from ttcbench._score.policies import PolicyMaker, first_warnings, policy_warnings
-from ttcbench._score.splits import split_cells
-from ttcbench._score.warning_tables import (
+from ttcbench._report.tables import write_tables
+from ttcbench._report.warning_tables import (
     build_warnings,
     build_warnings_per_sequence,
     write_warnings,
 )
+from ttcbench._score.board import Board
+from ttcbench._score.leaderboard import (
+    build_leaderboard,
+    build_per_sequence,
+    build_segmenter_table,
+)
+from ttcbench._score.metrics import MetricsOptions
+from ttcbench._score.policies import PolicyMaker, first_warnings, policy_warnings
+from ttcbench._score.splits import split_cells
 
 __all__ = ["SHORT_SEQUENCE_FRAMES", "forecasts_markdown", "scenarios_markdown",
            "write_results"]
@@ -92,7 +92,7 @@ def write_results(out_dir: Path, cells: Cells, options: MetricsOptions,
     if short:
         atomic_write_text(out_dir / "forecasts.md", short)
     if plots != "none":
-        from ttcbench._score.plots import plot_run
+        from ttcbench._report.plots import plot_run
 
         plot_run(out_dir, cells, board,
                  per_sequence=plots == "all" and not sequences_drawn,

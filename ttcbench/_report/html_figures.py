@@ -13,7 +13,7 @@ import math
 from collections.abc import Mapping, Sequence
 
 from ttcbench._files import read_number
-from ttcbench._score.display import format_number, format_value
+from ttcbench._report.display import format_number, format_value
 from ttcbench._score.metrics import METRICS
 
 __all__ = ["forest_svg", "heat_map", "higher_is_better"]

@@ -2,7 +2,7 @@
 
 This is how a plugin package submits its numbers: run the reference suite's config with the
 plugin (and, if wanted, a few reference rows), then merge that run with the reference run.
-The runs must be on the same suite (:func:`ttcbench._runs.suite.check_same_suite`). A
+The runs must be on the same suite (:func:`ttcbench._finished.comparable.check_same_suite`). A
 segmenter x model row that two runs both have, with the same plugins and parameters, is taken
 from the first run that has it; a label that means other parameters (or another plugin) in a
 later run is suffixed with that run's folder name (``inverse-kalman[my-run]``). Every row
@@ -20,12 +20,12 @@ from typing import Any
 
 from ttcbench._cell import Cell, CellKey
 from ttcbench._files import write_json
+from ttcbench._finished.comparable import check_same_suite
+from ttcbench._finished.load import LoadedRun, load_run, recorded_policies
 from ttcbench._record import Failure, PluginEntry, RunRecord, read_record
-from ttcbench._runs.load import LoadedRun, load_run, recorded_policies
-from ttcbench._runs.suite import check_same_suite
-from ttcbench._score.html import write_report_html
-from ttcbench._score.leaderboard import Board
-from ttcbench._score.results import write_results
+from ttcbench._report.html import write_report_html
+from ttcbench._report.writing import write_results
+from ttcbench._score.board import Board
 from ttcbench.errors import DataError
 
 __all__ = ["merge_runs"]
