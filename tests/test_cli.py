@@ -154,7 +154,7 @@ def test_a_full_disk_is_one_line_exit_2_and_the_cells_resume(tmp_path: Path, mon
                                                              capsys):
     import errno
 
-    import ttcbench._run.runner as runner
+    import ttcbench._report.publish as publish_module
     from ttcbench._cli import main
 
     cfg = write_config(tmp_path / "c.yaml", {
@@ -165,7 +165,7 @@ def test_a_full_disk_is_one_line_exit_2_and_the_cells_resume(tmp_path: Path, mon
     def full(path, *_args, **_kw):
         raise OSError(errno.ENOSPC, "No space left on device", str(path))
 
-    monkeypatch.setattr(runner, "write_json", full)
+    monkeypatch.setattr(publish_module, "write_json", full)
     assert main(["run", str(cfg), "--out", str(out), "--quiet", "--workers", "1"]) == 2
     err = [ln for ln in capsys.readouterr().err.splitlines() if "error" in ln]
     assert len(err) == 1 and "No space left on device" in err[0] and "--resume" in err[0]

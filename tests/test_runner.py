@@ -58,6 +58,22 @@ def test_report_rebuilds_the_same_tables(host, tmp_path: Path):
     assert {"s0__saturated.png", "s1__saturated.png", "rte_vs_lead.png", "leaderboard.png"} <= plots
 
 
+def test_report_rewrites_a_stale_run_json_and_keeps_the_jobs_notes(host, tmp_path: Path):
+    """rebuild kept run.json as it was: its ranking metric and notes described the old board."""
+    import json
+
+    run(_config(host, ["inverse-line", "twopoint"]), tmp_path, ExecOptions(plots=False))
+    path = tmp_path / "run.json"
+    record = json.loads(path.read_text())
+    fresh = record["ranked_by"]
+    record.update(ranked_by="stale_metric", notes=["a job's note", *record["notes"]])
+    path.write_text(json.dumps(record))
+    rebuild(tmp_path)
+    again = json.loads(path.read_text())
+    assert again["ranked_by"] == fresh
+    assert again["notes"][0] == "a job's note" and len(again["notes"]) == len(record["notes"])
+
+
 def test_seeds_expand_into_sequences(host):
     cfg = parse_config({"name": "t", "segmenters": ["saturated"], "models": ["inverse-line"],
                         "sequences": [{"name": "a", "seeds": [3, 4],

@@ -140,7 +140,33 @@ def test_a_segmenters_crash_on_one_sequence_still_lets_its_checks_refuse_the_nex
         sequences=[SimpleNamespace(name="a", target=Target(color="red")),
                    SimpleNamespace(name="b", target=Target())])
     with pytest.raises(ConfigError, match=r"segmenters\[0\] on sequence 'b': .*needs a colour"):
-        _check_segmenters(config)
+        _check_segmenters(config, 60.0)
+
+
+class _Stuck(Segmenter):
+    """Hangs in its constructor."""
+
+    name = "stuck"
+
+    def __init__(self, target=None, **params):
+        super().__init__(target, **params)
+        time.sleep(300)
+
+    def segment(self, frame):
+        return None
+
+
+def test_a_segmenter_that_hangs_in_its_constructor_holds_the_check_no_longer_than_its_cells():
+    """The check held it a fixed 60 s whatever --cell-timeout said."""
+    from types import SimpleNamespace
+
+    from ttcbench._run.resolve import _check_segmenters
+
+    config = SimpleNamespace(segmenters=[PluginSpec("stuck", _Stuck, {}, "tests", "0")],
+                             sequences=[SimpleNamespace(name="a", target=Target(color="red"))])
+    t0 = time.perf_counter()
+    _check_segmenters(config, 1.0)  # its cells fail later, with the time-out line
+    assert time.perf_counter() - t0 < 20
 
 
 def test_an_isolated_call_whose_answer_does_not_pickle_says_so():

@@ -90,8 +90,7 @@ def _options(args: argparse.Namespace) -> Any:
     if args.dask_address and args.executor != "dask":
         raise ConfigError("'--dask-address' needs '--executor dask'")
     return ExecOptions(workers=workers, executor=args.executor, dask_address=args.dask_address,
-                       cell_timeout_s="config" if args.cell_timeout is None
-                       else args.cell_timeout, plots=not args.no_plots, resume=args.resume,
+                       plots=not args.no_plots, resume=args.resume,
                        cache_dir=args.cache_dir, use_cache=not args.no_cache)
 
 
@@ -108,11 +107,12 @@ def cmd_run(args: argparse.Namespace) -> int:
 
     if args.columns and check_columns(args.columns):
         raise ConfigError(f"--columns: unknown metric(s) {', '.join(check_columns(args.columns))}")
+    options = _options(args)
     host = load_plugins(strict=args.strict_plugins or None)
     config = load_config(config_path(args.config), host, overrides=args.overrides,
                          selection=Selection(_flat(args.sequences), _flat(args.segmenters),
                                              _flat(args.models)),
-                         cell_timeout_s=_options(args).cell_timeout_s)
+                         cell_timeout_s=args.cell_timeout)
     if args.params is not None:
         from ttcbench._run.tuned import apply_tuned
 
@@ -123,7 +123,6 @@ def cmd_run(args: argparse.Namespace) -> int:
                        if config.output.dir else default_out(config.name))
     if out.exists() and not out.is_dir():
         raise ConfigError(f"--out '{out}' exists and is not a directory")
-    options = _options(args)
     total = len(config.sequences) * len(config.segmenters) * len(config.models)
     bar = Progress(total, frames={s.name: len(s.source) for s in config.sequences}
                    ) if not args.quiet else None

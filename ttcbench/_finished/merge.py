@@ -19,12 +19,10 @@ from pathlib import Path
 from typing import Any
 
 from ttcbench._cell import Cell, CellKey
-from ttcbench._files import write_json
 from ttcbench._finished.comparable import check_same_suite
 from ttcbench._finished.load import LoadedRun, load_run, recorded_policies
 from ttcbench._record import Failure, PluginEntry, RunRecord, read_record
-from ttcbench._report.html import write_report_html
-from ttcbench._report.writing import write_results
+from ttcbench._report.publish import Publication, publish
 from ttcbench._score.board import Board
 from ttcbench.errors import DataError
 
@@ -137,20 +135,22 @@ def _write_merged(out: Path, runs: Sequence[LoadedRun], cells: dict[CellKey, Cel
                   segs: list[str], models: list[str], failed: dict[tuple[str, str], str],
                   provenance: dict[tuple[str, str], dict[str, Any]]) -> Board:
     base = runs[0]
-    board = write_results(out, cells, base.options, segs, models, plots="summary",
-                          failed=failed, policies=recorded_policies(base.record),
-                          provenance=provenance)
-    record = RunRecord(
-        name=base.record.name or "merged", merged_from=[str(r.path) for r in runs],
-        description=base.record.description, sequences=base.record.sequences,
-        segmenters=_entries(runs, "segmenters", segs), models=_entries(runs, "models", models),
-        policies=base.record.policies, metrics=base.options.model_dump(mode="json"),
-        ranked_by=board.ranked_by, notes=list(board.notes),
-        failed=[Failure(segmenter=seg, model=model, status=status)
-                for (seg, model), status in failed.items()])
-    write_json(out / "run.json", record.to_json())
-    write_report_html(out, record)
-    return board
+
+    def record(board: Board) -> RunRecord:
+        return RunRecord(
+            name=base.record.name or "merged", merged_from=[str(r.path) for r in runs],
+            description=base.record.description, sequences=base.record.sequences,
+            segmenters=_entries(runs, "segmenters", segs),
+            models=_entries(runs, "models", models), policies=base.record.policies,
+            metrics=base.options.model_dump(mode="json"), ranked_by=board.ranked_by,
+            notes=list(board.notes),
+            failed=[Failure(segmenter=seg, model=model, status=status)
+                    for (seg, model), status in failed.items()])
+
+    return publish(out, Publication(
+        cells=cells, options=base.options, segmenters=segs, models=models, record=record,
+        plots="summary", failed=failed, policies=recorded_policies(base.record),
+        provenance=provenance, recover="the merged runs are unchanged: merge them again"))
 
 
 def _entries(runs: Sequence[LoadedRun], kind: str, labels: Sequence[str]) -> list[PluginEntry]:

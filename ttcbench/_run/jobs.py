@@ -19,7 +19,6 @@ from ttcbench._api.interfaces import Segmenter, SizeModel, Source
 from ttcbench._api.values import Target
 from ttcbench._cell import SIZE_MEAS, Cell, CellKey, CellMeta, Costs
 from ttcbench._process.deadline import Budget, auto_cell_timeout
-from ttcbench._run.options import CellTimeout
 from ttcbench._run.pipeline import (
     MeasurementSeries,
     ModelSeries,
@@ -101,15 +100,13 @@ class JobResult:
 
 
 def jobs_of(config: RunConfig, *, cache_dir: Path | None = None, cells_dir: Path | None = None,
-            resume: bool = False, cell_timeout_s: CellTimeout = "config",
-            plots_dir: Path | None = None) -> list[SequenceJob]:
+            resume: bool = False, plots_dir: Path | None = None) -> list[SequenceJob]:
     """One job per sequence of ``config``, each with its cells' time limit.
 
-    ``cell_timeout_s``: seconds, ``auto`` (scaled with the frames), ``none`` or ``config``
-    (the config's ``run.cell_timeout_s``). With ``plots_dir`` each job draws its sequence's
-    figures there.
+    The limit is the config's (:attr:`RunConfig.cell_limit`: seconds, ``auto``, scaled with
+    the frames, or ``none``). With ``plots_dir`` each job draws its sequence's figures there.
     """
-    limit = config.run.cell_timeout_s if cell_timeout_s == "config" else cell_timeout_s
+    limit = config.cell_limit
     segs, models = tuple(config.segmenters), tuple(config.models)
     return [SequenceJob(seq.name, seq.meta, seq.source, seq.target, segs, models,
                         config.metrics.horizon_frames, cache_dir, cells_dir, resume,

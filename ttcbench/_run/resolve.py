@@ -23,8 +23,8 @@ from ttcbench._api.suggest import did_you_mean
 from ttcbench._api.values import Target
 from ttcbench._cell import CellMeta
 from ttcbench._process.isolated import IsolatedError, call_isolated
-from ttcbench._run.options import CellTimeout
 from ttcbench._run.schema import (
+    CellLimit,
     OutputOptions,
     PluginEntry,
     RunDocument,
@@ -103,6 +103,9 @@ class RunConfig:
     raw: dict[str, Any] = field(default_factory=dict)
     #: (segmenter label, model label) -> the model as tuned for that segmenter (--params)
     pair_models: dict[tuple[str, str], PluginSpec[SizeModel]] = field(default_factory=dict)
+    #: the cells' time limit: ``run.cell_timeout_s``, or the override the config was loaded
+    #: with (``--cell-timeout``; not part of the config as written, so ``--resume`` may raise it)
+    cell_limit: CellLimit = "auto"
 
 
 #: a config larger than this, or expanding (through YAML aliases) to more nodes, is refused
@@ -129,7 +132,7 @@ def read_yaml(path: Path) -> Any:
 
 
 def load_config(path: str | Path, host: PluginHost, overrides: Sequence[str] = (),
-                selection: Selection | None = None, cell_timeout_s: CellTimeout = "config"
+                selection: Selection | None = None, cell_timeout_s: CellLimit | None = None
                 ) -> RunConfig:
     """Read, validate and resolve the YAML config at ``path``.
 
@@ -147,7 +150,7 @@ def load_config(path: str | Path, host: PluginHost, overrides: Sequence[str] = (
 
 
 def parse_config(data: Any, host: PluginHost, base_dir: Path = Path("."),
-                 selection: Selection | None = None, cell_timeout_s: CellTimeout = "config"
+                 selection: Selection | None = None, cell_timeout_s: CellLimit | None = None
                  ) -> RunConfig:
     """Validate a config already parsed from YAML and resolve it (see :func:`resolve`)."""
     raw = prepare(data, base_dir)
@@ -255,17 +258,18 @@ def _builds(policy: PluginSpec[Policy]) -> None:
     policy.build(30.0)
 
 
-def _check_segmenters(config: RunConfig) -> None:
+def _check_segmenters(config: RunConfig, timeout_s: float) -> None:
     """Build every segmenter against every sequence's target, so errors come before work.
 
     Each segmenter is built in a child process of its own (:func:`call_isolated`): its own
     checks (a :class:`~ttcbench.ConfigError`) are the user's to fix, exit 2; anything else it
     does (raise, exit, die, hang) is a fault of the plugin, and its cells fail with that line
-    when the job builds it again.
+    when the job builds it again. ``timeout_s``: the cells' limit where it is a number (a
+    constructor that hangs is held no longer than its cells would be), else 60 s.
     """
     for j, seg in enumerate(config.segmenters):
         with contextlib.suppress(IsolatedError):  # not its parameters: its cells fail later
-            call_isolated(partial(_builds_on, seg, j, config.sequences), timeout_s=60.0,
+            call_isolated(partial(_builds_on, seg, j, config.sequences), timeout_s=timeout_s,
                           what=f"segmenter '{seg.label}'", passes=(ConfigError,))
 
 
@@ -282,17 +286,17 @@ def _builds_on(seg: PluginSpec[Segmenter], j: int, sequences: list[SequenceSpec]
 
 def resolve(doc: RunDocument, host: PluginHost, base_dir: Path = Path("."),
             raw: dict[str, Any] | None = None, selection: Selection | None = None,
-            cell_timeout_s: CellTimeout = "config") -> RunConfig:
+            cell_timeout_s: CellLimit | None = None) -> RunConfig:
     """Build the run a validated document describes, against the installed plugins.
 
     ``raw`` is the document as written (recorded in ``run.json``); ``selection`` the items
     kept (:func:`~ttcbench._run.select.select`), before the policies and segmenters check
-    their parameters against the run; ``cell_timeout_s`` the run's cell limit (``config``:
-    the document's), which also sets the sources' set-up limit
-    (:func:`~ttcbench._run.source_setup.setup_timeout`).
+    their parameters against the run; ``cell_timeout_s`` the run's cell limit (None: the
+    document's), which also sets the sources' set-up limit
+    (:func:`~ttcbench._run.source_setup.setup_timeout`) and the segmenters' build check.
     """
-    limit = setup_timeout(doc.run.cell_timeout_s if cell_timeout_s == "config"
-                          else cell_timeout_s)
+    cell_limit = doc.run.cell_timeout_s if cell_timeout_s is None else cell_timeout_s
+    limit = setup_timeout(cell_limit)
     sequences = [s for i, e in enumerate(doc.sequences)
                  for s in _sequences(e, i, host, doc, base_dir, limit)]
     names = [s.name for s in sequences]
@@ -304,7 +308,7 @@ def resolve(doc: RunDocument, host: PluginHost, base_dir: Path = Path("."),
         segmenters=_plugin_list(doc.segmenters, "segmenter", "segmenters", host),
         models=_plugin_list(doc.models, "model", "models", host),
         metrics=doc.metrics, output=doc.output, run=doc.run,
-        policies=_plugin_list(doc.policies, "policy", "policies", host),
+        policies=_plugin_list(doc.policies, "policy", "policies", host), cell_limit=cell_limit,
         raw=raw if raw is not None else doc.model_dump(mode="json", exclude_defaults=True))
     _check_filter_figures(config)  # before the selection drops the figures it leaves out
     config = cast(RunConfig, select(config, selection or Selection()))
@@ -316,7 +320,7 @@ def resolve(doc: RunDocument, host: PluginHost, base_dir: Path = Path("."),
             raise ConfigError(f"policies[{i}]: {exc}") from None
         except IsolatedError:
             pass  # not its parameters: its rows fail, with this line, when it is run
-    _check_segmenters(config)
+    _check_segmenters(config, 60.0 if isinstance(cell_limit, str) else float(cell_limit))
     return config
 
 

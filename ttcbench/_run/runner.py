@@ -8,28 +8,25 @@ the same predictions.
 
 from __future__ import annotations
 
-import contextlib
 import time
-from collections.abc import Callable, Iterator
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 
 from ttcbench._cell import Cell, CellKey
-from ttcbench._files import atomic_write_text, write_json
-from ttcbench._record import ExecutorInfo
-from ttcbench._report.html import write_report_html
+from ttcbench._files import atomic_write_text
+from ttcbench._record import ExecutorInfo, RunRecord
 from ttcbench._report.plots import figure_stem, filter_stem
-from ttcbench._report.writing import write_results
+from ttcbench._report.publish import Publication, publish
 from ttcbench._run.executors import execute
 from ttcbench._run.jobs import CellFailure, JobResult, jobs_of
-from ttcbench._run.options import ExecOptions
+from ttcbench._run.options import ExecOptions, Execution
 from ttcbench._run.outdir import OutputFolder
 from ttcbench._run.provenance import provenance
 from ttcbench._run.resolve import RunConfig
 from ttcbench._run.store import clean_partial_files
 from ttcbench._score.board import Board
-from ttcbench._yaml import clip
-from ttcbench.errors import ConfigError, OutputError, TTCBenchError
+from ttcbench.errors import ConfigError
 
 __all__ = ["RunResult", "run"]
 
@@ -93,17 +90,14 @@ def _run_locked(config: RunConfig, folder: OutputFolder, done: Callable[[JobResu
                 options: ExecOptions, *, versions: dict[str, str] | None, t_start: float,
                 on_frames: Callable[[str, int], None] | None,
                 on_step: Callable[[str], None]) -> RunResult:
-    out_dir, o = folder.path, options
-    # sequence figures are drawn by the jobs, in parallel (on a Dask cluster the workers may
-    # not see this folder: drawn here then)
-    in_jobs = o.plots and config.output.plots == "all" and o.executor != "dask"
-    jobs = jobs_of(config, cache_dir=(o.cache_dir or out_dir / "cache") if o.use_cache else None,
-                   cells_dir=out_dir / "cells", resume=o.resume,
-                   cell_timeout_s=o.cell_timeout_s, plots_dir=out_dir if in_jobs else None)
+    out_dir = folder.path
+    ex = Execution.of(options, config, out_dir)
+    jobs = jobs_of(config, cache_dir=ex.cache_dir, cells_dir=ex.cells_dir, resume=ex.resume,
+                   plots_dir=out_dir if ex.sequences_in_jobs else None)
     # matplotlib's import overlaps the pool's work (a rerun that only loads cells never
     # pools, and may draw nothing: figures are cached by content)
-    results = execute(jobs, o.workers, done, executor=o.executor, address=o.dask_address,
-                      on_frames=on_frames, while_pooled=_warm_up if o.plots else None)
+    results = execute(jobs, ex.workers, done, executor=ex.executor, address=ex.dask_address,
+                      on_frames=on_frames, while_pooled=_warm_up if ex.plots != "none" else None)
     cells: dict[CellKey, Cell] = {}
     failures: list[CellFailure] = []
     notes: list[str] = []
@@ -112,68 +106,35 @@ def _run_locked(config: RunConfig, folder: OutputFolder, done: Callable[[JobResu
         failures += res.failures
         notes += res.notes
     t_cells = time.perf_counter()
-    on_step("scoring" + (" and summary plots" if o.plots and config.output.plots != "none"
-                         else ""))
-    with _kept(out_dir, len(cells), "the tables and plots"):
-        board = _write_tables(config, folder, o, cells, results, failures, in_jobs)
+    on_step("scoring" + (" and summary plots" if ex.plots != "none" else ""))
     failed = _failed_status(failures, len(config.sequences))
+    folder.clear_stale(_figure_stems(config, cells) if ex.plots == "all" else None,
+                       summary=ex.plots != "none")
+    _write_errors(out_dir / "errors.log", failures)
     timings = {
         "segmentation": round(sum(r.seconds.get("segmentation", 0.0) for r in results), 3),
         "models": round(sum(r.seconds.get("models", 0.0) for r in results), 3),
         "cells_wall": round(t_cells - t_start, 3),
-        "total": round(time.perf_counter() - t_start, 3),
     }
-    with _kept(out_dir, len(cells), "run.json"):
-        record = provenance(config, timings, versions or {}, o.workers,
-                            ranked_by=board.ranked_by, notes=notes + list(board.notes),
-                            failed=failed,
-                            executor=ExecutorInfo(kind=o.executor, workers=o.workers,
-                                                  resume=o.resume,
-                                                  cached_measurements=o.use_cache))
-        write_json(out_dir / "run.json", record.to_json())
-    on_step("report.html")
-    with _kept(out_dir, len(cells), "report.html", rebuild=True):
-        write_report_html(out_dir, record)
+
+    def record(board: Board) -> RunRecord:
+        on_step("report.html")
+        timings["total"] = round(time.perf_counter() - t_start, 3)
+        return provenance(config, timings, versions or {}, ex.workers, ranked_by=board.ranked_by,
+                          notes=notes + list(board.notes), failed=failed,
+                          executor=ExecutorInfo(kind=ex.executor, workers=ex.workers,
+                                                resume=ex.resume,
+                                                cached_measurements=ex.use_cache))
+
+    board = publish(out_dir, Publication(
+        cells=cells, options=config.metrics, segmenters=[s.label for s in config.segmenters],
+        models=[m.label for m in config.models], record=record, plots=ex.plots, failed=failed,
+        policies=[(p.label, p.build) for p in config.policies],
+        thumbnails={r.sequence: r.thumbnails for r in results if r.thumbnails},
+        sequences_drawn=ex.sequences_in_jobs,
+        recover=f"the {len(cells)} finished cell(s) are kept in {ex.cells_dir}: rerun with "
+                "--resume: no cell runs again"))
     return RunResult(out_dir, cells, board, timings, failures, notes)
-
-
-def _write_tables(config: RunConfig, folder: OutputFolder, o: ExecOptions,
-                  cells: dict[CellKey, Cell], results: list[JobResult],
-                  failures: list[CellFailure], in_jobs: bool) -> Board:
-    """The tables and plots of the finished cells (stale figures removed first)."""
-    out_dir = folder.path
-    drawn = o.plots and config.output.plots == "all"
-    folder.clear_stale(_figure_stems(config, cells) if drawn else None,
-                       summary=o.plots and config.output.plots != "none")
-    _write_errors(out_dir / "errors.log", failures)
-    return write_results(out_dir, cells, config.metrics, [s.label for s in config.segmenters],
-                         [m.label for m in config.models],
-                         plots=config.output.plots if o.plots else "none",
-                         failed=_failed_status(failures, len(config.sequences)),
-                         thumbnails={r.sequence: r.thumbnails for r in results
-                                     if r.thumbnails}, sequences_drawn=in_jobs,
-                         policies=[(p.label, p.build) for p in config.policies])
-
-
-@contextlib.contextmanager
-def _kept(out_dir: Path, n_cells: int, what: str, *, rebuild: bool = False) -> Iterator[None]:
-    """An output written after the cells: if it fails, say which, and keep the cells.
-
-    A defect in an output (a value a table cannot hold, a plot that fails) must not lose the
-    run's work: the cells stay in ``cells/`` and the error says how to finish without running
-    them again. Bad input (a :class:`~ttcbench.TTCBenchError`), a full disk (``OSError``:
-    the CLI's own line) and an interrupt pass as they are.
-    """
-    try:
-        yield
-    except (TTCBenchError, OSError, KeyboardInterrupt):
-        raise
-    except Exception as exc:
-        how = (f"'ttcbench report {out_dir}' rebuilds it" if rebuild else
-               "rerun with --resume: no cell runs again")
-        raise OutputError(f"writing {what} failed ({type(exc).__name__}: "
-                          f"{clip(str(exc), 160)}); the {n_cells} finished cell(s) are kept "
-                          f"in {out_dir / 'cells'}: {how}") from exc
 
 
 def _warm_up() -> None:

@@ -38,7 +38,7 @@ from ttcbench._run.canonical import canonical
 from ttcbench._score.metrics import MetricsOptions
 from ttcbench.errors import ConfigError
 
-__all__ = ["NAME", "CameraDefaults", "FilterFigure", "OutputOptions", "PluginEntry",
+__all__ = ["NAME", "CameraDefaults", "CellLimit", "FilterFigure", "OutputOptions", "PluginEntry",
            "RunDocument", "RunOptions", "SequenceEntry", "TargetSpec", "data_cache_dir",
            "data_dir", "prepare", "validate_document"]
 
@@ -77,10 +77,14 @@ class OutputOptions(Params):
 MAX_CELL_TIMEOUT_S = 86_400.0
 
 
+#: a cell's time limit: seconds, ``auto`` (scaled with the frames) or ``none`` (no limit)
+CellLimit = float | Literal["auto", "none"]
+
+
 class RunOptions(Params):
     """How cells are run."""
 
-    cell_timeout_s: float | Literal["auto", "none"] = Field(
+    cell_timeout_s: CellLimit = Field(
         "auto", description="limit of one plugin's time on one sequence, s; auto: 60 s + 1 s "
         "per frame; none: no limit (--cell-timeout overrides)")
 
