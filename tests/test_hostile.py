@@ -41,6 +41,7 @@ class Case:
     exit: int
     says: str = ""
     absent: str = ""  # a path under the world that must not exist afterwards
+    logged: tuple[str, str] = ()  # (a file under the world, a text it must hold afterwards)
     stdout_closed: bool = False
 
 
@@ -72,6 +73,18 @@ SOURCE = [Case("source", f"{at} {how}, {w} workers", _run(f"src-{at}-{how}", "--
                                                           out=f"{{w}}/out/src-{at}-{how}-{w}"),
                1, "1 cell(s) failed: bad/")
           for at, how, w in SOURCE_FAULTS]
+#: (where a source hangs) with --workers 0: the limit held only in a pool's worker before
+SOURCE_HANGS = ("frames", "ground_truth")
+SOURCE += [Case("source", f"{at} hang, 0 workers, --cell-timeout 3",
+                _run(f"src-{at}-hang", "--workers", "0", "--cell-timeout", "3"), 1,
+                "1 cell(s) failed: bad/",
+                logged=(f"out/src-{at}-hang/errors.log", "timed out after 3 s"))
+           for at in SOURCE_HANGS]
+# in this process an os._exit ended the run silently (exit 7, no table): now its cells fail
+SOURCE += [Case("source", "frames os-exit, 0 workers, says what happened",
+                _run("src-frames-os-exit", "--workers", "0", out="{w}/out/src-osexit-0"), 1,
+                "1 cell(s) failed: bad/",
+                logged=("out/src-osexit-0/errors.log", "called os._exit(7)"))]
 SOURCE += [Case("source", "fingerprint raise, --resume (asked in the parent)",
                 _run("src-fingerprint-raise", "--resume"), 1, "1 cell(s) failed: bad/")]
 SOURCE += [Case("source", f"{truth} ground truth found in a job, 2 workers",
@@ -92,6 +105,11 @@ POLICY = [Case("policy", f"{how} in {at}", _run(f"pol-{at}-{how}"), 1,
 # in a worker lost them with the faulty ones before a twice-dead job ran cell by cell)
 PLUGIN = [Case(kind, f"{how} in its constructor", _run(f"{kind}-{how}"), 1, "2 cell(s) failed")
           for kind in ("segmenter", "model") for how in ("raise", "exit", "os-exit")]
+PLUGIN += [Case(kind, "os-exit in its constructor, 0 workers",
+                _run(f"{kind}-os-exit", "--workers", "0", out=f"{{w}}/out/{kind}-osexit-0"), 1,
+                "2 cell(s) failed",
+                logged=(f"out/{kind}-osexit-0/errors.log", "called os._exit(7)"))
+           for kind in ("segmenter", "model")]
 PLUGIN += [Case("plugin", "prints at import (stdout stays the table's)",
                 ("plugins",), 0, PLUGIN_PRINT)]
 
@@ -176,6 +194,8 @@ def build_world(w: Path, env: dict[str, str]) -> None:
 
     for at, how, _ in SOURCE_FAULTS:
         config(f"src-{at}-{how}", _suite("s", {"fault": how, "at": at}))
+    for at in SOURCE_HANGS:
+        config(f"src-{at}-hang", _suite("s", {"fault": "hang", "at": at}))
     config("src-fingerprint-raise", _suite("s", {"fault": "raise", "at": "fingerprint"}))
     for truth in ("negative", "short"):
         config(f"truth-{truth}", _suite("t", {"truth": truth}))
@@ -252,6 +272,8 @@ def test_a_hostile_case_gets_the_answer_of_its_kind(world, case: Case):
         assert len(errors) == 1, err
     if case.absent:
         assert not (w / case.absent).exists()
+    if case.logged:
+        assert case.logged[1] in (w / case.logged[0]).read_text()
 
 
 def test_a_pair_that_lost_a_sequence_is_never_rebuilt_as_ok(world):

@@ -14,6 +14,7 @@ import sys
 from collections.abc import Callable, Iterator, Sequence
 from typing import Any
 
+from ttcbench._process.exits import exits_fail
 from ttcbench._run.jobs import JobResult, SequenceJob, all_stored, run_job
 from ttcbench._run.pool import WorkerPool, failed_job
 from ttcbench._run.split import Pieces
@@ -107,8 +108,9 @@ def _serial(jobs: Sequence[SequenceJob], on_done: Callable[[JobResult], None] | 
     for job in jobs:
         tell = None if on_frames is None else (
             lambda k, seq=job.sequence: on_frames(seq, k))
-        # a plugin's prints go to stderr: stdout holds the tables
-        with contextlib.redirect_stdout(sys.stderr):
+        # a plugin's prints go to stderr: stdout holds the tables; its os._exit fails its
+        # cells instead of ending this process
+        with contextlib.redirect_stdout(sys.stderr), exits_fail():
             res = run_job(job, tell)
         if on_done is not None:
             on_done(res)

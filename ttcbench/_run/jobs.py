@@ -136,8 +136,8 @@ def _failure(key: CellKey, plugin: str, exc: BaseException) -> CellFailure:
 
 
 def _measure(job: SequenceJob, wanted: list[PluginSpec[Segmenter]], keys: dict[str, str],
-             out: JobResult, on_frame: Callable[[int], None] | None = None
-             ) -> dict[str, MeasurementSeries]:
+             out: JobResult, source_budget: Budget,
+             on_frame: Callable[[int], None] | None = None) -> dict[str, MeasurementSeries]:
     """Measurement series of the ``wanted`` segmenters.
 
     From the cache where present, else by segmenting the sequence once with all the missing
@@ -163,7 +163,7 @@ def _measure(job: SequenceJob, wanted: list[PluginSpec[Segmenter]], keys: dict[s
             budgets = [Budget(job.cell_timeout_s, f"segmenter '{seg.label}'")
                        for seg, _ in built]
             measured = segment_sequence(job.source, [s for _, s in built], out.thumbnails,
-                                        budgets, on_frame)
+                                        budgets, on_frame, source_budget)
         except SegmenterError as exc:
             _fail_segmenter(job, built.pop(exc.index)[0].label, exc.cause, out)
             continue  # measure again with the segmenters that still work
@@ -254,10 +254,14 @@ def _run_job(job: SequenceJob, on_frame: Callable[[int], None] | None = None) ->
     wanted = [s for s in job.segmenters
               if any((s.label, m.label) not in done for m in job.models)]
     t0 = time.perf_counter()
-    series = _measure(job, wanted, seg_keys, out, on_frame) if wanted else {}
+    # the source is a plugin too: its time on the sequence (frames, ground truth, notes) is
+    # limited as a segmenter's is, in this process as in a pool's worker
+    source = Budget(job.cell_timeout_s, f"source '{job.source.name}'")
+    series = _measure(job, wanted, seg_keys, out, source, on_frame) if wanted else {}
     # the source's own gaps are in its notes
-    lost = (max((ser.unreadable for ser in series.values()), default=0)
-            - job.source.missing_frames())
+    with source.running():
+        missing = job.source.missing_frames()
+    lost = max((ser.unreadable for ser in series.values()), default=0) - missing
     if lost > 0:
         out.notes.append(f"sequence '{job.sequence}': {lost} of {len(job.source)} frames "
                          "unreadable or of another size (treated as missing measurements)")
@@ -268,10 +272,11 @@ def _run_job(job: SequenceJob, on_frame: Callable[[int], None] | None = None) ->
                              f"in any frame{roi}")
     out.seconds["segmentation"] = time.perf_counter() - t0
     t1 = time.perf_counter()
-    camera = job.source.camera
-    truth = truth_columns(job.source) if wanted else {}
-    if wanted:
-        out.notes += [f"sequence '{job.sequence}': {note}" for note in job.source.notes()]
+    with source.running():
+        camera = job.source.camera
+        truth = truth_columns(job.source) if wanted else {}
+        notes = job.source.notes() if wanted else []
+    out.notes += [f"sequence '{job.sequence}': {note}" for note in notes]
     for seg in job.segmenters:
         for model in job.models:
             pair = (seg.label, model.label)

@@ -12,6 +12,7 @@ import math
 import time
 from collections.abc import Callable
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -105,16 +106,22 @@ def _thumbnail(frame: NDArray[np.uint8]) -> tuple[NDArray[np.uint8], float]:
     return np.asarray(cv2.resize(frame, size, interpolation=cv2.INTER_AREA), np.uint8), scale
 
 
+#: what the frame iterator gives when it is exhausted
+_END: Any = object()
+
+
 def segment_sequence(source: Source, segmenters: list[Segmenter],
                      thumbnails: dict[int, tuple[NDArray[np.uint8], float]] | None = None,
                      budgets: list[Budget] | None = None,
-                     on_frame: Callable[[int], None] | None = None) -> list[MeasurementSeries]:
+                     on_frame: Callable[[int], None] | None = None,
+                     source_budget: Budget | None = None) -> list[MeasurementSeries]:
     """Run every segmenter over each frame of ``source``, reading the frames once (streamed).
 
     ``thumbnails``, when given, receives the frames of :func:`thumbnail_frames` (downscaled,
     with their scale), for the plots of what was measured. ``budgets`` limit each segmenter's
-    time on the sequence (:mod:`ttcbench._process.deadline`); ``on_frame(k)`` is told of each
-    frame read (k frames so far), for progress.
+    time on the sequence (:mod:`ttcbench._process.deadline`), ``source_budget`` the source's
+    time reading frames; ``on_frame(k)`` is told of each frame read (k frames so far), for
+    progress.
     """
     budgets = budgets or [Budget(None, seg.name) for seg in segmenters]
     n = len(source)
@@ -127,8 +134,13 @@ def segment_sequence(source: Source, segmenters: list[Segmenter],
     shape: tuple[int, ...] | None = None
     for seg in segmenters:
         seg.reset()
-    for k, frame in enumerate(source.frames()):
-        if k >= n:
+    reading = source_budget or Budget(None, "source")
+    with reading.running():
+        frames = iter(source.frames())
+    for k in range(n):
+        with reading.running():  # the source's own time: a hang in frames() fails the sequence
+            frame = next(frames, _END)
+        if frame is _END:
             break
         if on_frame is not None:
             on_frame(k + 1)
