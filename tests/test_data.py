@@ -141,6 +141,33 @@ def test_offline_a_file_put_in_downloads_by_hand_is_used_and_checked(registry):
     assert (registry / "good" / "day" / "drive_sync" / "a.txt").read_text() == "alpha"
 
 
+def test_a_file_put_by_hand_with_another_checksum_is_named_and_kept(registry):
+    """It was silently replaced by a download; offline the error blamed the network."""
+    drop = registry / "downloads"
+    drop.mkdir(parents=True)
+    (drop / "data.zip").write_bytes(ARCHIVE + b"x")
+    hits = len(_Handler.hits)
+    res = run_cli("data", "fetch", "good")
+    assert res.returncode == 2 and len(_Handler.hits) == hits, res.stderr
+    assert f"checksum mismatch: '{drop / 'data.zip'}' (put there by hand) has sha256" in \
+        res.stderr and "remove it" in res.stderr
+    assert (drop / "data.zip").read_bytes() == ARCHIVE + b"x"  # the user's file stays
+
+
+@pytest.mark.parametrize("kind", ["folder", "device link"])
+def test_what_is_not_a_file_where_the_download_goes_is_one_line(registry, kind):
+    """A folder there was an internal error; a link to /dev/zero was hashed forever."""
+    drop = registry / "downloads"
+    drop.mkdir(parents=True)
+    if kind == "folder":
+        (drop / "data.zip").mkdir()
+    else:
+        (drop / "data.zip").symlink_to("/dev/zero")
+    res = run_cli("data", "fetch", "unpinned")
+    assert res.returncode == 2, res.stderr
+    assert "is not a regular file" in res.stderr and len(res.stderr.strip().splitlines()) == 1
+
+
 def test_list_shows_licences_and_a_non_commercial_fetch_says_so(registry, tmp_path,
                                                                   monkeypatch, server):
     reg = yaml.safe_load(Path(os.environ["TTCBENCH_REGISTRY"]).read_text())
@@ -257,7 +284,12 @@ def test_a_damaged_pins_file_is_refused_not_dropped(registry):
     ({"up": {"path": "../../elsewhere", "files": [{"url": "https://example.org/a.zip"}]}},
      "dataset 'up': 'path': must be a folder inside the dataset's own"),
     ({"abs": {"path": "/etc", "files": [{"url": "https://example.org/a.zip"}]}},
-     "dataset 'abs': 'path': must be a folder inside the dataset's own")])
+     "dataset 'abs': 'path': must be a folder inside the dataset's own"),
+    ({"dots": {"files": [{"url": "https://example.org/a/.."}]}},
+     "must end with a file name (it ends with '..')"),
+    ({"mine": {"name": "kitti-2011_09_26_drive_0001",
+               "files": [{"url": "https://example.org/a.zip"}]}},
+     "dataset 'mine': 'name: kitti-2011_09_26_drive_0001' differs from its key")])
 def test_a_registry_entry_cannot_reach_another_datasets_folder(tmp_path, monkeypatch, entry,
                                                                  says):
     path = tmp_path / "reg.yaml"

@@ -1,4 +1,4 @@
-"""Input files a sequence names are read with a bound (ttcbench.inputs.read_text)."""
+"""Input files a sequence names are read with a bound (ttcbench.inputs): text and images."""
 
 from __future__ import annotations
 
@@ -6,9 +6,11 @@ import os
 from pathlib import Path
 
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from ttcbench.errors import DataError
-from ttcbench.inputs import read_text
+from ttcbench.inputs import check_image_size, image_size, read_text
 
 from .conftest import run_cli, write_config
 
@@ -45,4 +47,49 @@ def test_a_camera_file_that_is_a_device_is_refused_at_once(tmp_path: Path):
     res = run_cli("run", str(cfg), "--out", str(tmp_path / "out"))
     assert res.returncode == 2, res.stderr
     assert "camera file '/dev/zero' is not a regular file" in res.stderr
+    assert len(res.stderr.strip().splitlines()) == 1
+
+
+@settings(max_examples=40, deadline=None)
+@given(w=st.integers(1, 300), h=st.integers(1, 300),
+       ext=st.sampled_from([".png", ".jpg", ".bmp"]))
+def test_the_header_gives_the_size_opencv_encodes(w: int, h: int, ext: str):
+    import cv2
+    import numpy as np
+
+    ok, buf = cv2.imencode(ext, np.zeros((h, w, 3), np.uint8))
+    assert ok
+    assert image_size(buf.tobytes()) == (w, h)
+
+
+def _png_header(w: int, h: int) -> bytes:
+    """A PNG's signature and IHDR for ``w`` x ``h`` (no pixels: what a hostile file holds)."""
+    import struct
+    import zlib
+
+    ihdr = struct.pack(">IIBBBBB", w, h, 8, 2, 0, 0, 0)
+    chunk = b"IHDR" + ihdr
+    return (b"\x89PNG\r\n\x1a\n" + struct.pack(">I", len(ihdr)) + chunk
+            + struct.pack(">I", zlib.crc32(chunk)))
+
+
+def test_an_image_whose_header_is_huge_is_refused_undecoded(tmp_path: Path):
+    """A 20000x20000 PNG header decoded to 1.2 GB; the source now refuses it at once."""
+    import cv2
+    import numpy as np
+
+    with pytest.raises(DataError, match="is 20000x20000 pixels: more than"):
+        check_image_size(_png_header(20000, 20000), "image 'x.png'")
+    check_image_size(_png_header(4000, 3000), "image 'x.png'")  # a 12 Mpx camera: fine
+    imgs = tmp_path / "imgs"
+    imgs.mkdir()
+    for k in range(3):
+        cv2.imwrite(str(imgs / f"{k}.png"), np.zeros((8, 8, 3), np.uint8))
+    (imgs / "0.png").write_bytes(_png_header(20000, 20000))
+    cfg = write_config(tmp_path / "c.yaml", {
+        "name": "big", "segmenters": ["saturated"], "models": ["inverse-line"],
+        "sequences": [{"name": "a", "folder": {"path": "imgs", "focal_px": 100, "fps": 10}}]})
+    res = run_cli("run", str(cfg), "--out", str(tmp_path / "out"))
+    assert res.returncode == 2, res.stderr
+    assert "0.png' is 20000x20000 pixels" in res.stderr
     assert len(res.stderr.strip().splitlines()) == 1

@@ -1,23 +1,30 @@
-"""Reading the small text files a sequence names (detections, camera files, ground truth).
+"""Reading the files a sequence names (text and images), within bounds.
 
 :func:`read_text` refuses what is not a regular file (``/dev/zero`` as a detections file
 read until memory ran out; a FIFO blocks for ever) and a file over its size bound, with one
-line naming the file. Plugins read their own input files with it; the errors are
-:class:`~ttcbench.DataError` (exit 2, before any work).
+line naming the file. :func:`check_image_size` reads an encoded image's width and height from
+its header (PNG, JPEG, BMP) and refuses one of more than :data:`MAX_IMAGE_PIXELS` before it
+is decoded (a 20000x20000 PNG header decoded to 1.2 GB). Plugins read their own input files
+with them; the errors are :class:`~ttcbench.DataError`.
 """
 
 from __future__ import annotations
 
 import os
 import stat
+import struct
 from pathlib import Path
 
 from ttcbench.errors import DataError
 
-__all__ = ["MAX_TEXT_BYTES", "read_text"]
+__all__ = ["MAX_IMAGE_PIXELS", "MAX_TEXT_BYTES", "check_image_size", "image_size",
+           "read_text"]
 
 #: the largest text input by default: 64 MB (a million boxes of a long drive fit in it)
 MAX_TEXT_BYTES = 64 * 1024 * 1024
+#: the largest image by default: 100 megapixels (above any camera a robot carries; a frame
+#: of it is 300 MB as BGR)
+MAX_IMAGE_PIXELS = 100_000_000
 
 
 def read_text(path: Path, what: str, *, max_bytes: int = MAX_TEXT_BYTES) -> str:
@@ -43,3 +50,57 @@ def read_text(path: Path, what: str, *, max_bytes: int = MAX_TEXT_BYTES) -> str:
     except UnicodeDecodeError as exc:
         raise DataError(f"{what} '{path}' is not UTF-8 text ({exc.reason} at byte "
                         f"{exc.start})") from None
+
+
+def image_size(data: bytes) -> tuple[int, int] | None:
+    """(width, height) from the header of an encoded PNG, JPEG or BMP; None otherwise.
+
+    Only the header is read (the first kilobytes); a damaged header gives None.
+    """
+    try:
+        if data[:8] == b"\x89PNG\r\n\x1a\n" and data[12:16] == b"IHDR":
+            w, h = struct.unpack(">II", data[16:24])
+            return int(w), int(h)
+        if data[:2] == b"BM" and len(data) >= 26:
+            w, h = struct.unpack("<ii", data[18:26])
+            return abs(int(w)), abs(int(h))
+        if data[:2] == b"\xff\xd8":
+            return _jpeg_size(data)
+    except struct.error:
+        return None
+    return None
+
+
+def _jpeg_size(data: bytes) -> tuple[int, int] | None:
+    """The size in a JPEG's first start-of-frame marker (SOF0-SOF15 but DHT, JPG, DAC)."""
+    i = 2
+    while i + 9 < len(data):
+        if data[i] != 0xFF:
+            return None
+        marker = data[i + 1]
+        if marker == 0xFF:  # fill bytes
+            i += 1
+            continue
+        if marker in (0xD8, 0x01) or 0xD0 <= marker <= 0xD7:  # no length
+            i += 2
+            continue
+        (length,) = struct.unpack(">H", data[i + 2:i + 4])
+        if 0xC0 <= marker <= 0xCF and marker not in (0xC4, 0xC8, 0xCC):
+            h, w = struct.unpack(">HH", data[i + 5:i + 9])
+            return int(w), int(h)
+        i += 2 + length
+    return None
+
+
+def check_image_size(data: bytes, what: str, *, max_pixels: int = MAX_IMAGE_PIXELS) -> None:
+    """Refuse an encoded image whose header gives more than ``max_pixels`` pixels.
+
+    Raises
+    ------
+    DataError
+        Naming ``what``, its size and the bound.
+    """
+    size = image_size(data[:1 << 16])
+    if size is not None and size[0] * size[1] > max_pixels:
+        raise DataError(f"{what} is {size[0]}x{size[1]} pixels: more than {max_pixels} "
+                        "(a damaged or hostile header; no camera frame is that large)")

@@ -86,11 +86,30 @@ class _Progress:
 
 
 def _sha256(path: Path) -> str:
-    h = hashlib.sha256()
+    """The file's SHA-256, read at most :data:`MAX_DOWNLOAD_BYTES` far."""
+    h, read = hashlib.sha256(), 0
     with path.open("rb") as fh:
         for block in iter(lambda: fh.read(1 << 20), b""):
             h.update(block)
+            read += len(block)
+            if read > MAX_DOWNLOAD_BYTES:
+                raise DataError(f"'{path}' is larger than {MAX_DOWNLOAD_BYTES >> 30} GiB: no "
+                                "dataset file is that large")
     return h.hexdigest()
+
+
+def _placed_by_hand(here: Path) -> bool:
+    """Whether a regular file waits at ``here``; anything else there is refused.
+
+    A folder, a device or a pipe (a link to /dev/zero hashed forever) where the download goes
+    is one line naming it.
+    """
+    if not here.exists() and not here.is_symlink():
+        return False
+    if not here.is_file():
+        raise DataError(f"'{here}' is not a regular file (a folder, a device, a pipe or a "
+                        "broken link where the dataset's file goes): remove it and fetch again")
+    return True
 
 
 def _safe_members(names: list[str], dest: Path) -> None:
@@ -242,14 +261,20 @@ def fetch(ds: Dataset, cache: Path, say: Any = print) -> tuple[Path, bool]:
         for f in ds.files:
             want = f.sha256 or pins.get(f.url)
             here = drop / f.filename
-            by_user = here.is_file()
+            by_user = _placed_by_hand(here)
             say(f"using {here}" if by_user else f"fetching {f.url}")
-            if not by_user:
+            if by_user:  # used as it is: never replaced by a download behind the user's back
+                path = here
+            else:
                 downloaded.append(here)  # removed if the fetch fails: a file put there by hand
-            path = _download(f, want, drop, by_hand)
+                path = _download(f, want, drop, by_hand)
             got = _sha256(path)
-            if want and got != want:  # pooch checked already: a second line of defence
-                raise DataError(f"checksum mismatch for {f.url}: expected {want}, got {got}")
+            if want and got != want:  # pooch checked a download already: a second defence
+                whose = (f"'{here}' (put there by hand)" if by_user else f"the download of "
+                         f"{f.url}")
+                raise DataError(f"checksum mismatch: {whose} has sha256 {got}, the registry "
+                                f"gives {want}" + ("; remove it or download it again"
+                                                   if by_user else ""))
             if not want:
                 say(f"  recorded sha256 {got} (the registry gives none)")
             _unpack(path, f.unpack, tree)

@@ -37,7 +37,21 @@ class DataFile(BaseModel):
     @property
     def filename(self) -> str:
         """The last part of the URL."""
-        return self.url.rstrip("/").rsplit("/", 1)[-1]
+        return _last_part(self.url)
+
+    @field_validator("url")
+    @classmethod
+    def _names_a_file(cls, url: str) -> str:
+        # the last part names the file in the cache's downloads folder: '..' or '.' there
+        # would be the folder itself or its parent
+        name = _last_part(url)
+        if name in ("", ".", "..") or "\\" in name:
+            raise ValueError(f"must end with a file name (it ends with '{name}')")
+        return url
+
+
+def _last_part(url: str) -> str:
+    return url.split("?", 1)[0].split("#", 1)[0].rstrip("/").rsplit("/", 1)[-1]
 
 
 class Dataset(BaseModel):
@@ -70,6 +84,9 @@ def _read(text: str, where: str) -> dict[str, Dataset]:
     for name, entry in doc.items():
         if not isinstance(entry, dict):
             raise ConfigError(f"{where}: '{name}' must be a mapping with 'files'")
+        if "name" in entry and entry["name"] != name:  # the key names the cache's folder
+            raise ConfigError(f"{where}: dataset '{name}': 'name: {entry['name']}' differs "
+                              "from its key, which is its name; remove 'name'")
         try:
             out[str(name)] = Dataset.model_validate({"name": str(name), **entry})
         except pydantic.ValidationError as exc:

@@ -10,6 +10,8 @@ import cv2
 import numpy as np
 from numpy.typing import NDArray
 
+from ttcbench.inputs import check_image_size
+
 __all__ = ["natural_key", "read_bgr8", "to_bgr8"]
 
 
@@ -37,10 +39,18 @@ def to_bgr8(img: NDArray[Any]) -> NDArray[np.uint8]:
 
 
 def read_bgr8(path: Path) -> NDArray[np.uint8] | None:
-    """Read an image as BGR uint8; None if it is unreadable or truncated."""
+    """Read an image as BGR uint8; None if it is unreadable or truncated.
+
+    Raises
+    ------
+    DataError
+        An image whose header gives more pixels than :data:`ttcbench.inputs.MAX_IMAGE_PIXELS`
+        (refused before it is decoded).
+    """
     data = np.fromfile(str(path), dtype=np.uint8) if path.is_file() else None
     if data is None or data.size == 0:
         return None
+    check_image_size(data[:1 << 16].tobytes(), f"image '{path}'")
     img = cv2.imdecode(data, cv2.IMREAD_UNCHANGED)
     if img is None or img.size == 0:
         return None

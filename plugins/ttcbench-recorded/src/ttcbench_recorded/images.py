@@ -17,6 +17,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ttcbench.errors import DataError
+from ttcbench.inputs import MAX_IMAGE_PIXELS, check_image_size
 
 __all__ = ["ENCODINGS", "decode_compressed", "decode_raw", "read_image", "to_bgr8"]
 
@@ -46,8 +47,19 @@ def to_bgr8(img: NDArray[Any]) -> Image:
 
 
 def read_image(path: Path) -> Image | None:
-    """An image file as BGR uint8, or None when it cannot be read."""
-    img = cv2.imread(str(path), cv2.IMREAD_UNCHANGED)
+    """An image file as BGR uint8, or None when it cannot be read.
+
+    Raises
+    ------
+    DataError
+        An image whose header gives more pixels than ttcbench's bound (refused undecoded).
+    """
+    try:
+        data = np.fromfile(str(path), dtype=np.uint8)
+    except OSError:
+        return None
+    check_image_size(data[:1 << 16].tobytes(), f"image '{path}'")
+    img = cv2.imdecode(data, cv2.IMREAD_UNCHANGED) if data.size else None
     return None if img is None else to_bgr8(img)
 
 
@@ -63,6 +75,9 @@ def decode_raw(encoding: str, height: int, width: int, step: int, data: NDArray[
     if encoding not in _LAYOUT:
         raise DataError(f"image encoding '{encoding}' is not supported "
                         f"(supported: {', '.join(ENCODINGS)})")
+    if width * height > MAX_IMAGE_PIXELS:
+        raise DataError(f"image message of {width}x{height} pixels: more than "
+                        f"{MAX_IMAGE_PIXELS}")
     channels, kind = _LAYOUT[encoding]
     dtype = np.dtype(kind).newbyteorder(">" if bigendian else "<")
     row = width * channels * dtype.itemsize
@@ -82,5 +97,6 @@ def decode_raw(encoding: str, height: int, width: int, step: int, data: NDArray[
 
 def decode_compressed(data: NDArray[np.uint8]) -> Image | None:
     """A ``sensor_msgs/CompressedImage`` payload (JPEG, PNG) as BGR uint8, None if corrupt."""
+    check_image_size(bytes(data[:1 << 16]), "a compressed image message")
     img = cv2.imdecode(np.asarray(data, dtype=np.uint8), cv2.IMREAD_UNCHANGED)
     return None if img is None else to_bgr8(img)
