@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import csv
 import os
 import re
 import shlex
@@ -62,23 +63,36 @@ def test_the_readme_commands_run_verbatim_on_a_fresh_copy(tmp_path: Path, host):
     repo = _fresh_copy(tmp_path / "repo")
     env = {**os.environ, "TTCBENCH_DATA": str(data_dir(ROOT / "configs"))}
     has_can = (Path(env["TTCBENCH_DATA"]) / "real" / "byu_can" / "gt.csv").is_file()
+    # `pip install` puts the plugin in a folder of its own on the path, not in the
+    # environment the other tests share
+    site = tmp_path / "site"
+    env.update(PIP_TARGET=str(site), PIP_NO_DEPS="1", PIP_NO_BUILD_ISOLATION="0",
+               PIP_NO_INDEX="1", PYTHONPATH=os.pathsep.join(
+                   p for p in (str(site), os.environ.get("PYTHONPATH", "")) if p))
     before = _tree(repo / "results")
-    ran = 0
+    ran, said = 0, {}
     for title in RUN_SECTIONS:
         for words in _commands(title):
-            assert Path(words[0]).name == "ttcbench", words
+            assert Path(words[0]).name in ("ttcbench", "pip"), words
             if "configs/real.yaml" in words and not has_can:
                 continue  # the real can is not on this machine: the command says so itself
-            res = subprocess.run([sys.executable, "-m", "ttcbench", *words[1:]], cwd=repo,
+            tool = ["-m", "pip"] if words[0] == "pip" else ["-m", "ttcbench"]
+            res = subprocess.run([sys.executable, *tool, *words[1:]], cwd=repo,
                                  env=env, capture_output=True, text=True, timeout=900,
                                  check=False)
             assert res.returncode == 0, f"{shlex.join(words)}:\n{res.stderr[-3000:]}"
+            said[words[1]] = res.stdout
             ran += 1
-    assert ran >= 7
+    assert ran >= 8
     runs = sorted(p.name.split("-")[0] for p in (repo / "runs").iterdir())
     assert runs == ["paper", "paper", "quick"], runs  # default folders, one per run
-    assert (repo / "board" / "leaderboard.csv").is_file()
     assert _tree(repo / "results") == before  # no command wrote into the committed results
+    # the submitted plugin is on the merged board, ranked among the suite's own models, and
+    # compared with a built-in
+    with (repo / "board" / "leaderboard.csv").open() as fh:
+        rows = {(r["segmenter"], r["model"]): r for r in csv.DictReader(fh)}
+    assert rows[("color", "twopoint")]["rank"] and ("color", "scalar-kalman") in rows
+    assert "color / twopoint" in said["compare"]
 
 
 def _tree(folder: Path) -> dict[str, tuple[int, int]]:

@@ -6,7 +6,7 @@ from pathlib import Path
 import pytest
 
 from ttcbench._run.resolve import parse_config
-from ttcbench._run.select import Selection, apply_overrides, select
+from ttcbench._run.select import Selection, add_plugins, apply_overrides, parse_addition, select
 from ttcbench.errors import ConfigError
 
 from .conftest import run_cli, short_scene, write_config
@@ -38,11 +38,38 @@ def test_a_set_walks_keys_indices_sequence_names_and_plugin_names():
     ("sequences.5.name=x", "sequences has 2 items (got index 5)"),
     ("name.x=1", "name is a value, not a section"),
     ("metrics.rank_by=[1", "--set 'metrics.rank_by=[1'"),
+    # an entry of a plugin list is never replaced silently (models.-1=NAME replaced the last)
+    ("models.-1=imm", "would replace models[-1] ('twopoint') with 'imm'"),
+    ("models.inverse-line=imm", "add a plugin with --add-models NAME"),
 ])
 def test_a_bad_set_is_one_line_naming_it(item: str, says: str):
     with pytest.raises(ConfigError, match=None) as err:
         apply_overrides(DOC, [item])
     assert says in str(err.value)
+
+
+def test_a_mapping_set_on_a_plugin_entry_is_its_parameters():
+    """``models.NAME={...}`` made a plugin named after the first parameter."""
+    out = apply_overrides(DOC, ["models.inverse-line={window: 5}", "models.2={gap: 5, x: 1}"])
+    assert out["models"][0] == {"inverse-line": {"window": 5}}
+    assert out["models"][2] == {"twopoint": {"gap": 5, "x": 1}}  # merged into its own
+
+
+def test_an_addition_is_a_plugin_entry_with_yaml_values():
+    assert parse_addition("imm", "--add-models") == {"imm": {}}
+    assert parse_addition("my:a=[1, 2],b={c: 3},s='x,y',f=0.5", "--add-models") == {
+        "my": {"a": [1, 2], "b": {"c": 3}, "s": "x,y", "f": 0.5}}
+    for bad in (":a=1", "m:a", "m:a=[1"):
+        with pytest.raises(ConfigError, match="--add-models"):
+            parse_addition(bad, "--add-models")
+
+
+def test_added_plugins_join_the_suite_and_survive_a_selection(host):
+    data = add_plugins(DOC, "models", [{"twopoint": {"gap": 7}}])
+    config = parse_config(data, host, selection=Selection(models=("inverse-line",),
+                                                          added_models=1))
+    assert [m.label for m in config.models] == ["inverse-line", "twopoint(gap=7)"]
+    assert len(DOC["models"]) == 3  # the document is not changed
 
 
 def test_an_override_meets_the_configs_own_checks(host):

@@ -123,12 +123,21 @@ def _cmd_plugins(strict: bool) -> int:
 
 
 def _cmd_suites() -> int:
+    import shutil
+    import textwrap
+
     from ttcbench._run.suites import suites
 
     found = suites()
     width = max((len(n) for n in found), default=0)
-    for name, (path, text) in found.items():
-        print(f"  {name:<{width}}  {text[:100 - width - 4] or path}")
+    room = max(min(shutil.get_terminal_size((100, 24)).columns, 100) - width - 4, 30)
+    for name, (_, text) in found.items():
+        # wrapped at word boundaries (it was cut mid-word); no description is said so, never
+        # replaced by the file's path on this machine
+        lines = textwrap.wrap(text, room) or ["(no description)"]
+        print(f"  {name:<{width}}  {lines[0]}")
+        for line in lines[1:]:
+            print(f"  {'':<{width}}  {line}")
     if not found:
         print("  (none: this installation carries no configs/)")
     return 0

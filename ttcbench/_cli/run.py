@@ -33,6 +33,11 @@ def add_run_parser(sub: Any, timeout: Any) -> None:
                        ("--segmenters", "segmenter labels"), ("--models", "model labels")):
         sel.add_argument(flag, type=patterns, action="append", default=[], metavar="PATTERN",
                          help=f"only the {what} that match")
+    for kind in ("models", "segmenters"):
+        sel.add_argument(f"--add-{kind}", action="append", default=[],
+                         metavar="NAME[:KEY=VALUE,...]", dest=f"add_{kind}",
+                         help=f"add an installed plugin to the config's {kind} (repeatable), "
+                         "e.g. my-model or imm:label=imm-fast,p_switch=0.1")
     sel.add_argument("--set", action="append", default=[], metavar="KEY.PATH=VALUE",
                      dest="overrides", help="override a config value (YAML), e.g. "
                      "metrics.rank_by=rte_median or sequences.red-cylinder.synthetic.frames=60")
@@ -101,7 +106,7 @@ def cmd_run(args: argparse.Namespace) -> int:
     from ttcbench._run.progress import Progress
     from ttcbench._run.resolve import load_config
     from ttcbench._run.runner import run
-    from ttcbench._run.select import Selection
+    from ttcbench._run.select import Selection, parse_addition
     from ttcbench._run.suites import config_path
     from ttcbench.errors import ConfigError
 
@@ -109,10 +114,14 @@ def cmd_run(args: argparse.Namespace) -> int:
         raise ConfigError(f"--columns: unknown metric(s) {', '.join(check_columns(args.columns))}")
     options = _options(args)
     host = load_plugins(strict=args.strict_plugins or None)
+    added = {kind: [parse_addition(text, f"--add-{kind}") for text in getattr(args, f"add_{kind}")]
+             for kind in ("models", "segmenters")}
     config = load_config(config_path(args.config), host, overrides=args.overrides,
-                         selection=Selection(_flat(args.sequences), _flat(args.segmenters),
-                                             _flat(args.models)),
-                         cell_timeout_s=args.cell_timeout)
+                         selection=Selection(
+                             _flat(args.sequences), _flat(args.segmenters), _flat(args.models),
+                             added_segmenters=len(added["segmenters"]),
+                             added_models=len(added["models"])),
+                         cell_timeout_s=args.cell_timeout, additions=added)
     if args.params is not None:
         from ttcbench._run.tuned import apply_tuned
 

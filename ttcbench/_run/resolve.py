@@ -9,7 +9,7 @@ work. Every error is a :class:`~ttcbench.ConfigError` naming the key path at fau
 from __future__ import annotations
 
 import contextlib
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from functools import partial
 from pathlib import Path
@@ -33,7 +33,7 @@ from ttcbench._run.schema import (
     prepare,
     validate_document,
 )
-from ttcbench._run.select import Selection, apply_overrides, select
+from ttcbench._run.select import Selection, add_plugins, apply_overrides, select
 from ttcbench._run.source_setup import built_source, setup_timeout
 from ttcbench._score.metrics import MetricsOptions
 from ttcbench._yaml import MAX_NODES, load_yaml
@@ -132,17 +132,20 @@ def read_yaml(path: Path) -> Any:
 
 
 def load_config(path: str | Path, host: PluginHost, overrides: Sequence[str] = (),
-                selection: Selection | None = None, cell_timeout_s: CellLimit | None = None
-                ) -> RunConfig:
+                selection: Selection | None = None, cell_timeout_s: CellLimit | None = None,
+                additions: Mapping[str, Sequence[dict[str, Any]]] | None = None) -> RunConfig:
     """Read, validate and resolve the YAML config at ``path``.
 
     ``overrides`` are ``KEY.PATH=VALUE`` edits applied before validation
-    (:func:`~ttcbench._run.select.apply_overrides`); ``selection`` keeps the items it matches
-    before the checks that pair segmenters with sequences (a segmenter left out is not asked
-    whether it can measure a sequence).
+    (:func:`~ttcbench._run.select.apply_overrides`); ``additions`` plugin entries appended to
+    the config's ``models`` or ``segmenters`` after them (``--add-models``); ``selection``
+    keeps the items it matches before the checks that pair segmenters with sequences (a
+    segmenter left out is not asked whether it can measure a sequence).
     """
     path = Path(path)
     data = apply_overrides(read_yaml(path), overrides)
+    for kind, entries in (additions or {}).items():
+        data = add_plugins(data, kind, entries)
     config = parse_config(data, host, base_dir=path.parent, selection=selection,
                           cell_timeout_s=cell_timeout_s)
     config.path = path
