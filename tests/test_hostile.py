@@ -156,6 +156,8 @@ COMPARE = [Case("compare", "B's pair lost a sequence, --fail-on-regression",
 
 DATA = [Case("data", "a binary registry", ("data", "list", "--registry", "{w}/binary.yaml"), 2,
              "binary.yaml"),
+        Case("data", "a registry that is a device (read for ever before)",
+             ("data", "list", "--registry", "/dev/zero"), 2, "is not a regular file"),
         Case("data", "a registry alias bomb", ("data", "list", "--registry", "{w}/bomb.yaml"),
              2, "alias"),
         Case("data", "a registry path out of the cache",

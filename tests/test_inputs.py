@@ -93,3 +93,34 @@ def test_an_image_whose_header_is_huge_is_refused_undecoded(tmp_path: Path):
     assert res.returncode == 2, res.stderr
     assert "0.png' is 20000x20000 pixels" in res.stderr
     assert len(res.stderr.strip().splitlines()) == 1
+
+
+def test_a_damaged_png_and_a_huge_true_ttc_print_nothing_but_the_note(tmp_path: Path):
+    """libpng printed 'libpng error: bad adaptive filter value' on the terminal (no newline)."""
+    import cv2
+    import numpy as np
+
+    imgs = tmp_path / "imgs"
+    imgs.mkdir()
+    for k in range(12):
+        img = np.full((60, 80, 3), 200, np.uint8)
+        img[20:40, 30:50] = (30, 30, 220)
+        cv2.imwrite(str(imgs / f"{k:03d}.png"), img)
+    ok, buf = cv2.imencode(".png", np.random.default_rng(0).integers(0, 255, (60, 80, 3),
+                                                                    dtype=np.uint8))
+    damaged = bytearray(buf.tobytes())
+    for i in range(60, len(damaged), 7):
+        damaged[i] ^= 0x55
+    (imgs / "007.png").write_bytes(bytes(damaged))
+    (tmp_path / "gt.csv").write_text("frame,ttc_frames\n" + "".join(f"{k},1e308\n"
+                                                                   for k in range(12)))
+    cfg = write_config(tmp_path / "c.yaml", {
+        "name": "dmg", "segmenters": ["saturated"], "models": ["inverse-line"],
+        "sequences": [{"name": "a", "folder": {"path": "imgs", "focal_px": 100, "fps": 10,
+                                               "ground_truth": "gt.csv"}}]})
+    for workers in ("0", "1"):
+        res = run_cli("run", str(cfg), "--out", str(tmp_path / f"out{workers}"), "--quiet",
+                      "--no-plots", "--workers", workers)
+        assert res.returncode == 0, res.stderr
+        assert "1 of 12 frames unreadable" in res.stderr
+        assert "libpng" not in res.stderr and "Warning" not in res.stderr, res.stderr

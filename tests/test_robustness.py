@@ -58,6 +58,9 @@ BAD_CONFIGS = [
     (_good(sequences=[{"name": "a", "video": {"path": "img%03d.png", "focal_px": 500}}]),
      "img%03d.png'"),
     (_good(run={"cell_timeout_s": -1}), "'cell_timeout_s' must be > 0"),
+    # said once: "'cell_timeout_s': 'cell_timeout_s' must be ... (got 0) (got 0.0)" before
+    (_good(run={"cell_timeout_s": 0}), "run: 'cell_timeout_s' must be > 0, 'auto' or 'none' "
+                                       "(got 0)\n"),
     (_good(run={"cell_timout_s": 5}), "did you mean 'cell_timeout_s'?"),
     (_good(sequences=[{"name": "../evil", "synthetic": short_scene()}]), "sequences[0].name"),
     (_good(segmenters=[{"saturated": {"s_min": 300}}]), "'s_min' must be <= 255 (got 300)"),

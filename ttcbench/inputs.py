@@ -10,15 +10,18 @@ with them; the errors are :class:`~ttcbench.DataError`.
 
 from __future__ import annotations
 
+import contextlib
 import os
 import stat
 import struct
+from collections.abc import Iterator
 from pathlib import Path
+from typing import Any
 
 from ttcbench.errors import DataError
 
-__all__ = ["MAX_IMAGE_PIXELS", "MAX_TEXT_BYTES", "check_image_size", "image_size",
-           "read_text"]
+__all__ = ["MAX_IMAGE_PIXELS", "MAX_TEXT_BYTES", "check_image_size", "decode_image",
+           "image_size", "read_text"]
 
 #: the largest text input by default: 64 MB (a million boxes of a long drive fit in it)
 MAX_TEXT_BYTES = 64 * 1024 * 1024
@@ -104,3 +107,41 @@ def check_image_size(data: bytes, what: str, *, max_pixels: int = MAX_IMAGE_PIXE
     if size is not None and size[0] * size[1] > max_pixels:
         raise DataError(f"{what} is {size[0]}x{size[1]} pixels: more than {max_pixels} "
                         "(a damaged or hostile header; no camera frame is that large)")
+
+
+def decode_image(data: Any, what: str, *, max_pixels: int = MAX_IMAGE_PIXELS) -> Any:
+    """An encoded image (bytes or a uint8 array) decoded by OpenCV as it is stored, or None.
+
+    Refused first when its header is too large (:func:`check_image_size`). What the image
+    libraries print about a damaged file (``libpng error: bad adaptive filter value``, on the
+    process's own stderr, with no newline) is kept off the terminal: the caller reports the
+    unreadable frame itself.
+    """
+    import cv2
+    import numpy as np
+
+    buf = np.frombuffer(data, np.uint8) if isinstance(data, (bytes, bytearray)) else \
+        np.asarray(data, np.uint8)
+    if buf.size == 0:
+        return None
+    check_image_size(buf[:1 << 16].tobytes(), what, max_pixels=max_pixels)
+    with _native_stderr_off():
+        img = cv2.imdecode(buf, cv2.IMREAD_UNCHANGED)
+    return None if img is None or img.size == 0 else img
+
+
+@contextlib.contextmanager
+def _native_stderr_off() -> Iterator[None]:
+    """File descriptor 2 pointed at /dev/null for the block (C libraries write there)."""
+    try:
+        saved = os.dup(2)
+    except OSError:  # no stderr at all: nothing to keep quiet
+        yield
+        return
+    try:
+        with open(os.devnull, "wb") as null:
+            os.dup2(null.fileno(), 2)
+        yield
+    finally:
+        os.dup2(saved, 2)
+        os.close(saved)

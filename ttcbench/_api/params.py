@@ -122,7 +122,12 @@ def _describe(err: dict[str, Any], cls: type[pydantic.BaseModel], sections: bool
     msg = str(err["msg"]).removeprefix("Value error, ")
     if not full and kind == "value_error":  # a check across options: its message says it all
         return msg
-    return f"'{loc}': {msg[:1].lower()}{msg[1:]} (got {got!r})"
+    # a validator's own message may say what it got already: "(got 0) (got 0)" otherwise
+    tail = "" if "(got " in msg else f" (got {got!r})"
+    key = f"'{err['loc'][-1]}'" if err["loc"] else ""
+    if key and msg.startswith(key):  # it names its key itself: "'x': 'x' must be" otherwise
+        return f"'{loc}'{msg[len(key):]}{tail}"
+    return f"'{loc}': {msg[:1].lower()}{msg[1:]}{tail}"
 
 
 def format_validation_error(exc: pydantic.ValidationError, cls: type[pydantic.BaseModel],

@@ -17,10 +17,13 @@ from pydantic import BaseModel, ConfigDict, Field, field_validator
 from ttcbench._api.params import format_validation_error
 from ttcbench._paths import cache_dir
 from ttcbench._yaml import load_yaml
-from ttcbench.errors import ConfigError
+from ttcbench.errors import ConfigError, DataError
+from ttcbench.inputs import read_text
 
 __all__ = ["RESERVED", "DataFile", "Dataset", "cache_dir", "load_registry"]
 
+#: the largest registry file read (a registry lists datasets: a few kilobytes each)
+MAX_REGISTRY_BYTES = 4 * 1024 * 1024
 #: names of the cache's own entries (downloads, checksum pins, derived speed profiles)
 RESERVED = frozenset({"downloads", "pins.json", "profiles"})
 
@@ -102,13 +105,10 @@ def load_registry(extra: list[Path] | None = None) -> dict[str, Dataset]:
     env = [Path(p) for p in os.environ.get("TTCBENCH_REGISTRY", "").split(os.pathsep) if p]
     builtin = set(out)
     for path in [*env, *(extra or [])]:
-        try:
-            text = path.read_text(encoding="utf-8-sig")
-        except UnicodeDecodeError as exc:
-            raise ConfigError(f"registry '{path}' is not UTF-8 text ({exc.reason} at byte "
-                              f"{exc.start})") from None
-        except OSError as exc:
-            raise ConfigError(f"cannot read registry '{path}': {exc.strerror or exc}") from None
+        try:  # bounded: a registry that is /dev/zero or a FIFO is one line, not a hang
+            text = read_text(path, "registry", max_bytes=MAX_REGISTRY_BYTES)
+        except DataError as exc:
+            raise ConfigError(str(exc)) from None
         mine = _read(text, str(path))
         taken = sorted(set(mine) & RESERVED)
         if taken:

@@ -10,7 +10,7 @@ import cv2
 import numpy as np
 from numpy.typing import NDArray
 
-from ttcbench.inputs import check_image_size
+from ttcbench.inputs import decode_image
 
 __all__ = ["natural_key", "read_bgr8", "to_bgr8"]
 
@@ -48,10 +48,5 @@ def read_bgr8(path: Path) -> NDArray[np.uint8] | None:
         (refused before it is decoded).
     """
     data = np.fromfile(str(path), dtype=np.uint8) if path.is_file() else None
-    if data is None or data.size == 0:
-        return None
-    check_image_size(data[:1 << 16].tobytes(), f"image '{path}'")
-    img = cv2.imdecode(data, cv2.IMREAD_UNCHANGED)
-    if img is None or img.size == 0:
-        return None
-    return to_bgr8(img)
+    img = None if data is None else decode_image(data, f"image '{path}'")
+    return None if img is None else to_bgr8(img)

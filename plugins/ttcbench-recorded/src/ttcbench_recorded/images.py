@@ -17,7 +17,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ttcbench.errors import DataError
-from ttcbench.inputs import MAX_IMAGE_PIXELS, check_image_size
+from ttcbench.inputs import MAX_IMAGE_PIXELS, decode_image
 
 __all__ = ["ENCODINGS", "decode_compressed", "decode_raw", "read_image", "to_bgr8"]
 
@@ -58,8 +58,7 @@ def read_image(path: Path) -> Image | None:
         data = np.fromfile(str(path), dtype=np.uint8)
     except OSError:
         return None
-    check_image_size(data[:1 << 16].tobytes(), f"image '{path}'")
-    img = cv2.imdecode(data, cv2.IMREAD_UNCHANGED) if data.size else None
+    img = decode_image(data, f"image '{path}'")
     return None if img is None else to_bgr8(img)
 
 
@@ -97,6 +96,5 @@ def decode_raw(encoding: str, height: int, width: int, step: int, data: NDArray[
 
 def decode_compressed(data: NDArray[np.uint8]) -> Image | None:
     """A ``sensor_msgs/CompressedImage`` payload (JPEG, PNG) as BGR uint8, None if corrupt."""
-    check_image_size(bytes(data[:1 << 16]), "a compressed image message")
-    img = cv2.imdecode(np.asarray(data, dtype=np.uint8), cv2.IMREAD_UNCHANGED)
+    img = decode_image(data, "a compressed image message")
     return None if img is None else to_bgr8(img)
