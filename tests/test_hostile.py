@@ -124,6 +124,12 @@ RUN = [Case("run", "--cell-timeout 1e308", _run("good", "--cell-timeout", "1e308
        Case("run", "--resume without --out", ("run", "{w}/good.yaml", "--resume"), 2,
             "--resume needs --out"),
        Case("run", "--out is a file", _run("good", out="{w}/a-file"), 2, "not a directory"),
+       # both failed after every cell had run (IsADirectoryError; the source blamed)
+       Case("run", "a folder named predictions.csv in --out",
+            _run("good", out="{w}/occupied/dir"), 2, "'predictions.csv' is not a regular file",
+            absent="occupied/dir/cells"),
+       Case("run", "a file named cells in --out", _run("good", out="{w}/occupied/file"), 2,
+            "'cells' is not a folder", absent="occupied/file/cache"),
        Case("run", "a config that is an alias bomb", _run("bomb"), 2, "alias",
             absent="out/bomb"),
        Case("run", "a config in binary", _run("binary"), 2, "UTF-8", absent="out/binary"),
@@ -225,6 +231,9 @@ def build_world(w: Path, env: dict[str, str]) -> None:
     (w / "escape.yaml").write_text(yaml.safe_dump({"evil": {"path": "../../etc", "files": [
         {"url": "https://example.invalid/x.zip"}]}}))
     (w / "a-file").write_text("not a folder")
+    (w / "occupied" / "dir" / "predictions.csv").mkdir(parents=True)
+    (w / "occupied" / "file").mkdir()
+    (w / "occupied" / "file" / "cells").write_text("not a folder")
     (w / "empty").mkdir()
     runs = w / "runs"
     config("suite-a", _suite("suite"))

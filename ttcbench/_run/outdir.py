@@ -41,6 +41,8 @@ OUTPUT_FILES = ("predictions.csv", "leaderboard.csv", "leaderboard.md", "metrics
                 "timings.csv", "run.json", "errors.log", "scenarios.md", "forecasts.md",
                 "segmenters.csv", "segmenters.md", "warnings.csv", "warnings.md",
                 "warnings_per_sequence.csv", "report.html")
+#: the folders a run keeps in its folder
+OUTPUT_FOLDERS = ("cells", "cache", "plots")
 _FINGERPRINT = ".ttcbench-config.json"
 #: config sections that do not change what the cells hold
 _NOT_CONTENT = ("output", "run", "description")
@@ -132,7 +134,13 @@ class OutputFolder:
         return data if isinstance(data, dict) else None
 
     def begin(self, config: dict[str, Any], resume: bool) -> None:
-        """Check ``--resume`` against the recorded config, and record this run's."""
+        """Check ``--resume`` against the recorded config, and record this run's.
+
+        A name the run writes that holds something of the other kind (a folder named
+        ``predictions.csv``, a file named ``cells``) is refused here, before any work: it
+        failed after every cell had run, or blamed the source.
+        """
+        self._check_names()
         mine = {k: v for k, v in config.items() if k not in _NOT_CONTENT}
         before = self._recorded()
         if resume and before is not None and before != mine:
@@ -141,6 +149,20 @@ class OutputFolder:
                               "without --resume to start over")
         atomic_write_text(self.path / _FINGERPRINT, json.dumps(mine, indent=1, sort_keys=True,
                                                                default=str))
+
+    def _check_names(self) -> None:
+        for name in OUTPUT_FILES:
+            path = self.path / name
+            if path.exists() and not path.is_file():
+                raise ConfigError(f"--out '{self.path}': '{name}' is not a regular file (a "
+                                  "folder or a device where the run writes it); "
+                                  "remove it or give another folder")
+        for name in OUTPUT_FOLDERS:
+            path = self.path / name
+            if path.exists() and not path.is_dir():
+                raise ConfigError(f"--out '{self.path}': '{name}' is not a folder (the run "
+                                  "keeps its cells, cache and plots in folders of these "
+                                  "names); remove it or give another folder")
 
     def clear_stale(self, figures: set[str] | None, summary: bool = True) -> None:
         """Remove an earlier run's tables and records, and the figures not in ``figures``.
