@@ -147,7 +147,8 @@ def test_leaderboard_refuses_to_write_into_a_run_or_a_locked_folder(runs, tmp_pa
 
 def test_a_fallback_ranking_reaches_the_plot_the_tables_and_the_page(tmp_path, monkeypatch):
     """The configured metric is empty for every row (true TTC > 3 s throughout): the board is
-    ranked by the fallback, and so are leaderboard.md, run.json, report.html and the chart."""
+    ranked by the next of the chain (rte_median_range), and so are leaderboard.md, run.json,
+    report.html and the chart."""
     from ttcbench._cli import main
     from ttcbench._report import plots
 
@@ -164,9 +165,43 @@ def test_a_fallback_ranking_reaches_the_plot_the_tables_and_the_page(tmp_path, m
         "sequences": [{"name": "far", "synthetic": scene}]})
     out = tmp_path / "out"
     assert main(["run", str(cfg), "--out", str(out), "--quiet", "--workers", "1"]) == 0
-    assert charted == ["rte_median"]
-    assert json.loads((out / "run.json").read_text())["ranked_by"] == "rte_median"
-    assert "Ranked by `rte_median`" in (out / "leaderboard.md").read_text()
+    assert charted == ["rte_median_range"]
+    assert json.loads((out / "run.json").read_text())["ranked_by"] == "rte_median_range"
+    assert "Ranked by `rte_median_range`" in (out / "leaderboard.md").read_text()
     head = (out / "leaderboard.md").read_text().splitlines()[0].split(" | ")
-    assert head[3] == "rte_median (%) [CI]"  # the ranking column, beside the model
-    assert "Ranked by <code>rte_median</code>;" in (out / "report.html").read_text()
+    assert head[3] == "rte_median_range (%) [CI]"  # the ranking column, beside the model
+    assert "Ranked by <code>rte_median_range</code>;" in (out / "report.html").read_text()
+
+
+def test_footage_without_ground_truth_is_shown_unranked_everywhere(tmp_path):
+    """Own footage with no ground truth got ranks 1-12 in config order and 'Best: color /
+    imm, rte_median -.'; now no output ranks or names a best pair."""
+    import cv2
+    import numpy as np
+
+    from ttcbench._cli import main
+    from ttcbench._score.board import read_board
+
+    imgs = tmp_path / "imgs"
+    imgs.mkdir()
+    for k in range(15):
+        img = np.full((60, 80, 3), 200, np.uint8)
+        img[25 - k // 2:35 + k // 2, 35 - k // 2:45 + k // 2] = (30, 30, 220)
+        cv2.imwrite(str(imgs / f"{k:03d}.png"), img)
+    cfg = write_config(tmp_path / "c.yaml", {
+        "name": "own", "segmenters": ["saturated"], "models": ["inverse-line", "twopoint"],
+        "sequences": [{"name": "a", "folder": {"path": "imgs", "focal_px": 100, "fps": 10}}]})
+    out = tmp_path / "out"
+    res = run_cli("run", str(cfg), "--out", str(out), "--workers", "1")
+    assert res.returncode == 0, res.stderr
+    assert "Not ranked" in res.stdout and "nothing is ranked" in res.stderr
+    assert "no confidence intervals" not in res.stderr  # none was computed: nothing to say
+    board = read_board(out)
+    assert not board.ranked and [r.model for r in board] == ["inverse-line", "twopoint"]
+    assert all(r.value("forecast_rate") > 0 for r in board), [dict(r) for r in board]
+    with (out / "leaderboard.csv").open() as fh:
+        assert {r["rank"] for r in csv.DictReader(fh)} == {""}
+    page = (out / "report.html").read_text()
+    assert "Best" not in page and "Not ranked" in page
+    assert (out / "leaderboard.md").read_text().startswith("Not ranked")
+    assert main(["recommend", str(out)]) == 2

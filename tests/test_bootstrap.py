@@ -82,7 +82,7 @@ def test_an_empty_or_constant_ranking_metric_falls_back():
     by, note = ranking_metric(rows, "rte_median_0_1s")
     assert by == FALLBACK_RANK
     assert "'rte_median_0_1s' is empty for every row" in note and "[0, 1) s" in note
-    same = [{"status": "ok", "missed_warnings": 0.0}, {"status": "ok", "missed_warnings": 0.0}]
+    same = [{"status": "ok", "missed_warnings": 0.0, "rte_median": v} for v in (0.2, 0.1)]
     by, note = ranking_metric(same, "missed_warnings")
     assert by == FALLBACK_RANK and "is 0 for every row" in note
     assert ranking_metric(rows, "rte_median") == ("rte_median", None)
@@ -111,3 +111,19 @@ def test_a_run_notes_the_fallback(host, tmp_path: Path):
     with (tmp_path / "leaderboard.csv").open() as fh:
         row = next(csv.DictReader(fh))
     assert {"rank_range", "p_worse_than_best", "rte_median_ci_lo", "rte_median_ci_hi"} <= set(row)
+
+
+def test_the_fallback_follows_the_chain_and_nothing_scored_ranks_nothing():
+    """A real drive (true TTC 5-13 s) has no 1-3 s frame: rte_median_range ranks, as the
+    KITTI suites rank (it fell straight to rte_median); no frame at all: no ranking."""
+    rows = [{"status": "ok", "rte_median_1_3s": math.nan, "rte_median_range": v,
+             "rte_median": 0.3} for v in (0.2, 0.1)]
+    by, note = ranking_metric(rows, "rte_median_1_3s")
+    assert by == "rte_median_range" and "ranked by 'rte_median_range' instead" in note
+    empty = [{"status": "ok", "rte_median_1_3s": math.nan, "rte_median_range": math.nan,
+              "rte_median": math.nan}] * 2
+    by, note = ranking_metric(empty, "rte_median_1_3s")
+    assert by is None and "nothing is ranked" in note
+    # the last resort ranks even when it is the same everywhere (every pair at 100 %)
+    flat = [{"status": "ok", "rte_median": 1.0}] * 2
+    assert ranking_metric(flat, "rte_median") == ("rte_median", None)

@@ -98,4 +98,4 @@ def test_the_cheapest_of_the_pairs_sharing_rank_1_breaks_the_tie_and_dev_only_is
     text = recommendation_markdown(boards, recommend(boards))
     assert "drive (dev only): rank" in text and "rendered: rank" in text
     assert "Tie-breaker: 2 pairs share rank 1 on every board" in text
-    assert "the cheapest is color / imm (4.5 ms a frame)" in text
+    assert "the cheapest is color / imm (4.50 ms a frame)" in text

@@ -112,3 +112,21 @@ def test_a_run_writes_metrics_json_and_summary_txt_that_agree_with_the_csv(tmp_p
     summary = (out / "summary.txt").read_text()
     assert summary.splitlines()[0] in res.stdout  # the same table as the terminal's
     assert max(map(len, summary.splitlines())) <= 100
+
+
+def test_the_headline_names_the_cheapest_of_the_pairs_sharing_rank_1():
+    from ttcbench._report.html import _best, _no_warning_needed
+    from ttcbench._score.board import Board, BoardRow
+
+    def row(seg, rank, rng, cost, required=0.0):
+        return BoardRow(seg, "imm", rank=rank, rank_range=rng, metrics={
+            "rte_median_1_3s": 0.1 * rank, "us_per_frame": cost,
+            "warnings_required": required})
+
+    board = Board((row("a", 1, "1-3", 900.0), row("b", 2, "1-3", 300.0),
+                   row("c", 3, "1-3", 600.0), row("d", 4, "4", 100.0)), "rte_median_1_3s")
+    line = _best(board)
+    assert line.startswith("Best: a / imm")
+    assert "2 more pair(s) share rank 1" in line and "the cheapest of the 3 is b / imm" in line
+    assert _no_warning_needed(board)
+    assert not _no_warning_needed(Board((row("a", 1, "1", 1.0, required=2.0),), "rte_median"))

@@ -22,9 +22,9 @@ from pathlib import Path
 import numpy as np
 
 from ttcbench._cell import Cell
-from ttcbench._files import fmt
 from ttcbench._finished.comparable import failed_sequences, sequence_fingerprints
 from ttcbench._finished.load import LoadedRun, load_run, recorded_policies
+from ttcbench._report.display import format_value
 from ttcbench._score.bootstrap import replicate_draws, replicates
 from ttcbench._score.metrics import metric, shown_in
 from ttcbench._score.policies import Warnings, first_warnings, policy_warnings
@@ -170,7 +170,7 @@ def _change(seg: str, model: str, name: str, va: float, vb: float, ra: np.ndarra
 def _b(c: Change) -> str:
     if c.lost:
         return f"failed on {c.lost} sequence{'s' if c.lost > 1 else ''}"
-    return fmt(c.b, 4) or "-"
+    return format_value(c.metric, c.b)
 
 
 def format_changes(changes: list[Change], a: Path, b: Path) -> str:
@@ -182,7 +182,7 @@ def format_changes(changes: list[Change], a: Path, b: Path) -> str:
         if mine:
             lines += ["", "| segmenter / model | metric | A | B | P(worse) |",
                       "|---|---|---|---|---|"]
-            lines += [f"| {c.label} | {c.metric} | {fmt(c.a, 4) or '-'} | "
+            lines += [f"| {c.label} | {c.metric} | {format_value(c.metric, c.a)} | "
                       f"{_b(c)} | {c.p_worse:.3f} |" for c in mine]
     same = sum(c.verdict == "same" for c in changes)
     lines += ["", f"Within the noise: {same} of {len(changes)} metric values."]

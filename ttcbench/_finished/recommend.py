@@ -18,6 +18,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from ttcbench._record import read_record
+from ttcbench._report.display import format_value
 from ttcbench._score.board import read_board
 from ttcbench.errors import DataError
 
@@ -61,6 +62,9 @@ def suite_board(run: Path) -> SuiteBoard:
         raise DataError(f"{run}: not a finished run (no run.json)")
     record = read_record(run / "run.json")
     board = read_board(run)
+    if not board.ranked:
+        raise DataError(f"{run}: nothing is ranked there (no frame has a true TTC: no ground "
+                        "truth), so it cannot weigh in a recommendation; leave it out")
     by = board.ranked_by
     ok = [r for r in board if r.status == "ok"]
     pairs = [(r.segmenter, r.model) for r in ok]
@@ -84,8 +88,6 @@ def recommend(boards: Sequence[SuiteBoard]) -> list[Standing]:
     return sorted(out, key=lambda s: (s.mean_rank, max(s.ranks), s.segmenter, s.model))
 
 
-def _fmt(v: float) -> str:
-    return "-" if math.isnan(v) else f"{v:.3g}"
 
 
 def recommendation_markdown(boards: Sequence[SuiteBoard], rows: Sequence[Standing]) -> str:
@@ -96,7 +98,8 @@ def recommendation_markdown(boards: Sequence[SuiteBoard], rows: Sequence[Standin
     lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
     for i, s in enumerate(rows, 1):
         cells = [str(i), s.segmenter, s.model, f"{s.mean_rank:.2f}",
-                 *(f"{r} ({_fmt(v)})" for r, v in zip(s.ranks, s.values, strict=True))]
+                 *(f"{r} ({format_value(b.ranked_by, v)})"
+                   for r, v, b in zip(s.ranks, s.values, boards, strict=True))]
         lines.append("| " + " | ".join(cells) + " |")
     n = len(rows)
     note = (f"\n{n} pairs that every run ranks; each run's rank is among them, by its own "
@@ -120,4 +123,4 @@ def _tie_breaker(boards: Sequence[SuiteBoard], rows: Sequence[Standing]) -> str:
     best = min(shared, key=cost)
     return (f"\nTie-breaker: {len(shared)} pairs share rank 1 on every board (no significant "
             f"difference separates them); the cheapest is {best.segmenter} / {best.model} "
-            f"({cost(best) / 1000:.3g} ms a frame).\n")
+            f"({format_value('us_per_frame', cost(best))} a frame).\n")

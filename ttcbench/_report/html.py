@@ -50,6 +50,13 @@ def _boards(board: Board) -> tuple[str, str, list[str]]:
     """The compact board, the full board and the compact board's metrics."""
     ranked_by = board.ranked_by
     fields, rows = board.columns(shown_in("intervals")), list(board)
+    if not board.ranked:  # nothing scored: the truth-free columns, no rank
+        metrics = list(shown_in("unscored"))
+        rest = [c for c in fields if c not in ("rank", "rank_range", "segmenter", "model")
+                and "_ci_" not in c]
+        return (html_table(rows, ["segmenter", "model", *metrics], "leaderboard"),
+                html_table(rows, ["segmenter", "model", *rest], "leaderboard-all",
+                           short=False), metrics)
     shown = [_composed(r, ranked_by) for r in rows]
     key = [c for c in ("rank", "segmenter", "model") if c in fields]
     metrics = [c for c in shown_in("terminal") if c != ranked_by and c in fields]
@@ -91,18 +98,48 @@ def _table_of(out_dir: Path, name: str, table_id: str) -> str:
 
 
 def _best(board: Board, split: str = "") -> str:
-    """One sentence: the best pair, on which split, and how many share its place."""
+    """One sentence: the best pair, on which split, how many share its place, the cheapest."""
     if not board:
         return ""
+    if not board.ranked:
+        return ("Not ranked: no frame of any sequence has a true TTC (no ground truth), so no "
+                "error is measured and no pair is best; the board shows each pair's "
+                "forecasts, detections and cost.")
     ranked_by, first = board.ranked_by, board[0]
-    tied = [r for r in board if r.rank_range.split("-")[0] == "1"]
+    tied = [r for r in board if r.status == "ok" and r.rank_range.split("-")[0] == "1"]
     value = format_value(ranked_by, first.value(ranked_by))
-    more = (f"; {len(tied) - 1} more pair(s) share rank 1 within the intervals"
-            if len(tied) > 1 else "")
+    more = ""
+    if len(tied) > 1:
+        costs = [r for r in tied if math.isfinite(r.value("us_per_frame"))]
+        cheap = min(costs, key=lambda r: r.value("us_per_frame")) if costs else None
+        more = (f"; {len(tied) - 1} more pair(s) share rank 1 within the intervals"
+                + (f": the cheapest of the {len(tied)} is {cheap.segmenter} / {cheap.model} "
+                   f"({format_value('us_per_frame', cheap.value('us_per_frame'))} a frame)"
+                   if cheap is not None else ""))
     dev = first.dev.get(f"dev_{ranked_by}", math.nan)
     beside = (f" (dev split: {format_value(ranked_by, dev)})" if not math.isnan(dev) else "")
     return (f"Best{split}: {first.segmenter} / {first.model}, {ranked_by} "
             f"{value}{beside}{more}.")
+
+
+#: fewer scenarios than this make every interval wide: the page says so
+FEW_SCENARIOS = 5
+
+
+def _few_scenarios(record: RunRecord, board: Board) -> str:
+    """A note when the ranking rests on fewer than :data:`FEW_SCENARIOS` scenarios."""
+    scenarios = {s.scenario for s in record.sequences}
+    if not board.ranked or len(scenarios) >= FEW_SCENARIOS:
+        return ""
+    return (f"A small sample: {len(scenarios)} scenario(s). The intervals resample scenarios, "
+            "so they are wide (or absent with one) and ranks overlap; more scenarios (seeds "
+            "or footage) give a sharper verdict.")
+
+
+def _no_warning_needed(board: Board) -> bool:
+    """No scene of the run requires a warning: its warning table can only count alarms."""
+    required = [r.value("warnings_required") for r in board]
+    return bool(required) and all(not v > 0 for v in required)
 
 
 def _split_of(record: RunRecord) -> str:
@@ -134,8 +171,10 @@ def write_report_html(out_dir: Path, record: RunRecord, board: Board | None = No
         name=record.name or out_dir.name, description=record.description,
         ranked_by=ranked_by, better="higher" if higher_is_better(ranked_by) else "lower",
         ci_percent=f"{level * 100:g}", notes=list(record.notes),
-        best=_best(board, _split_of(record)), forest=forest_svg(board, ranked_by),
-        heat=heat_map(board, ranked_by), legend=legend(columns), tables=tables,
+        best=_best(board, _split_of(record)), few=_few_scenarios(record, board),
+        ranked=board.ranked, forest=forest_svg(board, ranked_by) if board.ranked else "",
+        heat=heat_map(board, ranked_by) if board.ranked else "", legend=legend(columns),
+        tables=tables, quiet_warnings=_no_warning_needed(board),
         summary=[(title, _uri(plots / name)) for name, title in _SUMMARY
                  if (plots / name).is_file()],
         sequences=_sequences(out_dir, record), provenance=_provenance(record))

@@ -43,6 +43,12 @@ def board_markdown(board: Board) -> str:
     in their units (:func:`~ttcbench._report.display.format_value`); every column and
     interval is in ``leaderboard.csv``.
     """
+    if not board.ranked:
+        cols = ("segmenter", "model", *shown_in("unscored"))
+        return ("Not ranked: no frame of any sequence has a true TTC (no ground truth), so no "
+                "error is measured and no pair is best; each pair's forecasts, detections and "
+                "cost. The forecasts are in `predictions.csv`.\n\n" + markdown(list(board), cols)
+                + "\n" + "\n".join(board.notes) + "\n")
     by = board.ranked_by
     columns = [c for c in shown_in("terminal") if c != by]
     dev = board.has_dev

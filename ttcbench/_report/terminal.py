@@ -69,6 +69,8 @@ def summary_table(board: Sequence[BoardRow], ranked_by: str, *,
     from rich.console import Console
     from rich.table import Table
 
+    if not getattr(board, "ranked", True):
+        return _unranked_table(board, columns, width, color)
     extra = [c for c in (columns if columns is not None else shown_in("terminal"))
              if c != ranked_by]
     rows = list(board)[:limit] if limit else list(board)
@@ -119,6 +121,32 @@ def summary_table(board: Sequence[BoardRow], ranked_by: str, *,
         foot.append(f"!: {len(failed)} row(s) lost sequences (status in leaderboard.csv).")
     if notes:
         foot.append("Left out (the same in every row): " + "; ".join(notes) + ".")
+    return buf.getvalue() + "".join(textwrap.fill(line, width) + "\n" for line in foot)
+
+
+def _unranked_table(board: Sequence[BoardRow], columns: Sequence[str] | None, width: int,
+                    color: bool) -> str:
+    """A board that scored nothing: each pair's forecasts, detections and cost, no rank."""
+    from rich import box
+    from rich.console import Console
+    from rich.table import Table
+
+    cols = list(columns if columns is not None else shown_in("unscored"))
+    table = Table(box=box.SIMPLE_HEAD, pad_edge=False, show_edge=False, padding=(0, 1))
+    table.add_column("segmenter", overflow="fold")
+    table.add_column("model", overflow="fold")
+    for col in cols:
+        table.add_column(_two_lines(header(col, short=True)), justify="right",
+                         overflow="fold")
+    for r in board:
+        table.add_row(r.segmenter + (" !" if r.status != "ok" else ""), r.model,
+                      *(format_value(c, r.get(c), unit=False) for c in cols))
+    buf = io.StringIO()
+    Console(file=buf, width=width, color_system="standard" if color else None,
+            force_terminal=color, highlight=False).print(table)
+    foot = ["Not ranked: no frame of any sequence has a true TTC (no ground truth), so no "
+            "error is measured and no pair is best. The forecasts are in predictions.csv.",
+            legend(cols) + "."]
     return buf.getvalue() + "".join(textwrap.fill(line, width) + "\n" for line in foot)
 
 

@@ -81,8 +81,8 @@ class BoardRow(Mapping[str, Any]):
         names = metric_names()
         return cls(
             segmenter=str(row["segmenter"]), model=str(row["model"]),
-            status=str(row.get("status", "ok")), rank=int(row.get("rank", 0)),
-            rank_range=str(row.get("rank_range") or int(row.get("rank", 0))),
+            status=str(row.get("status", "ok")), rank=int(row.get("rank") or 0),
+            rank_range=str(row.get("rank_range") or int(row.get("rank") or 0) or ""),
             sequences=int(row.get("sequences", 0)),
             metrics={n: _float(row.get(n)) for n in names},
             intervals={n: (_float(row[f"{n}_ci_lo"]), _float(row[f"{n}_ci_hi"]))
@@ -103,7 +103,8 @@ class BoardRow(Mapping[str, Any]):
 
     @cached_property
     def _columns(self) -> dict[str, Any]:
-        cols: dict[str, Any] = {"rank": self.rank, "rank_range": self.rank_range,
+        # rank 0: an unranked board's row (nothing was scored), written as no rank
+        cols: dict[str, Any] = {"rank": self.rank or "", "rank_range": self.rank_range,
                                 "segmenter": self.segmenter, "model": self.model,
                                 "sequences": self.sequences, "status": self.status}
         if not math.isnan(self.p_worse_than_best):
@@ -137,8 +138,8 @@ class BoardRow(Mapping[str, Any]):
     def from_document(cls, doc: Mapping[str, Any]) -> BoardRow:
         """A row of ``metrics.json`` back (see :meth:`document`)."""
         return cls(segmenter=str(doc["segmenter"]), model=str(doc["model"]),
-                   status=str(doc.get("status", "ok")), rank=int(doc.get("rank", 0)),
-                   rank_range=str(doc.get("rank_range") or doc.get("rank", "")),
+                   status=str(doc.get("status", "ok")), rank=int(doc.get("rank") or 0),
+                   rank_range=str(doc.get("rank_range") or doc.get("rank") or ""),
                    sequences=int(doc.get("sequences", 0)),
                    metrics={n: _float(v) for n, v in doc.get("metrics", {}).items()},
                    intervals={n: (_float(lo), _float(hi))
@@ -166,6 +167,9 @@ class Board(Sequence[BoardRow]):
     has_dev: bool = False
     #: label -> why, of each policy that failed (its rows of warnings.csv say so too)
     failed_policies: Mapping[str, str] = field(default_factory=dict)
+    #: False when nothing was scored (no frame with a true TTC: footage without ground
+    #: truth): the rows are in config order with no rank, and no output names a best pair
+    ranked: bool = True
 
     @overload
     def __getitem__(self, i: int) -> BoardRow: ...
@@ -194,7 +198,7 @@ class Board(Sequence[BoardRow]):
     def document(self) -> dict[str, Any]:
         """The board as ``metrics.json`` holds it."""
         return {"format": FORMAT, "ranked_by": self.ranked_by, "split": self.split,
-                "has_dev": self.has_dev, "notes": list(self.notes),
+                "has_dev": self.has_dev, "ranked": self.ranked, "notes": list(self.notes),
                 "metrics": {m.name: {"unit": m.unit, "higher_is_better": m.higher_is_better,
                                      "count": m.count, "description": m.description}
                             for m in METRICS},
@@ -208,7 +212,8 @@ class Board(Sequence[BoardRow]):
                             f"reads formats 1 and {FORMAT}")
         return cls(tuple(BoardRow.from_document(r) for r in doc["rows"]),
                    find_metric(str(doc["ranked_by"])), tuple(doc.get("notes", ())),
-                   split=str(doc.get("split", "test")), has_dev=bool(doc.get("has_dev")))
+                   split=str(doc.get("split", "test")), has_dev=bool(doc.get("has_dev")),
+                   ranked=bool(doc.get("ranked", True)))
 
 
 def write_board(out_dir: Path, board: Board) -> None:

@@ -16,6 +16,7 @@ from ttcbench._cell import Cell, Cells
 from ttcbench._score import grid
 from ttcbench._score.board import Board, BoardRow
 from ttcbench._score.metrics import (
+    FALLBACK_CHAIN,
     FALLBACK_RANK,
     MetricsOptions,
     aggregate,
@@ -77,24 +78,37 @@ def warn_of(cells: Sequence[Cell], warn: Warnings | None) -> list[NDArray[np.boo
     return None if warn is None else [warn[c.key] for c in cells]
 
 
-def ranking_metric(rows: Sequence[Mapping[str, Any]], by: str) -> tuple[str, str | None]:
+def ranking_metric(rows: Sequence[Mapping[str, Any]], by: str) -> tuple[str | None, str | None]:
     """The metric to rank ``rows`` by, and why it is not ``by`` (None when it is).
 
     ``by`` says nothing when it is empty for every ok row (a bin no frame falls in: a drive
     whose true TTC is 5-14 s has no frame in 1-3 s) or has the same value in every one of
-    two or more rows; then :data:`FALLBACK_RANK` ranks (the median over all frames).
+    two or more rows; then the next of :data:`FALLBACK_CHAIN` that says something ranks
+    (``rte_median_1_3s -> rte_median_range -> rte_median``). The metric is None when even
+    the last is empty: nothing was scored, nothing ranks.
     """
-    values = [float(r.get(by, math.nan)) for r in rows if r.get("status", "ok") == "ok"]
-    finite = [v for v in values if not math.isnan(v)]
-    if not values or by == FALLBACK_RANK:
+    ok = [r for r in rows if r.get("status", "ok") == "ok"]
+    if not ok:
         return by, None
-    if not finite:
-        why = f"is empty for every row ({metric(by).description}: no such frames)"
-    elif len(values) > 1 and len(finite) == len(values) and len(set(finite)) == 1:
-        why = f"is {finite[0]:g} for every row"
-    else:
-        return by, None
-    return FALLBACK_RANK, f"ranking metric '{by}' {why}; ranked by '{FALLBACK_RANK}' instead"
+    later = FALLBACK_CHAIN[FALLBACK_CHAIN.index(by) + 1:] if by in FALLBACK_CHAIN \
+        else FALLBACK_CHAIN[1:]
+    why: list[str] = []
+    for name in dict.fromkeys((by, *later)):
+        values = [float(r.get(name, math.nan)) for r in ok]
+        finite = [v for v in values if not math.isnan(v)]
+        if not finite:
+            why.append(f"'{name}' is empty for every row ({metric(name).description}: no "
+                       "such frames)")
+        elif name != FALLBACK_RANK and len(values) > 1 and len(finite) == len(values) and \
+                len(set(finite)) == 1:
+            why.append(f"'{name}' is {finite[0]:g} for every row")
+        else:
+            if not why:
+                return by, None
+            return name, f"ranking metric {'; '.join(why)}; ranked by '{name}' instead"
+    return None, ("nothing is scored, so nothing is ranked: no frame of any sequence has a "
+                  "true TTC (footage without ground truth, or nothing approaches); the board "
+                  "lists each pair's forecasts, detections and cost")
 
 
 def build_leaderboard(cells: Cells, options: MetricsOptions, segmenters: Sequence[str],
@@ -126,6 +140,9 @@ def build_leaderboard(cells: Cells, options: MetricsOptions, segmenters: Sequenc
             rows.append({"segmenter": seg, "model": model, "sequences": len(mine),
                          "status": status, **aggregate(mine, options, warn_of(mine, warn))})
     by, note = ranking_metric(rows, options.rank_by)
+    if by is None:
+        return _unranked(rows, options.rank_by, tuple(n for n in (split.note, note) if n),
+                         split.name, provenance)
     ok = rank([r for r in rows if r["status"] == "ok"], by)
     bad = [r for r in rows if r["status"] != "ok"]  # incomplete rows rank last
     for i, row in enumerate(bad, start=len(ok) + 1):
@@ -140,6 +157,15 @@ def build_leaderboard(cells: Cells, options: MetricsOptions, segmenters: Sequenc
     return Board(tuple(BoardRow.from_columns(r) for r in ok + bad), by,
                  tuple(n for n in (split.note, note, ci_note) if n), split=split.name,
                  has_dev=bool(split.dev))
+
+
+def _unranked(rows: list[dict[str, Any]], by: str, notes: tuple[str, ...], split: str,
+              provenance: Mapping[tuple[str, str], Mapping[str, Any]] | None) -> Board:
+    """The board of a run that scored nothing: config order, no rank, no interval."""
+    for row in rows:
+        row.update((provenance or {}).get((row["segmenter"], row["model"]), {}))
+    return Board(tuple(BoardRow.from_columns(r) for r in rows), by, notes, split=split,
+                 ranked=False)
 
 
 def build_segmenter_table(cells: Cells, options: MetricsOptions,

@@ -50,6 +50,8 @@ from pydantic import Field, field_validator
 from ttcbench._api.params import Params
 from ttcbench._api.suggest import did_you_mean
 from ttcbench._cell import (
+    DETECTED,
+    TTC_PRED,
     Cell,
 )
 from ttcbench._score.frames import (
@@ -62,8 +64,9 @@ from ttcbench._score.frames import (
 )
 from ttcbench._score.scores import TTC_BINS_S, Scores
 
-__all__ = ["DEFAULT_RANK", "FALLBACK_RANK", "LEADS_S", "METRICS", "METRIC_NAMES", "TTC_BINS_S",
-           "Metric", "MetricsOptions", "Place", "Scores", "aggregate", "cell_frame_errors",
+__all__ = ["DEFAULT_RANK", "FALLBACK_CHAIN", "FALLBACK_RANK", "LEADS_S", "METRICS",
+           "METRIC_NAMES", "TTC_BINS_S", "Metric", "MetricsOptions", "Place", "Scores",
+           "aggregate", "cell_frame_errors",
            "convergence", "inf_text", "metric", "metric_names", "shown_in", "ttc_warnings",
            "warning_events"]
 
@@ -74,11 +77,14 @@ LEADS_S: tuple[float, ...] = (1.0, 2.0, 4.0)
 
 
 #: where a metric can be shown (see :class:`Metric`)
-Place = Literal["board", "intervals", "warnings", "segmenters", "terminal"]
+Place = Literal["board", "intervals", "warnings", "segmenters", "terminal", "unscored"]
 #: the metric a leaderboard is ranked by unless ``metrics.rank_by`` says otherwise
 DEFAULT_RANK = "rte_median_1_3s"
-#: what ranks when the configured ranking metric says nothing (empty or equal for every row)
-FALLBACK_RANK = "rte_median"
+#: what ranks when the configured ranking metric says nothing (empty or equal for every row):
+#: the first of these, after it, that says something
+FALLBACK_CHAIN: tuple[str, ...] = ("rte_median_1_3s", "rte_median_range", "rte_median")
+#: the last resort: the median over all frames (when it says nothing, nothing was scored)
+FALLBACK_RANK = FALLBACK_CHAIN[-1]
 
 
 class MetricsOptions(Params):
@@ -222,6 +228,12 @@ def _detection_rate(s: Scores) -> float:
     return hit / shown if shown else math.nan
 
 
+def _share_of_frames(s: Scores, has: Callable[[Cell], NDArray[np.bool_]]) -> float:
+    """The share of all frames of the cells where ``has`` holds (no ground truth needed)."""
+    total = sum(len(c) for c in s.cells)
+    return sum(int(has(c).sum()) for c in s.cells) / total if total else math.nan
+
+
 def _invalid_rate(s: Scores) -> float:
     bad, total = s.invalid
     return bad / total if total else math.nan
@@ -310,9 +322,17 @@ METRICS: tuple[Metric, ...] = (
            shown={"segmenters": 7}),
     Metric("model_us_per_frame", "us", "mean over frames", lambda s: s.cost("model")),
     Metric("us_per_frame", "us", "mean over frames: segmentation + model", _us_per_frame,
-           shown={"board": 14, "terminal": 4}, label="cost"),
+           shown={"board": 14, "terminal": 4, "unscored": 3}, label="cost"),
     Metric("frames_scored", "frames", "approaching frames",
            lambda s: float(np.isfinite(s.rte).sum()), higher_is_better=True, count=True),
+    # what footage without ground truth still says: how often a pair answers at all
+    Metric("forecast_rate", "ratio", "share of all frames with a forecast (a TTC or 'nothing "
+           "near'); no ground truth needed", lambda s: _share_of_frames(
+               s, lambda c: ~np.isnan(c[TTC_PRED])), higher_is_better=True,
+           shown={"unscored": 1}, label="forecasts"),
+    Metric("detected_rate", "ratio", "share of all frames with a detection; no ground truth "
+           "needed", lambda s: _share_of_frames(s, lambda c: c[DETECTED] > 0),
+           higher_is_better=True, shown={"unscored": 2}, label="detected"),
 )
 METRIC_NAMES: tuple[str, ...] = tuple(m.name for m in METRICS)
 

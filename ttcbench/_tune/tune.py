@@ -25,7 +25,7 @@ from ttcbench._score.leaderboard import ranking_metric
 from ttcbench._score.metrics import aggregate
 from ttcbench._tune.evaluate import Evaluator, with_params
 from ttcbench._tune.study import StudyResult, model_stage, run_study, segmenter_stage, storage_url
-from ttcbench.errors import ConfigError
+from ttcbench.errors import ConfigError, DataError
 
 __all__ = ["TUNED_FORMAT", "PairResult", "TuneResult", "tune"]
 
@@ -101,7 +101,11 @@ def _metric(ev: Evaluator, config: RunConfig) -> tuple[str, str | None]:
              **aggregate([c for k, c in cells.items() if (k.segmenter, k.model)
                           == (s.label, m.label)], config.metrics)}
             for s in config.segmenters for m in config.models]
-    return ranking_metric(rows, config.metrics.rank_by)
+    by, note = ranking_metric(rows, config.metrics.rank_by)
+    if by is None:
+        raise DataError(f"the dev split scores nothing: {note}; a tune needs dev sequences "
+                        "with ground truth")
+    return by, note
 
 
 def tune(config: RunConfig, out_dir: Path, *, trials: int, seed: int = 0, workers: int = 0,
