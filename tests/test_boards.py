@@ -101,6 +101,7 @@ def _without(run: Path, dest: Path, model: str, sequences: set[str] | None) -> P
     import shutil
 
     shutil.copytree(run, dest)
+    (dest / "predictions.parquet").unlink()  # read from the CSV (the fallback) it edits
     rows = _rows(run / "predictions.csv")
     keep = [r for r in rows if not (r["model"] == model and (
         sequences is None or r["sequence"] in sequences))]

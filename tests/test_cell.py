@@ -14,6 +14,7 @@ from hypothesis import strategies as st
 from ttcbench import _cell
 from ttcbench._api.host import load_plugins
 from ttcbench._cell import COLUMNS, Column, read_predictions, write_predictions
+from ttcbench._cell.parquet import read_predictions_parquet, write_predictions_parquet
 from ttcbench._files import fmt
 from ttcbench._run.options import ExecOptions
 from ttcbench._run.resolve import parse_config
@@ -35,10 +36,13 @@ def test_predictions_round_trip_losslessly(host, tmp_path: Path):
                                        short_scene(frames=20)}]}, host)
     res = run(cfg, tmp_path, ExecOptions(plots=False))
     back = read_predictions(tmp_path / "predictions.csv")
+    from_parquet, costs = read_predictions_parquet(tmp_path / "predictions.parquet")
     (key, cell), = res.cells.items()
     for c in COLUMNS:
         np.testing.assert_array_equal(back[key][c], cell[c], err_msg=c.name)
-    assert back[key].meta.fps == cell.meta.fps
+        np.testing.assert_array_equal(from_parquet[key][c], cell[c], err_msg=c.name)
+    assert back[key].meta.fps == cell.meta.fps == from_parquet[key].meta.fps
+    assert costs[key] == cell.costs
     assert cell.meta.scenario == "a" and cell.meta.seed == 1
     # the detected box is recorded per frame
     assert np.isfinite(cell[_cell.BBOX_W]).sum() == np.isfinite(cell[_cell.SIZE_MEAS]).sum()
@@ -116,3 +120,43 @@ def test_predictions_are_written_as_the_per_value_rule_writes_them(data, n, fps,
         w.writerow([fmt(v, None) for v in [*cell.key, values[0], cell[_cell.FRAME][k] / fps,
                                            fps, *values[1:]]])
     assert _cell.prediction_lines(cell) == buf.getvalue()
+
+
+@settings(max_examples=40, deadline=None)
+@given(data=st.data(), lengths=st.lists(st.integers(1, 9), min_size=0, max_size=4),
+       fps=st.sampled_from([30.0, 9.9987, 1e-3]),
+       name=st.sampled_from(["a", "x,y", "inverse-kalman(motion=ca)", "\u00e9t\u00e9"]))
+def test_parquet_predictions_round_trip_bit_for_bit(tmp_path_factory, data, lengths, fps,
+                                                    name):
+    """Every value (nan, inf, -0.0, 1e-300, big integers), key and cost reads back as written."""
+    cells = []
+    for i, n in enumerate(lengths):
+        columns = {c.name: (np.arange(n, dtype=float) if c.integer else
+                            np.array(data.draw(st.lists(_VALUES, min_size=n, max_size=n))))
+                   for c in COLUMNS}
+        costs = data.draw(st.none() | st.builds(
+            _cell.Costs, st.integers(0, 10**6), st.floats(allow_nan=True, width=64),
+            st.integers(0, 10**6), st.floats(allow_nan=True, width=64)))
+        key = _cell.CellKey(f"{name}-{i}", "seg", "m")
+        cells.append(_cell.Cell(key, _cell.CellMeta(fps=fps, scenario=name), columns, costs))
+    path = tmp_path_factory.mktemp("pq") / "predictions.parquet"
+    write_predictions_parquet(path, cells)
+    back, costs = read_predictions_parquet(path)
+    assert list(back) == [c.key for c in cells]
+    for cell in cells:
+        for c in COLUMNS:
+            a, b = back[cell.key][c], cell[c]
+            assert a.tobytes() == b.tobytes() or ((np.isnan(a) == np.isnan(b)).all() and \
+                np.array_equal(a[~np.isnan(a)], b[~np.isnan(b)])), c.name
+        if cell.costs is not None and not np.isnan(cell.costs.as_array()).all():
+            assert np.array_equal(costs[cell.key].as_array(), cell.costs.as_array(),
+                                  equal_nan=True)
+
+
+def test_a_damaged_parquet_file_is_one_line(tmp_path: Path):
+    from ttcbench.errors import DataError
+
+    path = tmp_path / "predictions.parquet"
+    path.write_bytes(b"PAR1 not really")
+    with pytest.raises(DataError, match="not a readable Parquet file"):
+        read_predictions_parquet(path)

@@ -137,9 +137,11 @@ RUN = [Case("run", "--cell-timeout 1e308", _run("good", "--cell-timeout", "1e308
             stdout_closed=True)]
 
 REPORT = [Case("report", "a folder without predictions", ("report", "{w}/empty"), 2,
-               "no predictions.csv"),
+               "no predictions.parquet or predictions.csv"),
           Case("report", "damaged predictions.csv", ("report", "{w}/runs/damaged"), 2,
                "predictions.csv"),
+          Case("report", "damaged predictions.parquet", ("report", "{w}/runs/damaged-pq"), 2,
+               "not a readable Parquet file"),
           Case("report", "a pair that failed on one sequence stays failed",
                ("report", "{w}/runs/lost"), 0, "")]
 
@@ -245,6 +247,10 @@ def build_world(w: Path, env: dict[str, str]) -> None:
     shutil.copytree(runs / "a", runs / "damaged")
     preds = runs / "damaged" / "predictions.csv"
     preds.write_text(preds.read_text()[:200] + "\n1,2,three\n")
+    (runs / "damaged" / "predictions.parquet").unlink()  # the CSV is what is read then
+    shutil.copytree(runs / "a", runs / "damaged-pq")
+    pq = runs / "damaged-pq" / "predictions.parquet"
+    pq.write_bytes(pq.read_bytes()[:300])
     shutil.copytree(runs / "a", runs / "malformed")
     record = json.loads((runs / "malformed" / "run.json").read_text())
     record["sequences"] = [{"nome": "good"}, 7]

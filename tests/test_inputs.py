@@ -106,7 +106,7 @@ def test_a_damaged_png_and_a_huge_true_ttc_print_nothing_but_the_note(tmp_path: 
         img = np.full((60, 80, 3), 200, np.uint8)
         img[20:40, 30:50] = (30, 30, 220)
         cv2.imwrite(str(imgs / f"{k:03d}.png"), img)
-    ok, buf = cv2.imencode(".png", np.random.default_rng(0).integers(0, 255, (60, 80, 3),
+    _ok, buf = cv2.imencode(".png", np.random.default_rng(0).integers(0, 255, (60, 80, 3),
                                                                     dtype=np.uint8))
     damaged = bytearray(buf.tobytes())
     for i in range(60, len(damaged), 7):

@@ -11,12 +11,14 @@ import pydantic
 
 from ttcbench._api.params import format_validation_error
 from ttcbench._cell import Cell, CellKey, CellMeta, read_predictions, read_timings
+from ttcbench._cell.parquet import read_predictions_parquet
 from ttcbench._record import RunRecord, read_record
 from ttcbench._score.metrics import MetricsOptions
 from ttcbench._score.policies import PolicyMaker
 from ttcbench.errors import DataError, PluginError
 
-__all__ = ["LoadedRun", "load_run", "missing_predictions_hint", "recorded_policies"]
+__all__ = ["PREDICTION_FILES", "LoadedRun", "load_run", "missing_predictions_hint",
+           "predictions_file", "recorded_policies"]
 
 
 @dataclass
@@ -57,25 +59,41 @@ def missing_predictions_hint(out_dir: Path) -> str:
             f"{name} --out {out_dir}")
 
 
-def load_run(out_dir: Path) -> LoadedRun:
-    """Read a run folder (``predictions.csv``, ``timings.csv``, ``run.json``); exit 2 if broken.
+#: the files a run's per-frame predictions are read from, the first found
+PREDICTION_FILES = ("predictions.parquet", "predictions.csv")
 
-    A folder without ``run.json`` (predictions alone) is read with the default options.
+
+def predictions_file(out_dir: Path) -> Path:
+    """The run's predictions (Parquet, else CSV); one line naming the folder if neither."""
+    for name in PREDICTION_FILES:
+        if (out_dir / name).is_file():
+            return out_dir / name
+    raise DataError(f"no predictions.parquet or predictions.csv in '{out_dir}'"
+                    f"{missing_predictions_hint(out_dir)}")
+
+
+def load_run(out_dir: Path) -> LoadedRun:
+    """Read a run folder (its predictions, costs and ``run.json``); exit 2 if broken.
+
+    The predictions are ``predictions.parquet`` (costs inside) or, from a run that has no
+    Parquet file, ``predictions.csv`` with ``timings.csv``. A folder without ``run.json``
+    (predictions alone) is read with the default options.
     """
-    preds = out_dir / "predictions.csv"
-    if not preds.is_file():
-        raise DataError(f"no predictions.csv in '{out_dir}'{missing_predictions_hint(out_dir)}")
+    preds = predictions_file(out_dir)
     run_json = out_dir / "run.json"
     if run_json.is_file():
         record = read_record(run_json)
     else:
         record = RunRecord(name=out_dir.name, ranked_by=MetricsOptions().rank_by)
-    cells: dict[CellKey, Cell] = read_predictions(preds, _meta_reader(record))
+    if preds.suffix == ".parquet":
+        cells, costs = read_predictions_parquet(preds, _meta_reader(record))
+    else:
+        cells = read_predictions(preds, _meta_reader(record))
+        timings = out_dir / "timings.csv"
+        costs = read_timings(timings) if timings.is_file() else {}
     if not cells:
         raise DataError(f"'{preds}' holds no predictions")
-    timings = out_dir / "timings.csv"
-    if timings.is_file():
-        costs = read_timings(timings)
+    if costs:
         cells = {k: replace(c, costs=costs.get(k)) for k, c in cells.items()}
     try:
         options = MetricsOptions.model_validate(record.metrics)

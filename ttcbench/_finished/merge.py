@@ -20,7 +20,7 @@ from typing import Any
 
 from ttcbench._cell import Cell, CellKey
 from ttcbench._finished.comparable import check_same_suite
-from ttcbench._finished.load import LoadedRun, load_run, recorded_policies
+from ttcbench._finished.load import PREDICTION_FILES, LoadedRun, load_run, recorded_policies
 from ttcbench._record import Failure, PluginEntry, RunRecord, read_record
 from ttcbench._report.publish import Publication, publish
 from ttcbench._score.board import Board
@@ -119,7 +119,7 @@ def _refuse_a_run_folder(out: Path) -> None:
     """``--out`` must be a new folder or an earlier merged board, never a run's folder."""
     record = out / "run.json"
     if not record.is_file():
-        if (out / "cells").is_dir() or (out / "predictions.csv").is_file():
+        if (out / "cells").is_dir() or any((out / n).is_file() for n in PREDICTION_FILES):
             raise DataError(f"--out '{out}' holds a run's results; give a new folder")
         return
     try:

@@ -1,16 +1,16 @@
 """``ttcbench report DIR``: a run's tables and plots rebuilt from its predictions.
 
 The leaderboard, per-sequence table and plots are derived from the per-frame cells alone, so
-they can be rebuilt from ``predictions.csv`` (plus ``timings.csv`` for costs and ``run.json``
-for the metric options and the order of segmenters and models). ``run.json`` is written again
-with the new board's ranking metric and notes.
+they can be rebuilt from ``predictions.parquet`` (or ``predictions.csv`` with ``timings.csv``
+for costs) and ``run.json`` (the metric options and the order of segmenters and models).
+``run.json`` is written again with the new board's ranking metric and notes.
 """
 
 from __future__ import annotations
 
 from pathlib import Path
 
-from ttcbench._finished.load import load_run, missing_predictions_hint, recorded_policies
+from ttcbench._finished.load import load_run, predictions_file, recorded_policies
 from ttcbench._record import RunRecord
 from ttcbench._report.publish import Publication, publish
 from ttcbench._run.outdir import OutputFolder
@@ -25,9 +25,7 @@ def rebuild(out_dir: Path, *, plots: str | None = None) -> Board:
 
     ``plots`` is ``all``, ``summary`` or ``none``; by default the run's own setting.
     """
-    preds = out_dir / "predictions.csv"
-    if not preds.is_file():
-        raise DataError(f"no predictions.csv in '{out_dir}'{missing_predictions_hint(out_dir)}")
+    preds = predictions_file(out_dir)
     with OutputFolder(out_dir):
         return _rebuild(out_dir, preds, plots)
 

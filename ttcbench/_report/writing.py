@@ -23,6 +23,7 @@ from ttcbench._cell import (
     write_predictions,
     write_timings,
 )
+from ttcbench._cell.parquet import write_predictions_parquet
 from ttcbench._files import atomic_write_text, fmt
 from ttcbench._report.tables import write_tables
 from ttcbench._report.warning_tables import (
@@ -65,8 +66,9 @@ def write_results(out_dir: Path, cells: Cells, options: MetricsOptions,
     (frames of each sequence, from a run) give the plots of the measured boxes; ``report``
     keeps the ones already drawn. ``sequences_drawn``: the jobs drew the sequence figures.
     """
-    if timings:  # a run's, not report's: predictions.csv is what report read
-        write_predictions(out_dir / "predictions.csv", cells.values())
+    if timings:  # a run's, not report's: the predictions are what report read
+        write_predictions_parquet(out_dir / "predictions.parquet", cells.values())
+        write_predictions(out_dir / "predictions.csv", cells.values())  # the export
     if timings and any(c.costs is not None for c in cells.values()):
         write_timings(out_dir / "timings.csv", cells.values())
     warn, policy_failed = policy_warnings(cells, policies)

@@ -36,8 +36,8 @@ from ttcbench.errors import ConfigError, OutputError, TTCBenchError
 __all__ = ["OUTPUT_FILES", "OutputFolder", "first_difference"]
 
 #: what a run writes at the top of its folder (removed before a new run writes its own)
-OUTPUT_FILES = ("predictions.csv", "leaderboard.csv", "leaderboard.md", "metrics.json",
-                "summary.txt", "per_sequence.csv",
+OUTPUT_FILES = ("predictions.parquet", "predictions.csv", "leaderboard.csv", "leaderboard.md",
+                "metrics.json", "summary.txt", "per_sequence.csv",
                 "timings.csv", "run.json", "errors.log", "scenarios.md", "forecasts.md",
                 "segmenters.csv", "segmenters.md", "warnings.csv", "warnings.md",
                 "warnings_per_sequence.csv", "report.html")
