@@ -6,6 +6,7 @@ exclude_docs: |
   hooks/
 hooks:
   - docs/hooks/results.py
+  - docs/hooks/claims.py
 theme:
   name: material
   features: [navigation.sections, navigation.top, content.code.copy, search.highlight]
