@@ -7,6 +7,7 @@ exclude_docs: |
 hooks:
   - docs/hooks/results.py
   - docs/hooks/claims.py
+  - docs/hooks/parameters.py
 theme:
   name: material
   features: [navigation.sections, navigation.top, content.code.copy, search.highlight]
@@ -25,6 +26,7 @@ nav:
   - Splits, tuning and calibration: protocol.md
   - Metrics, confidence and warnings: metrics.md
   - Configuration: configuration.md
+  - Parameters of every plugin: parameters.md
   - Data sources and datasets: data.md
   - Outputs: outputs.md
   - Writing and submitting a plugin: plugins.md

@@ -74,3 +74,20 @@ def test_what_a_plugin_prints_while_loading_goes_to_stderr(capfd):
     out, err = capfd.readouterr()
     assert out == ""
     assert "hello from a plugin's import" in err and "hello from a plugin's hook" in err
+
+
+def test_plugins_name_prints_the_parameters_from_the_model(host):
+    """`ttcbench plugins` showed no parameters; a source's (focal_px) appeared only in errors."""
+    from ttcbench._api.describe import parameters, parameters_markdown
+
+    from .conftest import run_cli
+
+    rows = {p.name: p for p in parameters(host.get("source", "video").cls.Params)}
+    assert rows["focal_px"].type == "float | None" and rows["focal_px"].bounds == "> 0"
+    assert rows["path"].default == "(required)" and "focal length" in rows["focal_px"].description
+    assert parameters_markdown(host.get("source", "video").cls.Params).count("\n") == \
+        2 + len(rows)
+    res = run_cli("plugins", "video")
+    assert res.returncode == 0 and "focal_px" in res.stdout and "a source from" in res.stdout
+    bad = run_cli("plugins", "vidoe")
+    assert bad.returncode == 2 and "did you mean 'video'" in bad.stderr

@@ -68,7 +68,10 @@ def _parser() -> argparse.ArgumentParser:
     cal.add_argument("runs", type=Path, nargs="+", metavar="RUN_DIR", help="finished runs")
     cal.add_argument("--out", type=Path, help="also write the pairs' scales here (a --params "
                      "file) and the tables beside it (the same name, .md)")
-    sub.add_parser("plugins", help="list installed segmenters, size models, sources, policies")
+    plg = sub.add_parser("plugins", help="list installed segmenters, size models, sources, "
+                         "policies; with a NAME, that plugin's parameters")
+    plg.add_argument("name", nargs="?", help="a plugin's name: its parameters (type, default, "
+                     "bounds, description)")
     ben = sub.add_parser("bench", help="measure speed ratios on this machine, write bench.csv")
     ben.add_argument("--out", type=Path, default=Path("."), help="folder for bench.csv")
     ben.add_argument("--config", type=Path, default=Path("configs/paper.yaml"),
@@ -103,10 +106,12 @@ def _timeout(text: str) -> float | str:
     return value
 
 
-def _cmd_plugins(strict: bool) -> int:
+def _cmd_plugins(strict: bool, name: str | None = None) -> int:
     from ttcbench._api.host import KINDS, load_plugins
 
     host = load_plugins(strict=strict or None)
+    if name is not None:
+        return _plugin_parameters(host, name)
     for kind, base in KINDS.items():
         print(f"{base.kind_title}:")
         infos = [host.plugins[kind][n] for n in host.names(kind)]
@@ -119,6 +124,41 @@ def _cmd_plugins(strict: bool) -> int:
         print("Load failures:")
         for f in host.failures:
             print(f"  {f}")
+    return 0
+
+
+def _plugin_parameters(host: Any, name: str) -> int:
+    """One plugin (of every kind that has that name): where it comes from and its parameters."""
+    import textwrap
+
+    from rich import box
+    from rich.console import Console
+    from rich.table import Table
+
+    from ttcbench._api.describe import parameters
+    from ttcbench._api.host import KINDS
+    from ttcbench._api.suggest import did_you_mean
+    from ttcbench.errors import ConfigError
+
+    found = [host.plugins[kind][name] for kind in KINDS if name in host.plugins[kind]]
+    if not found:
+        every = sorted({n for kind in KINDS for n in host.plugins[kind]})
+        raise ConfigError(f"no installed plugin '{name}'{did_you_mean(name, every)} (all: "
+                          "ttcbench plugins)")
+    console = Console(width=100, highlight=False)
+    for info in found:
+        print(textwrap.fill(f"{info.name}: a {info.kind} from {info.distribution} "
+                            f"{info.version}. {info.description}", 100))
+        rows = parameters(info.cls.Params)
+        if not rows:
+            print("  no parameters\n")
+            continue
+        table = Table(box=box.SIMPLE_HEAD, pad_edge=False, show_edge=False)
+        for col in ("parameter", "type", "default", "bounds", "description"):
+            table.add_column(col, overflow="fold")
+        for p in rows:
+            table.add_row(p.name, p.type, p.default, p.bounds, p.description)
+        console.print(table)
     return 0
 
 
@@ -276,7 +316,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     # the shared options default to SUPPRESS, so that a subcommand cannot reset them
     args.debug = getattr(args, "debug", False)
     args.strict_plugins = getattr(args, "strict_plugins", False)
-    commands = {"plugins": lambda: _cmd_plugins(args.strict_plugins), "run": lambda: cmd_run(args),
+    commands = {"plugins": lambda: _cmd_plugins(args.strict_plugins, args.name),
+                "run": lambda: cmd_run(args),
                 "suites": lambda: _cmd_suites(),
                 "report": lambda: _cmd_report(args), "bench": lambda: _cmd_bench(args),
                 "synth": lambda: _cmd_synth(args), "data": lambda: _cmd_data(args),
