@@ -13,6 +13,11 @@ measurements), :mod:`ttcbench.timing`, :mod:`ttcbench.truth`,
 :mod:`ttcbench.testing` (the conformance kit), :mod:`ttcbench.bench` (bench items) and
 :mod:`ttcbench.errors`. Everything in a module or package whose name starts with ``_`` is
 internal. :func:`tunable` declares a parameter's search space for ``ttcbench tune``.
+
+For users of the benchmark (docs: "Use it on a robot"): :func:`run` runs a config or a
+shipped suite, :func:`load_run` reads a finished run (its board as typed rows, its tables as
+pandas DataFrames), and :class:`Pipeline` runs a segmenter and a size model on frames as they
+arrive, giving a :class:`Forecast` per frame.
 """
 
 from __future__ import annotations
@@ -46,19 +51,35 @@ try:
 except PackageNotFoundError:  # pragma: no cover - running from a source tree
     __version__ = "0+unknown"
 
+#: the Python API for users, imported on first use (PEP 562): a plugin's ``import ttcbench``
+#: does not load the runner
+_USE = ("Forecast", "Pipeline", "Run", "load_run", "run")
+
+
+def __getattr__(name: str) -> object:
+    if name in _USE:
+        import importlib
+
+        return getattr(importlib.import_module("ttcbench._use"), name)
+    raise AttributeError(f"module 'ttcbench' has no attribute '{name}'")
+
+
 __all__ = [
     "Camera",
     "ConfigError",
     "DataError",
     "Detection",
     "Estimate",
+    "Forecast",
     "GroundTruth",
     "Measurement",
     "ParamError",
     "Params",
+    "Pipeline",
     "PluginContractError",
     "PluginError",
     "Policy",
+    "Run",
     "Segmenter",
     "SizeModel",
     "SizeModelParams",
@@ -67,6 +88,8 @@ __all__ = [
     "Target",
     "__version__",
     "hookimpl",
+    "load_run",
+    "run",
     "tunable",
     "usable_size",
 ]

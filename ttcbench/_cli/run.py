@@ -5,9 +5,10 @@ from __future__ import annotations
 import argparse
 import shlex
 import sys
-import time
 from pathlib import Path
 from typing import Any
+
+from ttcbench._run.outdir import default_out
 
 __all__ = ["add_run_parser", "cmd_run", "default_out", "patterns"]
 
@@ -65,19 +66,6 @@ def add_run_parser(sub: Any, timeout: Any) -> None:
                      help="limit of one plugin's time on one sequence: seconds, 'auto' "
                           "(60 s + 1 s per frame) or 'none' (default: the config's "
                           "run.cell_timeout_s, auto)")
-
-
-def default_out(name: str, now: float | None = None) -> Path:
-    """``runs/<name>-<YYYYmmdd-HHMMSS>`` in the current folder: never inside ``results/``.
-
-    A second run in the same second gets ``-2`` (and so on): runs never share a folder.
-    """
-    stamp = time.strftime("%Y%m%d-%H%M%S", time.localtime(now))
-    out = Path("runs") / f"{name}-{stamp}"
-    n = 2
-    while out.exists():
-        out, n = Path("runs") / f"{name}-{stamp}-{n}", n + 1
-    return out
 
 
 def _flat(lists: list[list[str]]) -> tuple[str, ...]:

@@ -33,7 +33,7 @@ from typing import IO, Any
 from ttcbench._files import atomic_write_text
 from ttcbench.errors import ConfigError, OutputError, TTCBenchError
 
-__all__ = ["OUTPUT_FILES", "OutputFolder", "first_difference"]
+__all__ = ["OUTPUT_FILES", "OutputFolder", "default_out", "first_difference"]
 
 #: what a run writes at the top of its folder (removed before a new run writes its own)
 OUTPUT_FILES = ("predictions.parquet", "predictions.csv", "leaderboard.csv", "leaderboard.md",
@@ -185,3 +185,16 @@ class OutputFolder:
                     not sequence_figure and not summary):
                 with contextlib.suppress(OSError):
                     path.unlink()
+
+
+def default_out(name: str, now: float | None = None) -> Path:
+    """``runs/<name>-<YYYYmmdd-HHMMSS>`` in the current folder: never inside ``results/``.
+
+    A second run in the same second gets ``-2`` (and so on): runs never share a folder.
+    """
+    stamp = time.strftime("%Y%m%d-%H%M%S", time.localtime(now))
+    out = Path("runs") / f"{name}-{stamp}"
+    n = 2
+    while out.exists():
+        out, n = Path("runs") / f"{name}-{stamp}-{n}", n + 1
+    return out

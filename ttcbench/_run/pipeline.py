@@ -19,7 +19,7 @@ from numpy.typing import NDArray
 
 from ttcbench._api.contract import check_detection, check_estimate, check_ground_truth
 from ttcbench._api.interfaces import Segmenter, SizeModel, Source
-from ttcbench._api.values import Estimate, Measurement
+from ttcbench._api.values import Detection, Estimate, Measurement
 from ttcbench._cell import (
     BOX_H_TRUE,
     BOX_W_TRUE,
@@ -37,8 +37,9 @@ from ttcbench._process.deadline import Budget
 from ttcbench.calibration import scaled
 from ttcbench.geometry import contact_from_path
 
-__all__ = ["THUMB_WIDTH", "MeasurementSeries", "ModelSeries", "SegmenterError", "run_model",
-           "segment_sequence", "thumbnail_frames", "truth_columns", "truth_for"]
+__all__ = ["THUMB_WIDTH", "MeasurementSeries", "ModelSeries", "ModelStep", "SegmenterError",
+           "interval_scale", "measure_frame", "model_step", "run_model", "segment_sequence",
+           "thumbnail_frames", "truth_columns", "truth_for"]
 
 FloatArray = NDArray[np.float64]
 
@@ -217,22 +218,69 @@ def run_model(series: MeasurementSeries, model: SizeModel, horizon: int) -> Mode
     coll = out[COLLISION_FRAME_PRED.name]
     coll_lo, coll_hi = out[COLLISION_FRAME_LO.name], out[COLLISION_FRAME_HI.name]
     us = np.full(n, np.nan)
-    scale = float(getattr(model.params, "interval_scale", 1.0))
+    scale = interval_scale(model)
     model.reset()
     for k in range(n):
         t0 = time.perf_counter_ns()
-        est = beyond_horizon(scaled(check_estimate(model.update(series.measurement(k)),
-                                                   model.name), scale), horizon)
-        contact = (_contact_in(model, est.contact_in, horizon)
-                   if math.isfinite(est.ttc_frames) else math.inf)
+        step = model_step(model, series.measurement(k), k, horizon, scale)
         us[k] = (time.perf_counter_ns() - t0) / 1e3
         for c in cols:
-            out[c.name][k] = c.value(est)
-        coll[k] = k + contact if math.isfinite(contact) else math.nan
-        if est.contact_interval is not None:
-            lo, hi = (float(v) if v <= horizon else math.inf for v in est.contact_interval)
-            coll_lo[k], coll_hi[k] = k + lo, k + hi
+            out[c.name][k] = c.value(step.estimate)
+        coll[k], (coll_lo[k], coll_hi[k]) = step.contact_frame, step.contact_interval
     return ModelSeries(out, us)
+
+
+@dataclass(frozen=True)
+class ModelStep:
+    """A size model's answer on frame ``k``, as the runner records it.
+
+    ``estimate``: checked, its intervals calibrated (``interval_scale``), TTCs beyond the
+    horizon ``inf``; ``contact_frame``: the forecast collision frame (absolute, fractional;
+    nan: none within the horizon); ``contact_interval``: its interval (nan, nan: none).
+    """
+
+    estimate: Estimate
+    contact_frame: float
+    contact_interval: tuple[float, float]
+
+
+def interval_scale(model: SizeModel) -> float:
+    """The model's interval calibration factor (1 for a model without the option)."""
+    return float(getattr(model.params, "interval_scale", 1.0))
+
+
+def model_step(model: SizeModel, z: Measurement | None, k: int, horizon: int,
+               scale: float) -> ModelStep:
+    """One frame through ``model``, the calibration and the horizon.
+
+    The one path of a run (:func:`run_model`) and of a robot (:class:`ttcbench.Pipeline`), so
+    that both give the same numbers to the last digit.
+    """
+    est = beyond_horizon(scaled(check_estimate(model.update(z), model.name), scale), horizon)
+    contact = (_contact_in(model, est.contact_in, horizon)
+               if math.isfinite(est.ttc_frames) else math.inf)
+    lo_hi = (math.nan, math.nan)
+    if est.contact_interval is not None:
+        lo, hi = (float(v) if v <= horizon else math.inf for v in est.contact_interval)
+        lo_hi = (k + lo, k + hi)
+    return ModelStep(est, k + contact if math.isfinite(contact) else math.nan, lo_hi)
+
+
+def measure_frame(seg: Segmenter, frame: NDArray[np.uint8], k: int
+                  ) -> tuple[Detection | None, Measurement | None]:
+    """One frame through ``seg``: its checked detection and the measurement a model gets.
+
+    The measurement is built from the same detection columns a run stores, so a live
+    pipeline feeds its model exactly what a run's model is fed.
+    """
+    seg.frame_index = k
+    det = check_detection(seg.segment(frame), seg.name)
+    if det is None:
+        return None, None
+    size = float(SIZE_MEAS.value(det))
+    if math.isnan(size):
+        return det, None
+    return det, Measurement(size=size, touches_border=bool(TOUCHES_BORDER.value(det) > 0))
 
 
 def truth_columns(source: Source) -> dict[str, FloatArray]:
