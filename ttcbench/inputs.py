@@ -21,7 +21,7 @@ from typing import Any
 from ttcbench.errors import DataError
 
 __all__ = ["MAX_IMAGE_PIXELS", "MAX_TEXT_BYTES", "check_image_size", "decode_image",
-           "image_size", "read_text"]
+           "image_size", "native_stderr_off", "read_text"]
 
 #: the largest text input by default: 64 MB (a million boxes of a long drive fit in it)
 MAX_TEXT_BYTES = 64 * 1024 * 1024
@@ -125,13 +125,13 @@ def decode_image(data: Any, what: str, *, max_pixels: int = MAX_IMAGE_PIXELS) ->
     if buf.size == 0:
         return None
     check_image_size(buf[:1 << 16].tobytes(), what, max_pixels=max_pixels)
-    with _native_stderr_off():
+    with native_stderr_off():
         img = cv2.imdecode(buf, cv2.IMREAD_UNCHANGED)
     return None if img is None or img.size == 0 else img
 
 
 @contextlib.contextmanager
-def _native_stderr_off() -> Iterator[None]:
+def native_stderr_off() -> Iterator[None]:
     """File descriptor 2 pointed at /dev/null for the block (C libraries write there)."""
     try:
         saved = os.dup(2)

@@ -23,6 +23,7 @@ def _parser() -> argparse.ArgumentParser:
     from ttcbench import __version__
     from ttcbench._cli.run import add_run_parser
     from ttcbench._cli.tune import add_tune_parser
+    from ttcbench._cli.watch import add_watch_parser
     from ttcbench._data.cli import add_data_parser
 
     # accepted before or after the command; SUPPRESS keeps a subcommand from resetting them
@@ -45,6 +46,7 @@ def _parser() -> argparse.ArgumentParser:
     sub.add_parser = add_parser  # type: ignore[method-assign]
     add_run_parser(sub, _timeout)
     add_tune_parser(sub)
+    add_watch_parser(sub)
     sub.add_parser("suites", help="list the suites shipped with ttcbench (ttcbench run NAME)")
     rep = sub.add_parser("report", help="rebuild leaderboard and plots from predictions.csv")
     rep.add_argument("dir", type=Path, help="a run's output folder")
@@ -160,6 +162,12 @@ def _plugin_parameters(host: Any, name: str) -> int:
             table.add_row(p.name, p.type, p.default, p.bounds, p.description)
         console.print(table)
     return 0
+
+
+def _cmd_watch(args: argparse.Namespace) -> int:
+    from ttcbench._cli.watch import cmd_watch
+
+    return cmd_watch(args)
 
 
 def _cmd_suites() -> int:
@@ -325,7 +333,8 @@ def main(argv: Sequence[str] | None = None) -> int:
                 "compare": lambda: _cmd_compare(args),
                 "recommend": lambda: _cmd_recommend(args),
                 "tune": lambda: _cmd_tune(args),
-                "calibrate": lambda: _cmd_calibrate(args)}
+                "calibrate": lambda: _cmd_calibrate(args),
+                "watch": lambda: _cmd_watch(args)}
     try:
         code = commands[args.command]()
         sys.stdout.flush()  # a closed pipe shows here, not at interpreter exit

@@ -10,7 +10,7 @@ from typing import Any
 from ttcbench._yaml import load_yaml
 from ttcbench.errors import ConfigError, DataError
 
-__all__ = ["add_data_parser", "cmd_data"]
+__all__ = ["add_data_parser", "cmd_data", "parse_params"]
 
 
 def add_data_parser(sub: Any) -> None:
@@ -92,7 +92,8 @@ def _path(args: argparse.Namespace) -> int:
     return 0
 
 
-def _params(pairs: list[str]) -> dict[str, Any]:
+def parse_params(pairs: list[str]) -> dict[str, Any]:
+    """``KEY=VALUE`` pairs (YAML values) as a mapping; one line naming a bad one."""
     out = {}
     for pair in pairs:
         key, sep, value = pair.partition("=")
@@ -116,7 +117,7 @@ def _prepare(args: argparse.Namespace) -> int:
     key = getattr(cls, "path_param", None)
     if key is None:
         raise ConfigError(f"source '{args.source}' reads no path; it cannot be prepared")
-    params = {key: os.path.abspath(args.path), **_params(args.param)}
+    params = {key: os.path.abspath(args.path), **parse_params(args.param)}
     source = plugin_spec(host, "source", args.source, params, "data prepare").build()
     shown = {**params, key: Path(args.path).name}  # no machine path in a shareable folder
     out = write_folder(source, args.out, {"prepared_from": {"source": args.source, **shown}})

@@ -57,8 +57,8 @@ class Forecast:
         Time to contact (inf: not approaching; nan: no forecast yet).
     contact_frame : float
         The forecast collision frame (nan: none within the horizon).
-    interval_frames : tuple of float or None
-        The TTC's predictive interval (lo, hi) in frames at ``level``.
+    interval_frames, interval_s : tuple of float or None
+        The TTC's predictive interval (lo, hi) at ``level``, in frames and in seconds.
     level : float
         The interval's nominal coverage.
     regime : float
@@ -80,6 +80,7 @@ class Forecast:
     ttc_s: float
     contact_frame: float
     interval_frames: tuple[float, float] | None
+    interval_s: tuple[float, float] | None
     level: float
     regime: float
     warning: bool
@@ -96,7 +97,9 @@ class Forecast:
                 "size_px": num(self.size_px), "ttc_frames": num(self.ttc_frames),
                 "ttc_s": num(self.ttc_s), "contact_frame": num(self.contact_frame),
                 "interval_frames": None if self.interval_frames is None else
-                [num(v) for v in self.interval_frames], "level": num(self.level),
+                [num(v) for v in self.interval_frames],
+                "interval_s": None if self.interval_s is None else
+                [num(v) for v in self.interval_s], "level": num(self.level),
                 "regime": num(self.regime), "warning": self.warning, "reason": self.reason,
                 "latency_ms": round(self.latency_s * 1e3, 3)}
 
@@ -191,7 +194,10 @@ class Pipeline:
             frame=k, t=when, detected=det is not None, box=box,
             size_px=math.nan if z is None else z.size, ttc_frames=est.ttc_frames,
             ttc_s=est.ttc_frames / self.camera.fps, contact_frame=step.contact_frame,
-            interval_frames=est.ttc_interval, level=est.level,
+            interval_frames=est.ttc_interval,
+            interval_s=None if est.ttc_interval is None else
+            (est.ttc_interval[0] / self.camera.fps, est.ttc_interval[1] / self.camera.fps),
+            level=est.level,
             regime=float(REGIME.value(est)),
             warning=warning, reason=reason, latency_s=time.perf_counter() - start)
 
