@@ -66,6 +66,7 @@ results:
 	$(TTC) recommend $(RESULTS)/paper $(RESULTS)/hard $(RESULTS)/real-camera $(RESULTS)/short \
 		$(if $(wildcard $(KITTI_SAMPLE)),$(RESULTS)/kitti-sample) --out $(RESULTS)/recommendation.md
 	$(MAKE) tune-results
+	$(TTC) bench --out $(RESULTS)/bench
 	@if $(TTC) data path $(KITTI_DRIVES) >/dev/null 2>&1; then \
 		$(TTC) run configs/kitti.yaml --out $(RESULTS)/kitti --quiet; \
 	else echo "skipping configs/kitti.yaml: fetch the drives with: $(TTC) data fetch $(KITTI_DRIVES)"; fi

@@ -98,3 +98,22 @@ def _cells(run: ttcbench.Run):
     from ttcbench._finished.load import load_run
 
     return load_run(Path(run.path)).cells
+
+
+def test_the_bench_measures_the_live_latency_of_every_pair_at_both_sizes(host, monkeypatch):
+    """Item 8 of ttcbench bench: the live path's p50/p99 and real-time factor, per pair."""
+    from ttcbench import _speed
+    from ttcbench._run.resolve import parse_config
+
+    monkeypatch.setattr(_speed, "LATENCY_FRAMES", 6)
+    grid = parse_config({"name": "b", "segmenters": ["saturated"],
+                         "models": ["inverse-line", "twopoint"],
+                         "sequences": [{"name": "a", "synthetic": short_scene()}]}, host)
+    rows = _speed._latency(grid, grid.sequences[0].source)
+    cases = {r.case for r in rows}
+    assert cases == {f"saturated x {m} @ {w}x{h}" for m in ("inverse-line", "twopoint")
+                     for w, h in _speed.LATENCY_SIZES}
+    p99 = [r for r in rows if r.item == "8 live latency p99"]
+    assert all(r.value > 0 and r.ok is not None for r in p99)
+    table = _speed.latency_markdown(rows)
+    assert table.count("\n| saturated / ") == 4 and "1242x375" in table

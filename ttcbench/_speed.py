@@ -17,7 +17,11 @@ sequence, rendered to ``--frames`` frames, is the sequence of items 1-3:
    plots' wall time after the cells (target <= 2 s), Dask local cluster vs pool;
 6. rerun with cached measurements and ``--resume`` vs a cold run, plots included (target
    <= 0.1x);
-7. processes left behind by all those runs (target 0).
+7. processes left behind by all those runs (target 0);
+8. live latency: each segmenter x model of the grid through :class:`ttcbench.Pipeline` (what
+   ``ttcbench watch`` and a robot run), frame by frame on one core, at 640x480 and 1242x375
+   (the KITTI frame): p50 and p99 ms a frame, and the real-time factor at 30 fps (frames
+   processed per second / 30; target p99 <= 66.7 ms, 15 fps, for every pair).
 
 Items 5-7 time whole ``ttcbench run`` processes of the config, as a user starts them.
 """
@@ -53,7 +57,7 @@ from ttcbench._sources import FolderSource, SyntheticSource
 from ttcbench.bench import BenchContext, BenchRow
 from ttcbench.errors import ConfigError
 
-__all__ = ["format_row", "run_bench"]
+__all__ = ["format_row", "latency_markdown", "run_bench"]
 
 
 class _Frames(Source):
@@ -278,9 +282,69 @@ def run_bench(host: PluginHost, out: Path, *, config: Path, frames: int = 210,
         add(_grid(replace(grid, sequences=[seq])))
         add(_plugin_items(host, ctx))
         add(_runs(grid_path, Path(tmp) / "runs", workers, pool_config))
+        assert isinstance(seq.source, SyntheticSource)
+        add(_latency(grid, seq.source))
     write_csv(out / "bench.csv", ("item", "case", "value", "unit", "target", "ok"),
               ([r.item, r.case, r.value, r.unit, r.target,
                 "" if r.ok is None else ("yes" if r.ok else "no")] for r in rows))
+    from ttcbench._files import atomic_write_text
+
+    atomic_write_text(out / "latency.md", latency_markdown(rows))
+    return rows
+
+
+def latency_markdown(rows: Sequence[BenchRow]) -> str:
+    """Item 8 as a table: one row per pair and frame size (``latency.md`` beside bench.csv)."""
+    cases: dict[str, dict[str, float]] = {}
+    for r in rows:
+        if r.item.startswith("8 live "):
+            cases.setdefault(r.case, {})[r.item.removeprefix("8 live ")] = r.value
+    lines = ["| pair | frame | detected | p50 (ms) | p99 (ms) | real-time factor at 30 fps |",
+             "|---|---|---|---|---|---|"]
+    for case, v in cases.items():
+        pair, _, size = case.partition(" @ ")
+        lines.append(f"| {pair.replace(' x ', ' / ')} | {size} | {v['detected']:.0%} | "
+                     f"{v['latency p50']:.2f} | {v['latency p99']:.2f} | "
+                     f"{v['real-time factor']:.1f} |")
+    return ("One core, frame by frame through `ttcbench.Pipeline` (the path of `ttcbench "
+            "watch`), " f"{LATENCY_FRAMES} frames of the bench's scene rendered at each size "
+            "(`ttcbench bench`, item 8).\n\n" + "\n".join(lines) + "\n")
+
+
+#: the frame sizes of item 8: a VGA camera and the KITTI frame
+LATENCY_SIZES = ((640, 480), (1242, 375))
+#: frames stepped per pair and size in item 8
+LATENCY_FRAMES = 60
+
+
+def _latency(grid: RunConfig, source: SyntheticSource) -> list[BenchRow]:
+    """Item 8: the live path's per-frame latency, per pair, at each of :data:`LATENCY_SIZES`."""
+    from ttcbench._use.pipeline import Pipeline
+
+    rows: list[BenchRow] = []
+    for width, height in LATENCY_SIZES:
+        # the same scene at this size, the focal length scaled with the width
+        scene = source.get_params()
+        sized = SyntheticSource(**{**scene, "width": width, "height": height,
+                                   "focal_px": scene["focal_px"] * width / scene["width"],
+                                   "frames": LATENCY_FRAMES})
+        frames = [f for f in sized.frames() if f is not None]
+        for seg in grid.segmenters:
+            for model in grid.models:
+                pipe = Pipeline(seg.build(target=sized.target), model.build(sized.camera),
+                                camera=sized.camera)
+                steps = [pipe.step(f) for f in frames]
+                ms = [f.latency_s * 1e3 for f in steps]
+                p50, p99 = np.percentile(ms, [50, 99])
+                case = f"{seg.label} x {model.label} @ {width}x{height}"
+                # a pair that finds nothing is fast for nothing: its detections are beside it
+                found = sum(f.detected for f in steps) / len(steps)
+                rows += [BenchRow("8 live detected", case, found, "ratio", "", None),
+                         BenchRow("8 live latency p50", case, float(p50), "ms", "", None),
+                         BenchRow("8 live latency p99", case, float(p99), "ms", "<= 66.7",
+                                  bool(p99 <= 66.7)),
+                         BenchRow("8 live real-time factor", case,
+                                  1e3 / float(np.mean(ms)) / 30.0, "x", "", None)]
     return rows
 
 
