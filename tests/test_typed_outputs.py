@@ -130,3 +130,27 @@ def test_the_headline_names_the_cheapest_of_the_pairs_sharing_rank_1():
     assert "2 more pair(s) share rank 1" in line and "the cheapest of the 3 is b / imm" in line
     assert _no_warning_needed(board)
     assert not _no_warning_needed(Board((row("a", 1, "1", 1.0, required=2.0),), "rte_median"))
+
+
+def test_a_pair_that_does_not_forecast_is_never_the_best_warner(host, tmp_path, monkeypatch):
+    """A broken measurement (100 % TTC error) 'warned' from frame 0 and topped the table."""
+    from ttcbench._report import warning_tables
+    from ttcbench._run.options import ExecOptions
+    from ttcbench._run.resolve import parse_config
+    from ttcbench._run.runner import run
+    from ttcbench._score.frames import ttc_warnings
+
+    from .conftest import short_scene
+
+    cfg = parse_config({"name": "w", "segmenters": ["saturated"],
+                        "models": ["inverse-line", "twopoint"],
+                        "sequences": [{"name": "a", "synthetic": short_scene(frames=40)}]}, host)
+    cells = run(cfg, tmp_path, ExecOptions(plots=False)).cells
+    warn = {"p": {k: ttc_warnings(c, 2.0) for k, c in cells.items()}}
+    real = warning_tables._ttc_error
+    monkeypatch.setattr(warning_tables, "_ttc_error", lambda mine, options: 1.0 if mine and
+                        mine[0].key.model == "inverse-line" else real(mine, options))
+    rows = warning_tables.build_warnings(cells, cfg.metrics, ["saturated"],
+                                         ["inverse-line", "twopoint"], warn, ["p"])
+    assert [r["model"] for r in rows] == ["twopoint", "inverse-line"]
+    assert rows[1]["status"].startswith("median TTC error 100 %: its warnings are not")

@@ -136,7 +136,7 @@ def cmd_run(args: argparse.Namespace) -> int:
         if bar is not None:
             bar.close()
     if not args.quiet:
-        _summary(result, out, args, plots=not args.no_plots)
+        _summary(result, out, args)
     for note in result.notes:
         print(f"ttcbench: note: {note}", file=sys.stderr)
     if result.failures:
@@ -156,14 +156,14 @@ def policies_failed(board: Any, out: Path) -> bool:
     return bool(failed)
 
 
-def _summary(result: Any, out: Path, args: argparse.Namespace, *, plots: bool) -> None:
+def _summary(result: Any, out: Path, args: argparse.Namespace) -> None:
     from ttcbench._report.terminal import summary_table, terminal_width
 
     board = result.leaderboard
     print(summary_table(board, board.ranked_by, columns=args.columns, width=terminal_width(),
                         limit=20, color=sys.stdout.isatty()), end="")
-    print(f"wrote {out}/ in {result.timings['total']:.1f} s: open {out / 'report.html'}"
-          f" (leaderboard.csv, predictions.csv, per_sequence.csv{', plots' if plots else ''})")
+    # short: the folder's files are listed in docs/outputs.md, not on every run (145 chars)
+    print(f"wrote {out}/ in {result.timings['total']:.1f} s: open {out / 'report.html'}")
 
 
 def _config_relative(config: Path | None, path: str) -> Path:

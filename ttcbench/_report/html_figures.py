@@ -98,6 +98,15 @@ def _colour(share: float) -> str:
     return f"hsl({hue:.0f}, 65%, 78%)"
 
 
+def _breakable(label: str) -> str:
+    """A label that wraps at its word boundaries only: after '-', before '(' and after ','.
+
+    (Headers broke mid-word, ``inverse-kal / man``.)
+    """
+    text = html.escape(label)
+    return text.replace("(", "<wbr>(").replace(",", ",<wbr>").replace("=", "=<wbr>")
+
+
 def heat_map(rows: Sequence[Mapping[str, str]], ranked_by: str) -> str:
     """A sortable table: segmenters down, models across, ``ranked_by`` in each cell."""
     best: dict[tuple[str, str], float] = {}
@@ -121,7 +130,7 @@ def heat_map(rows: Sequence[Mapping[str, str]], ranked_by: str) -> str:
                 f"{html.escape(format_value(ranked_by, v))}</td>")
 
     head = '<th class="text">segmenter \\ model</th>' + "".join(
-        f'<th class="num">{html.escape(m)}</th>' for m in models)
+        f'<th class="num">{_breakable(m)}</th>' for m in models)
     body = "\n".join(f'<tr><td class="text">{html.escape(s)}</td>'
                      + "".join(cell(best.get((s, m), math.nan)) for m in models) + "</tr>"
                      for s in segs)

@@ -15,6 +15,7 @@ from typing import Any
 
 from ttcbench._cell import Cell, Cells
 from ttcbench._files import atomic_write_text, write_csv
+from ttcbench._report.display import format_value
 from ttcbench._report.tables import markdown
 from ttcbench._score import grid
 from ttcbench._score.metrics import MetricsOptions, Scores, metric, shown_in
@@ -42,28 +43,53 @@ def build_warnings(cells: Cells, options: MetricsOptions, segmenters: Sequence[s
                    failed: Mapping[str, str] | None = None) -> list[dict[str, Any]]:
     """One row per policy x segmenter x model: the warning metrics over its sequences.
 
-    Rows are ordered by missed warnings, then false alarms, then longer lead time; a failed
-    policy's rows come last with its message as status.
+    Rows are ordered by missed warnings, then false alarms, then longer lead time; a pair
+    whose median TTC error is :data:`UNRELIABLE_RTE` or more comes after the pairs that
+    forecast (its status says so: a broken measurement 'warns' from frame 0 and would top
+    the table); a failed policy's rows come last with its message as status.
     """
     rows: list[dict[str, Any]] = []
     failed = failed or {}
+    wrong = {(seg, model): _ttc_error(grid.row(cells, seg, model), options)
+             for seg in segmenters for model in models}
     for policy in policies:
         for seg in segmenters:
             for model in models:
                 mine = grid.row(cells, seg, model)
-                if mine:
-                    rows.append(_row(mine, options, warn.get(policy), policy=policy,
-                                     segmenter=seg, model=model, sequences=len(mine),
-                                     status=failed.get(policy, "ok")))
+                if not mine:
+                    continue
+                status = failed.get(policy, "ok")
+                err = wrong[(seg, model)]
+                if status == "ok" and err >= UNRELIABLE_RTE:
+                    status = (f"median TTC error {format_value('rte_median', err)}: its "
+                              "warnings are not forecasts "
+                              "(listed after the pairs that forecast)")
+                rows.append(_row(mine, options, warn.get(policy), policy=policy,
+                                 segmenter=seg, model=model, sequences=len(mine),
+                                 status=status))
 
     def order(row: dict[str, Any]) -> tuple[float, ...]:
         def num(key: str, sign: float = 1.0) -> float:
             v = float(row.get(key, math.nan))
             return math.inf if math.isnan(v) else sign * v
-        return (float(row["status"] != "ok"), num("missed_warnings"), num("false_alarms"),
+        # a failed policy last; a pair whose TTC is wrong by half or more (a failed
+        # measurement: it 'warns' from frame 0) after the pairs that forecast
+        return (float(row["policy"] in failed), float(row["status"] != "ok"),
+                num("missed_warnings"), num("false_alarms"),
                 num("warn_lead_median_s", -1.0))
 
     return sorted(rows, key=order)
+
+
+#: a pair whose median TTC error is at least this is not forecasting: its warnings are noise
+UNRELIABLE_RTE = 0.5
+
+
+def _ttc_error(cells: Sequence[Cell], options: MetricsOptions) -> float:
+    """The pair's median relative TTC error (nan: nothing scored, which is not flagged)."""
+    if not cells:
+        return math.nan
+    return float(metric("rte_median").compute(Scores(cells, options)))
 
 
 def build_warnings_per_sequence(cells: Cells, options: MetricsOptions,
