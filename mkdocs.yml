@@ -29,6 +29,7 @@ nav:
   - Parameters of every plugin: parameters.md
   - Data sources and datasets: data.md
   - Outputs: outputs.md
+  - Use it on a robot: robot.md
   - Writing and submitting a plugin: plugins.md
   - Performance and running at scale: performance.md
   - Errors and exit codes: errors.md

@@ -82,14 +82,17 @@ def open_stream(source: str, *, focal_px: float | None, fps: float | None,
     kind = plugin or ("folder" if path.is_dir() else "video")
     if plugin is None and not path.exists():
         raise DataError(f"'{source}' is neither a camera index, a video file nor a folder")
-    values = {"path": str(path), **(params or {})}
+    host = load_plugins()
+    fields = host.get("source", kind).cls.Params.model_fields
+    # SOURCE is the plugin's path (or its first required parameter: a KITTI drive's folder)
+    main = "path" if "path" in fields else next(
+        (name for name, f in fields.items() if f.is_required()), None)
+    values = {**({main: str(path)} if main else {}), **(params or {})}
     if kind == "folder" and (path / "camera.yaml").is_file():  # as ttcbench synth writes it
         values.setdefault("camera_file", str(path / "camera.yaml"))
-    if focal_px is not None:
-        values.setdefault("focal_px", focal_px)
-    if fps is not None:
-        values.setdefault("fps", fps)
-    host = load_plugins()
+    for key, value in (("focal_px", focal_px), ("fps", fps)):
+        if value is not None and key in fields:
+            values.setdefault(key, value)
     src = plugin_spec(host, "source", kind, values, f"source '{kind}'").build(base_dir=".")
     own = src.target
     merged = Target(color=target.color or own.color, roi=target.roi or own.roi,
