@@ -130,6 +130,8 @@ def test_bad_inputs_on_disk_exit_2_with_one_line(tmp_path: Path, capsys, config,
     ("garbled-predictions", "missing columns"),
     ("header-only-predictions", "holds no predictions"),
     ("cut-predictions", "columns (a truncated or damaged file?)"),
+    ("cut-parquet", "not a readable Parquet file"),
+    ("empty-parquet", "holds no predictions"),
     ("bad-run-json", "run.json: metrics: 'horizon_frames' must be >= 1 (got -1)"),
     ("list-run-json", "is not a run record"),
 ])
@@ -139,7 +141,16 @@ def test_report_on_damaged_outputs_is_exit_2_with_one_line(tmp_path: Path, capsy
     assert main(["run", str(write_config(tmp_path / "c.yaml", _good())), "--out", str(out),
                  "--quiet", "--no-plots"]) == 0
     preds, record = out / "predictions.csv", out / "run.json"
-    if damage == "binary-predictions":
+    parquet = out / "predictions.parquet"
+    if damage.endswith("-predictions"):
+        parquet.unlink()  # the CSV is read where a run has no Parquet file
+    if damage == "cut-parquet":
+        parquet.write_bytes(parquet.read_bytes()[:-100])
+    elif damage == "empty-parquet":
+        from ttcbench._cell.parquet import write_predictions_parquet
+
+        write_predictions_parquet(parquet, [])
+    elif damage == "binary-predictions":
         preds.write_bytes(bytes(range(128, 256)) * 4)
     elif damage == "garbled-predictions":
         preds.write_text("a,b,c\n1,2\n")
