@@ -8,6 +8,7 @@ hooks:
   - docs/hooks/results.py
   - docs/hooks/claims.py
   - docs/hooks/parameters.py
+  - docs/hooks/bench.py
 theme:
   name: material
   features: [navigation.sections, navigation.top, content.code.copy, search.highlight]

@@ -53,3 +53,16 @@ def test_a_verdict_follows_the_numbers_of_the_run(tmp_path: Path):
         .startswith("does not hold")
     with pytest.raises(FileNotFoundError):
         hook.claim_rows(tmp_path / "nowhere")
+
+
+def test_the_performance_page_reads_its_table_from_the_bench_results():
+    """The speed table was copied by hand and went stale; it is computed from bench.csv."""
+    assert "<!-- bench results/bench/bench.csv -->" in (ROOT / "docs" / "performance.md"
+                                                        ).read_text()
+    spec = importlib.util.spec_from_file_location("bench_hook",
+                                                  ROOT / "docs" / "hooks" / "bench.py")
+    assert spec and spec.loader
+    hook = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(hook)
+    table = hook.bench_table(ROOT / "results" / "bench" / "bench.csv")
+    assert "| framework overhead | color x " in table and "live" not in table
