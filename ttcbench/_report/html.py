@@ -128,10 +128,13 @@ FEW_SCENARIOS = 5
 
 def _few_scenarios(record: RunRecord, board: Board) -> str:
     """A note when the ranking rests on fewer than :data:`FEW_SCENARIOS` scenarios."""
-    scenarios = {s.scenario for s in record.sequences}
+    # the scenarios the board is scored on: its split's
+    scenarios = {s.scenario for s in record.sequences if s.split == board.split} or \
+        {s.scenario for s in record.sequences}
     if not board.ranked or len(scenarios) >= FEW_SCENARIOS:
         return ""
-    return (f"A small sample: {len(scenarios)} scenario(s). The intervals resample scenarios, "
+    return (f"A small sample: {len(scenarios)} scenario(s) on the {board.split} split. The "
+            "intervals resample scenarios, "
             "so they are wide (or absent with one) and ranks overlap; more scenarios (seeds "
             "or footage) give a sharper verdict.")
 
