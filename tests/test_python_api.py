@@ -117,3 +117,21 @@ def test_the_bench_measures_the_live_latency_of_every_pair_at_both_sizes(host, m
     assert all(r.value > 0 and r.ok is not None for r in p99)
     table = _speed.latency_markdown(rows)
     assert table.count("\n| saturated / ") == 4 and "1242x375" in table
+
+
+def test_a_helper_that_exits_within_the_grace_is_not_left_behind():
+    """Bench item 7 counted multiprocessing's resource tracker, gone within 2 s, as a leak."""
+    import subprocess
+    import sys
+
+    from ttcbench._speed import left_behind
+
+    code = "import subprocess, sys; subprocess.Popen([sys.executable, '-c', 'import time; " \
+           "time.sleep({})'])"
+    quick = subprocess.Popen([sys.executable, "-c", code.format(0.5)], start_new_session=True)
+    quick.wait()
+    assert left_behind(quick.pid, grace_s=5.0) == 0
+    stuck = subprocess.Popen([sys.executable, "-c", code.format(30)], start_new_session=True)
+    stuck.wait()
+    assert left_behind(stuck.pid, grace_s=0.5) == 1
+    subprocess.run(["pkill", "-s", str(stuck.pid)], check=False)

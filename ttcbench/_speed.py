@@ -17,7 +17,7 @@ sequence, rendered to ``--frames`` frames, is the sequence of items 1-3:
    plots' wall time after the cells (target <= 2 s), Dask local cluster vs pool;
 6. rerun with cached measurements and ``--resume`` vs a cold run, plots included (target
    <= 0.1x);
-7. processes left behind by all those runs (target 0);
+7. processes left behind by all those runs, alive 5 s after their run ended (target 0);
 8. live latency: each segmenter x model of the grid through :class:`ttcbench.Pipeline` (what
    ``ttcbench watch`` and a robot run), frame by frame on one core, at 640x480 and 1242x375
    (the KITTI frame): p50 and p99 ms a frame, and the real-time factor at 30 fps (frames
@@ -178,7 +178,7 @@ class _Runner:
         wall = time.perf_counter() - t0
         if proc.returncode != 0:
             raise RuntimeError(f"{' '.join(cmd)} failed: {err.decode()[-500:]}")
-        self.left_behind += _alive_in_session(proc.pid)
+        self.left_behind += left_behind(proc.pid)
         return wall, read_record(out / "run.json").timings_s
 
 
@@ -190,6 +190,19 @@ def _alive_in_session(session: int) -> int:
             fields = stat.read_text().rsplit(")", 1)[1].split()
             n += int(fields[3]) == session and fields[0] != "Z"
     return n
+
+
+#: how long a run's helpers may take to exit after it (multiprocessing's resource tracker of a
+#: Dask run goes within 2 s of its parent): alive after this, a process is left behind
+EXIT_GRACE_S = 5.0
+
+
+def left_behind(session: int, grace_s: float = EXIT_GRACE_S) -> int:
+    """The processes of ``session`` still alive ``grace_s`` after its leader ended."""
+    deadline = time.monotonic() + grace_s
+    while (alive := _alive_in_session(session)) and time.monotonic() < deadline:
+        time.sleep(0.1)
+    return alive
 
 
 def _pool(run: _Runner, root: Path, workers: int, goal: float,
