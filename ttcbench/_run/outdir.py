@@ -151,18 +151,16 @@ class OutputFolder:
                                                                default=str))
 
     def _check_names(self) -> None:
-        for name in OUTPUT_FILES:
-            path = self.path / name
-            if path.exists() and not path.is_file():
-                raise ConfigError(f"--out '{self.path}': '{name}' is not a regular file (a "
-                                  "folder or a device where the run writes it); "
-                                  "remove it or give another folder")
-        for name in OUTPUT_FOLDERS:
-            path = self.path / name
-            if path.exists() and not path.is_dir():
-                raise ConfigError(f"--out '{self.path}': '{name}' is not a folder (the run "
-                                  "keeps its cells, cache and plots in folders of these "
-                                  "names); remove it or give another folder")
+        for names, kind, ok, why in (
+                (OUTPUT_FILES, "a regular file", Path.is_file, "a folder or a device where "
+                 "the run writes it"),
+                (OUTPUT_FOLDERS, "a folder", Path.is_dir, "the run keeps its cells, cache and "
+                 "plots in folders of these names")):
+            for name in names:
+                path = self.path / name
+                if path.exists() and not ok(path):
+                    raise ConfigError(f"--out '{self.path}': '{name}' is not {kind} ({why}); "
+                                      "remove it or give another folder")
 
     def clear_stale(self, figures: set[str] | None, summary: bool = True) -> None:
         """Remove an earlier run's tables and records, and the figures not in ``figures``.
