@@ -117,6 +117,9 @@ def test_the_bench_measures_the_live_latency_of_every_pair_at_both_sizes(host, m
     assert all(r.value > 0 and r.ok is not None for r in p99)
     table = _speed.latency_markdown(rows)
     assert table.count("\n| saturated / ") == 4 and "1242x375" in table
+    seg_p50 = [r for r in rows if r.item == "8 live segmenter p50"]
+    total = {r.case: r.value for r in rows if r.item == "8 live latency p50"}
+    assert len(seg_p50) == 4 and all(0 < r.value <= total[r.case] * 1.5 for r in seg_p50)
 
 
 def test_a_helper_that_exits_within_the_grace_is_not_left_behind():

@@ -47,10 +47,19 @@ def test_a_folder_streams_with_jsonl_and_an_annotated_video(folder: Path, tmp_pa
     lines = [json.loads(line) for line in jsonl.read_text().splitlines()]
     assert [x["frame"] for x in lines] == list(range(FRAMES))
     assert {"ttc_s", "interval_s", "warning", "reason", "box", "latency_ms"} <= set(lines[0])
+    # where the time goes: reading the frame, then the pipeline's three stages, which add up
+    # to the latency the line reports
+    for x in lines:
+        stages = x["stages_ms"]
+        assert set(stages) == {"decode", "segmenter", "model", "policy"}
+        assert all(v >= 0 for v in stages.values()) and stages["decode"] > 0
+        pipeline = stages["segmenter"] + stages["model"] + stages["policy"]
+        assert pipeline == pytest.approx(x["latency_ms"], abs=0.01)
     changes = [line for line in res.stdout.splitlines() if line.startswith("frame ")]
     flips = sum(a["warning"] != b["warning"] for a, b in itertools.pairwise(lines))
     assert len(changes) == flips + (1 if lines[0]["warning"] else 0)
     assert "latency p50" in res.stderr and "real-time factor" in res.stderr
+    assert "by stage: decode" in res.stderr and "segmenter" in res.stderr
     cap, n = cv2.VideoCapture(str(mp4)), 0
     while cap.read()[0]:
         n += 1
@@ -63,6 +72,17 @@ def test_a_recorded_video_streams_to_stdout_as_json_lines(video: Path):
     assert res.returncode == 0, res.stderr
     lines = [json.loads(line) for line in res.stdout.splitlines()]
     assert len(lines) == FRAMES and all(x["detected"] for x in lines)
+
+
+def test_show_without_a_window_is_one_line_exit_2_before_any_frame(folder: Path,
+                                                                     tmp_path: Path):
+    # the installed OpenCV is the headless wheel, and the test has no display either way
+    jsonl = tmp_path / "w.jsonl"
+    res = run_cli("watch", str(folder), "--pair", "saturated/inverse-line", "--show",
+                  "--jsonl", str(jsonl))
+    assert res.returncode == 2, res.stderr
+    assert "--show" in res.stderr and "--record" in res.stderr
+    assert len(res.stderr.strip().splitlines()) == 1 and not jsonl.exists()
 
 
 @pytest.mark.parametrize(("source", "says"), [

@@ -312,16 +312,20 @@ def latency_markdown(rows: Sequence[BenchRow]) -> str:
     for r in rows:
         if r.item.startswith("8 live "):
             cases.setdefault(r.case, {})[r.item.removeprefix("8 live ")] = r.value
-    lines = ["| pair | frame | detected | p50 (ms) | p99 (ms) | real-time factor at 30 fps |",
-             "|---|---|---|---|---|---|"]
+    lines = ["| pair | frame | detected | p50 (ms) | p99 (ms) | segmenter p50 (ms) | "
+             "model p50 (ms) | real-time factor at 30 fps |",
+             "|---|---|---|---|---|---|---|---|"]
     for case, v in cases.items():
         pair, _, size = case.partition(" @ ")
+        stages = " | ".join(f"{v[k]:.2f}" if k in v else "-"
+                            for k in ("segmenter p50", "model p50"))
         lines.append(f"| {pair.replace(' x ', ' / ')} | {size} | {v['detected']:.0%} | "
-                     f"{v['latency p50']:.2f} | {v['latency p99']:.2f} | "
+                     f"{v['latency p50']:.2f} | {v['latency p99']:.2f} | {stages} | "
                      f"{v['real-time factor']:.1f} |")
     return ("One core, frame by frame through `ttcbench.Pipeline` (the path of `ttcbench "
             "watch`), " f"{LATENCY_FRAMES} frames of the bench's scene rendered at each size "
-            "(`ttcbench bench`, item 8).\n\n" + "\n".join(lines) + "\n")
+            "(`ttcbench bench`, item 8); the frames are decoded before the clock starts, the "
+            "warning rule (no policy) costs microseconds.\n\n" + "\n".join(lines) + "\n")
 
 
 #: the frame sizes of item 8: a VGA camera and the KITTI frame
@@ -349,11 +353,15 @@ def _latency(grid: RunConfig, source: SyntheticSource) -> list[BenchRow]:
                 steps = [pipe.step(f) for f in frames]
                 ms = [f.latency_s * 1e3 for f in steps]
                 p50, p99 = np.percentile(ms, [50, 99])
+                by_stage = {stage: float(np.median([f.stages_s[stage] * 1e3 for f in steps]))
+                            for stage in ("segmenter", "model")}
                 case = f"{seg.label} x {model.label} @ {width}x{height}"
                 # a pair that finds nothing is fast for nothing: its detections are beside it
                 found = sum(f.detected for f in steps) / len(steps)
                 rows += [BenchRow("8 live detected", case, found, "ratio", "", None),
                          BenchRow("8 live latency p50", case, float(p50), "ms", "", None),
+                         *(BenchRow(f"8 live {stage} p50", case, value, "ms", "", None)
+                           for stage, value in by_stage.items()),
                          BenchRow("8 live latency p99", case, float(p99), "ms", "<= 66.7",
                                   bool(p99 <= 66.7)),
                          BenchRow("8 live real-time factor", case,

@@ -35,6 +35,8 @@ def add_watch_parser(sub: Any) -> None:
                    "('-': stdout, instead of the change lines)")
     w.add_argument("--record", type=Path, metavar="OUT.mp4",
                    help="an annotated video: the box, S', the TTC, the warning")
+    w.add_argument("--show", action="store_true", help="the annotated frames in a window "
+                   "(needs a display and opencv-python; q or Esc ends the watch)")
     pace = w.add_mutually_exclusive_group()
     pace.add_argument("--realtime", action="store_true", help="a recorded stream at its own "
                       "frame rate")
@@ -46,7 +48,7 @@ def cmd_watch(args: argparse.Namespace) -> int:
     from ttcbench._api.values import Target
     from ttcbench._data.cli import parse_params
     from ttcbench._use.pipeline import Pipeline
-    from ttcbench._use.watch import open_stream, watch
+    from ttcbench._use.watch import check_window, open_stream, watch
     from ttcbench.errors import ConfigError
 
     roi = None
@@ -56,6 +58,8 @@ def cmd_watch(args: argparse.Namespace) -> int:
         except ValueError:
             raise ConfigError(f"--roi '{args.roi}': expected x,y,w,h in pixels") from None
         roi = (x, y, wd, ht)
+    if args.show:
+        check_window()
     stream = open_stream(args.source, focal_px=args.focal_px, fps=args.fps,
                          target=Target(color=args.color, roi=roi),
                          plugin=args.source_plugin, params=parse_params(args.param))
@@ -71,7 +75,7 @@ def cmd_watch(args: argparse.Namespace) -> int:
         say = (lambda line: print(line, file=sys.stderr)) if to_stdout else print
         try:
             summary = watch(stream, pipe, say=say, jsonl=jsonl, record=args.record,
-                            realtime=args.realtime, label=label)
+                            realtime=args.realtime, label=label, show=args.show)
         except Exception as exc:  # the stream (or a plugin) failed mid-way: what is written stays
             from ttcbench.errors import TTCBenchError
 

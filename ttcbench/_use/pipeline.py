@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import math
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -69,6 +69,9 @@ class Forecast:
         Why the warning is on or off, in words.
     latency_s : float
         Wall time of the segmenter, model and policy on this frame.
+    stages_s : dict of str to float
+        That time by stage: ``segmenter``, ``model``, ``policy`` (the warning decision),
+        s; ``ttcbench watch`` adds ``decode`` (reading the frame from its stream).
     """
 
     frame: int
@@ -86,6 +89,7 @@ class Forecast:
     warning: bool
     reason: str
     latency_s: float
+    stages_s: dict[str, float] = field(default_factory=dict)
 
     def to_json(self) -> dict[str, Any]:
         """The forecast as one JSON object (inf as "inf", nan as null)."""
@@ -101,7 +105,8 @@ class Forecast:
                 "interval_s": None if self.interval_s is None else
                 [num(v) for v in self.interval_s], "level": num(self.level),
                 "regime": num(self.regime), "warning": self.warning, "reason": self.reason,
-                "latency_ms": round(self.latency_s * 1e3, 3)}
+                "latency_ms": round(self.latency_s * 1e3, 3),
+                "stages_ms": {k: round(v * 1e3, 3) for k, v in self.stages_s.items()}}
 
 
 class Pipeline:
@@ -181,9 +186,12 @@ class Pipeline:
         start = time.perf_counter()
         k = self._k
         det, z = measure_frame(self.segmenter, frame, k)
+        segmented = time.perf_counter()
         step = model_step(self.model, z, k, self.horizon, self._scale)
         est = step.estimate
+        modelled = time.perf_counter()
         warning, reason = self._decide(est)
+        done = time.perf_counter()
         self._k += 1
         if t is not None and self._t0 is None:
             self._t0 = float(t)
@@ -199,7 +207,9 @@ class Pipeline:
             (est.ttc_interval[0] / self.camera.fps, est.ttc_interval[1] / self.camera.fps),
             level=est.level,
             regime=float(REGIME.value(est)),
-            warning=warning, reason=reason, latency_s=time.perf_counter() - start)
+            warning=warning, reason=reason, latency_s=done - start,
+            stages_s={"segmenter": segmented - start, "model": modelled - segmented,
+                      "policy": done - modelled})
 
     def _decide(self, est: Any) -> tuple[bool, str]:
         if self.policy is not None:

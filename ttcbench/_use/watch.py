@@ -12,12 +12,13 @@ written stays.
 
 from __future__ import annotations
 
+import contextlib
 import json
 import math
 import time
 from collections.abc import Callable, Iterator
 from contextlib import ExitStack
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import IO, Any
 
@@ -28,7 +29,7 @@ from ttcbench._api.values import Camera, Target
 from ttcbench._use.pipeline import Forecast, Pipeline
 from ttcbench.errors import DataError
 
-__all__ = ["Stream", "WatchSummary", "open_stream", "watch"]
+__all__ = ["Stream", "WatchSummary", "check_window", "open_stream", "watch"]
 
 Frame = NDArray[np.uint8]
 
@@ -51,8 +52,16 @@ class WatchSummary:
     frames: int = 0
     changes: int = 0
     latency_ms: list[float] = field(default_factory=list)
+    stages_ms: dict[str, list[float]] = field(default_factory=dict)
     wall_s: float = 0.0
     stopped: str = ""
+
+    def add(self, f: Forecast) -> None:
+        """Count one frame's forecast and its times."""
+        self.frames += 1
+        self.latency_ms.append(f.latency_s * 1e3)
+        for stage, seconds in f.stages_s.items():
+            self.stages_ms.setdefault(stage, []).append(seconds * 1e3)
 
     def line(self, fps: float) -> str:
         """One line for the terminal."""
@@ -62,7 +71,12 @@ class WatchSummary:
         rate = self.frames / self.wall_s if self.wall_s > 0 else math.inf
         return (f"{self.frames} frames, {self.changes} warning change(s); latency p50 "
                 f"{p50:.1f} ms, p99 {p99:.1f} ms a frame; {rate:.1f} frames/s, real-time "
-                f"factor {rate / fps:.2f} at the stream's {fps:g} fps")
+                f"factor {rate / fps:.2f} at the stream's {fps:g} fps; {self.stages()}")
+
+    def stages(self) -> str:
+        """Where a frame's time goes: each stage's median, ms."""
+        parts = [f"{stage} {float(np.median(ms)):.2f}" for stage, ms in self.stages_ms.items()]
+        return "median ms a frame by stage: " + ", ".join(parts)
 
 
 def open_stream(source: str, *, focal_px: float | None, fps: float | None,
@@ -134,17 +148,35 @@ def _camera(index: int, focal_px: float | None, fps: float | None, target: Targe
                   live=True)
 
 
+def _timed(frames: Iterator[Frame | None]) -> Iterator[tuple[int, Frame | None, float]]:
+    """The frames with their index and the time taken to read each (decode), s."""
+    k = 0
+    while True:
+        t0 = time.perf_counter()
+        try:
+            frame = next(frames)
+        except StopIteration:
+            return
+        yield k, frame, time.perf_counter() - t0
+        k += 1
+
+
 def watch(stream: Stream, pipe: Pipeline, *, say: Callable[[str], None],
           jsonl: IO[str] | None = None, record: Path | None = None, realtime: bool = False,
-          label: str = "") -> WatchSummary:
-    """Run ``pipe`` over ``stream``; report warning changes through ``say``."""
+          label: str = "", show: bool = False) -> WatchSummary:
+    """Run ``pipe`` over ``stream``; report warning changes through ``say``.
+
+    ``show`` draws the annotated frames in a window (:func:`check_window` first); the window's
+    ``q`` or Esc ends the watch.
+    """
     summary = WatchSummary()
     state: bool | None = None
     shape: tuple[int, ...] | None = None
     start = time.perf_counter()
     with ExitStack() as stack:
         writer = None
-        for k, frame in enumerate(stream.frames):
+        window = stack.enter_context(_Window(label)) if show else None
+        for k, frame, decode_s in _timed(stream.frames):
             if frame is None:
                 continue  # a lost frame: the pipeline sees the next one
             if shape is not None and frame.shape != shape:
@@ -155,19 +187,22 @@ def watch(stream: Stream, pipe: Pipeline, *, say: Callable[[str], None],
             if realtime and not stream.live:
                 _pace(start, k, stream.camera.fps)
             f = pipe.step(frame, None)
-            summary.frames += 1
-            summary.latency_ms.append(f.latency_s * 1e3)
+            f = replace(f, stages_s={"decode": decode_s, **f.stages_s})
+            summary.add(f)
             if jsonl is not None:
                 jsonl.write(json.dumps(f.to_json()) + "\n")
-            if record is not None:
+            drawn = _annotated(frame, f, label) if record is not None or show else None
+            if record is not None and drawn is not None:
                 if writer is None:
                     writer = stack.enter_context(_Recorder(record, frame, stream.camera.fps))
-                writer.write(_annotated(frame, f, label))
+                writer.write(drawn)
             if f.warning != state:
                 if state is not None or f.warning:
                     say(_change(f, label))
                     summary.changes += 1
                 state = f.warning
+            if window is not None and drawn is not None and not window.show(drawn):
+                break  # q or Esc in the window
     summary.wall_s = time.perf_counter() - start
     return summary
 
@@ -230,3 +265,51 @@ class _Recorder:
 
     def __exit__(self, *exc: object) -> None:
         self.out.release()
+
+
+def check_window() -> None:
+    """Raise :class:`DataError` unless a window can be opened (``--show``), before any frame.
+
+    The wheel ttcbench installs, ``opencv-python-headless``, has no window support at all;
+    ``opencv-python`` has, where a display is (``DISPLAY`` or ``WAYLAND_DISPLAY`` on Linux).
+    """
+    import os
+    import sys
+
+    import cv2
+
+    if sys.platform.startswith("linux") and not (os.environ.get("DISPLAY")
+                                                  or os.environ.get("WAYLAND_DISPLAY")):
+        raise DataError("--show: no display here (DISPLAY is not set); use --record OUT.mp4 "
+                        "to see the annotated frames afterwards")
+    try:
+        cv2.namedWindow("ttcbench check")
+        cv2.destroyWindow("ttcbench check")
+    except cv2.error:
+        raise DataError("--show: this OpenCV has no window support (opencv-python-headless); "
+                        "install opencv-python for a window, or use --record OUT.mp4") from None
+
+
+class _Window:
+    """The annotated frames in an OpenCV window; ``show`` is False once q or Esc is pressed."""
+
+    def __init__(self, title: str) -> None:
+        self.title = f"ttcbench watch {title}".strip()
+
+    def __enter__(self) -> _Window:
+        import cv2
+
+        cv2.namedWindow(self.title)
+        return self
+
+    def show(self, frame: Frame) -> bool:
+        import cv2
+
+        cv2.imshow(self.title, frame)
+        return (cv2.waitKey(1) & 0xFF) not in (ord("q"), 27)
+
+    def __exit__(self, *exc: object) -> None:
+        import cv2
+
+        with contextlib.suppress(cv2.error):
+            cv2.destroyWindow(self.title)
