@@ -2,16 +2,17 @@
 
 import cv2
 import numpy as np
+import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from ttcbench_segmenters.photometric import Pyramid, align, levels_for
 
 
-def _texture(seed: int, shape=(240, 320)) -> np.ndarray:
+def _texture(seed: int, shape=(240, 320), grain: float = 4.0) -> np.ndarray:
     """Smooth random texture (a mottle with a 10-20 px grain), grey levels 60-200."""
     rng = np.random.default_rng(seed)
-    noise = cv2.GaussianBlur(rng.normal(0, 1, shape).astype(np.float32), (0, 0), 4)
+    noise = cv2.GaussianBlur(rng.normal(0, 1, shape).astype(np.float32), (0, 0), grain)
     noise = (noise - noise.min()) / (np.ptp(noise) + 1e-9)
     return (60 + 140 * noise).astype(np.uint8)
 
@@ -50,3 +51,32 @@ def test_levels_keep_the_coarsest_box_side():
     assert levels_for(30, 40) == 1
     assert levels_for(80, 40) == 2
     assert levels_for(1000, 40) == 5
+
+
+def test_a_box_near_the_bottom_edge_is_still_found_after_a_large_shift():
+    # the camera pitches: the image moves 14 px up between two frames; the box's search window
+    # reaches past the bottom edge, which once skipped the search (and the fit then failed)
+    key = _texture(7, shape=(240, 640))
+    cur = _zoomed(key, 1.03, 0.0, -14.0)
+    box = (270.0, 150.0, 100.0, 80.0)
+    found = align(Pyramid(key, 5), Pyramid(cur, 5), box, (1.0, 0.0, 0.0), search=0.03)
+    assert found is not None and found.ncc > 0.9
+    # the zoom is about the image centre: the box's own motion is a scale and a shift
+    cx, cy = 320.0, 120.0
+    bx, by = box[0] + box[2] / 2, box[1] + box[3] / 2
+    assert abs(found.scale / 1.03 - 1) < 0.005
+    assert abs(found.ty - ((cy + 1.03 * (by - cy) - 14.0) - by)) < 0.5
+    assert abs(found.tx - ((cx + 1.03 * (bx - cx)) - bx)) < 0.5
+
+
+@pytest.mark.parametrize("seed", range(10))
+def test_a_stale_guess_is_recovered_by_the_scale_search(seed: int):
+    # frames lost: a fine-grained texture grew by 25 % since the key frame and the guess still
+    # says 1; Gauss-Newton from 1 alone lands on the right scale for about half of these
+    from ttcbench_segmenters.seeding import COAST_SCALES
+
+    key = _texture(seed, grain=1.5)
+    cur = _zoomed(key, 1.25, 0.0, 0.0)
+    box = (110.0, 80.0, 100.0, 80.0)
+    found = align(Pyramid(key, 5), Pyramid(cur, 5), box, (1.0, 0.0, 0.0), scales=COAST_SCALES)
+    assert found is not None and abs(found.scale / 1.25 - 1) < 0.005 and found.ncc > 0.95

@@ -12,6 +12,7 @@ from ttcbench import tunable
 
 from .photometric import Pyramid, align
 from .relative import RelativeParams, RelativeScaleSegmenter, Similarity
+from .seeding import COAST_SCALES
 from .tracker import Box
 
 __all__ = ["DirectParams", "DirectSegmenter"]
@@ -59,7 +60,9 @@ class DirectSegmenter(RelativeScaleSegmenter):
     :mod:`ttcbench_segmenters.relative`); without ``target.roi`` the box is the central part
     of the image, about the focus of expansion of a camera moving straight. A frame whose
     alignment correlates less than ``min_ncc`` or whose scale has a standard error above
-    ``max_scale_std`` is a missing measurement.
+    ``max_scale_std`` is a missing measurement; after one, the next alignment's start is
+    searched over scales too (:data:`~ttcbench_segmenters.seeding.COAST_SCALES`), since the
+    obstacle kept growing while the box coasted.
     """
 
     name = "direct"
@@ -97,7 +100,8 @@ class DirectSegmenter(RelativeScaleSegmenter):
         found = align(self._pyramid(prev), self._pyramid(cur),
                       (inner.x, inner.y, inner.w, inner.h), guess,
                       min_level_px=p.min_level_px, max_pixels=p.max_pixels,
-                      iterations=p.iterations, search=p.search)
+                      iterations=p.iterations, search=p.search,
+                      scales=COAST_SCALES if self.misses else (1.0,))
         if found is None or found.ncc < p.min_ncc or not found.scale_std <= p.max_scale_std:
             return None
         return Similarity(found.scale, found.tx, found.ty, (cx, cy))
