@@ -9,6 +9,7 @@ hooks:
   - docs/hooks/claims.py
   - docs/hooks/parameters.py
   - docs/hooks/bench.py
+  - docs/hooks/guide.py
 theme:
   name: material
   features: [navigation.sections, navigation.top, content.code.copy, search.highlight]

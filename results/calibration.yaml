@@ -69,18 +69,18 @@ models:
   expansion/sysid:
     interval_scale: 139.6214
   direct/scalar-kalman:
-    interval_scale: 2.3424
+    interval_scale: 2.4861
   direct/cv-kalman:
-    interval_scale: 2.2081
+    interval_scale: 2.2402
   direct/inverse-kalman:
-    interval_scale: 2.0447
+    interval_scale: 2.0823
   direct/inverse-kalman(motion=ca):
-    interval_scale: 1.7549
+    interval_scale: 1.8568
   direct/inverse-kalman(adaptive=True):
-    interval_scale: 1.6043
+    interval_scale: 1.6653
   direct/imm:
-    interval_scale: 1.7148
+    interval_scale: 1.7367
   direct/arima:
-    interval_scale: 1.1129
+    interval_scale: 1.1096
   direct/sysid:
-    interval_scale: 6.1346
+    interval_scale: 6.1538
