@@ -1,5 +1,7 @@
 """keypoints, expansion, direct: the relative size follows 1/distance on textured scenes."""
 
+import functools
+
 import numpy as np
 import pytest
 
@@ -16,10 +18,17 @@ SCENES = {
 }
 
 
-def _sizes(cls, scene, frames=120, **params):
-    src = SyntheticSource(frames=frames, motion={"speed_mps": 0.4}, noise=NOISE, **scene)
+@functools.cache
+def _rendered(name: str, frames: int) -> tuple[SyntheticSource, tuple[np.ndarray, ...]]:
+    """A scene's frames, rendered once for every segmenter measured on it."""
+    src = SyntheticSource(frames=frames, motion={"speed_mps": 0.4}, noise=NOISE, **SCENES[name])
+    return src, tuple(f for f in src.frames() if f is not None)
+
+
+def _sizes(cls, name, frames=120, **params):
+    src, images = _rendered(name, frames)
     seg = cls(src.target, **params)
-    sizes = np.array([np.nan if (d := seg.segment(f)) is None else d.size for f in src.frames()])
+    sizes = np.array([np.nan if (d := seg.segment(f)) is None else d.size for f in images])
     return sizes, src.ground_truth().distance_m
 
 
@@ -31,14 +40,14 @@ def _sizes(cls, scene, frames=120, **params):
     (DirectSegmenter, "wall", 0.03),
 ])
 def test_relative_size_times_distance_stays_constant(cls, scene, tol):
-    sizes, dist = _sizes(cls, SCENES[scene])
+    sizes, dist = _sizes(cls, scene)
     assert np.isfinite(sizes).mean() >= 0.95
     ratio = sizes * dist / np.nanmedian((sizes * dist)[:5])
     assert np.nanmax(np.abs(ratio - 1)) <= tol, np.round(ratio[::10], 3)
 
 
 def test_median_ratio_method_and_missing_texture():
-    sizes, dist = _sizes(KeypointsSegmenter, SCENES["printed-box"], frames=60,
+    sizes, dist = _sizes(KeypointsSegmenter, "printed-box", frames=60,
                          scale_method="median_ratio")
     ratio = sizes * dist / np.nanmedian((sizes * dist)[:5])
     assert np.nanmax(np.abs(ratio - 1)) <= 0.05

@@ -29,9 +29,6 @@ from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import NDArray
-from scipy.sparse import coo_matrix
-from scipy.sparse.csgraph import connected_components
-from scipy.spatial import cKDTree
 
 __all__ = ["ClusterOptions", "LeadObstacle", "image_box", "lead_obstacle"]
 
@@ -64,6 +61,12 @@ class LeadObstacle:
 
 def _components(points: Array, link_m: float) -> NDArray[np.int64]:
     """Label of each point's connected component (points closer than ``link_m`` linked)."""
+    # imported here: SciPy's sparse and spatial modules take a third of a second to import,
+    # and every ttcbench process loads this plugin, most never to read a scan
+    from scipy.sparse import coo_matrix
+    from scipy.sparse.csgraph import connected_components
+    from scipy.spatial import cKDTree
+
     pairs = cKDTree(points).query_pairs(link_m, output_type="ndarray")
     n = len(points)
     graph = coo_matrix((np.ones(len(pairs)), (pairs[:, 0], pairs[:, 1])), shape=(n, n))
