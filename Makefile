@@ -55,6 +55,7 @@ RESULTS ?= results
 results:
 	$(MAKE) demo DEMO_OUT=$(RESULTS)
 	$(TTC) run configs/quick.yaml --out $(RESULTS)/quick --quiet
+	$(TTC) synth configs/quick.yaml --sequence red-cylinder-s2 --video $(RESULTS)/media/red-cylinder.mp4
 	$(TTC) run configs/hard.yaml --out $(RESULTS)/hard --quiet
 	$(TTC) run configs/real-camera.yaml --out $(RESULTS)/real-camera --quiet
 	$(TTC) run configs/short.yaml --out $(RESULTS)/short --quiet

@@ -106,3 +106,29 @@ def test_frames_that_change_size_stop_cleanly_keeping_what_was_written(folder: P
                   str(jsonl))
     assert res.returncode == 1 and "frame 10 is 50x50" in res.stderr, res.stderr
     assert len(jsonl.read_text().splitlines()) == 10
+
+
+def test_synth_writes_a_video_and_its_watch_flags_run_it(tmp_path: Path):
+    import shlex
+
+    from .conftest import write_config
+
+    config = write_config(tmp_path / "c.yaml", {
+        "name": "v", "segmenters": ["saturated"], "models": ["inverse-line"],
+        "sequences": [{"name": "a", "synthetic": short_scene(frames=FRAMES)},
+                      {"name": "b", "synthetic": short_scene(frames=5)}]})
+    video = tmp_path / "media" / "a.mp4"
+    two = run_cli("synth", str(config), "--video", str(video))
+    assert two.returncode == 2 and "--sequence (a, b)" in two.stderr and not video.exists()
+    res = run_cli("synth", str(config), "--sequence", "a", "--video", str(video))
+    assert res.returncode == 0, res.stderr
+    assert not list(video.parent.glob(".*partial*"))  # written under a temporary name
+    # the printed line is what to type: the video's camera and target as flags
+    line = res.stdout.split("watch it with: ", 1)[1].strip().replace("SEG/MODEL",
+                                                                      "saturated/inverse-line")
+    words = shlex.split(line)
+    assert words[:3] == ["ttcbench", "watch", str(video)] and "--focal-px" in words
+    watched = run_cli(*words[1:], "--jsonl", "-")
+    assert watched.returncode == 0, watched.stderr
+    lines = [json.loads(x) for x in watched.stdout.splitlines()]
+    assert len(lines) == FRAMES and sum(x["detected"] for x in lines) >= FRAMES - 1

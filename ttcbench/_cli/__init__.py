@@ -83,10 +83,14 @@ def _parser() -> argparse.ArgumentParser:
     ben.add_argument("--pool-config", type=Path, help="also time the pool on this config as "
                      "it is (e.g. configs/hard.yaml; target 1.85x)")
     add_data_parser(sub)
-    syn = sub.add_parser("synth", help="write a synthetic sequence as PNG frames + gt.csv")
+    syn = sub.add_parser("synth", help="write a synthetic sequence as PNG frames + gt.csv, "
+                         "or as a video")
     syn.add_argument("scene", type=Path,
                      help="a run config (its synthetic sequences) or a scene YAML")
-    syn.add_argument("--out", type=Path, required=True, help="output folder")
+    where = syn.add_mutually_exclusive_group(required=True)
+    where.add_argument("--out", type=Path, help="output folder")
+    where.add_argument("--video", type=Path, metavar="OUT.mp4", help="one sequence as an "
+                       "mp4v video (for ttcbench watch)")
     syn.add_argument("--sequence", help="only this sequence of a run config")
     return p
 
@@ -251,8 +255,13 @@ def _cmd_recommend(args: argparse.Namespace) -> int:
 
 
 def _cmd_synth(args: argparse.Namespace) -> int:
-    from ttcbench._synth import synth
+    from ttcbench._synth import synth, synth_video
 
+    if args.video is not None:
+        flags = synth_video(args.scene, args.video, args.sequence)
+        print(f"wrote {args.video}; watch it with: ttcbench watch {args.video} {flags} "
+              "--pair SEG/MODEL")
+        return 0
     for path in synth(args.scene, args.out, args.sequence):
         print(f"wrote {path}")
     return 0

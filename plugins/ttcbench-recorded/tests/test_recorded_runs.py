@@ -130,3 +130,22 @@ def test_images_that_change_size_mid_bag_are_missing_frames_in_a_pool(tmp_path):
     assert "3 of 16 frames unreadable or of another size" in res.stderr
     rows = list(csv.DictReader((tmp_path / "out" / "leaderboard.csv").open()))
     assert [r["status"] for r in rows] == ["ok"]
+
+
+def test_watch_streams_a_drive_and_a_bag_through_a_pair(recordings):
+    """``ttcbench watch --source-plugin``: a KITTI drive and a ROS bag, frame by frame."""
+    import json
+
+    root, drive = recordings
+    for source, extra in ((str(drive.path), ["--source-plugin", "kitti"]),
+                          (str(root / "robot.bag"),
+                           ["--source-plugin", "rosbag", "--param", "topic=/cam/image_raw",
+                            "--roi", "270,120,100,60"])):
+        res = _cli("watch", source, *extra, "--pair", "expansion/imm", "--jsonl", "-")
+        assert res.returncode == 0, res.stderr
+        lines = [json.loads(line) for line in res.stdout.splitlines()]
+        # every frame the source delivers, in order; the drive's missing frame is skipped
+        assert [x["frame"] for x in lines] == list(range(len(lines))) and len(lines) >= 30
+        assert sum(x["detected"] for x in lines) >= 0.9 * len(lines), source
+        assert any(isinstance(x["ttc_s"], float) for x in lines)
+        assert "by stage: decode" in res.stderr
