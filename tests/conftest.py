@@ -78,6 +78,17 @@ def host():
     return load_plugins()
 
 
+def default_sigint() -> None:
+    """``preexec_fn`` of a child that a test interrupts: SIGINT back to its default.
+
+    A shell starts a background job (``make test &``) with SIGINT ignored, and Python then
+    installs no KeyboardInterrupt handler in the children: the test's Ctrl-C would be lost.
+    """
+    import signal
+
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
 def run_cli(*args: str, cwd: Path | None = None) -> subprocess.CompletedProcess[str]:
     """Run ``python -m ttcbench ARGS`` and capture its output."""
     return subprocess.run([sys.executable, "-m", "ttcbench", *args], capture_output=True,

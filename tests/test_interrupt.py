@@ -11,7 +11,7 @@ import pytest
 
 from ttcbench._run.store import load_arrays
 
-from .conftest import short_scene, write_config
+from .conftest import default_sigint, short_scene, write_config
 
 CONFIG = {
     "name": "kill",
@@ -25,7 +25,8 @@ CONFIG = {
 def _start(cfg: Path, out: Path, *extra: str) -> subprocess.Popen[str]:
     return subprocess.Popen([sys.executable, "-m", "ttcbench", "run", str(cfg), "--out",
                              str(out), "--workers", "1", "--no-plots", "--quiet", *extra],
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                            preexec_fn=default_sigint)
 
 
 def _wait_for_cells(proc: subprocess.Popen[str], out: Path, n: int) -> None:

@@ -17,7 +17,7 @@ from pathlib import Path
 
 import pytest
 
-from .conftest import short_scene, write_config
+from .conftest import default_sigint, short_scene, write_config
 
 
 def _config(path: Path, models: list[str], seeds: int = 2) -> Path:
@@ -120,7 +120,8 @@ def _start_busy_run(env, tmp_path: Path, model: str = "hangs") -> subprocess.Pop
     return subprocess.Popen([sys.executable, "-m", "ttcbench", "run", str(cfg), "--out",
                              str(tmp_path / "out"), "--workers", "2", "--no-plots",
                              "--cell-timeout", "none"], stdout=subprocess.PIPE,
-                            stderr=subprocess.PIPE, text=True, env=env, start_new_session=True)
+                            stderr=subprocess.PIPE, text=True, env=env, start_new_session=True,
+                            preexec_fn=default_sigint)
 
 
 def _wait_for_workers(proc: subprocess.Popen[str], n: int) -> list[int]:

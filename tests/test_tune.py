@@ -12,7 +12,7 @@ import yaml
 from ttcbench import tunable
 from ttcbench._api.tuning import search_space
 
-from .conftest import run_cli, short_scene, write_config
+from .conftest import default_sigint, run_cli, short_scene, write_config
 
 
 def _suite(tmp_path: Path, **extra) -> Path:
@@ -136,7 +136,8 @@ def test_a_tune_stopped_by_ctrl_c_says_how_to_resume_and_resumes(tmp_path):
     cfg, out = _suite(tmp_path), tmp_path / "tune"
     cmd = [sys.executable, "-m", "ttcbench", "tune", str(cfg), "--trials", "40", "--out",
            str(out), "--workers", "0"]
-    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                            preexec_fn=default_sigint)
     deadline = time.monotonic() + 120
     while time.monotonic() < deadline and _finished(out, "segmenter/saturated") < 2:
         time.sleep(0.2)
