@@ -121,8 +121,13 @@ FUZZ_RUNS ?= 10
 # the core's tests run once, in the core's own environment (test-core: the reference plugins
 # only); the full environment runs the built-in plugins' tests, the integration tests and the
 # core tests that need the built-ins (the README's commands, a selection and a policy of them)
-FULL_TESTS := plugins tests/integration tests/test_dist.py tests/test_readme.py \
+# The longest files come first: pytest-xdist hands out files in the order given, and the
+# README's commands and the wheels' venv (over a minute each) would otherwise start last and
+# leave the other worker idle at the end.
+FULL_TESTS := tests/test_readme.py tests/test_dist.py plugins tests/integration \
 	tests/test_select.py tests/test_runner.py
+CORE_FIRST := tests/test_tune.py tests/test_processes.py tests/test_interrupt.py \
+	tests/test_boards.py tests/test_hostile.py
 
 test: lint typecheck docs test-core
 	$(BIN)/python -m pytest -q $(PYTEST_PAR) $(FULL_TESTS)
@@ -136,7 +141,7 @@ $(CORE_VENV)/.installed: pyproject.toml
 	touch $@
 
 test-core: $(CORE_VENV)/.installed
-	$(CORE_VENV)/bin/python -m pytest -q $(PYTEST_PAR) -p no:cacheprovider tests \
+	$(CORE_VENV)/bin/python -m pytest -q $(PYTEST_PAR) -p no:cacheprovider $(CORE_FIRST) tests \
 		--ignore=tests/integration \
 		--ignore=tests/test_dist.py
 
