@@ -12,6 +12,7 @@ footage, the scenes and the models are written here; the numbers never are: a ne
 from __future__ import annotations
 
 import csv
+import functools
 import re
 import statistics
 from dataclasses import dataclass
@@ -67,7 +68,9 @@ GUIDE = (
 )
 
 
+@functools.cache
 def _rows(path: Path) -> list[dict[str, str]]:
+    """A CSV's rows, read once per build (every scene of a suite looks into the same file)."""
     if not path.is_file():
         raise FileNotFoundError(f"'{path.relative_to(ROOT)}' is not in the repository "
                                 "(run `make results`)")

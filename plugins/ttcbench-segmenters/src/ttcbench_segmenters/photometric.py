@@ -299,6 +299,15 @@ def _columns(fit: _Fit, dx: Array, dy: Array) -> tuple[Array, Array, Array]:
     return fit.gx * dx[v] + fit.gy * dy[v], fit.gx, fit.gy
 
 
+def _gram(left: list[Array] | tuple[Array, ...], right: tuple[Array, Array, Array]) -> Array:
+    """The symmetric 3x3 matrix of dot products left[i] . right[j] (six of them)."""
+    out = np.empty((3, 3))
+    for i in range(3):
+        for j in range(i, 3):
+            out[i, j] = out[j, i] = float(left[i] @ right[j])
+    return out
+
+
 def _normal_equations(fit: _Fit, dx: Array, dy: Array) -> tuple[Array, Array]:
     """J^T W J and J^T W r with the Huber weights W, from six and three dot products.
 
@@ -309,29 +318,22 @@ def _normal_equations(fit: _Fit, dx: Array, dy: Array) -> tuple[Array, Array]:
     ar = np.abs(fit.residual)
     wgt = np.minimum(1.0, fit.huber_k / np.maximum(ar, 1e-12))
     weighted = [c * wgt for c in cols]
-    normal = np.empty((3, 3))
-    for i in range(3):
-        for j in range(i, 3):
-            normal[i, j] = normal[j, i] = float(weighted[i] @ cols[j])
     grad = np.array([float(c @ fit.residual) for c in weighted])
-    return normal * fit.gain ** 2, grad * fit.gain
+    return _gram(weighted, cols) * fit.gain ** 2, grad * fit.gain
 
 
 def _normal(fit: _Fit, dx: Array, dy: Array) -> Array:
     """J^T J (unweighted), for the scale's standard error."""
     cols = _columns(fit, dx, dy)
-    normal = np.empty((3, 3))
-    for i in range(3):
-        for j in range(i, 3):
-            normal[i, j] = normal[j, i] = float(cols[i] @ cols[j])
-    return normal * fit.gain ** 2
+    return _gram(cols, cols) * fit.gain ** 2
 
 
 def _converged(step: Array, tol: float = 1.0) -> bool:
     """A step too small to matter: ``tol`` x (1e-4 of scale, 0.01 px of shift).
 
     0.01 px is a third of remap's sub-pixel bin (1/32 px); 1e-4 of scale moves the edge of a
-    100 px box by 0.005 px and is about the scale's standard error on a textured region.
+    100 px box by 0.005 px and is at or above the scale's standard error measured on the KITTI
+    drive's car and the rendered approaches (2e-5 to 1e-4).
     """
     return bool(abs(step[0]) < _TOL_SCALE * tol and abs(step[1]) < _TOL_SHIFT * tol
                 and abs(step[2]) < _TOL_SHIFT * tol)
