@@ -62,7 +62,8 @@ results:
 	@if [ -d "$(KITTI_SAMPLE)" ]; then \
 		$(BIN)/python -m ttcbench_recorded.profile "$(KITTI_SAMPLE)" \
 			"$$($(BIN)/python -c 'from ttcbench._paths import data_cache_dir as d; print(d())')/profiles/kitti-sfnd.csv" && \
-		$(TTC) run configs/kitti-replay.yaml --out $(RESULTS)/kitti-replay --quiet; \
+		$(TTC) run configs/kitti-replay.yaml --out $(RESULTS)/kitti-replay --quiet && \
+		$(TTC) run configs/kitti-rates.yaml --out $(RESULTS)/kitti-rates --quiet; \
 	else echo "skipping configs/kitti-replay.yaml: no KITTI sample under $(DATA)/real"; fi
 	$(TTC) recommend $(RESULTS)/paper $(RESULTS)/hard $(RESULTS)/real-camera $(RESULTS)/short \
 		$(if $(wildcard $(KITTI_SAMPLE)),$(RESULTS)/kitti-sample) --out $(RESULTS)/recommendation.md

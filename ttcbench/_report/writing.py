@@ -25,6 +25,7 @@ from ttcbench._cell import (
 )
 from ttcbench._cell.parquet import write_predictions_parquet
 from ttcbench._files import atomic_write_text, fmt
+from ttcbench._report.display import format_value
 from ttcbench._report.tables import write_tables
 from ttcbench._report.warning_tables import (
     build_warnings,
@@ -87,7 +88,8 @@ def write_results(out_dir: Path, cells: Cells, options: MetricsOptions,
         write_warnings(out_dir, build_warnings(cells, options, segmenters, models, warn, labels,
                                                policy_failed),
                        build_warnings_per_sequence(cells, options, warn, labels), labels)
-    scenarios = scenarios_markdown(cells, per_sequence, board.ranked_by)
+    scenarios = scenarios_markdown(cells, per_sequence, board.ranked_by,
+                                   [(r.segmenter, r.model) for r in board])
     if scenarios:
         atomic_write_text(out_dir / "scenarios.md", scenarios)
     short = forecasts_markdown(cells)
@@ -130,36 +132,44 @@ def forecasts_markdown(cells: Cells) -> str:
 
 
 def scenarios_markdown(cells: Cells, per_sequence: Sequence[Mapping[str, Any]],
-                       metric: str = "rte_median") -> str:
-    """A table per scenario: the seeds of one configured sequence (cell metadata).
+                       metric: str = "rte_median",
+                       order: Sequence[tuple[str, str]] = ()) -> str:
+    """A row per segmenter x model, a column per scenario (the seeds of one configured sequence).
 
-    For every segmenter x model: the median of ``metric`` (the ranking metric) over the seeds,
-    and the false alarms and missed warnings summed over them. Empty when no sequence is seeded.
+    Each entry: the median of ``metric`` (the ranking metric) over the scenario's seeds, and
+    the false alarms and missed warnings summed over them. Rows in ``order`` (the board's)
+    first. Empty when the run has a single scenario and no seeds (the board says it all).
     """
     scenario = {k.sequence: c.meta.scenario for k, c in cells.items()}
-    if not any(c.meta.seed is not None for c in cells.values()):
+    seeded = any(c.meta.seed is not None for c in cells.values())
+    if not seeded and len(set(scenario.values())) < 2:
         return ""
-    pairs = list(dict.fromkeys((r["segmenter"], r["model"]) for r in per_sequence))
+    found = list(dict.fromkeys((str(r["segmenter"]), str(r["model"])) for r in per_sequence))
+    pairs = [p for p in order if p in found] + [p for p in found if p not in order]
     groups: dict[str, dict[tuple[str, str], list[Mapping[str, Any]]]] = {}
     for r in per_sequence:
         scen = scenario[str(r["sequence"])]
-        groups.setdefault(scen, {}).setdefault((r["segmenter"], r["model"]), []).append(r)
-    head = "| scenario | seeds | " + " | ".join(f"{g} / {m}" for g, m in pairs) + " |"
-    lines = [f"`{metric}`, median over the seeds; [false alarms, missed warnings] when not "
-             "zero.", "",
-             head, "|---|---|" + "---|" * len(pairs)]
-    for scen, by_pair in groups.items():
-        texts = []
-        for pair in pairs:
-            rows = by_pair.get(pair, [])
-            rte = np.array([_number(r.get(metric)) for r in rows], float)
-            text = fmt(round(float(np.nanmedian(rte)), 3)) if np.isfinite(rte).any() else "-"
-            fa = sum(int(r["false_alarms"]) for r in rows)
-            missed = sum(int(r["missed_warnings"]) for r in rows)
-            texts.append(text + (f" [{fa}, {missed}]" if fa or missed else ""))
-        n = max(len(v) for v in by_pair.values())
-        lines.append(f"| {scen} | {n} | " + " | ".join(texts) + " |")
+        groups.setdefault(scen, {}).setdefault((str(r["segmenter"]), str(r["model"])),
+                                               []).append(r)
+    seeds = {scen: max(len(v) for v in by_pair.values()) for scen, by_pair in groups.items()}
+    head = "| segmenter | model | " + " | ".join(
+        f"{scen} ({n} seeds)" if seeded else scen for scen, n in seeds.items()) + " |"
+    what = "median over the seeds" if seeded else "per sequence"
+    lines = [f"`{metric}`, {what}; [false alarms, missed warnings] when not zero.", "",
+             head, "|---|---|" + "---|" * len(groups)]
+    for pair in pairs:
+        texts = [_scenario_entry(by_pair.get(pair, []), metric) for by_pair in groups.values()]
+        lines.append(f"| {pair[0]} | {pair[1]} | " + " | ".join(texts) + " |")
     return "\n".join(lines) + "\n"
+
+
+def _scenario_entry(rows: Sequence[Mapping[str, Any]], metric: str) -> str:
+    """One pair on one scenario: the median of ``metric``, and its warnings' faults."""
+    rte = np.array([_number(r.get(metric)) for r in rows], float)
+    text = format_value(metric, float(np.nanmedian(rte))) if np.isfinite(rte).any() else "-"
+    fa = sum(int(r["false_alarms"]) for r in rows)
+    missed = sum(int(r["missed_warnings"]) for r in rows)
+    return text + (f" [{fa}, {missed}]" if fa or missed else "")
 
 
 def _number(value: Any) -> float:

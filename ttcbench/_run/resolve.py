@@ -23,6 +23,8 @@ from ttcbench._api.suggest import did_you_mean
 from ttcbench._api.values import Target
 from ttcbench._cell import CellMeta
 from ttcbench._process.isolated import IsolatedError, call_isolated
+from ttcbench._run.broken import BrokenSource
+from ttcbench._run.every import EveryNth
 from ttcbench._run.schema import (
     CellLimit,
     OutputOptions,
@@ -244,6 +246,8 @@ def _sequence(name: str, scenario: str, seed: int | None, src_name: str,
     spec: PluginSpec[Source] = plugin_spec(host, "source", src_name, params, where, label=name)
     built = built_source(partial(spec.build, base_dir=base_dir), src_name, where, limit)
     source, own, fps = built.source, built.target, built.fps
+    if entry.every > 1 and not isinstance(source, BrokenSource):
+        source, fps = cast(Source, EveryNth(source, entry.every)), fps / entry.every
     target = entry.target
     detections = target.detections if target and target.detections else own.detections
     if detections is not None:

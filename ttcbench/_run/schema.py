@@ -9,6 +9,7 @@ Layout of a config file::
         synthetic: {frames: 210, obstacle: {shape: cylinder, color: red}}
         target: {color: red, roi: [0, 0, 640, 480]}   # optional, overrides the source's
         seeds: [1, 2, 3]                    # optional: one sequence per seed, named <name>-s<seed>
+        every: 2                            # optional: every 2nd frame (half the frame rate)
     segmenters: [{color: {}}]
     models: [scalar-kalman, {scalar-kalman: {process_std: 0.05}}]
     policies: [threshold, {probabilistic: {p: 0.9}}]   # optional: warning policies
@@ -131,7 +132,8 @@ class SequenceEntry(Params):
     ``split`` says which data split the sequence belongs to: ``dev`` (what estimators may be
     tuned on) or ``test`` (what the board ranks by; the default: footage of one's own is
     test). A seeded entry may split its seeds: ``{dev: [1]}`` makes seed 1 dev and the
-    others test.
+    others test. ``every: N`` keeps every N-th frame of the source (the same approach seen
+    at 1/N of the frame rate, its ground truth restated on the kept frames).
     """
 
     model_config = pydantic.ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
@@ -140,6 +142,8 @@ class SequenceEntry(Params):
     target: TargetSpec | None = None
     seeds: list[int] | None = None
     split: Split | dict[Split, list[int]] = "test"
+    #: keep every N-th frame of the source (its frame rate over N; :mod:`ttcbench._run.every`)
+    every: int = Field(1, ge=1, le=1000, strict=True)
     #: every other key: exactly one should name a source (checked against the plugins)
     source: dict[str, Any] = {}
 
@@ -149,7 +153,7 @@ class SequenceEntry(Params):
         if not isinstance(item, dict):
             raise schema_error("{where}: expected a mapping with 'name' and a source key "
                                f"(got {item!r})")
-        own = {k: item[k] for k in ("name", "target", "seeds", "split") if k in item}
+        own = {k: item[k] for k in ("name", "target", "seeds", "split", "every") if k in item}
         return {**own, "source": {k: v for k, v in item.items() if k not in own}}
 
     @field_validator("name", mode="before")

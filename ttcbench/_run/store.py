@@ -27,6 +27,7 @@ from ttcbench._api.interfaces import Source
 from ttcbench._api.values import Target
 from ttcbench._cell import Cell, CellKey, CellMeta, Costs, columns_of
 from ttcbench._files import TMP_SUFFIX, atomic_write
+from ttcbench._run.every import innermost
 from ttcbench._run.pipeline import MeasurementSeries
 
 __all__ = [
@@ -90,7 +91,7 @@ def segmentation_key(source: Source, target: Target, segmenter: str, params: dic
     """Content key of one segmenter's measurements of one sequence."""
     # a source that stands in for another (the tune's stored frames) is keyed by the code of
     # the source it holds: a change of that plugin's code must not reuse its measurements
-    code_of = type(getattr(source, "inner", source)).__module__
+    code_of = type(innermost(source)).__module__
     return _digest({"format": FORMAT, "ttcbench": __version__,
                     "code": [code_digest("ttcbench"), code_digest(code_of)],
                     "source": source.fingerprint(),
