@@ -5,15 +5,15 @@ metric: interval_coverage
 segmenters: {}
 models:
   color/scalar-kalman:
-    interval_scale: 1.0055
+    interval_scale: 0.7223
   color/cv-kalman:
     interval_scale: 2.1662
   color/inverse-kalman:
-    interval_scale: 1.2991
+    interval_scale: 1.1098
   color/inverse-kalman(motion=ca):
-    interval_scale: 0.598
+    interval_scale: 0.5974
   color/inverse-kalman(adaptive=True):
-    interval_scale: 0.7303
+    interval_scale: 0.746
   color/imm:
     interval_scale: 0.6984
   color/arima:
@@ -21,31 +21,31 @@ models:
   color/sysid:
     interval_scale: 4.7639
   contour/scalar-kalman:
-    interval_scale: 6.1404
+    interval_scale: 3.2591
   contour/cv-kalman:
     interval_scale: 2.599
   contour/inverse-kalman:
-    interval_scale: 2.0462
+    interval_scale: 1.7597
   contour/inverse-kalman(motion=ca):
-    interval_scale: 1.1174
+    interval_scale: 1.1191
   contour/inverse-kalman(adaptive=True):
-    interval_scale: 1.2814
+    interval_scale: 1.2853
   contour/imm:
     interval_scale: 1.0382
   contour/arima:
-    interval_scale: 1.0576
+    interval_scale: 1.0582
   contour/sysid:
     interval_scale: 5.377
   keypoints/scalar-kalman:
-    interval_scale: 14.624
+    interval_scale: 18.1893
   keypoints/cv-kalman:
     interval_scale: 59.649
   keypoints/inverse-kalman:
-    interval_scale: 42.536
+    interval_scale: 27.1822
   keypoints/inverse-kalman(motion=ca):
-    interval_scale: 21.3665
+    interval_scale: 21.6083
   keypoints/inverse-kalman(adaptive=True):
-    interval_scale: 8.3926
+    interval_scale: 8.5506
   keypoints/imm:
     interval_scale: 30.2925
   keypoints/arima:
@@ -53,34 +53,34 @@ models:
   keypoints/sysid:
     interval_scale: 165.8343
   expansion/scalar-kalman:
-    interval_scale: 59.7013
+    interval_scale: 18.1199
   expansion/cv-kalman:
-    interval_scale: 5.6196
+    interval_scale: 5.5676
   expansion/inverse-kalman:
-    interval_scale: 44.5661
+    interval_scale: 35.7264
   expansion/inverse-kalman(motion=ca):
-    interval_scale: 15.676
+    interval_scale: 15.6504
   expansion/inverse-kalman(adaptive=True):
-    interval_scale: 4.0863
+    interval_scale: 4.0789
   expansion/imm:
     interval_scale: 4.9642
   expansion/arima:
-    interval_scale: 23.3861
+    interval_scale: 5.7489
   expansion/sysid:
     interval_scale: 139.6214
   direct/scalar-kalman:
-    interval_scale: 2.4861
+    interval_scale: 1.8869
   direct/cv-kalman:
     interval_scale: 2.2402
   direct/inverse-kalman:
-    interval_scale: 2.0823
+    interval_scale: 1.8235
   direct/inverse-kalman(motion=ca):
-    interval_scale: 1.8568
+    interval_scale: 1.8541
   direct/inverse-kalman(adaptive=True):
-    interval_scale: 1.6653
+    interval_scale: 1.6736
   direct/imm:
     interval_scale: 1.7367
   direct/arima:
-    interval_scale: 1.1096
+    interval_scale: 1.1118
   direct/sysid:
     interval_scale: 6.1538

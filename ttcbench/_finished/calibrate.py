@@ -4,6 +4,15 @@ The split-conformal factor of :mod:`ttcbench.calibration`, computed on the **dev
 of one or more runs (the test sequences are never read): per segmenter x model pair, and per
 model over every segmenter and run (what a model's default can be, for footage whose
 segmenter is not known). The factor multiplies the ``interval_scale`` the cells ran with.
+
+A model's default is calibrated on its **sound** cells: those whose segmenter measured the
+obstacle's expansion (:mod:`ttcbench._score.expansion`: the median error of the measured
+expansion over half a second at most :data:`SOUND_EXPANSION_ERR`, on at least
+:data:`SOUND_MEASURED` of the approaching frames). An interval states what the model is unsure
+of given measurements of the obstacle; where the segmenter measured something else (lost the
+obstacle, followed a distractor, a relative segmenter on a textureless scene) no interval of
+the model can be right, and calibrating on those frames would widen every pair's intervals to
+cover one segmenter's failure (the segmenters' table reports that failure).
 The output file has the form of ``tuned.yaml``: ``ttcbench run CONFIG --params FILE`` applies
 the pairs' scales.
 """
@@ -20,18 +29,27 @@ import numpy as np
 from ttcbench._cell import INTERVAL_LEVEL, TTC_HI, TTC_LO, TTC_PRED, TTC_TRUE, Cell
 from ttcbench._finished.load import load_run
 from ttcbench._score.coverage import interval_scores
+from ttcbench._score.expansion import expansion_errors, measured_share
 from ttcbench.calibration import conformal_scale, nonconformity
 from ttcbench.errors import DataError
 
-__all__ = ["Calibration", "calibrate", "calibration_markdown", "calibration_yaml"]
+__all__ = ["SOUND_EXPANSION_ERR", "SOUND_MEASURED", "Calibration", "calibrate",
+           "calibration_markdown", "calibration_yaml", "sound"]
+
+#: a cell is sound when its segmenter's expansion error (median) is at most this: a TTC
+#: from the measurements alone within 25 % (beyond it the pair's error is the segmenter's)
+SOUND_EXPANSION_ERR = 0.25
+#: ... and it measured at least this share of the approaching frames
+SOUND_MEASURED = 0.8
 
 
 @dataclass(frozen=True)
 class Calibration:
     """A scale, the frames it came from, and the coverage before it (of one pair or model).
 
-    ``typical``: for a model, the median of its pairs' scales (a model's default: what suits
-    a typical segmenter, not the one whose measurements are broken).
+    ``typical``: for a model, the median of its pairs' scales; ``sound_frames`` and
+    ``sound_scale``: the frames of its sound cells (:func:`sound`) and their scale, what a
+    model's default is read from.
     """
 
     label: str
@@ -39,6 +57,15 @@ class Calibration:
     coverage: float
     scale: float
     typical: float = math.nan
+    sound_frames: int = 0
+    sound_scale: float = math.nan
+
+
+def sound(cell: Cell) -> bool:
+    """Whether ``cell``'s segmenter measured the obstacle's expansion (see the module)."""
+    errors = expansion_errors(cell)
+    return bool(errors.size and float(np.median(errors)) <= SOUND_EXPANSION_ERR
+                and measured_share(cell) >= SOUND_MEASURED)
 
 
 def _scale_of(record_models: dict[str, float], model: str) -> float:
@@ -67,7 +94,9 @@ def calibrate(runs: Sequence[Path], level: float = 0.9
         one = _one(model, cells, level)
         mine = [p.scale for p in by_pair
                 if p.label.split("/", 1)[1] == model and math.isfinite(p.scale)]
-        by_model.append(replace(one, typical=float(np.median(mine)) if mine else math.nan))
+        good = _one(model, [(c, ran) for c, ran in cells if sound(c)], level)
+        by_model.append(replace(one, typical=float(np.median(mine)) if mine else math.nan,
+                                sound_frames=good.frames, sound_scale=good.scale))
     return by_pair, by_model
 
 
@@ -103,11 +132,13 @@ def calibration_markdown(pairs: Sequence[Calibration], models: Sequence[Calibrat
     def rows(items: Sequence[Calibration], typical: bool) -> list[str]:
         return [f"| {c.label} | {c.frames} | "
                 f"{'-' if math.isnan(c.coverage) else f'{100 * c.coverage:.0f} %'} | "
-                f"{num(c.scale)} |" + (f" {num(c.typical)} |" if typical else "")
+                f"{num(c.scale)} |" + (f" {num(c.typical)} | {c.sound_frames} | "
+                                       f"{num(c.sound_scale)} |" if typical else "")
                 for c in items]
 
     return "\n".join([
         "| model | dev frames | coverage as run | interval_scale, all frames | median of its "
-        "pairs |", "|---|---|---|---|---|", *rows(models, True), "",
+        "pairs | frames of sound cells | interval_scale, sound cells |",
+        "|---|---|---|---|---|---|---|", *rows(models, True), "",
         "| pair | dev frames | coverage as run | interval_scale |", "|---|---|---|---|",
         *rows(pairs, False)]) + "\n"

@@ -310,16 +310,20 @@ METRICS: tuple[Metric, ...] = (
     Metric("size_err_scaled_median", "ratio", "median relative size error after the best "
            "constant factor per sequence (what a TTC sees; the size error of a relative "
            "segmenter)", lambda s: stat(s.size_errors_scaled, 50), shown={"segmenters": 4}),
+    Metric("expansion_err_median", "ratio", "median error of the measured expansion over "
+           "0.5 s (log size change) against the true TTC's, relative to the typical true "
+           "expansion: what a TTC from the measurements alone is off by",
+           lambda s: stat(s.expansion_errors, 50), shown={"segmenters": 5}),
     Metric("iou_median", "ratio", "median IoU of the detected box with the true box (frames "
            "with a true box; a miss counts 0)", lambda s: stat(s.ious, 50),
-           higher_is_better=True, shown={"segmenters": 5}),
+           higher_is_better=True, shown={"segmenters": 6}),
     Metric("iou50_rate", "ratio", "share of frames with a true box whose detection overlaps "
            "it by IoU >= 0.5", lambda s: _mean((s.ious >= 0.5).astype(float)),
-           higher_is_better=True, shown={"segmenters": 6}),
+           higher_is_better=True, shown={"segmenters": 7}),
     Metric("detection_rate", "ratio", "frames detected, of those whose true size is known",
            _detection_rate, higher_is_better=True, shown={"segmenters": 1}),
     Metric("seg_us_per_frame", "us", "mean over frames", lambda s: s.cost("seg"),
-           shown={"segmenters": 7}),
+           shown={"segmenters": 8}),
     Metric("model_us_per_frame", "us", "mean over frames", lambda s: s.cost("model")),
     Metric("us_per_frame", "us", "mean over frames: segmentation + model", _us_per_frame,
            shown={"board": 14, "terminal": 4, "unscored": 3}, label="cost"),

@@ -28,6 +28,7 @@ from ttcbench._cell import (
     Cell,
 )
 from ttcbench._score.coverage import IntervalScores, interval_scores
+from ttcbench._score.expansion import expansion_errors
 from ttcbench._score.frames import (
     cell_frame_errors,
     collision_errors,
@@ -192,6 +193,12 @@ class Scores:
         See :func:`scaled_size_errors`.
         """
         parts = self._each("size_errors_scaled", scaled_size_errors)
+        return np.concatenate(parts) if parts else np.empty(0)
+
+    @cached_property
+    def expansion_errors(self) -> FloatArray:
+        """Relative errors of the measured expansion (:mod:`~ttcbench._score.expansion`)."""
+        parts = self._each("expansion_errors", expansion_errors)
         return np.concatenate(parts) if parts else np.empty(0)
 
     @cached_property

@@ -90,3 +90,40 @@ def test_random_streams_never_raise_or_go_negative(stream, cls, motion):
         assert not est.ttc_frames < 0
         if est.contact_in is not None:
             assert not est.contact_in < 0
+
+
+@pytest.mark.parametrize("motion", ["cv", "ca"])
+def test_inverse_process_noise_is_the_same_per_second_at_any_frame_rate(motion):
+    """A slower camera's filter must not believe the speed changes less per second."""
+    y, v_s, a_s = 10.0, -2.0, 0.3  # y = Z/H; its rate and acceleration per second
+    per_second = []
+    for fps in (5.0, 10.0, 30.0):
+        m = InverseKalman(Camera(focal_px=500.0, fps=fps), motion=motion)
+        x = np.array([y, v_s / fps, a_s / fps**2][: 2 if motion == "cv" else 3])
+        q = m.process_noise(x)
+        # the variance of the highest derivative accumulated over one second, in seconds
+        k = 1 if motion == "cv" else 2
+        per_second.append(fps * q[k, k] * fps ** (2 * k))
+    np.testing.assert_allclose(per_second, per_second[0], rtol=1e-9)
+
+
+def test_inverse_intervals_cover_as_well_at_5_fps_as_at_30():
+    """One physical approach with a speed that wanders, seen at two frame rates."""
+    covered = {}
+    for fps in (5.0, 30.0):
+        hits = []
+        for seed in range(40):
+            rng = np.random.default_rng(seed)
+            n = int(6 * fps)
+            dt = 1.0 / fps
+            # a closing speed of 1 m/s that wanders by 15 % per square-root second
+            speed = 1.0 * np.exp(np.cumsum(0.15 * np.sqrt(dt) * rng.standard_normal(n)))
+            z = 9.0 - np.concatenate([[0.0], np.cumsum(speed[:-1] * dt)])
+            m = InverseKalman(Camera(focal_px=500.0, fps=fps), interval_scale=1.0)
+            for k in range(n):
+                est = m.update(Measurement(size=500 * 0.5 / z[k] + 0.3 * rng.standard_normal()))
+            true = z[-1] / speed[-1] * fps  # frames, at the last speed
+            lo, hi = est.ttc_interval
+            hits.append(lo <= true <= hi)
+        covered[fps] = np.mean(hits)
+    assert abs(covered[5.0] - covered[30.0]) <= 0.2, covered

@@ -1,7 +1,7 @@
 from ttcbench.testing import model_conformance
 from ttcbench_kalman import CVKalman, ImmKalman, InverseKalman, ScalarKalman
 
-test_scalar_kalman = model_conformance(ScalarKalman, params={"rate_window": 15},
+test_scalar_kalman = model_conformance(ScalarKalman, params={"rate_window_s": 0.5},
                                        noiseless_params={"sigma_px": 0.01})
 test_cv_kalman = model_conformance(CVKalman, params={"accel_scale": 1.0},
                                    noiseless_params={"sigma_px": 0.01})

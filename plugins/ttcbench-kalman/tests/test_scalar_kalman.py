@@ -83,3 +83,44 @@ def test_bad_params_name_the_key():
 def test_get_params_round_trips():
     m = ScalarKalman(CAM, process_std=0.05)
     assert ScalarKalman(CAM, **m.get_params()).get_params() == m.get_params()
+
+
+def _braking(fps, seconds=5.0, **params):
+    """S' of a 0.5 m obstacle seen from 8 m at 1.5 m/s, braking at 0.15 m/s^2 (f = 500 px)."""
+    m = ScalarKalman(Camera(focal_px=500.0, fps=fps), sigma_px=0.05, **params)
+    n = int(seconds * fps)
+    t = np.arange(n) / fps
+    z = 8.0 - 1.5 * t + 0.075 * t * t
+    for zk in z:
+        est = m.update(Measurement(size=500.0 * 0.5 / zk))
+    speed = 1.5 - 0.15 * t[-1]
+    return est.ttc_frames / fps, z[-1] / speed  # forecast and true TTC, s
+
+
+def test_the_rate_window_is_a_time_so_a_slow_camera_does_not_lag_a_braking_robot():
+    assert ScalarKalman(Camera(focal_px=500.0, fps=30.0))._sizes.values.maxlen == 10
+    assert ScalarKalman(Camera(focal_px=500.0, fps=5.0))._sizes.values.maxlen == 3
+    fast, true = _braking(30.0)
+    slow, _ = _braking(5.0)
+    assert fast == pytest.approx(true, rel=0.05) and slow == pytest.approx(true, rel=0.08)
+    # ten frames at 5 fps (the former default) span 2 s: the TTC comes out well short
+    lagged, _ = _braking(5.0, rate_window_s=2.0)
+    assert abs(lagged - true) > 2 * abs(slow - true)
+
+
+@pytest.mark.parametrize("fps", [5.0, 30.0])
+def test_intervals_from_the_third_frame_cover_at_a_slow_and_a_fast_rate(fps):
+    """At 5 fps a fit has one residual degree of freedom; pooled over a second it holds."""
+    hits = []
+    for seed in range(30):
+        rng = np.random.default_rng(seed)
+        m = ScalarKalman(Camera(focal_px=500.0, fps=fps), interval_scale=1.0)
+        n = int(5 * fps)
+        for k in range(n):
+            z = 10.0 - k / fps  # 1 m/s; S' noise of 1 px, the model's sigma_px
+            est = m.update(Measurement(size=250.0 / z + rng.standard_normal()))
+            assert (est.ttc_interval is None) == (k < 2)
+            if k >= n // 2:
+                lo, hi = est.ttc_interval
+                hits.append(lo <= (10.0 - k / fps) * fps <= hi)
+    assert np.mean(hits) >= 0.85

@@ -34,9 +34,9 @@ class ArimaParams(SizeModelParams):
     """Options of ``arima``."""
 
     interval_scale: float = Field(
-        1.1, gt=0, le=1000, description="calibration of the intervals (SizeModelParams): the "
-        "split-conformal factor on the shipped suites' dev splits, the median over the "
-        "segmenters (ttcbench calibrate, docs/protocol.md)")
+        1.2, gt=0, le=1000, description="calibration of the intervals (SizeModelParams): the "
+        "split-conformal factor on the sound cells of the shipped suites' dev splits "
+        "(ttcbench calibrate, docs/protocol.md)")
     order: tuple[int, int, int] = Field((0, 2, 1), description="ARIMA (p, d, q)")
     transform: Transform = Field("inverse", description="fit on f/S' (inverse), S', or theta")
     min_frames: int = Field(15, ge=5, description="valid frames before the first fit",

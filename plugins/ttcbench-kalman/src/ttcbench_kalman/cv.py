@@ -25,9 +25,9 @@ class CVKalmanParams(SizeModelParams):
     """Options of ``cv-kalman``."""
 
     interval_scale: float = Field(
-        2.4, gt=0, le=1000, description="calibration of the intervals (SizeModelParams): the "
-        "split-conformal factor on the shipped suites' dev splits, the median over the "
-        "segmenters (ttcbench calibrate, docs/protocol.md)")
+        2.5, gt=0, le=1000, description="calibration of the intervals (SizeModelParams): the "
+        "split-conformal factor on the sound cells of the shipped suites' dev splits "
+        "(ttcbench calibrate, docs/protocol.md)")
     sigma_px: float = Field(1.0, gt=0, description="measurement noise std of S', px",
                             json_schema_extra=tunable(0.2, 5.0, log=True))
     accel_floor: float = Field(

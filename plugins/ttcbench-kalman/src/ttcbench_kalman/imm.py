@@ -42,8 +42,8 @@ class ImmParams(SizeModelParams):
 
     interval_scale: float = Field(
         1.7, gt=0, le=1000, description="calibration of the intervals (SizeModelParams): the "
-        "split-conformal factor on the shipped suites' dev splits, the median over the "
-        "segmenters (ttcbench calibrate, docs/protocol.md)")
+        "split-conformal factor on the sound cells of the shipped suites' dev splits "
+        "(ttcbench calibrate, docs/protocol.md)")
     sigma_px: float = Field(0.41, gt=0, description="measurement noise std of S', px (the "
                             "least, by default: two box edges each quantised to a pixel)",
                             json_schema_extra=tunable(0.2, 3.0, log=True))

@@ -31,20 +31,24 @@ class InverseKalmanParams(SizeModelParams):
     """Options of ``inverse-kalman``."""
 
     interval_scale: float = Field(
-        2.1, gt=0, le=1000, description="calibration of the intervals (SizeModelParams): the "
-        "split-conformal factor on the shipped suites' dev splits, the median over the "
-        "segmenters (ttcbench calibrate, docs/protocol.md)")
+        1.9, gt=0, le=1000, description="calibration of the intervals (SizeModelParams): the "
+        "split-conformal factor on the sound cells of the shipped suites' dev splits "
+        "(ttcbench calibrate, docs/protocol.md)")
     motion: Literal["cv", "ca"] = Field(
         "cv", description="constant closing speed (cv) or constant acceleration (ca)")
     sigma_px: float = Field(1.0, gt=0, description="measurement noise std of S', px",
                             json_schema_extra=tunable(0.2, 5.0, log=True))
     speed_change: float = Field(
-        0.02, ge=0, description="cv: std of the closing-speed change per frame, fraction",
-        json_schema_extra=tunable(0.002, 0.3, log=True))
+        0.11, ge=0, description="cv: std of the closing-speed change over one second, "
+        "fraction of the speed, per square-root second (0.11: the former 0.02 per frame at "
+        "30 fps)", json_schema_extra=tunable(0.01, 1.5, log=True))
     jerk: float = Field(
-        0.002, ge=0, description="ca: std of the acceleration change per frame, fraction of "
-        "speed", json_schema_extra=tunable(1e-4, 0.05, log=True))
-    floor: float = Field(1e-4, ge=0, description="least process std, fraction of y per frame")
+        0.33, ge=0, description="ca: std of the acceleration change over one second, "
+        "fraction of the speed per second, per square-root second (0.33: the former 0.002 "
+        "per frame at 30 fps)", json_schema_extra=tunable(0.02, 8.0, log=True))
+    floor: float = Field(0.016, ge=0, description="least process std: a white closing "
+                         "acceleration of this fraction of y per second^(3/2) (0.016: the "
+                         "former 1e-4 of y per frame at 30 fps)")
     adaptive: bool = Field(False, description="scale the process noise by the recent "
                            "normalised innovations (covariance matching)")
     adapt_window: int = Field(15, ge=2, le=1000, description="adaptive: innovations averaged")
@@ -73,9 +77,13 @@ class InverseKalman(LinearKalmanModel):
     and frames. The measurement noise is heteroscedastic: a size error of ``sigma_px`` gives
     :math:`R = (\sigma_{px} f / S'^2)^2` each frame, so large (near) sizes weigh more.
 
-    Process noise: cv, discrete white acceleration of std ``speed_change`` x
-    :math:`|\dot y|` (a fractional change of the closing speed per frame); ca, white jerk of
-    std ``jerk`` x :math:`|\dot y|`; both at least ``floor`` x y. With ``adaptive: true`` the
+    Process noise, in seconds (so that one default holds at 5 fps and at 30; a per-frame std
+    would let a slower camera's filter believe the speed changes less per second): cv,
+    discrete white acceleration whose per-frame speed step has std ``speed_change``
+    :math:`|\dot y| / \sqrt{fps}` (a random walk of the fractional speed of ``speed_change``
+    per square-root second); ca, white jerk whose per-frame acceleration step has std
+    ``jerk`` :math:`|\dot y| / fps^{3/2}`; both at least ``floor`` :math:`y / fps^{3/2}`
+    (ca: a tenth of it). With ``adaptive: true`` the
     variance is multiplied by :math:`\alpha_k = \mathrm{clip}(\overline{\nu^2 / S}, 1,`
     ``adapt_max``:math:`)`, the mean normalised innovation squared of the last
     ``adapt_window`` updates (innovation :math:`\nu`, its predicted variance S): when the
@@ -123,12 +131,13 @@ class InverseKalman(LinearKalmanModel):
 
     def process_noise(self, x: NDArray[np.float64]) -> NDArray[np.float64]:
         """White acceleration (cv) or jerk (ca) scaled by the closing speed (and the factor)."""
-        p = self.params
+        p, root = self.params, math.sqrt(self.camera.fps)
         y, v = abs(float(x[0])), abs(float(x[1]))
+        least = p.floor * y / root ** 3
         if p.motion == "cv":
-            sigma = max(p.speed_change * v, p.floor * y)
+            sigma = max(p.speed_change * v / root, least)
             return white_noise_q(2, sigma * sigma * self.noise_factor())
-        sigma = max(p.jerk * v, p.floor * y * 0.1)
+        sigma = max(p.jerk * v / root ** 3, least * 0.1)
         return white_noise_q(3, sigma * sigma * self.noise_factor())
 
     def update(self, z: Measurement | None) -> Estimate:

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import functools
 import math
 
 import numpy as np
@@ -10,28 +11,37 @@ from pydantic import Field
 
 from ttcbench import Estimate, Measurement, SizeModel, SizeModelParams, tunable
 from ttcbench.geometry import tau
-from ttcbench.intervals import rate_interval
+from ttcbench.intervals import rate_interval, z_score
+from ttcbench.startup import t_quantile
 
 from .common import SlopeWindow
 
 __all__ = ["ScalarKalman", "ScalarKalmanParams"]
 
 
+@functools.lru_cache(maxsize=64)
+def _t_over_z(dof: int, level: float) -> float:
+    """Student's t quantile with ``dof`` degrees of freedom over the normal one at ``level``."""
+    return t_quantile(0.5 + level / 2.0, dof) / z_score(level)
+
+
 class ScalarKalmanParams(SizeModelParams):
     """Options of ``scalar-kalman``."""
 
     interval_scale: float = Field(
-        6.5, gt=0, le=1000, description="calibration of the intervals (SizeModelParams): the "
-        "split-conformal factor on the shipped suites' dev splits, the median over the "
-        "segmenters (ttcbench calibrate, docs/protocol.md)")
+        1.4, gt=0, le=1000, description="calibration of the intervals (SizeModelParams): the "
+        "split-conformal factor on the sound cells of the shipped suites' dev splits "
+        "(ttcbench calibrate, docs/protocol.md)")
     sigma_px: float = Field(1.0, gt=0, description="measurement noise std of S', px",
                             json_schema_extra=tunable(0.2, 5.0, log=True))
     process_std: float = Field(
         0.02, ge=0, description="process noise std per frame, as a fraction of theta",
         json_schema_extra=tunable(0.001, 0.3, log=True))
     mu_p: float = Field(0.0, description="drift of the state model (Eq. 5), rad per frame")
-    rate_window: int = Field(10, ge=2, le=1000, description="frames in the size-rate fit",
-                             json_schema_extra=tunable(3, 30))
+    rate_window_s: float = Field(
+        0.33, gt=0, le=60, description="time spanned by the size-rate fit, s (at least 3 "
+        "frames; 0.33 s: the former 10 frames at 30 fps)",
+        json_schema_extra=tunable(0.1, 2.0, log=True))
 
 
 class ScalarKalman(SizeModel):
@@ -52,14 +62,22 @@ class ScalarKalman(SizeModel):
     (constant closing speed) instead of decaying with a stale rate.
 
     TTC (Eq. 2): a least-squares line through the filtered sizes
-    :math:`\hat S' = 2f\tan(\hat\theta/2)` (px) of the last m = ``rate_window`` frames gives
+    :math:`\hat S' = 2f\tan(\hat\theta/2)` (px) of the last
+    :math:`m = \max(3, \mathrm{round}(\text{rate\_window\_s} \cdot fps))` frames gives
     the size :math:`\bar S'` and rate :math:`d\hat S'/dt` (px/frame) at the window's centre,
     (m - 1)/2 frames ago, so :math:`\tau = \bar S'/(d\hat S'/dt) - (m-1)/2` frames (positive
     when approaching, clipped at 0, ``inf`` when the size does not grow). Contact is at k + tau;
     the size path forecast is the constant-closing-speed one, :math:`S'(k+j) = \hat S'/(1-j/\tau)`.
 
+    The window is a time, not a number of frames: the line lags a change of speed by half its
+    span, and a span of 10 frames, the paper's at 30 fps, is 2 s at 5 fps, so long that a
+    braking robot's TTC came out a second short.
+
     Intervals: the sizes in the fit scatter by :math:`\sigma^2 = \max(\text{residual
-    variance}, (dS'/d\theta)^2 s^2)` px² (the filter's own variance in px), so the rate has
+    variance} \cdot (t_\nu/z)^2, (dS'/d\theta)^2 s^2)` px² (the filter's own variance in px),
+    the residual variance averaged over about a second of fits (one fit of m = 3 sizes has a
+    single degree of freedom) and widened by Student's t quantile over the normal one with
+    :math:`\nu` = m - 2 plus one per further fit pooled, so the rate has
     variance :math:`\sigma^2/\sum t^2` and the centre :math:`\sigma^2/m`; by the delta method
     :math:`\sigma_\tau^2 = (\bar S'/\dot S'^2)^2 \sigma_{\dot S'}^2 + \sigma_{\bar S'}^2/\dot S'^2`
     and :math:`\sigma_r = \sigma_\tau/\tau^2` for r = 1/tau; TTC and contact interval
@@ -75,7 +93,9 @@ class ScalarKalman(SizeModel):
         """Forget all data."""
         self.x = math.nan  # theta, rad
         self.P = math.nan  # variance, rad^2
-        self._sizes = SlopeWindow(self.params.rate_window)
+        self._sizes = SlopeWindow(max(3, round(self.params.rate_window_s * self.camera.fps)))
+        # the fits' residual variance, pooled over about a second of fits (see _pooled)
+        self._resid_var, self._resid_weight = math.nan, 0.0
         self._last = Estimate.unknown()
 
     def _measurement_variance(self, size: float) -> float:
@@ -112,6 +132,7 @@ class ScalarKalman(SizeModel):
         s_hat = 2.0 * f * math.tan(self.x / 2.0)
         self._sizes.push(s_hat)
         centre, rate, lag = self._sizes.fit()
+        self._pool(self._sizes.residual_var)
         # the fit gives size and rate at the window's centre, `lag` frames ago
         ttc = max(tau(centre, rate) - lag, 0.0) if not math.isnan(rate) else math.nan
         iv = self._interval(centre, rate, ttc)
@@ -120,13 +141,32 @@ class ScalarKalman(SizeModel):
                               level=self.params.interval_level)
         return self._last
 
+    def _pool(self, residual_var: float) -> None:
+        """Average the fits' residual variances with a memory of one second (>= m fits).
+
+        One fit's residual variance has m - 2 degrees of freedom: 1 at m = 3, where it is
+        nearly zero as often as it is twice its mean. Consecutive fits share all but one
+        frame, so the pooled variance of about a second of fits has about that many more.
+        """
+        if not math.isfinite(residual_var):
+            return
+        memory = max(float(len(self._sizes.values)), self.camera.fps)
+        self._resid_weight = (1.0 - 1.0 / memory) * self._resid_weight + 1.0
+        if math.isnan(self._resid_var):
+            self._resid_var = residual_var
+        else:
+            self._resid_var += (residual_var - self._resid_var) / self._resid_weight
+
     def _interval(self, centre: float, rate: float, ttc: float) -> tuple[float, float] | None:
         """The TTC interval of the rate fit (see the class docstring)."""
         m = len(self._sizes.values)
         if m < 3 or not (math.isfinite(ttc) or ttc == math.inf) or centre <= 0:
             return None
         dsize = self.camera.focal_px * (1.0 + math.tan(self.x / 2.0) ** 2)
-        var = max(self._sizes.residual_var, dsize * dsize * self.P)
+        # each new fit adds about one residual degree of freedom to the m - 2 of the first
+        dof = m - 2 + max(round(self._resid_weight) - 1, 0)
+        widen = _t_over_z(dof, self.params.interval_level)
+        var = max(self._resid_var * widen * widen, dsize * dsize * self.P)
         var_rate, var_centre = var / self._sizes.tt, var / m
         if not math.isfinite(ttc) or rate <= 0:
             return rate_interval(rate / centre, math.sqrt(var_rate) / centre,

@@ -26,9 +26,9 @@ class SysIdParams(SizeModelParams):
     """Options of ``sysid``."""
 
     interval_scale: float = Field(
-        6.3, gt=0, le=1000, description="calibration of the intervals (SizeModelParams): the "
-        "split-conformal factor on the shipped suites' dev splits, the median over the "
-        "segmenters (ttcbench calibrate, docs/protocol.md)")
+        6.1, gt=0, le=1000, description="calibration of the intervals (SizeModelParams): the "
+        "split-conformal factor on the sound cells of the shipped suites' dev splits "
+        "(ttcbench calibrate, docs/protocol.md)")
     window: int = Field(30, ge=8, le=2000, description="frames in the identification window",
                         json_schema_extra=tunable(10, 90))
     min_frames: int = Field(10, ge=6, description="valid frames before the first model",
