@@ -52,18 +52,26 @@ class StoredFrames:
         yield from self._store()
 
     def _store(self) -> Iterator[NDArray[np.uint8] | None]:
-        """Yield the source's frames, storing them; a change of size stops the storing."""
+        """Yield the source's frames, storing them; a change of size stops the storing.
+
+        The store is written when the last of ``len(source)`` frames is read, before it is
+        yielded: a reader takes exactly that many frames and never asks the generator for its
+        end (which is where a write after the loop would wait for ever).
+        """
         frames: list[NDArray[np.uint8] | None] = []
         shape: tuple[int, ...] | None = None
-        keep = True
+        keep, n = True, len(self.inner)
         for frame in self.inner.frames():
             if keep and frame is not None:
                 shape = shape or frame.shape
                 keep = frame.shape == shape and frame.dtype == np.uint8
             if keep:
                 frames.append(frame)
+                if len(frames) == n and shape is not None:
+                    self._write(frames, shape)
+                    keep = False  # written: what follows (a source past its length) is not
             yield frame
-        if keep and shape is not None:
+        if keep and shape is not None:  # the source ended before its length
             self._write(frames, shape)
 
     def _write(self, frames: list[NDArray[np.uint8] | None], shape: tuple[int, ...]) -> None:

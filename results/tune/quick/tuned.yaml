@@ -8,20 +8,20 @@ segmenters:
     open_px: 0
     close_px: 0
   direct:
-    rekey_scale: 0.08271949971292702
-    min_ncc: 0.5671034277898506
-    max_scale_std: 0.0170436494550437
+    rekey_scale: 0.08729442524502219
+    min_ncc: 0.5585719074066609
+    max_scale_std: 0.019837111331978352
 models:
   color/scalar-kalman:
-    sigma_px: 2.011330664288816
-    process_std: 0.1836632085126844
-    rate_window: 15
-    interval_scale: 0.1938
+    sigma_px: 0.4470538385140942
+    process_std: 0.17895061257038203
+    rate_window_s: 0.5757453892141848
+    interval_scale: 0.7645
   color/inverse-kalman:
     sigma_px: 4.474596251593782
-    speed_change: 0.011712137411729329
-    jerk: 0.004318090870369696
-    interval_scale: 0.0742
+    speed_change: 0.05856068705864665
+    jerk: 0.754404906364779
+    interval_scale: 0.075
   color/imm:
     sigma_px: 0.8721478197775969
     steady: 0.006231699654586801
@@ -31,15 +31,15 @@ models:
     regime_s: 2.838632792703531
     interval_scale: 0.3362
   direct/scalar-kalman:
-    sigma_px: 3.044052244286947
-    process_std: 0.006045827020233689
-    rate_window: 25
-    interval_scale: 3.384
+    sigma_px: 2.434997682995418
+    process_std: 0.03663821016649353
+    rate_window_s: 1.8106306803130146
+    interval_scale: 0.9041
   direct/inverse-kalman:
-    sigma_px: 4.729756040270772
-    speed_change: 0.006550713283224909
-    jerk: 0.0003793962276301472
-    interval_scale: 1.0721
+    sigma_px: 4.759487027742093
+    speed_change: 0.017627142114176996
+    jerk: 0.04179756698932
+    interval_scale: 1.0309
   direct/imm:
     sigma_px: 2.0295063422074757
     steady: 0.004976387570255501
@@ -47,4 +47,4 @@ models:
     jerk: 0.2562060161526789
     hold_s: 16.176056426455553
     regime_s: 2.051742648070696
-    interval_scale: 1.6796
+    interval_scale: 1.8238

@@ -17,24 +17,24 @@ segmenters:
     rekey_scale: 0.02299111975585965
     min_gradient: 3.3945947974832804
   direct:
-    rekey_scale: 0.11972349162466982
-    min_ncc: 0.3044930488337775
-    max_scale_std: 0.007306216502562087
+    rekey_scale: 0.17022645101903355
+    min_ncc: 0.6488644122986353
+    max_scale_std: 0.0049341318473049645
 models:
   color/scalar-kalman:
     sigma_px: 1.0
     process_std: 0.02
-    rate_window: 10
-    interval_scale: 7.6421
+    rate_window_s: 0.33
+    interval_scale: 0.6515
   color/cv-kalman:
     sigma_px: 1.0
     accel_scale: 3.0
     interval_scale: 2.1429
   color/inverse-kalman:
     sigma_px: 1.0
-    speed_change: 0.02
-    jerk: 0.002
-    interval_scale: 2.9662
+    speed_change: 0.11
+    jerk: 0.33
+    interval_scale: 1.732
   color/imm:
     sigma_px: 0.41
     steady: 0.01
@@ -54,19 +54,19 @@ models:
     snap: 0.1
     interval_scale: 6.7833
   contour/scalar-kalman:
-    sigma_px: 1.268741719151732
-    process_std: 0.009347036950028711
-    rate_window: 5
-    interval_scale: 3.7245
+    sigma_px: 0.9980548646191296
+    process_std: 0.011524072650585544
+    rate_window_s: 0.48927266950240916
+    interval_scale: 2.1911
   contour/cv-kalman:
     sigma_px: 4.399141941179797
     accel_scale: 22.595488920773935
     interval_scale: 0.2338
   contour/inverse-kalman:
-    sigma_px: 0.9531008235178781
-    speed_change: 0.07311865580576223
-    jerk: 0.000757422554724909
-    interval_scale: 15.7833
+    sigma_px: 4.7113903792982645
+    speed_change: 1.0830591149320212
+    jerk: 0.9659208692640755
+    interval_scale: 0.7545
   contour/imm:
     sigma_px: 0.41
     steady: 0.01
@@ -88,17 +88,17 @@ models:
   keypoints/scalar-kalman:
     sigma_px: 1.0
     process_std: 0.02
-    rate_window: 10
-    interval_scale: 30.0274
+    rate_window_s: 0.33
+    interval_scale: 12.4946
   keypoints/cv-kalman:
     sigma_px: 1.0
     accel_scale: 3.0
     interval_scale: 25.8226
   keypoints/inverse-kalman:
     sigma_px: 1.0
-    speed_change: 0.02
-    jerk: 0.002
-    interval_scale: 25.3297
+    speed_change: 0.11
+    jerk: 0.33
+    interval_scale: 13.4658
   keypoints/imm:
     sigma_px: 0.41
     steady: 0.01
@@ -117,19 +117,19 @@ models:
     snap: 0.1
     interval_scale: 165.8343
   expansion/scalar-kalman:
-    sigma_px: 0.4600107725907124
-    process_std: 0.05225877187499173
-    rate_window: 6
-    interval_scale: 3.009
+    sigma_px: 2.0521480624059927
+    process_std: 0.10555637282367117
+    rate_window_s: 1.278990378563006
+    interval_scale: 3.9449
   expansion/cv-kalman:
     sigma_px: 0.8461472079795261
     accel_scale: 7.134092629519266
     interval_scale: 2.4926
   expansion/inverse-kalman:
-    sigma_px: 0.27124259166118303
-    speed_change: 0.027499109911496667
-    jerk: 0.0006406605454687886
-    interval_scale: 2.586
+    sigma_px: 0.5315757511377874
+    speed_change: 0.036311896471140664
+    jerk: 0.367060322432698
+    interval_scale: 1.851
   expansion/imm:
     sigma_px: 0.284429453719748
     steady: 0.040014416829011065
@@ -149,34 +149,34 @@ models:
     snap: 0.020818442455015535
     interval_scale: 4.9683
   direct/scalar-kalman:
-    sigma_px: 0.7472202533866773
-    process_std: 0.05529128792127001
-    rate_window: 4
-    interval_scale: 1.3316
+    sigma_px: 0.8310956615638317
+    process_std: 0.020956344022000233
+    rate_window_s: 0.589565649858302
+    interval_scale: 1.2209
   direct/cv-kalman:
     sigma_px: 1.9186035976079123
     accel_scale: 12.37533019929097
-    interval_scale: 0.973
+    interval_scale: 0.885
   direct/inverse-kalman:
-    sigma_px: 1.170067375978253
-    speed_change: 0.05413909199541421
-    jerk: 0.012481493051610682
-    interval_scale: 1.4153
+    sigma_px: 1.0
+    speed_change: 0.11
+    jerk: 0.33
+    interval_scale: 1.7106
   direct/imm:
-    sigma_px: 1.01632122137892
-    steady: 0.030460659301173015
-    agile: 0.054321921951577846
-    jerk: 0.23681984571421721
-    hold_s: 1.463014108367191
-    regime_s: 2.5207068485665176
-    interval_scale: 1.0634
+    sigma_px: 0.6337898357125811
+    steady: 0.0210928875245274
+    agile: 0.2552389943906954
+    jerk: 1.3089180542186867
+    hold_s: 1.7258570434728875
+    regime_s: 4.462185063762018
+    interval_scale: 0.8214
   direct/arima:
     min_frames: 15
     trend_memory_s: 0.33
-    interval_scale: 1.6805
+    interval_scale: 1.5152
   direct/sysid:
     window: 58
     min_frames: 29
     sv_factor: 4.339786830826793
     snap: 0.02534613292553018
-    interval_scale: 9.5613
+    interval_scale: 10.0832

@@ -14,27 +14,27 @@ segmenters:
     rekey_scale: 0.2
     ratio: 0.75
   expansion:
-    rekey_scale: 0.02299111975585965
-    min_gradient: 3.3945947974832804
+    rekey_scale: 0.05
+    min_gradient: 4.0
   direct:
-    rekey_scale: 0.37255667189889924
-    min_ncc: 0.3031151276022949
-    max_scale_std: 0.005371599405674185
+    rekey_scale: 0.2
+    min_ncc: 0.5
+    max_scale_std: 0.01
 models:
   color/scalar-kalman:
     sigma_px: 1.0
     process_std: 0.02
-    rate_window: 10
-    interval_scale: 2.8078
+    rate_window_s: 0.33
+    interval_scale: 1.1943
   color/cv-kalman:
     sigma_px: 1.0
     accel_scale: 3.0
     interval_scale: 0.5988
   color/inverse-kalman:
     sigma_px: 1.0
-    speed_change: 0.02
-    jerk: 0.002
-    interval_scale: 1.8789
+    speed_change: 0.11
+    jerk: 0.33
+    interval_scale: 1.1438
   color/imm:
     sigma_px: 0.41
     steady: 0.01
@@ -54,19 +54,19 @@ models:
     snap: 0.1
     interval_scale: 8.2798
   contour/scalar-kalman:
-    sigma_px: 0.9980548646191296
-    process_std: 0.011524072650585544
-    rate_window: 17
-    interval_scale: 2.7582
+    sigma_px: 1.0
+    process_std: 0.02
+    rate_window_s: 0.33
+    interval_scale: 4.4841
   contour/cv-kalman:
     sigma_px: 0.6509021267924017
     accel_scale: 0.5767974193490173
     interval_scale: 2.4058
   contour/inverse-kalman:
-    sigma_px: 4.7113903792982645
-    speed_change: 0.21661182298640422
-    jerk: 0.005579900281245438
-    interval_scale: 0.5066
+    sigma_px: 0.2750149616424995
+    speed_change: 0.07146340728238831
+    jerk: 0.05880379084649739
+    interval_scale: 1.3008
   contour/imm:
     sigma_px: 0.41
     steady: 0.01
@@ -88,17 +88,17 @@ models:
   keypoints/scalar-kalman:
     sigma_px: 1.0
     process_std: 0.02
-    rate_window: 10
-    interval_scale: 9.7592
+    rate_window_s: 0.33
+    interval_scale: 4.3645
   keypoints/cv-kalman:
     sigma_px: 1.0
     accel_scale: 3.0
     interval_scale: 59.649
   keypoints/inverse-kalman:
     sigma_px: 1.0
-    speed_change: 0.02
-    jerk: 0.002
-    interval_scale: 42.536
+    speed_change: 0.11
+    jerk: 0.33
+    interval_scale: 21.1889
   keypoints/imm:
     sigma_px: 0.41
     steady: 0.01
@@ -118,19 +118,19 @@ models:
     snap: 0.1
     interval_scale: 51.5587
   expansion/scalar-kalman:
-    sigma_px: 0.4600107725907124
-    process_std: 0.05225877187499173
-    rate_window: 6
-    interval_scale: 6.8782
+    sigma_px: 1.6672086752405861
+    process_std: 0.12340363325955078
+    rate_window_s: 0.15949964177939266
+    interval_scale: 11.6151
   expansion/cv-kalman:
-    sigma_px: 0.613558243079703
-    accel_scale: 7.176799102724378
-    interval_scale: 3.2171
+    sigma_px: 0.8461472079795261
+    accel_scale: 7.134092629519266
+    interval_scale: 4.0538
   expansion/inverse-kalman:
     sigma_px: 1.546762647318624
-    speed_change: 0.12331879629505858
-    jerk: 0.047138650215485293
-    interval_scale: 4.8989
+    speed_change: 0.616593981475293
+    jerk: 7.5581598049138154
+    interval_scale: 5.0802
   expansion/imm:
     sigma_px: 0.8771297026477136
     steady: 0.0264118485528921
@@ -138,46 +138,46 @@ models:
     jerk: 1.0440845289521465
     hold_s: 9.603564000555753
     regime_s: 4.192198473692018
-    interval_scale: 5.0119
+    interval_scale: 5.139
   expansion/arima:
-    min_frames: 15
-    trend_memory_s: 0.33
-    interval_scale: 2.8313
+    min_frames: 10
+    trend_memory_s: 0.1362744362392789
+    interval_scale: 2.2309
   expansion/sysid:
     window: 15
     min_frames: 8
     sv_factor: 8.527319199525984
     snap: 0.07558138587171538
-    interval_scale: 4.5267
+    interval_scale: 7.6696
   direct/scalar-kalman:
-    sigma_px: 1.0
-    process_std: 0.02
-    rate_window: 10
-    interval_scale: 1.9195
+    sigma_px: 0.7472202533866773
+    process_std: 0.05529128792127001
+    rate_window_s: 0.11237134589440431
+    interval_scale: 1.163
   direct/cv-kalman:
     sigma_px: 1.0
     accel_scale: 3.0
-    interval_scale: 1.3171
+    interval_scale: 1.0246
   direct/inverse-kalman:
-    sigma_px: 1.460886250439166
-    speed_change: 0.009113430008486476
-    jerk: 0.03588049361297171
-    interval_scale: 3.1602
+    sigma_px: 3.051681516712227
+    speed_change: 0.010795921683945407
+    jerk: 0.28492122357895816
+    interval_scale: 3.113
   direct/imm:
-    sigma_px: 2.5619431312083165
-    steady: 0.0025259600590738147
-    agile: 0.07363532931378021
-    jerk: 0.07247166038547777
-    hold_s: 4.196533629986424
-    regime_s: 0.5171023231418117
-    interval_scale: 2.1031
+    sigma_px: 2.008511698004063
+    steady: 0.0023482568036259765
+    agile: 0.8355699573294004
+    jerk: 0.5790428810754479
+    hold_s: 5.37816698483083
+    regime_s: 3.4094324880357427
+    interval_scale: 0.7489
   direct/arima:
-    min_frames: 17
-    trend_memory_s: 2.948768352721116
-    interval_scale: 2.6282
+    min_frames: 18
+    trend_memory_s: 0.14397396352111588
+    interval_scale: 2.0789
   direct/sysid:
-    window: 27
-    min_frames: 21
-    sv_factor: 13.570810304852467
-    snap: 0.05028282667912312
-    interval_scale: 5.5044
+    window: 54
+    min_frames: 16
+    sv_factor: 13.32252733582123
+    snap: 0.183945898830004
+    interval_scale: 6.8904
