@@ -17,7 +17,7 @@ models:
   color/imm:
     interval_scale: 0.6984
   color/arima:
-    interval_scale: 0.631
+    interval_scale: 0.6178
   color/sysid:
     interval_scale: 4.7639
   contour/scalar-kalman:
@@ -33,9 +33,9 @@ models:
   contour/imm:
     interval_scale: 1.0382
   contour/arima:
-    interval_scale: 1.0582
+    interval_scale: 1.0157
   contour/sysid:
-    interval_scale: 5.377
+    interval_scale: 5.3338
   keypoints/scalar-kalman:
     interval_scale: 18.1893
   keypoints/cv-kalman:
@@ -65,7 +65,7 @@ models:
   expansion/imm:
     interval_scale: 4.9642
   expansion/arima:
-    interval_scale: 5.7489
+    interval_scale: 5.3594
   expansion/sysid:
     interval_scale: 139.6214
   direct/scalar-kalman:
@@ -81,6 +81,6 @@ models:
   direct/imm:
     interval_scale: 1.7367
   direct/arima:
-    interval_scale: 1.1118
+    interval_scale: 1.0694
   direct/sysid:
     interval_scale: 6.1538

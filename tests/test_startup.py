@@ -91,3 +91,31 @@ def test_a_ttc_beyond_the_horizon_is_never_a_fifteen_digit_number():
 def test_the_t_quantile_matches_the_tables(q, dof, table):
     tol = 0.001 if q < 0.99 else 0.01  # the expansion is coarsest far in the tail at 3 dof
     assert t_quantile(q, dof) == pytest.approx(table, rel=tol)
+
+
+def test_a_wandering_speed_is_covered_when_the_frame_rate_is_given():
+    """A line over seconds of a speed that wanders: its statistical std alone is too small."""
+    fps, n = 5.0, 14  # 2.6 s of a 5 fps approach, as the short suite's
+    covered = {"with fps": [], "without": []}
+    for seed in range(200):
+        rng = np.random.default_rng(seed)
+        dt = 1.0 / fps
+        speed = np.exp(np.cumsum(0.11 * np.sqrt(dt) * rng.standard_normal(n)))  # m/s
+        z = 12.0 - np.concatenate([[0.0], np.cumsum(speed[:-1] * dt)])
+        sizes = F * 0.5 / z * (1 + 0.002 * rng.standard_normal(n))
+        true = z[-1] / speed[-1] * fps  # frames, at the speed now
+        for key, kw in (("with fps", {"fps": fps}), ("without", {})):
+            lo, hi = startup_estimate(sizes, F, 0.9, **kw).ttc_interval
+            covered[key].append(lo <= true <= hi)
+    assert 0.85 <= np.mean(covered["with fps"]) <= 0.99
+    assert np.mean(covered["without"]) <= np.mean(covered["with fps"]) - 0.1
+
+
+def test_the_speed_term_vanishes_for_a_steady_speed_and_scales_with_the_span():
+    sizes = _sizes(8.0, 0.08, 20)
+    base = startup_estimate(sizes, F, 0.9)
+    steady = startup_estimate(sizes, F, 0.9, fps=10.0, speed_change=0.0)
+    assert steady.ttc_interval == pytest.approx(base.ttc_interval)
+    lo, hi = startup_estimate(sizes, F, 0.9, fps=10.0).ttc_interval
+    lo30, hi30 = startup_estimate(sizes, F, 0.9, fps=30.0).ttc_interval  # a shorter span
+    assert hi - lo > hi30 - lo30 > base.ttc_interval[1] - base.ttc_interval[0]

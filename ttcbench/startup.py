@@ -20,6 +20,15 @@ TTC: :math:`\tau = -a/b` frames (inf when :math:`b \ge 0`). Interval: the expans
 widened by the ratio of Student's t quantile with n - 2 degrees of freedom to the normal one
 (a residual variance from three points is itself uncertain: at n = 3 the interval is about
 four times as wide as the normal one would be). Units: frames, pixels.
+
+A line is one closing speed over its whole span, and the speed of a robot wanders: the line
+gives the mean rate over the span T (s), not the rate now. With the fractional speed a random
+walk of ``speed_change`` per square-root second (0.11: :data:`SPEED_CHANGE`, the same as
+``inverse-kalman``'s), the rate now differs from the span's mean by a variance
+:math:`(\text{speed\_change}\,r)^2\,T/3` (the endpoint of a random walk against its
+average), added to :math:`\sigma_r^2` (when ``fps`` is given). Without it the statistical
+std shrinks as the span grows while the error of the one-speed assumption grows: on the
+shipped low-rate suites the line's 90 % interval held 26 % of the frames after 2-3 s.
 """
 
 from __future__ import annotations
@@ -34,11 +43,14 @@ from ttcbench._api.values import Estimate
 from ttcbench.geometry import inverse_size_estimate
 from ttcbench.intervals import inverse_size_rate, rate_interval, with_intervals, z_score
 
-__all__ = ["MIN_STARTUP_POINTS", "startup_estimate", "startup_forecast", "t_quantile"]
+__all__ = ["MIN_STARTUP_POINTS", "SPEED_CHANGE", "startup_estimate", "startup_forecast",
+           "t_quantile"]
 
 #: the fewest usable measurements a line is fitted through (two fix it exactly, with no
 #: word on its error; the third gives the first residual)
 MIN_STARTUP_POINTS = 3
+#: how much a closing speed wanders: the fractional speed's random walk per square-root second
+SPEED_CHANGE = 0.11
 
 
 def t_quantile(q: float, dof: int) -> float:
@@ -66,12 +78,15 @@ def _t_over_z(dof: int, level: float) -> float:
 
 
 def startup_estimate(sizes: ArrayLike, focal_px: float, level: float = 0.9, *,
-                     noise_px: float = 0.5) -> Estimate:
+                     noise_px: float = 0.5, fps: float | None = None,
+                     speed_change: float = SPEED_CHANGE) -> Estimate:
     """The estimate of the line through the inverse sizes ``sizes`` (oldest first, px).
 
     ``sizes`` holds one apparent size per frame up to the newest, nan where a frame had none
     (its time still counts). Fewer than :data:`MIN_STARTUP_POINTS` usable sizes give
-    :meth:`Estimate.unknown`. The estimate has TTC and contact intervals at ``level``.
+    :meth:`Estimate.unknown`. The estimate has TTC and contact intervals at ``level``; with
+    the frame rate ``fps`` they allow for a speed that wanders by ``speed_change`` (see the
+    module).
     """
     s = np.asarray(sizes, float)
     t = np.arange(len(s), dtype=float) - (len(s) - 1)
@@ -97,7 +112,11 @@ def startup_estimate(sizes: ArrayLike, focal_px: float, level: float = 0.9, *,
     if math.isnan(est.ttc_frames) or a <= 0:  # no line, or contact already: no interval
         return est
     r, r_std = inverse_size_rate(a, b, cov[0, 0], cov[0, 1], cov[1, 1])
-    iv = rate_interval(r, r_std * _t_over_z(dof, level), level)
+    r_std *= _t_over_z(dof, level)
+    if fps is not None and fps > 0:
+        span_s = float(t[-1] - t[0]) / fps
+        r_std = math.hypot(r_std, speed_change * r * math.sqrt(span_s / 3.0))
+    iv = rate_interval(r, r_std, level)
     return est if iv is None else with_intervals(est, iv, iv, level)
 
 

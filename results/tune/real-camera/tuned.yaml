@@ -46,7 +46,7 @@ models:
   color/arima:
     min_frames: 15
     trend_memory_s: 0.33
-    interval_scale: 1.3223
+    interval_scale: 0.8078
   color/sysid:
     window: 30
     min_frames: 10
@@ -78,13 +78,13 @@ models:
   contour/arima:
     min_frames: 15
     trend_memory_s: 0.33
-    interval_scale: 7.1976
+    interval_scale: 1.941
   contour/sysid:
     window: 56
     min_frames: 16
     sv_factor: 4.352635699273428
     snap: 0.2907123352125531
-    interval_scale: 9.191
+    interval_scale: 7.5706
   keypoints/scalar-kalman:
     sigma_px: 1.0
     process_std: 0.02
@@ -141,13 +141,13 @@ models:
   expansion/arima:
     min_frames: 15
     trend_memory_s: 0.33
-    interval_scale: 1.4983
+    interval_scale: 1.0558
   expansion/sysid:
     window: 12
     min_frames: 29
     sv_factor: 2.904885184835888
     snap: 0.020818442455015535
-    interval_scale: 4.9683
+    interval_scale: 2.8286
   direct/scalar-kalman:
     sigma_px: 0.8310956615638317
     process_std: 0.020956344022000233
@@ -173,10 +173,10 @@ models:
   direct/arima:
     min_frames: 15
     trend_memory_s: 0.33
-    interval_scale: 1.5152
+    interval_scale: 0.8933
   direct/sysid:
     window: 58
     min_frames: 29
     sv_factor: 4.339786830826793
     snap: 0.02534613292553018
-    interval_scale: 10.0832
+    interval_scale: 7.8773

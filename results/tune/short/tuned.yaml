@@ -46,7 +46,7 @@ models:
   color/arima:
     min_frames: 15
     trend_memory_s: 0.33
-    interval_scale: 0.7324
+    interval_scale: 0.6578
   color/sysid:
     window: 30
     min_frames: 10
@@ -78,13 +78,13 @@ models:
   contour/arima:
     min_frames: 15
     trend_memory_s: 0.33
-    interval_scale: 6.9235
+    interval_scale: 2.0971
   contour/sysid:
     window: 13
     min_frames: 18
     sv_factor: 2.4882505081248247
     snap: 0.22004554865573983
-    interval_scale: 6.1731
+    interval_scale: 1.8376
   keypoints/scalar-kalman:
     sigma_px: 1.0
     process_std: 0.02
@@ -142,7 +142,7 @@ models:
   expansion/arima:
     min_frames: 10
     trend_memory_s: 0.1362744362392789
-    interval_scale: 2.2309
+    interval_scale: 2.2252
   expansion/sysid:
     window: 15
     min_frames: 8
@@ -174,10 +174,10 @@ models:
   direct/arima:
     min_frames: 18
     trend_memory_s: 0.14397396352111588
-    interval_scale: 2.0789
+    interval_scale: 0.887
   direct/sysid:
     window: 54
     min_frames: 16
     sv_factor: 13.32252733582123
     snap: 0.183945898830004
-    interval_scale: 6.8904
+    interval_scale: 6.8545

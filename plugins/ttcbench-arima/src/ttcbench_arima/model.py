@@ -185,7 +185,7 @@ class ArimaModel(SizeModel):
             size = self.usable(z)
             self._sizes.append(math.nan if size is None else size)
             self._last = startup_estimate(self._sizes, self.camera.focal_px,
-                                          self.params.interval_level)
+                                          self.params.interval_level, fps=self.camera.fps)
             return self._last
         self._sizes = []
         self._last = self._estimate()

@@ -123,7 +123,7 @@ class SysIdModel(SizeModel):
         else:  # before the first model: the line through the first sizes, from the third
             f = self.camera.focal_px
             self._last = startup_estimate(f / np.asarray(self._window, float), f,
-                                          self.params.interval_level)
+                                          self.params.interval_level, fps=self.camera.fps)
         return self._last
 
     def _estimate(self, model: StabilisedModel) -> Estimate:
