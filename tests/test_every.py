@@ -10,7 +10,8 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from ttcbench._run.every import EveryNth, innermost
+from ttcbench._run.every import EveryNth
+from ttcbench._run.wrapper import innermost
 from ttcbench._sources.synthetic import SyntheticSource
 
 from .conftest import run_cli, short_scene, write_config

@@ -44,7 +44,7 @@ from ttcbench.geometry import inverse_size_estimate
 from ttcbench.intervals import inverse_size_rate, rate_interval, with_intervals, z_score
 
 __all__ = ["MIN_STARTUP_POINTS", "SPEED_CHANGE", "startup_estimate", "startup_forecast",
-           "t_quantile"]
+           "t_quantile", "t_widening"]
 
 #: the fewest usable measurements a line is fitted through (two fix it exactly, with no
 #: word on its error; the third gives the first residual)
@@ -72,8 +72,12 @@ def t_quantile(q: float, dof: int) -> float:
 
 
 @lru_cache(maxsize=256)
-def _t_over_z(dof: int, level: float) -> float:
-    """Student's t quantile over the normal one at two-sided coverage ``level``."""
+def t_widening(dof: int, level: float) -> float:
+    """Student's t quantile over the normal one at two-sided coverage ``level``.
+
+    The factor on a normal interval whose variance was estimated with ``dof`` degrees of
+    freedom.
+    """
     return t_quantile(0.5 + level / 2.0, dof) / z_score(level)
 
 
@@ -112,7 +116,7 @@ def startup_estimate(sizes: ArrayLike, focal_px: float, level: float = 0.9, *,
     if math.isnan(est.ttc_frames) or a <= 0:  # no line, or contact already: no interval
         return est
     r, r_std = inverse_size_rate(a, b, cov[0, 0], cov[0, 1], cov[1, 1])
-    r_std *= _t_over_z(dof, level)
+    r_std *= t_widening(dof, level)
     if fps is not None and fps > 0:
         span_s = float(t[-1] - t[0]) / fps
         r_std = math.hypot(r_std, speed_change * r * math.sqrt(span_s / 3.0))

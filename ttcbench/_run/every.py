@@ -24,24 +24,20 @@ from numpy.typing import NDArray
 
 from ttcbench._api.interfaces import Source
 from ttcbench._api.values import Camera, GroundTruth
+from ttcbench._run.wrapper import SourceWrapper
 
-__all__ = ["EveryNth", "innermost"]
+__all__ = ["EveryNth"]
 
 
-class EveryNth:
+class EveryNth(SourceWrapper):
     """``source`` with only every ``every``-th frame, from its first one (see the module)."""
 
     def __init__(self, source: Source, every: int) -> None:
         if every < 1:
             raise ValueError(f"'every' must be >= 1 (got {every})")
-        self.inner = source
+        super().__init__(source)
         self.every = every
         self._none_kept = 0
-
-    def __getattr__(self, name: str) -> Any:
-        if name in ("inner", "every", "_none_kept"):  # not set yet (while unpickling)
-            raise AttributeError(name)
-        return getattr(self.inner, name)
 
     @property
     def camera(self) -> Camera:
@@ -90,9 +86,3 @@ class EveryNth:
         """The source's fingerprint and N (a cache key must tell the two rates apart)."""
         return {**self.inner.fingerprint(), "every": self.every}
 
-
-def innermost(source: Any) -> Any:
-    """The source that wrappers (stored frames, every N-th frame) stand in for."""
-    while hasattr(source, "inner"):
-        source = source.inner
-    return source

@@ -27,8 +27,8 @@ from ttcbench._api.interfaces import Source
 from ttcbench._api.values import Target
 from ttcbench._cell import Cell, CellKey, CellMeta, Costs, columns_of
 from ttcbench._files import TMP_SUFFIX, atomic_write
-from ttcbench._run.every import innermost
 from ttcbench._run.pipeline import MeasurementSeries
+from ttcbench._run.wrapper import innermost
 
 __all__ = [
     "FORMAT",

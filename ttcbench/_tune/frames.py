@@ -15,30 +15,22 @@ import contextlib
 import os
 from collections.abc import Iterator
 from pathlib import Path
-from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
 
 from ttcbench._api.interfaces import Source
+from ttcbench._run.wrapper import SourceWrapper
 
 __all__ = ["StoredFrames"]
 
 
-class StoredFrames:
+class StoredFrames(SourceWrapper):
     """``source``, whose frames are kept in ``path`` (``.npy``) after the first pass."""
 
     def __init__(self, source: Source, path: Path) -> None:
-        self.inner = source
+        super().__init__(source)
         self.path = path
-
-    def __getattr__(self, name: str) -> Any:
-        if name in ("inner", "path"):  # not set yet (while unpickling): no recursion
-            raise AttributeError(name)
-        return getattr(self.inner, name)
-
-    def __len__(self) -> int:
-        return len(self.inner)
 
     def frames(self) -> Iterator[NDArray[np.uint8] | None]:
         """The frames, from the store once it holds them."""

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import functools
 import math
 
 import numpy as np
@@ -11,18 +10,12 @@ from pydantic import Field
 
 from ttcbench import Estimate, Measurement, SizeModel, SizeModelParams, tunable
 from ttcbench.geometry import tau
-from ttcbench.intervals import rate_interval, z_score
-from ttcbench.startup import t_quantile
+from ttcbench.intervals import rate_interval
+from ttcbench.startup import t_widening
 
 from .common import SlopeWindow
 
 __all__ = ["ScalarKalman", "ScalarKalmanParams"]
-
-
-@functools.lru_cache(maxsize=64)
-def _t_over_z(dof: int, level: float) -> float:
-    """Student's t quantile with ``dof`` degrees of freedom over the normal one at ``level``."""
-    return t_quantile(0.5 + level / 2.0, dof) / z_score(level)
 
 
 class ScalarKalmanParams(SizeModelParams):
@@ -94,7 +87,7 @@ class ScalarKalman(SizeModel):
         self.x = math.nan  # theta, rad
         self.P = math.nan  # variance, rad^2
         self._sizes = SlopeWindow(max(3, round(self.params.rate_window_s * self.camera.fps)))
-        # the fits' residual variance, pooled over about a second of fits (see _pooled)
+        # the fits' residual variance, pooled over about a second of fits (see _pool)
         self._resid_var, self._resid_weight = math.nan, 0.0
         self._last = Estimate.unknown()
 
@@ -165,7 +158,7 @@ class ScalarKalman(SizeModel):
         dsize = self.camera.focal_px * (1.0 + math.tan(self.x / 2.0) ** 2)
         # each new fit adds about one residual degree of freedom to the m - 2 of the first
         dof = m - 2 + max(round(self._resid_weight) - 1, 0)
-        widen = _t_over_z(dof, self.params.interval_level)
+        widen = t_widening(dof, self.params.interval_level)
         var = max(self._resid_var * widen * widen, dsize * dsize * self.P)
         var_rate, var_centre = var / self._sizes.tt, var / m
         if not math.isfinite(ttc) or rate <= 0:
