@@ -25,7 +25,7 @@ LEGACY_DISTS := ttcbench ttcbench-arima ttcbench-kalman ttcbench-policies ttcben
 
 $(STAMP): $(BIN)/python pyproject.toml $(PLUGINS)
 	@$(BIN)/pip uninstall --quiet --yes $(LEGACY_DISTS) >/dev/null 2>&1 || true
-	$(BIN)/pip install --quiet --no-compile -e ".[dev]" $(addprefix -e ,$(PLUGIN_DIRS))
+	$(BIN)/pip install --quiet -e ".[dev]" $(addprefix -e ,$(PLUGIN_DIRS))
 	touch $(STAMP)
 
 install: $(STAMP)
@@ -131,9 +131,12 @@ CORE_FIRST := tests/test_tune.py tests/test_processes.py tests/test_interrupt.py
 	tests/test_boards.py tests/test_hostile.py
 
 # the checks and the core's environment are built side by side (the installs wait on the
-# network, mypy on one core), then the two suites run one after the other
+# network, mypy on one core), then the two suites run one after the other. The sources are
+# compiled once first: where PYTHONDONTWRITEBYTECODE is set, every command a test starts would
+# otherwise compile the whole package again
 test:
 	$(MAKE) --no-print-directory -j2 --output-sync=target checks $(CORE_VENV)/.installed
+	$(BIN)/python -m compileall -q -j0 ttcbench $(PLUGIN_DIRS) tests >/dev/null
 	$(MAKE) --no-print-directory test-core
 	$(BIN)/python -m pytest -q $(PYTEST_PAR) $(FULL_TESTS)
 
@@ -144,7 +147,7 @@ $(CORE_VENV)/.installed: pyproject.toml
 	$(PYTHON) -m venv $(CORE_VENV)
 	$(CORE_VENV)/bin/python -m pip install --quiet --upgrade pip
 	@$(CORE_VENV)/bin/pip uninstall --quiet --yes $(LEGACY_DISTS) >/dev/null 2>&1 || true
-	$(CORE_VENV)/bin/pip install --quiet --no-compile -e ".[testing]" "setuptools>=77" "pytest-xdist>=3.5,<4"
+	$(CORE_VENV)/bin/pip install --quiet -e ".[testing]" "setuptools>=77" "pytest-xdist>=3.5,<4"
 	touch $@
 
 test-core: $(CORE_VENV)/.installed

@@ -41,7 +41,7 @@ def test_the_wheels_install_into_a_fresh_venv_and_register(wheels: Path, tmp_pat
     env = tmp_path / "venv"
     venv.create(env, with_pip=True)
     py = env / "bin" / "python"
-    res = _run(py, "-m", "pip", "install", "--quiet", "--no-compile", *sorted(wheels.glob("*.whl")))
+    res = _run(py, "-m", "pip", "install", "--quiet", *sorted(wheels.glob("*.whl")))
     if res.returncode != 0:
         ours = "robot-ttcbench" in res.stderr or "robot_ttcbench" in res.stderr
         if not ours and ("No matching distribution" in res.stderr
