@@ -1,7 +1,7 @@
 # Short, fast approaches at low frame rates: what a drone or a hand-held camera flying at a
 # wall gets before it must stop. 15-40 frames at 5 and 10 fps, the camera closing at 0.8-1.5
 # m/s and stopping about 1 m short; printed (textured) walls, a door, a box and a car, with
-# the disturbances of a small flying camera: pitch and yaw jitter, bob, a sideways sway,
+# the disturbances of a small flying camera: pitch, yaw and roll jitter, bob, a sideways sway,
 # shake blur, auto-exposure steps and JPEG. A model must forecast from its first few
 # measurements here: a 5 fps approach is over in 4 s.
 #
@@ -11,7 +11,7 @@ name: short
 description: short fast approaches at 5 and 10 fps (15-40 frames) with drone shake, blur,
   exposure steps and JPEG
 x-flying: &flying {sensor_std: 4.0, light_flicker: 0.02, pitch_deg: 1.0, yaw_deg: 1.0,
-                   bob_m: 0.02, sway_deg: 2.0, sway_period_s: 3.0, blur_px: 2.0,
+                   roll_deg: 1.0, bob_m: 0.02, sway_deg: 2.0, sway_period_s: 3.0, blur_px: 2.0,
                    exposure_step: 0.15, exposure_every_s: 1.5, jpeg_quality: 60}
 x-drone: &drone
   fps: 5

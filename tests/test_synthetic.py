@@ -173,6 +173,30 @@ def test_yaw_jitter_moves_the_obstacle_sideways():
     assert np.std(still) < 0.5 < np.std(shaken)
 
 
+def test_a_roll_turns_the_image_about_the_principal_point_and_leaves_other_noise_alone():
+    import cv2
+
+    class Rolled(Renderer):
+        def _roll(self, rng):
+            super()._roll(rng)  # the draw, as a rolled scene makes it
+            return math.radians(4.0)
+
+    plain = Renderer(_scene()).render(5)
+    rolled = Rolled(_scene(roll_deg=1.0)).render(5)
+    h, w = plain.shape[:2]
+    # positive roll: the image content turns clockwise (OpenCV's angles: counter-clockwise)
+    turned = cv2.warpAffine(plain, cv2.getRotationMatrix2D(((w - 1) / 2, (h - 1) / 2), -4.0,
+                                                          1.0), (w, h))
+    inner = (slice(20, h - 20), slice(20, w - 20))
+    diff = np.abs(rolled[inner].astype(int) - turned[inner]).mean()
+    assert diff < 0.35 * np.abs(rolled[inner].astype(int) - plain[inner]).mean()
+    # a scene without roll draws nothing for it: its frames are the ones rendered before
+    # roll existed, frame for frame (the same noise after the draw)
+    a = Renderer(_scene(sensor_std=3.0, yaw_deg=1.0)).render(4)
+    b = Renderer(_scene(sensor_std=3.0, yaw_deg=1.0, roll_deg=0.0)).render(4)
+    assert np.array_equal(a, b)
+
+
 def test_a_door_stands_in_its_wall_and_is_the_nearest_surface():
     scene = _scene()
     gt = scene.ground_truth()

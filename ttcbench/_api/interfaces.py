@@ -12,7 +12,7 @@ import abc
 import re
 from collections.abc import Iterable, Iterator
 from pathlib import Path
-from typing import Any, ClassVar, Literal
+from typing import Annotated, Any, ClassVar, Literal
 
 import numpy as np
 from numpy.typing import NDArray
@@ -111,6 +111,12 @@ class Segmenter(Plugin, abc.ABC):
         """Return the obstacle's detection in a BGR uint8 frame, or None if not found."""
 
 
+#: one factor of ``interval_scale_by_ttc``
+ScaleFactor = Annotated[float, Field(gt=0, le=1000)]
+#: ``interval_scale_by_ttc``: the factors of the forecast-time bins (ttcbench.calibration)
+ByTtc = tuple[ScaleFactor, ScaleFactor, ScaleFactor, ScaleFactor]
+
+
 class SizeModelParams(Params):
     """Options every size model has (a model's own ``Params`` derive from this)."""
 
@@ -122,6 +128,10 @@ class SizeModelParams(Params):
         1.0, gt=0, le=1000, description="calibration: factor on the spread of the model's "
         "belief on the expansion rate 1/TTC, which its TTC intervals are read as; chosen on "
         "dev data by split-conformal calibration (ttcbench tune), applied by the runner")
+    interval_scale_by_ttc: ByTtc = Field(
+        (1.0, 1.0, 1.0, 1.0), description="calibration by forecast time: factors on "
+        "interval_scale for frames whose TTC forecast is in [0, 1), [1, 3), [3, 6) s and "
+        "beyond (or none); chosen with interval_scale, per bin (ttcbench.calibration)")
 
 
 class SizeModel(Plugin, abc.ABC):

@@ -3,7 +3,9 @@
 The split-conformal factor of :mod:`ttcbench.calibration`, computed on the **dev** sequences
 of one or more runs (the test sequences are never read): per segmenter x model pair, and per
 model over every segmenter and run (what a model's default can be, for footage whose
-segmenter is not known). The factor multiplies the ``interval_scale`` the cells ran with.
+segmenter is not known), each as ``interval_scale`` and its factors by forecast time
+(``interval_scale_by_ttc``). The scores are stated in the model's own, unscaled spread, so
+the factors replace the ones the cells ran with.
 
 A model's default is calibrated on its **sound** cells: those whose segmenter measured the
 obstacle's expansion (:mod:`ttcbench._score.expansion`: the median error of the measured
@@ -30,7 +32,13 @@ from ttcbench._cell import INTERVAL_LEVEL, TTC_HI, TTC_LO, TTC_PRED, TTC_TRUE, C
 from ttcbench._finished.load import load_run
 from ttcbench._score.coverage import interval_scores
 from ttcbench._score.expansion import expansion_errors, measured_share
-from ttcbench.calibration import conformal_scale, nonconformity
+from ttcbench.calibration import (
+    FORECAST_BINS_S,
+    N_BINS,
+    IntervalScales,
+    binned_scores,
+    mondrian_scales,
+)
 from ttcbench.errors import DataError
 
 __all__ = ["SOUND_EXPANSION_ERR", "SOUND_MEASURED", "Calibration", "calibrate",
@@ -49,7 +57,8 @@ class Calibration:
 
     ``typical``: for a model, the median of its pairs' scales; ``sound_frames`` and
     ``sound_scale``: the frames of its sound cells (:func:`sound`) and their scale, what a
-    model's default is read from.
+    model's default is read from; ``by_ttc``, ``sound_by_ttc``: the factors relative to the
+    scale by forecast time (:func:`ttcbench.calibration.mondrian_scales`).
     """
 
     label: str
@@ -59,6 +68,8 @@ class Calibration:
     typical: float = math.nan
     sound_frames: int = 0
     sound_scale: float = math.nan
+    by_ttc: tuple[float, ...] = (1.0,) * N_BINS
+    sound_by_ttc: tuple[float, ...] = (1.0,) * N_BINS
 
 
 def sound(cell: Cell) -> bool:
@@ -68,21 +79,17 @@ def sound(cell: Cell) -> bool:
                 and measured_share(cell) >= SOUND_MEASURED)
 
 
-def _scale_of(record_models: dict[str, float], model: str) -> float:
-    return record_models.get(model, 1.0)
-
-
 def calibrate(runs: Sequence[Path], level: float = 0.9
               ) -> tuple[list[Calibration], list[Calibration]]:
     """The scales of every pair and of every model, from the runs' dev cells."""
-    pairs: dict[str, list[tuple[Cell, float]]] = {}
-    models: dict[str, list[tuple[Cell, float]]] = {}
+    pairs: dict[str, list[tuple[Cell, IntervalScales]]] = {}
+    models: dict[str, list[tuple[Cell, IntervalScales]]] = {}
     for run in runs:
         loaded = load_run(run)
-        ran = {m.label: float(m.params.get("interval_scale", 1.0)) for m in loaded.record.models}
+        ran = {m.label: IntervalScales.of_params(m.params) for m in loaded.record.models}
         dev = [c for c in loaded.cells.values() if c.meta.split == "dev"]
         for c in dev:
-            entry = (c, _scale_of(ran, c.key.model))
+            entry = (c, ran.get(c.key.model, IntervalScales()))
             pairs.setdefault(f"{c.key.segmenter}/{c.key.model}", []).append(entry)
             models.setdefault(c.key.model, []).append(entry)
     if not pairs:
@@ -96,20 +103,25 @@ def calibrate(runs: Sequence[Path], level: float = 0.9
                 if p.label.split("/", 1)[1] == model and math.isfinite(p.scale)]
         good = _one(model, [(c, ran) for c, ran in cells if sound(c)], level)
         by_model.append(replace(one, typical=float(np.median(mine)) if mine else math.nan,
-                                sound_frames=good.frames, sound_scale=good.scale))
+                                sound_frames=good.frames, sound_scale=good.scale,
+                                sound_by_ttc=good.by_ttc))
     return by_pair, by_model
 
 
-def _one(label: str, cells: list[tuple[Cell, float]], level: float) -> Calibration:
-    scores, covered = [], []
+def _one(label: str, cells: list[tuple[Cell, IntervalScales]], level: float) -> Calibration:
+    scores, bins, covered = [], [], []
     for c, ran in cells:
-        s = nonconformity(c[TTC_TRUE], c[TTC_PRED], c[TTC_LO], c[TTC_HI], c[INTERVAL_LEVEL])
-        scores.append(s * ran)  # in units of the unscaled spread
+        s, b = binned_scores(c[TTC_TRUE], c[TTC_PRED], c[TTC_LO], c[TTC_HI], c[INTERVAL_LEVEL],
+                             c.meta.fps, ran)
+        scores.append(s)
+        bins.append(b)
         covered.append(interval_scores(c).covered)
     cov = np.concatenate(covered) if covered else np.empty(0)
     all_scores = np.concatenate(scores) if scores else np.empty(0)
+    pooled, rel = mondrian_scales(all_scores, np.concatenate(bins) if bins else
+                                  np.empty(0, np.intp), level)
     return Calibration(label, len(all_scores), float(cov.mean()) if cov.size else math.nan,
-                       conformal_scale(all_scores, level))
+                       pooled, by_ttc=rel)
 
 
 def calibration_yaml(pairs: Sequence[Calibration], runs: Sequence[Path], command: str) -> str:
@@ -118,8 +130,9 @@ def calibration_yaml(pairs: Sequence[Calibration], runs: Sequence[Path], command
 
     doc = {"format": 1, "suite": ",".join(p.name for p in runs), "metric": "interval_coverage",
            "segmenters": {},
-           "models": {p.label: {"interval_scale": round(p.scale, 4)} for p in pairs
-                      if math.isfinite(p.scale)}}
+           "models": {p.label: {"interval_scale": round(p.scale, 4),
+                                "interval_scale_by_ttc": [round(v, 4) for v in p.by_ttc]}
+                      for p in pairs if math.isfinite(p.scale)}}
     return (f"# interval scales calibrated on the dev cells of {len(runs)} run(s) by: "
             f"{command}\n" + yaml.safe_dump(doc, sort_keys=False))
 
@@ -129,16 +142,23 @@ def calibration_markdown(pairs: Sequence[Calibration], models: Sequence[Calibrat
     def num(v: float) -> str:
         return "-" if math.isnan(v) else f"{v:.3g}"
 
+    def bins(v: tuple[float, ...]) -> str:
+        return " / ".join(f"{x:.2f}" for x in v)
+
     def rows(items: Sequence[Calibration], typical: bool) -> list[str]:
         return [f"| {c.label} | {c.frames} | "
                 f"{'-' if math.isnan(c.coverage) else f'{100 * c.coverage:.0f} %'} | "
                 f"{num(c.scale)} |" + (f" {num(c.typical)} | {c.sound_frames} | "
-                                       f"{num(c.sound_scale)} |" if typical else "")
+                                       f"{num(c.sound_scale)} | {bins(c.sound_by_ttc)} |"
+                                       if typical else f" {bins(c.by_ttc)} |")
                 for c in items]
 
+    edges = ", ".join(f"{e:g}" for e in FORECAST_BINS_S)
     return "\n".join([
         "| model | dev frames | coverage as run | interval_scale, all frames | median of its "
-        "pairs | frames of sound cells | interval_scale, sound cells |",
-        "|---|---|---|---|---|---|---|", *rows(models, True), "",
-        "| pair | dev frames | coverage as run | interval_scale |", "|---|---|---|---|",
-        *rows(pairs, False)]) + "\n"
+        "pairs | frames of sound cells | interval_scale, sound cells | by forecast time, "
+        "sound cells |", "|---|---|---|---|---|---|---|---|", *rows(models, True), "",
+        "| pair | dev frames | coverage as run | interval_scale | by forecast time |",
+        "|---|---|---|---|---|", *rows(pairs, False), "",
+        f"by forecast time: `interval_scale_by_ttc`, the factors on `interval_scale` for frames "
+        f"whose TTC forecast is below {edges} s and beyond (split-conformal per bin)"]) + "\n"

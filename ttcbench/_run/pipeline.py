@@ -34,7 +34,7 @@ from ttcbench._cell import (
     columns_of,
 )
 from ttcbench._process.deadline import Budget
-from ttcbench.calibration import scaled
+from ttcbench.calibration import IntervalScales, scaled
 from ttcbench.geometry import contact_from_path
 
 __all__ = ["THUMB_WIDTH", "MeasurementSeries", "ModelSeries", "ModelStep", "SegmenterError",
@@ -244,19 +244,21 @@ class ModelStep:
     contact_interval: tuple[float, float]
 
 
-def interval_scale(model: SizeModel) -> float:
-    """The model's interval calibration factor (1 for a model without the option)."""
-    return float(getattr(model.params, "interval_scale", 1.0))
+def interval_scale(model: SizeModel) -> IntervalScales:
+    """The model's interval calibration (factors 1 for a model without the options)."""
+    return IntervalScales.of_params(model.params.model_dump(), model.camera.fps)
 
 
 def model_step(model: SizeModel, z: Measurement | None, k: int, horizon: int,
-               scale: float) -> ModelStep:
+               scales: IntervalScales) -> ModelStep:
     """One frame through ``model``, the calibration and the horizon.
 
     The one path of a run (:func:`run_model`) and of a robot (:class:`ttcbench.Pipeline`), so
-    that both give the same numbers to the last digit.
+    that both give the same numbers to the last digit. The calibration factor is the one of
+    the bin of the model's own point forecast (:class:`~ttcbench.calibration.IntervalScales`).
     """
-    est = beyond_horizon(scaled(check_estimate(model.update(z), model.name), scale), horizon)
+    raw = check_estimate(model.update(z), model.name)
+    est = beyond_horizon(scaled(raw, scales.at(raw.ttc_frames)), horizon)
     contact = (_contact_in(model, est.contact_in, horizon)
                if math.isfinite(est.ttc_frames) else math.inf)
     lo_hi = (math.nan, math.nan)

@@ -5,7 +5,7 @@ background wall, obstacle and optional distractor is shaded. An optional occlude
 object passing by) is drawn in front of everything. The obstacle is intersected exactly (see
 :mod:`ttcbench._sources.shapes`) inside its projected bounding box only, and shaded by a
 Lambertian model with one light from the upper left. Disturbances, all drawn from one seeded
-generator per frame so that any frame can be rendered alone: camera height, pitch and yaw
+generator per frame so that any frame can be rendered alone: camera height, pitch, yaw and roll
 jitter (an uneven floor, a hand-held or flying camera), a global light gain (flicker and
 drift) and an auto-exposure that steps now and then, a motion streak of camera shake,
 Gaussian sensor noise, JPEG compression (in that order, as in a camera: optics and exposure,
@@ -97,8 +97,18 @@ class Renderer:
             return sweep
         return sweep + math.radians(n.yaw_deg * rng.standard_normal())
 
-    def _directions(self, pitch: float, yaw: float = 0.0) -> NDArray[np.float32]:
+    def _roll(self, rng: np.random.Generator) -> float:
+        """The frame's roll jitter (radians, positive: the image content turns clockwise)."""
+        n = self.scene.noise
+        return 0.0 if n.roll_deg == 0 else math.radians(n.roll_deg * rng.standard_normal())
+
+    def _directions(self, pitch: float, yaw: float = 0.0, roll: float = 0.0
+                    ) -> NDArray[np.float32]:
+        # camera to world: roll about the optical axis, then pitch, then yaw
         d = self._dirs
+        if roll != 0.0:
+            c, s = np.float32(math.cos(roll)), np.float32(math.sin(roll))
+            d = np.stack([c * d[:, 0] - s * d[:, 1], s * d[:, 0] + c * d[:, 1], d[:, 2]], axis=1)
         if pitch != 0.0:
             c, s = np.float32(math.cos(pitch)), np.float32(math.sin(pitch))  # positive: down
             d = np.stack([d[:, 0], c * d[:, 1] - s * d[:, 2], s * d[:, 1] + c * d[:, 2]], axis=1)
@@ -137,7 +147,7 @@ class Renderer:
         return out
 
     def region(self, shape: Shape, o: NDArray[np.float64], pitch: float,
-               yaw: float = 0.0) -> tuple[int, int, int, int] | None:
+               yaw: float = 0.0, roll: float = 0.0) -> tuple[int, int, int, int] | None:
         """Pixel rectangle (x0, y0, x1, y1) that holds a shape's projection."""
         w, h = self.scene.width, self.scene.height
         rel = shape.corners() - o
@@ -145,6 +155,9 @@ class Renderer:
         xr, zr = cy_ * rel[:, 0] - sy_ * rel[:, 2], sy_ * rel[:, 0] + cy_ * rel[:, 2]
         c, s = math.cos(pitch), math.sin(pitch)
         yc, zc = c * rel[:, 1] + s * zr, -s * rel[:, 1] + c * zr
+        if roll != 0.0:
+            c, s = math.cos(roll), math.sin(roll)
+            xr, yc = c * xr + s * yc, -s * xr + c * yc
         if np.any(zc <= 1e-3):
             return (0, 0, w, h)
         f = self.scene.focal_px
@@ -154,12 +167,12 @@ class Renderer:
         return (x0, y0, x1, y1) if x0 < x1 and y0 < y1 else None
 
     def _obstacles(self, img: NDArray[np.float32], o: NDArray[np.float64],
-                   d: NDArray[np.float32], pitch: float, yaw: float) -> None:
+                   d: NDArray[np.float32], pitch: float, yaw: float, roll: float) -> None:
         """Shade the obstacle and any distractor, the nearer surface winning."""
         depth = np.full(len(img), np.inf)
         w = self.scene.width
         for shape, color, printed in self._shapes:
-            region = self.region(shape, o, pitch, yaw)
+            region = self.region(shape, o, pitch, yaw, roll)
             if region is None:
                 continue
             x0, y0, x1, y1 = region
@@ -198,9 +211,10 @@ class Renderer:
         rng = np.random.default_rng([scene.seed, k])
         o, pitch = self._pose(k, rng)
         yaw = self._yaw(k, rng)
-        d = self._directions(pitch, yaw)
+        roll = self._roll(rng)  # drawn only where there is roll: other scenes stay as they were
+        d = self._directions(pitch, yaw, roll)
         img = self._background(o, d)
-        self._obstacles(img, o, d, pitch, yaw)
+        self._obstacles(img, o, d, pitch, yaw, roll)
         self._occluder(img, k)
         noise = scene.noise
         gain = (1.0 + noise.light_drift * k / max(scene.frames - 1, 1)) * (

@@ -211,6 +211,8 @@ class NoiseParams(Params):
     drop_rate: float = Field(0.0, ge=0, le=1, description="share of frames lost (None)")
     yaw_deg: float = Field(0.0, ge=0, le=10, description="std of camera yaw jitter per frame "
                            "(a hand-held or flying camera)")
+    roll_deg: float = Field(0.0, ge=0, le=10, description="std of camera roll jitter per "
+                            "frame, about the optical axis (a drone banking to hold its line)")
     blur_px: float = Field(0.0, ge=0, le=50, description="motion blur of camera shake: each "
                            "frame a streak of |N(0, blur_px)| px in a random direction")
     exposure_step: float = Field(0.0, ge=0, le=1, description="auto-exposure: std of the "

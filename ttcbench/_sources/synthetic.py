@@ -24,6 +24,7 @@ class SyntheticSource(Source):
     ``focal_px``, ``width``, ``height``, ``camera_height_m``, ``obstacle`` (shape, colour, size,
     ``distance_m``, ``lateral_m``), ``motion`` (``speed_mps``, ``phases``), ``noise``
     (``sensor_std``, ``light_flicker``, ``light_drift``, ``bob_m``, ``pitch_deg``,
+    ``yaw_deg``, ``roll_deg``, ``sway_deg``, ``blur_px``, ``exposure_step``, ``jpeg_quality``,
     ``drop_rate``), ``distractor`` (a second object of similar colour), ``occluder`` (a near
     object sweeping across the view) and ``seed``.
     """

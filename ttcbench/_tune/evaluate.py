@@ -27,7 +27,7 @@ from ttcbench._run.store import code_digest
 from ttcbench._run.tuned import with_params
 from ttcbench._score.metrics import MetricsOptions, aggregate
 from ttcbench._tune.frames import StoredFrames
-from ttcbench.calibration import conformal_scale, nonconformity
+from ttcbench.calibration import IntervalScales, binned_scores, mondrian_scales
 
 __all__ = ["Evaluator", "with_params"]
 
@@ -81,12 +81,19 @@ class Evaluator:
         return float(aggregate(mine, self.options)["interval_coverage"]) if mine else math.nan
 
     def calibration(self, cells: dict[CellKey, Cell], segmenter: str, model: str,
-                    level: float) -> float:
-        """The split-conformal ``interval_scale`` of the pair from ``cells`` (nan: too few)."""
-        scores = [nonconformity(c[TTC_TRUE], c[TTC_PRED], c[TTC_LO], c[TTC_HI],
-                                c[INTERVAL_LEVEL])
-                  for k, c in cells.items() if (k.segmenter, k.model) == (segmenter, model)]
-        return conformal_scale(np.concatenate(scores) if scores else [], level)
+                    level: float, ran: IntervalScales) -> tuple[float, tuple[float, ...]]:
+        """The pair's split-conformal calibration from ``cells``, run with ``ran``.
+
+        ``interval_scale`` and ``interval_scale_by_ttc`` (:func:`mondrian_scales`; a nan scale:
+        too few frames).
+        """
+        found = [binned_scores(c[TTC_TRUE], c[TTC_PRED], c[TTC_LO], c[TTC_HI],
+                               c[INTERVAL_LEVEL], c.meta.fps, ran)
+                 for k, c in cells.items() if (k.segmenter, k.model) == (segmenter, model)]
+        if not found:
+            return math.nan, ran.by_ttc
+        return mondrian_scales(np.concatenate([s for s, _ in found]),
+                               np.concatenate([b for _, b in found]), level)
 
     def score(self, cells: dict[CellKey, Cell], segmenter: str, model: str) -> float:
         """The metric of ``segmenter`` x ``model`` over ``cells`` (nan: no frames or failed)."""

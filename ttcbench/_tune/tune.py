@@ -25,6 +25,7 @@ from ttcbench._score.leaderboard import ranking_metric
 from ttcbench._score.metrics import aggregate
 from ttcbench._tune.evaluate import Evaluator, with_params
 from ttcbench._tune.study import StudyResult, model_stage, run_study, segmenter_stage, storage_url
+from ttcbench.calibration import IntervalScales
 from ttcbench.errors import ConfigError, DataError
 
 __all__ = ["TUNED_FORMAT", "PairResult", "TuneResult", "tune"]
@@ -51,6 +52,8 @@ class PairResult:
     model_study: StudyResult
     #: the split-conformal interval_scale on dev (nan: too few frames with an interval)
     interval_scale: float = math.nan
+    #: its factors by forecast time (interval_scale_by_ttc)
+    interval_scale_by_ttc: tuple[float, ...] = ()
     #: interval coverage on dev and test: (default, tuned and calibrated)
     coverage_dev: tuple[float, float] = (math.nan, math.nan)
     coverage_test: tuple[float, float] = (math.nan, math.nan)
@@ -58,7 +61,8 @@ class PairResult:
     def params(self) -> dict[str, Any]:
         """The pair's model parameters as tuned, with its calibration."""
         extra = {} if math.isnan(self.interval_scale) else {
-            "interval_scale": round(self.interval_scale, 4)}
+            "interval_scale": round(self.interval_scale, 4),
+            "interval_scale_by_ttc": [round(v, 4) for v in self.interval_scale_by_ttc]}
         return {**self.model_study.best_params, **extra}
 
     def row(self, metric: str) -> dict[str, Any]:
@@ -176,14 +180,14 @@ def _pair(ev: Evaluator, config: RunConfig, test: list[SequenceSpec], seg0: Plug
     label = (seg0.label, model0.label)
     d0, d1 = cells(None, seg0, model0), cells(None, seg, model)
     t0 = cells(test, seg0, model0)
-    # the factor found is relative to the scale the cells ran with (a model's default)
-    scale = ev.calibration(d1, seg.label, model.label, model.params["interval_level"]) \
-        * float(model.params.get("interval_scale", 1.0))
-    calibrated = with_params(model, {"interval_scale": scale}) if math.isfinite(scale) \
-        else model
+    # the factors found replace the ones the cells ran with (the model's defaults)
+    scale, by_ttc = ev.calibration(d1, seg.label, model.label, model.params["interval_level"],
+                                   IntervalScales.of_params(model.params))
+    calibrated = with_params(model, {"interval_scale": scale, "interval_scale_by_ttc":
+                                     list(by_ttc)}) if math.isfinite(scale) else model
     d2, t2 = cells(None, seg, calibrated), cells(test, seg, calibrated)
     pair = PairResult(*label, ev.score(d0, *label), ev.score(d1, *label), ev.score(t0, *label),
-                      ev.score(t2, *label), seg_res, model_res, scale)
+                      ev.score(t2, *label), seg_res, model_res, scale, by_ttc)
     pair.coverage_dev = (ev.coverage(d0, *label), ev.coverage(d2, *label))
     pair.coverage_test = (ev.coverage(t0, *label), ev.coverage(t2, *label))
     return pair

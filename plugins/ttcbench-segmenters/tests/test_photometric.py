@@ -80,3 +80,38 @@ def test_a_stale_guess_is_recovered_by_the_scale_search(seed: int):
     box = (110.0, 80.0, 100.0, 80.0)
     found = align(Pyramid(key, 5), Pyramid(cur, 5), box, (1.0, 0.0, 0.0), scales=COAST_SCALES)
     assert found is not None and abs(found.scale / 1.25 - 1) < 0.005 and found.ncc > 0.95
+
+
+def _rolled(img: np.ndarray, s: float, roll_deg: float, tx: float, ty: float) -> np.ndarray:
+    """``img`` after a zoom by ``s`` and a roll about the image centre, then a shift."""
+    h, w = img.shape
+    warp = cv2.getRotationMatrix2D((w / 2, h / 2), -roll_deg, s)  # OpenCV: counter-clockwise
+    warp[:, 2] += (tx, ty)
+    return cv2.warpAffine(img, warp, (w, h), flags=cv2.INTER_LINEAR,
+                          borderMode=cv2.BORDER_REFLECT)
+
+
+@settings(max_examples=20, deadline=None)
+@given(seed=st.integers(0, 10_000), s=st.floats(0.95, 1.15), roll=st.floats(-4, 4),
+       tx=st.floats(-8, 8), ty=st.floats(-8, 8))
+def test_a_roll_between_the_frames_is_recovered_with_the_scale(seed, s, roll, tx, ty):
+    key = _texture(seed)
+    cur = _rolled(key, s, roll, tx, ty)
+    box = (110.0, 80.0, 100.0, 80.0)  # centred on the image: the roll is about its centre
+    found = align(Pyramid(key, 5), Pyramid(cur, 5), box, (1.0, 0.0, 0.0), rotation=True)
+    assert found is not None
+    assert abs(found.scale / s - 1) < 0.005
+    assert abs(np.degrees(found.roll) - roll) < 0.1
+    assert abs(found.tx - tx) < 0.5 and abs(found.ty - ty) < 0.5
+    assert found.ncc > 0.95
+
+
+def test_without_the_roll_a_rolled_frame_correlates_worse():
+    key = _texture(3, shape=(480, 640))
+    cur = _rolled(key, 1.04, 3.0, 0.0, 0.0)
+    box = (170.0, 90.0, 300.0, 300.0)
+    pk, pc = Pyramid(key, 5), Pyramid(cur, 5)
+    rolled = align(pk, pc, box, (1.0, 0.0, 0.0), rotation=True)
+    plain = align(pk, pc, box, (1.0, 0.0, 0.0), rotation=False)
+    assert rolled is not None and rolled.ncc > 0.95
+    assert plain is None or plain.ncc < rolled.ncc - 0.1

@@ -26,15 +26,30 @@ models:
     process_std: 0.02
     rate_window_s: 0.33
     interval_scale: 0.6515
+    interval_scale_by_ttc:
+    - 1.0
+    - 1.0
+    - 1.0
+    - 1.0
   color/cv-kalman:
     sigma_px: 1.0
     accel_scale: 3.0
     interval_scale: 2.1429
+    interval_scale_by_ttc:
+    - 1.0
+    - 1.0
+    - 1.0
+    - 1.0
   color/inverse-kalman:
     sigma_px: 1.0
     speed_change: 0.11
     jerk: 0.33
     interval_scale: 1.732
+    interval_scale_by_ttc:
+    - 1.0
+    - 1.0
+    - 1.0
+    - 1.0
   color/imm:
     sigma_px: 0.41
     steady: 0.01
@@ -42,31 +57,61 @@ models:
     jerk: 0.5
     hold_s: 5.0
     regime_s: 2.0
-    interval_scale: 1.22
+    interval_scale: 1.1874
+    interval_scale_by_ttc:
+    - 1.0
+    - 1.0
+    - 1.0
+    - 1.0
   color/arima:
     min_frames: 15
     trend_memory_s: 0.33
     interval_scale: 0.8078
+    interval_scale_by_ttc:
+    - 1.0
+    - 1.0
+    - 1.0
+    - 1.0
   color/sysid:
     window: 30
     min_frames: 10
     sv_factor: 5.0
     snap: 0.1
     interval_scale: 6.7833
+    interval_scale_by_ttc:
+    - 1.0
+    - 1.0
+    - 1.0
+    - 1.0
   contour/scalar-kalman:
     sigma_px: 0.9980548646191296
     process_std: 0.011524072650585544
     rate_window_s: 0.48927266950240916
-    interval_scale: 2.1911
+    interval_scale: 2.1741
+    interval_scale_by_ttc:
+    - 1.0
+    - 1.0
+    - 1.0
+    - 1.0
   contour/cv-kalman:
     sigma_px: 4.399141941179797
     accel_scale: 22.595488920773935
     interval_scale: 0.2338
+    interval_scale_by_ttc:
+    - 1.0
+    - 1.0
+    - 1.0
+    - 1.0
   contour/inverse-kalman:
     sigma_px: 4.7113903792982645
     speed_change: 1.0830591149320212
     jerk: 0.9659208692640755
     interval_scale: 0.7545
+    interval_scale_by_ttc:
+    - 0.2141
+    - 0.2141
+    - 0.2141
+    - 1.3673
   contour/imm:
     sigma_px: 0.41
     steady: 0.01
@@ -75,30 +120,60 @@ models:
     hold_s: 5.0
     regime_s: 2.0
     interval_scale: 1.617
+    interval_scale_by_ttc:
+    - 0.2526
+    - 0.2526
+    - 0.2526
+    - 1.1901
   contour/arima:
     min_frames: 15
     trend_memory_s: 0.33
     interval_scale: 1.941
+    interval_scale_by_ttc:
+    - 1.3714
+    - 1.3714
+    - 1.3714
+    - 0.9697
   contour/sysid:
     window: 56
     min_frames: 16
     sv_factor: 4.352635699273428
     snap: 0.2907123352125531
     interval_scale: 7.5706
+    interval_scale_by_ttc:
+    - 1.2562
+    - 1.2562
+    - 1.2562
+    - 0.6743
   keypoints/scalar-kalman:
     sigma_px: 1.0
     process_std: 0.02
     rate_window_s: 0.33
     interval_scale: 12.4946
+    interval_scale_by_ttc:
+    - 1.0
+    - 1.0
+    - 1.0
+    - 1.0
   keypoints/cv-kalman:
     sigma_px: 1.0
     accel_scale: 3.0
-    interval_scale: 25.8226
+    interval_scale: 53.4884
+    interval_scale_by_ttc:
+    - 1.0
+    - 1.0
+    - 1.0
+    - 1.0
   keypoints/inverse-kalman:
     sigma_px: 1.0
     speed_change: 0.11
     jerk: 0.33
     interval_scale: 13.4658
+    interval_scale_by_ttc:
+    - 1.0
+    - 1.0
+    - 1.0
+    - 1.0
   keypoints/imm:
     sigma_px: 0.41
     steady: 0.01
@@ -106,30 +181,61 @@ models:
     jerk: 0.5
     hold_s: 5.0
     regime_s: 2.0
-    interval_scale: 30.2925
+    interval_scale: 66.4104
+    interval_scale_by_ttc:
+    - 1.0
+    - 1.0
+    - 1.0
+    - 1.0
   keypoints/arima:
     min_frames: 15
     trend_memory_s: 0.33
+    interval_scale: 27.0166
+    interval_scale_by_ttc:
+    - 1.0
+    - 1.0
+    - 1.0
+    - 1.0
   keypoints/sysid:
     window: 30
     min_frames: 10
     sv_factor: 5.0
     snap: 0.1
-    interval_scale: 165.8343
+    interval_scale: 197.9647
+    interval_scale_by_ttc:
+    - 1.0
+    - 1.0
+    - 1.0
+    - 1.0
   expansion/scalar-kalman:
     sigma_px: 2.0521480624059927
     process_std: 0.10555637282367117
     rate_window_s: 1.278990378563006
     interval_scale: 3.9449
+    interval_scale_by_ttc:
+    - 0.4921
+    - 0.4921
+    - 0.4921
+    - 1.0843
   expansion/cv-kalman:
     sigma_px: 0.8461472079795261
     accel_scale: 7.134092629519266
     interval_scale: 2.4926
+    interval_scale_by_ttc:
+    - 0.8635
+    - 0.8635
+    - 0.8635
+    - 1.4681
   expansion/inverse-kalman:
     sigma_px: 0.5315757511377874
     speed_change: 0.036311896471140664
     jerk: 0.367060322432698
     interval_scale: 1.851
+    interval_scale_by_ttc:
+    - 0.4882
+    - 0.4882
+    - 0.4882
+    - 1.3011
   expansion/imm:
     sigma_px: 0.284429453719748
     steady: 0.040014416829011065
@@ -137,31 +243,61 @@ models:
     jerk: 0.20279886093642976
     hold_s: 9.825037488821605
     regime_s: 0.9216352076144643
-    interval_scale: 1.2287
+    interval_scale: 1.2792
+    interval_scale_by_ttc:
+    - 0.5167
+    - 0.5167
+    - 0.5167
+    - 1.1193
   expansion/arima:
     min_frames: 15
     trend_memory_s: 0.33
     interval_scale: 1.0558
+    interval_scale_by_ttc:
+    - 0.4878
+    - 0.4878
+    - 0.4878
+    - 1.4776
   expansion/sysid:
     window: 12
     min_frames: 29
     sv_factor: 2.904885184835888
     snap: 0.020818442455015535
     interval_scale: 2.8286
+    interval_scale_by_ttc:
+    - 0.635
+    - 0.635
+    - 0.635
+    - 1.1132
   direct/scalar-kalman:
     sigma_px: 0.8310956615638317
     process_std: 0.020956344022000233
     rate_window_s: 0.589565649858302
     interval_scale: 1.2209
+    interval_scale_by_ttc:
+    - 0.9691
+    - 0.9691
+    - 0.9691
+    - 1.2701
   direct/cv-kalman:
     sigma_px: 1.9186035976079123
     accel_scale: 12.37533019929097
     interval_scale: 0.885
+    interval_scale_by_ttc:
+    - 1.3305
+    - 1.3305
+    - 1.3305
+    - 0.9395
   direct/inverse-kalman:
     sigma_px: 1.0
     speed_change: 0.11
     jerk: 0.33
     interval_scale: 1.7106
+    interval_scale_by_ttc:
+    - 0.8482
+    - 0.8482
+    - 0.8482
+    - 1.0166
   direct/imm:
     sigma_px: 0.6337898357125811
     steady: 0.0210928875245274
@@ -169,14 +305,29 @@ models:
     jerk: 1.3089180542186867
     hold_s: 1.7258570434728875
     regime_s: 4.462185063762018
-    interval_scale: 0.8214
+    interval_scale: 0.8575
+    interval_scale_by_ttc:
+    - 2.2706
+    - 2.2706
+    - 2.2706
+    - 1.0
   direct/arima:
     min_frames: 15
     trend_memory_s: 0.33
     interval_scale: 0.8933
+    interval_scale_by_ttc:
+    - 0.8126
+    - 0.8126
+    - 0.8126
+    - 1.1551
   direct/sysid:
     window: 58
     min_frames: 29
     sv_factor: 4.339786830826793
     snap: 0.02534613292553018
     interval_scale: 7.8773
+    interval_scale_by_ttc:
+    - 1.0
+    - 1.0
+    - 1.0
+    - 1.0

@@ -14,27 +14,42 @@ segmenters:
     rekey_scale: 0.2
     ratio: 0.75
   expansion:
-    rekey_scale: 0.05
-    min_gradient: 4.0
+    rekey_scale: 0.02134198832067715
+    min_gradient: 4.7089857340105175
   direct:
-    rekey_scale: 0.2
-    min_ncc: 0.5
-    max_scale_std: 0.01
+    rekey_scale: 0.11972349162466982
+    min_ncc: 0.3044930488337775
+    max_scale_std: 0.007306216502562087
 models:
   color/scalar-kalman:
     sigma_px: 1.0
     process_std: 0.02
     rate_window_s: 0.33
-    interval_scale: 1.1943
+    interval_scale: 1.4998
+    interval_scale_by_ttc:
+    - 1.0
+    - 1.0
+    - 1.0
+    - 1.0
   color/cv-kalman:
     sigma_px: 1.0
     accel_scale: 3.0
-    interval_scale: 0.5988
+    interval_scale: 0.6395
+    interval_scale_by_ttc:
+    - 1.0
+    - 1.0
+    - 1.0
+    - 1.0
   color/inverse-kalman:
     sigma_px: 1.0
     speed_change: 0.11
     jerk: 0.33
-    interval_scale: 1.1438
+    interval_scale: 1.0484
+    interval_scale_by_ttc:
+    - 1.0
+    - 1.0
+    - 1.0
+    - 1.0
   color/imm:
     sigma_px: 0.41
     steady: 0.01
@@ -42,63 +57,123 @@ models:
     jerk: 0.5
     hold_s: 5.0
     regime_s: 2.0
-    interval_scale: 0.9211
+    interval_scale: 0.9496
+    interval_scale_by_ttc:
+    - 1.0
+    - 1.0
+    - 1.0
+    - 1.0
   color/arima:
     min_frames: 15
     trend_memory_s: 0.33
-    interval_scale: 0.6578
+    interval_scale: 0.4847
+    interval_scale_by_ttc:
+    - 1.0
+    - 1.0
+    - 1.0
+    - 1.0
   color/sysid:
     window: 30
     min_frames: 10
     sv_factor: 5.0
     snap: 0.1
-    interval_scale: 8.2798
+    interval_scale: 9.0893
+    interval_scale_by_ttc:
+    - 1.0
+    - 1.0
+    - 1.0
+    - 1.0
   contour/scalar-kalman:
-    sigma_px: 1.0
-    process_std: 0.02
-    rate_window_s: 0.33
-    interval_scale: 4.4841
+    sigma_px: 0.2490224497443222
+    process_std: 0.02805106528933168
+    rate_window_s: 0.20394456030007851
+    interval_scale: 1.4335
+    interval_scale_by_ttc:
+    - 1.0
+    - 1.0
+    - 1.0
+    - 1.0
   contour/cv-kalman:
-    sigma_px: 0.6509021267924017
-    accel_scale: 0.5767974193490173
-    interval_scale: 2.4058
+    sigma_px: 1.0
+    accel_scale: 3.0
+    interval_scale: 0.6767
+    interval_scale_by_ttc:
+    - 1.0
+    - 1.0
+    - 1.0
+    - 1.0
   contour/inverse-kalman:
-    sigma_px: 0.2750149616424995
-    speed_change: 0.07146340728238831
-    jerk: 0.05880379084649739
-    interval_scale: 1.3008
+    sigma_px: 0.6834467230347655
+    speed_change: 0.167086845570411
+    jerk: 0.13723799040611415
+    interval_scale: 1.2367
+    interval_scale_by_ttc:
+    - 1.0
+    - 1.0
+    - 1.0
+    - 1.0
   contour/imm:
-    sigma_px: 0.41
-    steady: 0.01
-    agile: 0.3
-    jerk: 0.5
-    hold_s: 5.0
-    regime_s: 2.0
-    interval_scale: 0.7467
+    sigma_px: 0.35982225499308795
+    steady: 0.003600671632783745
+    agile: 0.09402003473865829
+    jerk: 2.460109408594578
+    hold_s: 7.347606521034649
+    regime_s: 1.0966305033966044
+    interval_scale: 0.7587
+    interval_scale_by_ttc:
+    - 1.0
+    - 1.0
+    - 1.0
+    - 1.0
   contour/arima:
-    min_frames: 15
-    trend_memory_s: 0.33
-    interval_scale: 2.0971
+    min_frames: 22
+    trend_memory_s: 0.16322664866491404
+    interval_scale: 1.8142
+    interval_scale_by_ttc:
+    - 1.0
+    - 1.0
+    - 1.0
+    - 1.0
   contour/sysid:
     window: 13
     min_frames: 18
     sv_factor: 2.4882505081248247
     snap: 0.22004554865573983
-    interval_scale: 1.8376
+    interval_scale: 1.8506
+    interval_scale_by_ttc:
+    - 1.0
+    - 1.0
+    - 1.0
+    - 1.0
   keypoints/scalar-kalman:
     sigma_px: 1.0
     process_std: 0.02
     rate_window_s: 0.33
-    interval_scale: 4.3645
+    interval_scale: 17.3102
+    interval_scale_by_ttc:
+    - 1.0
+    - 1.0
+    - 1.0
+    - 1.0
   keypoints/cv-kalman:
     sigma_px: 1.0
     accel_scale: 3.0
-    interval_scale: 59.649
+    interval_scale: 145.7303
+    interval_scale_by_ttc:
+    - 1.0
+    - 1.0
+    - 1.0
+    - 1.0
   keypoints/inverse-kalman:
     sigma_px: 1.0
     speed_change: 0.11
     jerk: 0.33
-    interval_scale: 21.1889
+    interval_scale: 21.9352
+    interval_scale_by_ttc:
+    - 1.0
+    - 1.0
+    - 1.0
+    - 1.0
   keypoints/imm:
     sigma_px: 0.41
     steady: 0.01
@@ -106,78 +181,153 @@ models:
     jerk: 0.5
     hold_s: 5.0
     regime_s: 2.0
-    interval_scale: 22.1087
+    interval_scale: 26.7231
+    interval_scale_by_ttc:
+    - 1.0
+    - 1.0
+    - 1.0
+    - 1.0
   keypoints/arima:
     min_frames: 15
     trend_memory_s: 0.33
-    interval_scale: 13.3036
+    interval_scale: 83.6227
+    interval_scale_by_ttc:
+    - 1.0
+    - 1.0
+    - 1.0
+    - 1.0
   keypoints/sysid:
     window: 30
     min_frames: 10
     sv_factor: 5.0
     snap: 0.1
-    interval_scale: 51.5587
+    interval_scale: 83.6227
+    interval_scale_by_ttc:
+    - 1.0
+    - 1.0
+    - 1.0
+    - 1.0
   expansion/scalar-kalman:
     sigma_px: 1.6672086752405861
     process_std: 0.12340363325955078
     rate_window_s: 0.15949964177939266
-    interval_scale: 11.6151
+    interval_scale: 3.2288
+    interval_scale_by_ttc:
+    - 1.0
+    - 1.0
+    - 1.0
+    - 1.0
   expansion/cv-kalman:
-    sigma_px: 0.8461472079795261
-    accel_scale: 7.134092629519266
-    interval_scale: 4.0538
+    sigma_px: 0.4377993692303747
+    accel_scale: 1.0384405173397988
+    interval_scale: 73.6718
+    interval_scale_by_ttc:
+    - 1.0
+    - 1.0
+    - 1.0
+    - 1.0
   expansion/inverse-kalman:
-    sigma_px: 1.546762647318624
-    speed_change: 0.616593981475293
-    jerk: 7.5581598049138154
-    interval_scale: 5.0802
+    sigma_px: 1.0
+    speed_change: 0.11
+    jerk: 0.33
+    interval_scale: 56.5505
+    interval_scale_by_ttc:
+    - 1.0
+    - 1.0
+    - 1.0
+    - 1.0
   expansion/imm:
-    sigma_px: 0.8771297026477136
-    steady: 0.0264118485528921
-    agile: 0.09021967113092111
-    jerk: 1.0440845289521465
-    hold_s: 9.603564000555753
-    regime_s: 4.192198473692018
-    interval_scale: 5.139
+    sigma_px: 1.228526452388179
+    steady: 0.002675955053965958
+    agile: 0.06970708422195765
+    jerk: 0.9286282190731362
+    hold_s: 2.4832271785610525
+    regime_s: 0.6897556658841355
+    interval_scale: 5.0714
+    interval_scale_by_ttc:
+    - 1.0
+    - 1.0
+    - 1.0
+    - 1.0
   expansion/arima:
-    min_frames: 10
-    trend_memory_s: 0.1362744362392789
-    interval_scale: 2.2252
+    min_frames: 28
+    trend_memory_s: 0.12083216373965848
+    interval_scale: 3.8046
+    interval_scale_by_ttc:
+    - 1.0
+    - 1.0
+    - 1.0
+    - 1.0
   expansion/sysid:
-    window: 15
-    min_frames: 8
-    sv_factor: 8.527319199525984
-    snap: 0.07558138587171538
-    interval_scale: 7.6696
+    window: 14
+    min_frames: 9
+    sv_factor: 9.274022900499398
+    snap: 0.06533821794305525
+    interval_scale: 3.4113
+    interval_scale_by_ttc:
+    - 1.0
+    - 1.0
+    - 1.0
+    - 1.0
   direct/scalar-kalman:
     sigma_px: 0.7472202533866773
     process_std: 0.05529128792127001
     rate_window_s: 0.11237134589440431
-    interval_scale: 1.163
+    interval_scale: 1.4053
+    interval_scale_by_ttc:
+    - 1.0
+    - 1.0
+    - 1.0
+    - 1.0
   direct/cv-kalman:
     sigma_px: 1.0
     accel_scale: 3.0
-    interval_scale: 1.0246
+    interval_scale: 1.0724
+    interval_scale_by_ttc:
+    - 1.0
+    - 1.0
+    - 1.0
+    - 1.0
   direct/inverse-kalman:
-    sigma_px: 3.051681516712227
-    speed_change: 0.010795921683945407
-    jerk: 0.28492122357895816
-    interval_scale: 3.113
+    sigma_px: 1.0
+    speed_change: 0.11
+    jerk: 0.33
+    interval_scale: 1.1533
+    interval_scale_by_ttc:
+    - 1.2227
+    - 1.2227
+    - 0.8252
+    - 0.8252
   direct/imm:
-    sigma_px: 2.008511698004063
-    steady: 0.0023482568036259765
-    agile: 0.8355699573294004
-    jerk: 0.5790428810754479
-    hold_s: 5.37816698483083
-    regime_s: 3.4094324880357427
-    interval_scale: 0.7489
+    sigma_px: 1.01632122137892
+    steady: 0.030460659301173015
+    agile: 0.054321921951577846
+    jerk: 0.23681984571421721
+    hold_s: 1.463014108367191
+    regime_s: 2.5207068485665176
+    interval_scale: 1.5591
+    interval_scale_by_ttc:
+    - 1.3504
+    - 1.3504
+    - 0.829
+    - 0.829
   direct/arima:
     min_frames: 18
     trend_memory_s: 0.14397396352111588
-    interval_scale: 0.887
+    interval_scale: 0.6106
+    interval_scale_by_ttc:
+    - 1.0
+    - 1.0
+    - 1.0
+    - 1.0
   direct/sysid:
-    window: 54
-    min_frames: 16
-    sv_factor: 13.32252733582123
-    snap: 0.183945898830004
-    interval_scale: 6.8545
+    window: 30
+    min_frames: 10
+    sv_factor: 5.0
+    snap: 0.1
+    interval_scale: 12.1601
+    interval_scale_by_ttc:
+    - 1.0
+    - 1.0
+    - 1.0
+    - 1.0

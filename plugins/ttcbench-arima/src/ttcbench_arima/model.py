@@ -11,6 +11,7 @@ from numpy.typing import NDArray
 from pydantic import Field, field_validator
 
 from ttcbench import Estimate, Measurement, SizeModel, SizeModelParams, tunable
+from ttcbench.calibration import ByTtc
 from ttcbench.geometry import contact_from_path, inverse_size_estimate
 from ttcbench.intervals import (
     InnovationWindow,
@@ -37,6 +38,9 @@ class ArimaParams(SizeModelParams):
         1.2, gt=0, le=1000, description="calibration of the intervals (SizeModelParams): the "
         "split-conformal factor on the sound cells of the shipped suites' dev splits "
         "(ttcbench calibrate, docs/protocol.md)")
+    interval_scale_by_ttc: ByTtc = Field(
+        (1.59, 0.72, 0.71, 1.66), description="calibration by forecast time (SizeModelParams): the "
+        "factors per bin on the same cells (forecasts below 1, 3, 6 s and beyond)")
     order: tuple[int, int, int] = Field((0, 2, 1), description="ARIMA (p, d, q)")
     transform: Transform = Field("inverse", description="fit on f/S' (inverse), S', or theta")
     min_frames: int = Field(15, ge=5, description="valid frames before the first fit",

@@ -10,6 +10,7 @@ from numpy.typing import NDArray
 from pydantic import Field
 
 from ttcbench import Estimate, SizeModelParams, tunable
+from ttcbench.calibration import ByTtc
 from ttcbench.geometry import angle_to_size
 from ttcbench.intervals import rate_interval, relative_rate
 
@@ -28,6 +29,9 @@ class CVKalmanParams(SizeModelParams):
         2.5, gt=0, le=1000, description="calibration of the intervals (SizeModelParams): the "
         "split-conformal factor on the sound cells of the shipped suites' dev splits "
         "(ttcbench calibrate, docs/protocol.md)")
+    interval_scale_by_ttc: ByTtc = Field(
+        (0.53, 0.53, 0.68, 1.5), description="calibration by forecast time (SizeModelParams): the "
+        "factors per bin on the same cells (forecasts below 1, 3, 6 s and beyond)")
     sigma_px: float = Field(1.0, gt=0, description="measurement noise std of S', px",
                             json_schema_extra=tunable(0.2, 5.0, log=True))
     accel_floor: float = Field(

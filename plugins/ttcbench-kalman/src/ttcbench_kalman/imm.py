@@ -11,6 +11,7 @@ from numpy.typing import NDArray
 from pydantic import Field
 
 from ttcbench import Estimate, Measurement, SizeModel, SizeModelParams, tunable
+from ttcbench.calibration import ByTtc
 from ttcbench.geometry import inverse_size_estimate
 from ttcbench.intervals import InnovationWindow
 
@@ -44,6 +45,9 @@ class ImmParams(SizeModelParams):
         1.7, gt=0, le=1000, description="calibration of the intervals (SizeModelParams): the "
         "split-conformal factor on the sound cells of the shipped suites' dev splits "
         "(ttcbench calibrate, docs/protocol.md)")
+    interval_scale_by_ttc: ByTtc = Field(
+        (3.04, 0.99, 0.68, 1.7), description="calibration by forecast time (SizeModelParams): the "
+        "factors per bin on the same cells (forecasts below 1, 3, 6 s and beyond)")
     sigma_px: float = Field(0.41, gt=0, description="measurement noise std of S', px (the "
                             "least, by default: two box edges each quantised to a pixel)",
                             json_schema_extra=tunable(0.2, 3.0, log=True))

@@ -11,6 +11,7 @@ from numpy.typing import NDArray
 from pydantic import Field
 
 from ttcbench import Estimate, Measurement, SizeModelParams, tunable
+from ttcbench.calibration import ByTtc
 from ttcbench.geometry import inverse_size_estimate
 
 from .base import LinearKalmanModel, make_filter, white_noise_q
@@ -34,6 +35,9 @@ class InverseKalmanParams(SizeModelParams):
         1.9, gt=0, le=1000, description="calibration of the intervals (SizeModelParams): the "
         "split-conformal factor on the sound cells of the shipped suites' dev splits "
         "(ttcbench calibrate, docs/protocol.md)")
+    interval_scale_by_ttc: ByTtc = Field(
+        (3.14, 0.76, 0.74, 2.07), description="calibration by forecast time (SizeModelParams): the "
+        "factors per bin on the same cells (forecasts below 1, 3, 6 s and beyond)")
     motion: Literal["cv", "ca"] = Field(
         "cv", description="constant closing speed (cv) or constant acceleration (ca)")
     sigma_px: float = Field(1.0, gt=0, description="measurement noise std of S', px",

@@ -9,6 +9,7 @@ from numpy.typing import NDArray
 from pydantic import Field
 
 from ttcbench import Estimate, Measurement, SizeModel, SizeModelParams, tunable
+from ttcbench.calibration import ByTtc
 from ttcbench.geometry import tau
 from ttcbench.intervals import rate_interval
 from ttcbench.startup import t_widening
@@ -25,6 +26,9 @@ class ScalarKalmanParams(SizeModelParams):
         1.4, gt=0, le=1000, description="calibration of the intervals (SizeModelParams): the "
         "split-conformal factor on the sound cells of the shipped suites' dev splits "
         "(ttcbench calibrate, docs/protocol.md)")
+    interval_scale_by_ttc: ByTtc = Field(
+        (8.52, 1.4, 0.7, 1.35), description="calibration by forecast time (SizeModelParams): the "
+        "factors per bin on the same cells (forecasts below 1, 3, 6 s and beyond)")
     sigma_px: float = Field(1.0, gt=0, description="measurement noise std of S', px",
                             json_schema_extra=tunable(0.2, 5.0, log=True))
     process_std: float = Field(

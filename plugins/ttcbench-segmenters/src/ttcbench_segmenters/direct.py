@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from typing import Any
+from typing import Any, Literal
 
 import numpy as np
 from numpy.typing import NDArray
@@ -10,7 +10,7 @@ from pydantic import Field
 
 from ttcbench import tunable
 
-from .photometric import Pyramid, align
+from .photometric import Alignment, Pyramid, align
 from .relative import RelativeParams, RelativeScaleSegmenter, Similarity
 from .seeding import COAST_SCALES
 from .tracker import Box
@@ -38,6 +38,10 @@ class DirectParams(RelativeParams):
                           "frames, fraction of the image width (3 %: 2 degrees of a "
                           "77-degree lens); a periodic texture aliases beyond half its "
                           "period")
+    rotation: Literal["never", "when-needed", "always"] = Field(
+        "never", description="fit the camera's roll between two frames too: never, "
+        "where the fit of scale and shift alone fails the min_ncc and max_scale_std checks "
+        "(a hand-held or flying camera that rolled by degrees), or always")
     min_ncc: float = Field(0.5, ge=0, lt=1, description="least correlation of the aligned "
                            "intensities: below it the frame is not measured",
                            json_schema_extra=tunable(0.3, 0.8))
@@ -53,7 +57,8 @@ class DirectSegmenter(RelativeScaleSegmenter):
     Where ``keypoints`` needs corners and ``expansion`` a flow with strong gradients, this
     matches the intensities themselves (:mod:`ttcbench_segmenters.photometric`): the key
     frame's box, inset by ``inset``, is aligned to the current frame by a scale about its
-    centre and a translation, with a gain and offset for exposure changes, coarse to fine,
+    centre and a translation (and a roll, where the camera rolled: ``rotation``), with a gain
+    and offset for exposure changes, coarse to fine,
     robust (Huber) to pixels that move otherwise. Low, smooth texture is enough: the faint
     mottle of a painted wall, a door's panels, a car's rear under blur and JPEG. The size is
     the initial box's times the accumulated scale, a *relative* size (see
@@ -96,12 +101,22 @@ class DirectSegmenter(RelativeScaleSegmenter):
             return None
         (cx, cy), (sx, sy) = box.centre, search.centre
         guess = (search.h / box.h if box.h > 0 else 1.0, sx - cx, sy - cy)
+        rolls = {"never": (False,), "when-needed": (False, True), "always": (True,)}
+        for rotation in rolls[self.params.rotation]:
+            found = self._align(prev, cur, inner, guess, rotation)
+            if found is not None:
+                return Similarity(found.scale, found.tx, found.ty, (cx, cy))
+        return None
+
+    def _align(self, prev: NDArray[np.uint8], cur: NDArray[np.uint8], inner: Box,
+               guess: tuple[float, float, float], rotation: bool) -> Alignment | None:
+        """The alignment of ``inner`` if it passes the quality checks, else None."""
         p = self.params
         found = align(self._pyramid(prev), self._pyramid(cur),
                       (inner.x, inner.y, inner.w, inner.h), guess,
                       min_level_px=p.min_level_px, max_pixels=p.max_pixels,
                       iterations=p.iterations, search=p.search,
-                      scales=COAST_SCALES if self.misses else (1.0,))
+                      scales=COAST_SCALES if self.misses else (1.0,), rotation=rotation)
         if found is None or found.ncc < p.min_ncc or not found.scale_std <= p.max_scale_std:
             return None
-        return Similarity(found.scale, found.tx, found.ty, (cx, cy))
+        return found

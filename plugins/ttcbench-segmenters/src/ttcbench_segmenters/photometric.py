@@ -1,18 +1,22 @@
-r"""Direct (photometric) alignment of an image region by a scaled translation.
+r"""Direct (photometric) alignment of an image region by a similarity (scale, roll, shift).
 
 Lucas-Kanade on the intensities, not on features, so that it works where there are no
 corners: a painted wall's faint mottle, a door's panel, a car's rear under blur and JPEG.
 
-Model: a point :math:`x` of the key frame's region maps to :math:`x' = c + s (x - c) + t`
-in the current frame (:math:`c` the region's centre, :math:`s` the scale change, :math:`t`
-the translation; rotation is left out: a robot's camera rolls little and a roll does not
-change the apparent size). The key intensities are matched as
-:math:`T(x) \approx a\,I(x') + b`, the gain :math:`a > 0` and offset :math:`b` solved in
-closed form at every step (auto-exposure steps, flicker). The parameters
-:math:`p = (s, t_x, t_y)` minimise the Huber loss of the residuals (scale 1.345 x the
-residuals' MAD: pixels of another motion, a passing car, specular glints, count less) by
-Levenberg-Marquardt Gauss-Newton steps with the Jacobian
-:math:`a\,\nabla I(x') \cdot [x - c,\ e_x,\ e_y]`, coarse to fine over an image pyramid
+Model: a point :math:`x` of the key frame's region maps to
+:math:`x' = c + \begin{pmatrix} \alpha & -\beta \\ \beta & \alpha \end{pmatrix} (x - c) + t`
+in the current frame (:math:`c` the region's centre, :math:`t` the translation, the scale
+change :math:`s = \sqrt{\alpha^2 + \beta^2}` and the roll :math:`\operatorname{atan2}(\beta,
+\alpha)` about the optical axis: a hand-held or flying camera rolls by degrees between two
+frames, and a roll of 2 degrees moves the corners of a 400 px region by 7 px, past the basin
+of a scale-and-shift fit; with ``rotation`` off, :math:`\beta = 0`). The key intensities
+are matched as :math:`T(x) \approx g\,I(x') + o`, the gain :math:`g > 0` and offset
+:math:`o` solved in closed form at every step (auto-exposure steps, flicker). The parameters
+:math:`p = (\alpha, \beta, t_x, t_y)` (linear in the warp) minimise the Huber loss of the
+residuals (scale 1.345 x the residuals' MAD: pixels of another motion, a passing car,
+specular glints, count less) by Levenberg-Marquardt Gauss-Newton steps with the Jacobian
+:math:`g\,\nabla I(x') \cdot [x - c,\ R_{90}(x - c),\ e_x,\ e_y]`, coarse to fine over an
+image pyramid
 whose coarsest level keeps the region at least ``min_level_px`` on its short side. Each
 level samples at most ``max_pixels`` points (a regular grid) so that the cost does not grow
 with the region.
@@ -28,9 +32,10 @@ stopping a level once a step moves the samples by less than a third of ``cv2.rem
 sub-pixel bin (1/32 px): finer steps no longer change the interpolated intensities.
 
 The result's quality: the normalised correlation of the aligned intensities and the
-standard error of :math:`s`, :math:`\hat\sigma_r \sqrt{(J^T W J)^{-1}_{ss}}`, the
-residual scatter propagated through the Gauss-Newton normal matrix: a region with too little
-texture to fix its scale has a large one and is refused by the caller.
+standard error of :math:`s`, :math:`\hat\sigma_r \sqrt{u^T (J^T J)^{-1} u}` with
+:math:`u = (\alpha, \beta, 0, 0) / s`, the residual scatter propagated through the
+Gauss-Newton normal matrix: a region with too little texture to fix its scale has a large one
+and is refused by the caller.
 """
 
 from __future__ import annotations
@@ -43,9 +48,10 @@ import cv2
 import numpy as np
 from numpy.typing import NDArray
 
+from .pyramid import Pyramid, levels_for
 from .seeding import seed
 
-__all__ = ["Alignment", "Pyramid", "align"]
+__all__ = ["Alignment", "Pyramid", "align", "levels_for"]
 
 Array = NDArray[np.float64]
 Box4 = tuple[float, float, float, float]
@@ -64,64 +70,14 @@ _TRIES = 3
 
 @dataclass(frozen=True)
 class Alignment:
-    """A region's motion: x' = centre + scale (x - centre) + (tx, ty), with its quality."""
+    """A region's motion: x' = centre + scale R(roll) (x - centre) + (tx, ty), its quality."""
 
     scale: float
     tx: float
     ty: float
     ncc: float
     scale_std: float
-
-
-class Pyramid:
-    """A grey image's Gaussian pyramid (float32) and, on demand, its gradients per level."""
-
-    def __init__(self, image: NDArray[np.uint8], levels: int) -> None:
-        self.levels: list[NDArray[np.float32]] = [np.asarray(image, np.float32)]
-        for _ in range(levels - 1):
-            self.levels.append(np.asarray(cv2.pyrDown(self.levels[-1]), np.float32))
-        self._stacks: dict[int, tuple[tuple[int, int, int, int], NDArray[np.float32]]] = {}
-
-    def stack(self, level: int, region: tuple[int, int, int, int] | None = None
-              ) -> tuple[NDArray[np.float32], int, int]:
-        """``level`` with its gradients as one (h, w, 3) image: intensity, d/dx, d/dy.
-
-        The gradients are Sobel / 8 (grey levels per pixel); one array, so that a warp
-        samples all three in one ``cv2.remap``. Only ``region`` (x0, y0, x1, y1, clipped to
-        the level) is computed, grown by half its size so that the next iterations' requests
-        fall inside it; returned with its origin (x0, y0). The values are those of the whole
-        image's gradients: the crop is taken with a pixel around it, so that the Sobel border
-        rule applies only at the image's own borders.
-        """
-        img = self.levels[level]
-        h, w = img.shape
-        x0, y0, x1, y1 = (0, 0, w, h) if region is None else region
-        held = self._stacks.get(level)
-        if held is not None:
-            (hx0, hy0, hx1, hy1), arr = held
-            if hx0 <= max(x0, 0) and hy0 <= max(y0, 0) and hx1 >= min(x1, w) \
-                    and hy1 >= min(y1, h):
-                return arr, hx0, hy0
-            x0, y0, x1, y1 = min(x0, hx0), min(y0, hy0), max(x1, hx1), max(y1, hy1)
-        gw, gh = (x1 - x0) // 2, (y1 - y0) // 2
-        x0, y0 = max(x0 - gw, 0), max(y0 - gh, 0)
-        x1, y1 = min(x1 + gw, w), min(y1 + gh, h)
-        px0, py0 = max(x0 - 1, 0), max(y0 - 1, 0)
-        patch = img[py0:min(y1 + 1, h), px0:min(x1 + 1, w)]
-        gx = cv2.Sobel(patch, cv2.CV_32F, 1, 0, ksize=3, scale=0.125)
-        gy = cv2.Sobel(patch, cv2.CV_32F, 0, 1, ksize=3, scale=0.125)
-        inner = (slice(y0 - py0, y0 - py0 + y1 - y0), slice(x0 - px0, x0 - px0 + x1 - x0))
-        arr = np.asarray(cv2.merge([patch[inner], gx[inner], gy[inner]]), np.float32)
-        self._stacks[level] = ((x0, y0, x1, y1), arr)
-        return arr, x0, y0
-
-
-def levels_for(short_side: float, min_level_px: float, most: int = 5) -> int:
-    """Pyramid levels such that the coarsest keeps ``short_side`` >= ``min_level_px``."""
-    n = 1
-    while n < most and short_side / 2 ** n >= min_level_px:
-        n += 1
-    return n
+    roll: float = 0.0  # radians, positive: the content turns clockwise in the image
 
 
 def grid_steps(w: int, h: int, max_pixels: int) -> tuple[int, int]:
@@ -177,17 +133,21 @@ def _fit(smp: _Samples, p: Array, huber_k: float | None = None,
     The Huber scale comes from their MAD unless given (fixed per level, so that costs
     compare); ``usable`` restricts the samples the cost is taken over.
     """
-    # x' = c + s (x - c) + t as one multiply-add in float32 (the maps remap takes)
-    s = float(p[0])
-    mx = smp.xs * np.float32(s) + np.float32(smp.centre[0] * (1 - s) + p[1])
-    my = smp.ys * np.float32(s) + np.float32(smp.centre[1] * (1 - s) + p[2])
+    # x' = c + A (x - c) + t, A = [[a, -b], [b, a]], in float32 (the maps remap takes)
+    a, b = float(p[0]), float(p[1])
+    cx, cy = float(smp.centre[0]), float(smp.centre[1])
+    mx = smp.xs * np.float32(a) + np.float32(cx * (1 - a) + b * cy + p[2])
+    my = smp.ys * np.float32(a) + np.float32(cy * (1 - a) - b * cx + p[3])
+    if b != 0.0:
+        mx -= smp.ys * np.float32(b)
+        my += smp.xs * np.float32(b)
     h, w = smp.cur.levels[smp.level].shape
     valid = ((mx >= 0) & (my >= 0) & (mx <= w - 1) & (my <= h - 1)).ravel()
     if usable is not None:
         valid &= usable
     n = valid.size if usable is None else int(np.count_nonzero(usable))
     n_valid = int(np.count_nonzero(valid))
-    if n_valid < _MIN_POINTS or not s > 0:
+    if n_valid < _MIN_POINTS or not a > 0:  # a > 0: scale positive, roll within 90 degrees
         return None
     # the gradients of the part of the image the samples fall on (and a pixel more for the
     # interpolation); an integer shift of the maps keeps remap's sub-pixel bins
@@ -241,7 +201,7 @@ def _samples(key: Pyramid, cur: Pyramid, level: int, box: Box4,
 
 
 def _level(key: Pyramid, cur: Pyramid, level: int, box: Box4, p: Array, max_pixels: int,
-           iterations: int) -> tuple[_Fit, Array] | None:
+           iterations: int, rotation: bool) -> tuple[_Fit, Array] | None:
     """Gauss-Newton/LM on one level; ``p`` with the translation in this level's pixels."""
     smp = _samples(key, cur, level, box, max_pixels)
     if smp is None:
@@ -249,8 +209,8 @@ def _level(key: Pyramid, cur: Pyramid, level: int, box: Box4, p: Array, max_pixe
     h, w = cur.levels[level].shape
     # the samples in view at the start: the cost is compared over them (a box larger than
     # the image would otherwise be pulled to a smaller scale, where more samples stay in)
-    mx = smp.centre[0] + p[0] * smp.dx + p[1]
-    my = smp.centre[1] + p[0] * smp.dy + p[2]
+    mx = smp.centre[0] + p[0] * smp.dx - p[1] * smp.dy + p[2]
+    my = smp.centre[1] + p[1] * smp.dx + p[0] * smp.dy + p[3]
     usable = (mx >= 1) & (my >= 1) & (mx <= w - 2) & (my <= h - 2)
     fit = _fit(smp, p, usable=usable)
     if fit is None:
@@ -258,29 +218,32 @@ def _level(key: Pyramid, cur: Pyramid, level: int, box: Box4, p: Array, max_pixe
     lam = 1e-3
     tol = 1.0 if level == 0 else _COARSE_TOL
     for _ in range(iterations):
-        normal, grad = _normal_equations(fit, smp.dx, smp.dy)
-        step_p, better = _damped_step(smp, fit, normal, grad, lam, tol)
+        normal, grad = _normal_equations(fit, smp.dx, smp.dy, rotation)
+        step_p, better = _damped_step(smp, fit, normal, grad, lam, tol, rotation)
         if better is None:
             break
         fit, lam = better, max(lam / 10, 1e-6)
         if _converged(step_p, tol):
             break
-    return fit, _normal(fit, smp.dx, smp.dy)
+    return fit, _normal(fit, smp.dx, smp.dy, rotation)
 
 
 def _damped_step(smp: _Samples, fit: _Fit, normal: Array, grad: Array, lam: float,
-                 tol: float) -> tuple[Array, _Fit | None]:
+                 tol: float, rotation: bool) -> tuple[Array, _Fit | None]:
     """Raise the damping until a step lowers the cost (at most ``_TRIES`` tries)."""
     diag = np.diag(np.diag(normal) + 1e-9)
-    step: Array = np.zeros(3)
+    step: Array = np.zeros(4)
     for _ in range(_TRIES):
         try:
-            step = np.asarray(np.linalg.solve(normal + lam * diag, grad), np.float64)
+            solved = np.asarray(np.linalg.solve(normal + lam * diag, grad), np.float64)
         except np.linalg.LinAlgError:
             return step, None
-        # a trust region: at most _MAX_SHIFT px (of this level) and _MAX_DSCALE a step, so that
-        # a periodic texture (tiles, bricks) does not send the box a whole period away
-        over = max(math.hypot(step[1], step[2]) / _MAX_SHIFT, abs(step[0]) / _MAX_DSCALE, 1.0)
+        step = solved if rotation else np.insert(solved, 1, 0.0)
+        # a trust region: at most _MAX_SHIFT px (of this level) and _MAX_DSCALE a step (of
+        # scale or roll: both move a point at the box's edge by as much), so that a periodic
+        # texture (tiles, bricks) does not send the box a whole period away
+        over = max(math.hypot(step[2], step[3]) / _MAX_SHIFT,
+                   math.hypot(step[0], step[1]) / _MAX_DSCALE, 1.0)
         step = step / over
         if _converged(step, tol):
             return step, None  # the damped step is below the tolerance: nothing to gain
@@ -291,30 +254,39 @@ def _damped_step(smp: _Samples, fit: _Fit, normal: Array, grad: Array, lam: floa
     return step, None
 
 
-def _columns(fit: _Fit, dx: Array, dy: Array) -> tuple[Array, Array, Array]:
-    """The Jacobian's columns over the valid samples, without the gain."""
+def _columns(fit: _Fit, dx: Array, dy: Array, rotation: bool) -> tuple[Array, ...]:
+    """The Jacobian's columns over the valid samples, without the gain (d/d(a, b, tx, ty)).
+
+    The warp's derivatives are taken at the identity rotation (the Jacobian of x' in a and b
+    is (x - c) and its quarter turn whatever a and b are: the warp is linear in them).
+    """
     v = fit.valid
-    if v.all():
-        return fit.gx * dx + fit.gy * dy, fit.gx, fit.gy
-    return fit.gx * dx[v] + fit.gy * dy[v], fit.gx, fit.gy
+    if not v.all():
+        dx, dy = dx[v], dy[v]
+    scale = fit.gx * dx + fit.gy * dy
+    if not rotation:
+        return scale, fit.gx, fit.gy
+    return scale, fit.gy * dx - fit.gx * dy, fit.gx, fit.gy
 
 
-def _gram(left: list[Array] | tuple[Array, ...], right: tuple[Array, Array, Array]) -> Array:
-    """The symmetric 3x3 matrix of dot products left[i] . right[j] (six of them)."""
-    out = np.empty((3, 3))
-    for i in range(3):
-        for j in range(i, 3):
+def _gram(left: Sequence[Array], right: Sequence[Array]) -> Array:
+    """The symmetric matrix of dot products left[i] . right[j]."""
+    n = len(left)
+    out = np.empty((n, n))
+    for i in range(n):
+        for j in range(i, n):
             out[i, j] = out[j, i] = float(left[i] @ right[j])
     return out
 
 
-def _normal_equations(fit: _Fit, dx: Array, dy: Array) -> tuple[Array, Array]:
-    """J^T W J and J^T W r with the Huber weights W, from six and three dot products.
+def _normal_equations(fit: _Fit, dx: Array, dy: Array, rotation: bool
+                      ) -> tuple[Array, Array]:
+    """J^T W J and J^T W r with the Huber weights W, from dot products of the columns.
 
-    The Jacobian is never formed as an (n, 3) array: its columns and the weights are enough,
+    The Jacobian is never formed as an (n, 4) array: its columns and the weights are enough,
     and the dot products are a fraction of the cost of the stacked products.
     """
-    cols = _columns(fit, dx, dy)
+    cols = _columns(fit, dx, dy, rotation)
     ar = np.abs(fit.residual)
     wgt = np.minimum(1.0, fit.huber_k / np.maximum(ar, 1e-12))
     weighted = [c * wgt for c in cols]
@@ -322,9 +294,9 @@ def _normal_equations(fit: _Fit, dx: Array, dy: Array) -> tuple[Array, Array]:
     return _gram(weighted, cols) * fit.gain ** 2, grad * fit.gain
 
 
-def _normal(fit: _Fit, dx: Array, dy: Array) -> Array:
+def _normal(fit: _Fit, dx: Array, dy: Array, rotation: bool) -> Array:
     """J^T J (unweighted), for the scale's standard error."""
-    cols = _columns(fit, dx, dy)
+    cols = _columns(fit, dx, dy, rotation)
     return _gram(cols, cols) * fit.gain ** 2
 
 
@@ -335,8 +307,8 @@ def _converged(step: Array, tol: float = 1.0) -> bool:
     100 px box by 0.005 px and is at or above the scale's standard error measured on the KITTI
     drive's car and the rendered approaches (2e-5 to 1e-4).
     """
-    return bool(abs(step[0]) < _TOL_SCALE * tol and abs(step[1]) < _TOL_SHIFT * tol
-                and abs(step[2]) < _TOL_SHIFT * tol)
+    return bool(abs(step[0]) < _TOL_SCALE * tol and abs(step[1]) < _TOL_SCALE * tol
+                and abs(step[2]) < _TOL_SHIFT * tol and abs(step[3]) < _TOL_SHIFT * tol)
 
 
 def _correlation(a: Array, b: Array) -> float:
@@ -348,33 +320,40 @@ def _correlation(a: Array, b: Array) -> float:
 
 def align(key: Pyramid, cur: Pyramid, box: Box4, guess: tuple[float, float, float], *,
           min_level_px: float = 40.0, max_pixels: int = 20000, iterations: int = 20,
-          search: float = 0.03, scales: Sequence[float] = (1.0,)) -> Alignment | None:
-    """The scaled translation taking ``box`` (x, y, w, h) of ``key`` into ``cur``, or None.
+          search: float = 0.03, scales: Sequence[float] = (1.0,),
+          rotation: bool = False) -> Alignment | None:
+    """The similarity taking ``box`` (x, y, w, h) of ``key`` into ``cur``, or None.
 
-    ``guess`` = (scale, tx, ty) in full-resolution pixels starts the coarsest level, after a
-    correlation search (:func:`~ttcbench_segmenters.seeding.seed`) for the shift within
-    ``search`` x the image width of it and, at each of ``scales`` x the guessed scale (more
-    than one where the guess is stale: after frames that could not be measured); both
-    pyramids need as many levels as :func:`levels_for` gives for the box's short side.
+    ``guess`` = (scale, tx, ty) in full-resolution pixels starts the coarsest level (no
+    roll), after a correlation search (:func:`~ttcbench_segmenters.seeding.seed`) for the
+    shift within ``search`` x the image width of it and, at each of ``scales`` x the guessed
+    scale (more than one where the guess is stale: after frames that could not be measured);
+    both pyramids need as many levels as :func:`levels_for` gives for the box's short side.
+    ``rotation``: fit the roll too (else the warp is a scaled translation).
     """
     n = min(levels_for(min(box[2], box[3]), min_level_px), len(key.levels), len(cur.levels))
     f = 2.0 ** (n - 1)
-    p = np.array([guess[0], guess[1] / f, guess[2] / f])
-    p = seed(key.levels[n - 1], cur.levels[n - 1], (box[0] / f, box[1] / f, box[2] / f,
-                                                    box[3] / f), p, search, scales)
+    start = seed(key.levels[n - 1], cur.levels[n - 1], (box[0] / f, box[1] / f, box[2] / f,
+                                                        box[3] / f),
+                 np.array([guess[0], guess[1] / f, guess[2] / f]), search, scales)
+    p = np.array([start[0], 0.0, start[1], start[2]])
     fit: _Fit | None = None
-    normal = np.eye(3)
+    normal = np.eye(4 if rotation else 3)
     for level in range(n - 1, -1, -1):
-        found = _level(key, cur, level, box, p, max_pixels, iterations)
+        found = _level(key, cur, level, box, p, max_pixels, iterations, rotation)
         if found is None:
             return None
         fit, normal = found
-        p = fit.p * (1.0, 2.0, 2.0) if level > 0 else fit.p
+        p = fit.p * (1.0, 1.0, 2.0, 2.0) if level > 0 else fit.p
     assert fit is not None
     ncc = _correlation(fit.target, fit.image)
     sigma = 1.4826 * float(np.median(np.abs(fit.residual)))
+    scale = math.hypot(float(p[0]), float(p[1]))
+    # the scale's gradient in the parameters: (a, b) / s (only a without the roll)
+    u = np.array([p[0], p[1], 0.0, 0.0]) / scale if rotation else np.array([1.0, 0.0, 0.0])
     try:
-        scale_std = sigma * math.sqrt(max(float(np.linalg.inv(normal)[0, 0]), 0.0))
+        scale_std = sigma * math.sqrt(max(float(u @ np.linalg.inv(normal) @ u), 0.0))
     except np.linalg.LinAlgError:
         scale_std = math.inf
-    return Alignment(float(p[0]), float(p[1]), float(p[2]), ncc, scale_std)
+    return Alignment(scale, float(p[2]), float(p[3]), ncc, scale_std,
+                     math.atan2(float(p[1]), float(p[0])))

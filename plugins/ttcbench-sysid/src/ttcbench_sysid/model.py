@@ -10,6 +10,7 @@ from numpy.typing import NDArray
 from pydantic import Field
 
 from ttcbench import Estimate, Measurement, SizeModel, SizeModelParams, tunable
+from ttcbench.calibration import ByTtc
 from ttcbench.geometry import contact_from_path, inverse_size_estimate
 from ttcbench.intervals import InnovationWindow, inverse_size_rate, rate_interval, with_intervals
 from ttcbench.startup import startup_estimate, startup_forecast
@@ -26,9 +27,12 @@ class SysIdParams(SizeModelParams):
     """Options of ``sysid``."""
 
     interval_scale: float = Field(
-        6.1, gt=0, le=1000, description="calibration of the intervals (SizeModelParams): the "
+        6.0, gt=0, le=1000, description="calibration of the intervals (SizeModelParams): the "
         "split-conformal factor on the sound cells of the shipped suites' dev splits "
         "(ttcbench calibrate, docs/protocol.md)")
+    interval_scale_by_ttc: ByTtc = Field(
+        (7.65, 1.14, 0.79, 1.16), description="calibration by forecast time (SizeModelParams): the "
+        "factors per bin on the same cells (forecasts below 1, 3, 6 s and beyond)")
     window: int = Field(30, ge=8, le=2000, description="frames in the identification window",
                         json_schema_extra=tunable(10, 90))
     min_frames: int = Field(10, ge=6, description="valid frames before the first model",
