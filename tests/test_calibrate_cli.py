@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 import math
 from pathlib import Path
 
@@ -30,20 +31,29 @@ def test_calibrate_writes_pair_scales_and_the_sound_cells_model_table(tmp_path):
     for pair in doc["models"].values():
         assert len(pair["interval_scale_by_ttc"]) == 4
         assert all(v > 0 for v in pair["interval_scale_by_ttc"])
-    # the file is a --params file: a run takes its factors (here one sequence of the suite)
-    one = tmp_path / "one.yaml"
-    one.write_text(yaml.safe_dump({**doc, "models": {"color/imm": doc["models"]["color/imm"]}}))
+
+
+def test_factors_by_forecast_time_in_a_params_file_reach_the_run(tmp_path):
+    cfg = write_config(tmp_path / "c.yaml", {
+        "name": "t", "sequences": [{"name": "a", "synthetic": short_scene(frames=12)}],
+        "segmenters": ["saturated"], "models": ["inverse-line"]})
+    params = tmp_path / "cal.yaml"  # the form ttcbench calibrate writes
+    factors = {"interval_scale": 1.5, "interval_scale_by_ttc": [3.0, 1.2, 0.9, 1.1]}
+    params.write_text(yaml.safe_dump({"format": 1, "suite": "t", "metric": "interval_coverage",
+                                      "segmenters": {},
+                                      "models": {"saturated/inverse-line": factors}}))
     run = tmp_path / "run"
-    res = run_cli("run", "quick", "--params", str(one), "--sequences", "red-cylinder-s1",
-                  "--segmenters", "color", "--models", "imm", "--out", str(run), "--quiet",
+    res = run_cli("run", str(cfg), "--params", str(params), "--out", str(run), "--quiet",
                   "--no-plots")
     assert res.returncode == 0, res.stderr
-    import json
     record = json.loads((run / "run.json").read_text())
-    ran = record["pair_params"]
-    assert any(v.get("interval_scale_by_ttc") == doc["models"]["color/imm"]
-               ["interval_scale_by_ttc"] for v in _flat(ran)), ran
-
+    assert any(v.get("interval_scale_by_ttc") == factors["interval_scale_by_ttc"]
+               for v in _flat(record["pair_params"])), record["pair_params"]
+    bad = tmp_path / "bad.yaml"
+    bad.write_text(params.read_text().replace("0.9", "-0.9"))
+    res = run_cli("run", str(cfg), "--params", str(bad), "--out", str(tmp_path / "r2"),
+                  "--quiet", "--no-plots")
+    assert res.returncode == 2 and "interval_scale_by_ttc" in res.stderr
 
 def test_calibrate_refuses_a_run_without_dev_sequences_and_writes_nothing(tmp_path):
     cfg = write_config(tmp_path / "c.yaml", {

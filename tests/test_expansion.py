@@ -25,7 +25,7 @@ from ttcbench._cell import (
 )
 from ttcbench._finished.calibrate import SOUND_EXPANSION_ERR, _one, sound
 from ttcbench._score.expansion import expansion_errors, measured_share
-from ttcbench.calibration import conformal_scale, nonconformity
+from ttcbench.calibration import IntervalScales, conformal_scale, nonconformity
 from ttcbench.intervals import rate_interval, z_score
 
 
@@ -95,8 +95,8 @@ def test_the_scale_of_sound_cells_leaves_out_a_segmenter_that_lost_the_obstacle(
     broken = [_approach(noise=0.5, seed=s, seg="bad", rate_std=0.002, rate_bias=1 / 3)
               for s in range(4)]
     assert all(sound(c) for c in good) and not any(sound(c) for c in broken)
-    both = _one("m", [(c, 1.0) for c in good + broken], 0.9)
-    only_good = _one("m", [(c, 1.0) for c in good], 0.9)
+    both = _one("m", [(c, IntervalScales()) for c in good + broken], 0.9)
+    only_good = _one("m", [(c, IntervalScales()) for c in good], 0.9)
     assert only_good.scale < both.scale / 3
     scores = np.concatenate([nonconformity(c[TTC_TRUE], c[TTC_PRED], c[TTC_LO], c[TTC_HI],
                                            c[INTERVAL_LEVEL]) for c in good])
