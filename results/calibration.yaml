@@ -7,8 +7,8 @@ models:
   color/scalar-kalman:
     interval_scale: 0.6893
     interval_scale_by_ttc:
-    - 1.2933
-    - 1.2933
+    - 1.8738
+    - 1.2984
     - 0.8445
     - 1.309
   color/cv-kalman:
@@ -21,43 +21,43 @@ models:
   color/inverse-kalman:
     interval_scale: 1.1068
     interval_scale_by_ttc:
-    - 0.5138
-    - 0.5138
+    - 0.4481
+    - 0.5193
     - 0.5362
     - 2.4667
   color/inverse-kalman(motion=ca):
     interval_scale: 0.598
     interval_scale_by_ttc:
-    - 0.7299
-    - 0.7299
+    - 0.5619
+    - 0.8231
     - 0.876
     - 6.5909
   color/inverse-kalman(adaptive=True):
     interval_scale: 0.7501
     interval_scale_by_ttc:
-    - 0.7336
-    - 0.7336
+    - 0.6612
+    - 0.7344
     - 0.6791
     - 3.8129
   color/imm:
     interval_scale: 0.6938
     interval_scale_by_ttc:
-    - 0.8808
-    - 0.8808
+    - 0.9957
+    - 0.8764
     - 0.771
     - 3.2067
   color/arima:
     interval_scale: 0.6137
     interval_scale_by_ttc:
-    - 0.7892
-    - 0.7892
+    - 0.6182
+    - 0.8015
     - 0.8483
     - 2.1911
   color/sysid:
     interval_scale: 4.7639
     interval_scale_by_ttc:
-    - 1.0886
-    - 1.0886
+    - 1.0061
+    - 1.0903
     - 0.4907
     - 1.5305
   contour/scalar-kalman:
@@ -70,10 +70,10 @@ models:
   contour/cv-kalman:
     interval_scale: 2.3972
     interval_scale_by_ttc:
-    - 0.3723
-    - 0.3723
+    - 1.3982
+    - 0.3474
     - 0.6493
-    - 2.0297
+    - 1.956
   contour/inverse-kalman:
     interval_scale: 1.7986
     interval_scale_by_ttc:
@@ -119,8 +119,8 @@ models:
   keypoints/scalar-kalman:
     interval_scale: 23.0802
     interval_scale_by_ttc:
-    - 0.0931
-    - 0.0931
+    - 0.1012
+    - 0.0669
     - 0.0506
     - 1.0
   keypoints/cv-kalman:
@@ -133,8 +133,8 @@ models:
   keypoints/inverse-kalman:
     interval_scale: 46.0226
     interval_scale_by_ttc:
-    - 0.0321
-    - 0.0321
+    - 0.0535
+    - 0.0206
     - 0.014
     - 1.0
   keypoints/inverse-kalman(motion=ca):
@@ -147,8 +147,8 @@ models:
   keypoints/inverse-kalman(adaptive=True):
     interval_scale: 46.0226
     interval_scale_by_ttc:
-    - 0.0301
-    - 0.0301
+    - 0.0535
+    - 0.0206
     - 0.0133
     - 1.0
   keypoints/imm:
@@ -161,31 +161,31 @@ models:
   keypoints/arima:
     interval_scale: 83.6227
     interval_scale_by_ttc:
-    - 0.011
-    - 0.011
+    - 0.0189
+    - 0.0087
     - 0.0084
     - 1.0
   keypoints/sysid:
     interval_scale: 99.0409
     interval_scale_by_ttc:
-    - 0.026
-    - 0.026
+    - 0.0941
+    - 0.0245
     - 0.021
     - 1.9988
   expansion/scalar-kalman:
     interval_scale: 30.2825
     interval_scale_by_ttc:
-    - 0.0895
-    - 0.0895
+    - 0.0787
+    - 0.094
     - 0.0654
     - 1.0
   expansion/cv-kalman:
-    interval_scale: 5.7058
+    interval_scale: 5.7006
     interval_scale_by_ttc:
-    - 0.2887
-    - 0.2887
-    - 0.6741
-    - 1.708
+    - 0.2042
+    - 0.2942
+    - 0.6747
+    - 1.7067
   expansion/inverse-kalman:
     interval_scale: 63.414
     interval_scale_by_ttc:
@@ -196,22 +196,22 @@ models:
   expansion/inverse-kalman(motion=ca):
     interval_scale: 15.6504
     interval_scale_by_ttc:
-    - 0.1203
-    - 0.1203
+    - 0.147
+    - 0.1198
     - 0.1434
     - 0.8571
   expansion/inverse-kalman(adaptive=True):
     interval_scale: 4.0789
     interval_scale_by_ttc:
-    - 0.3523
-    - 0.3523
+    - 0.3026
+    - 0.3559
     - 0.795
     - 1.3052
   expansion/imm:
     interval_scale: 4.9168
     interval_scale_by_ttc:
-    - 0.4985
-    - 0.4985
+    - 0.5483
+    - 0.5073
     - 0.5505
     - 13.5067
   expansion/arima:
@@ -224,63 +224,63 @@ models:
   expansion/sysid:
     interval_scale: 139.6214
     interval_scale_by_ttc:
-    - 0.1049
-    - 0.1049
+    - 0.0166
+    - 0.1153
     - 0.0667
     - 1.0
   direct/scalar-kalman:
     interval_scale: 1.9279
     interval_scale_by_ttc:
-    - 1.9598
-    - 1.9598
+    - 6.5421
+    - 1.7977
     - 0.5379
     - 0.7947
   direct/cv-kalman:
-    interval_scale: 2.2402
+    interval_scale: 2.2411
     interval_scale_by_ttc:
-    - 0.9774
-    - 0.9774
-    - 0.8112
-    - 1.1553
+    - 0.977
+    - 0.977
+    - 0.8109
+    - 1.1549
   direct/inverse-kalman:
     interval_scale: 1.8128
     interval_scale_by_ttc:
-    - 1.2963
-    - 1.2963
+    - 4.0178
+    - 1.1701
     - 0.7256
     - 1.5276
   direct/inverse-kalman(motion=ca):
     interval_scale: 1.9088
     interval_scale_by_ttc:
-    - 1.5418
-    - 1.5418
+    - 7.1803
+    - 1.3488
     - 0.5568
     - 2.5869
   direct/inverse-kalman(adaptive=True):
     interval_scale: 1.6528
     interval_scale_by_ttc:
-    - 1.3831
-    - 1.3831
+    - 3.2194
+    - 1.2214
     - 0.8162
     - 1.2416
   direct/imm:
     interval_scale: 1.756
     interval_scale_by_ttc:
-    - 1.6438
-    - 1.6438
+    - 3.4219
+    - 1.4658
     - 0.4839
     - 1.0471
   direct/arima:
     interval_scale: 1.0492
     interval_scale_by_ttc:
-    - 0.9003
-    - 0.9003
+    - 3.7567
+    - 0.8215
     - 0.7108
     - 1.6012
   direct/sysid:
     interval_scale: 5.9494
     interval_scale_by_ttc:
-    - 1.9369
-    - 1.9369
+    - 10.0578
+    - 1.624
     - 0.5742
     - 0.9654

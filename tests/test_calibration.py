@@ -111,7 +111,7 @@ def test_factors_by_forecast_time_cover_each_bin_where_one_factor_misses_near_co
 def test_a_bin_with_few_scores_shares_the_factor_of_the_next_and_none_gives_ones():
     rng = np.random.default_rng(1)
     need = min_bin_scores(0.9)
-    assert need == 50
+    assert need == 9
     scores = np.concatenate([rng.uniform(0, 4, need - 1), rng.uniform(0, 1, 400),
                              rng.uniform(0, 2, 400), rng.uniform(0, 2, 400)])
     bins = np.repeat([0, 1, 2, 3], [need - 1, 400, 400, 400])
@@ -123,6 +123,11 @@ def test_a_bin_with_few_scores_shares_the_factor_of_the_next_and_none_gives_ones
     pooled, rel = mondrian_scales(scores[:need + 10], bins[:need + 10], 0.9)
     assert rel[0] == rel[1] == rel[2] == rel[3] == pytest.approx(1.0)
     assert math.isnan(mondrian_scales(np.ones(5), np.zeros(5, np.intp), 0.9)[0])
+    # as many as the quantile needs: the bin keeps a factor of its own
+    own = np.concatenate([np.full(need, 3.0), rng.uniform(0, 1, 400)])
+    pooled, rel = mondrian_scales(own, np.repeat([0, 1], [need, 400]), 0.9)
+    assert rel[0] == pytest.approx(conformal_scale(np.full(need, 3.0), 0.9) / pooled)
+    assert rel[0] > 2 * rel[1]
 
 
 def test_the_factor_of_a_frame_is_the_one_of_its_forecast_in_seconds():

@@ -26,11 +26,11 @@ point TTC in seconds (:data:`FORECAST_BINS_S`: [0, 1), [1, 3), [3, 6) s and beyo
 contact, the board's bins of the true TTC), known when the interval is given, and each bin
 gets the conformal factor of its own scores: :math:`\hat r \pm z_L c_b \sigma_r` covers at
 least L of the frames exchangeable with the calibration frames *of that bin*, and so at least
-L overall. A bin with fewer than :func:`min_bin_scores` scores is merged with its neighbour
-(towards the far bins) before the quantile is taken, since a quantile of a few correlated
-frames is mostly noise. The model parameter ``interval_scale_by_ttc`` carries
-:math:`c_b / c` (the factors relative to the pooled one), so ``interval_scale`` alone stays
-the pooled calibration; :class:`IntervalScales` applies the product.
+L overall. A bin with fewer scores than the quantile needs (:func:`min_bin_scores`) is
+merged with its neighbour (towards the far bins) before the quantile is taken. The model
+parameter ``interval_scale_by_ttc`` carries :math:`c_b / c` (the factors relative to the
+pooled one), so ``interval_scale`` alone stays the pooled calibration;
+:class:`IntervalScales` applies the product.
 """
 
 from __future__ import annotations
@@ -110,8 +110,12 @@ def binned_scores(ttc_true: NDArray[np.float64], ttc: NDArray[np.float64],
 
 
 def min_bin_scores(level: float) -> int:
-    """Scores a bin needs for its own factor: five frames beyond the quantile (50 at 0.9)."""
-    return math.ceil(5.0 / (1.0 - level) - 1e-9)
+    """Scores a bin needs for its own factor: as many as the quantile needs (9 at 0.9).
+
+    The conformal rank ceil((n + 1) L) is at most n from n >= L / (1 - L) on; the guarantee
+    holds for any such n, the coverage a bin reaches scattering more the fewer it has.
+    """
+    return math.ceil(level / (1.0 - level) - 1e-9)
 
 
 def mondrian_scales(scores: NDArray[np.float64], bins: NDArray[np.intp], level: float,

@@ -27,29 +27,29 @@ models:
     rate_window_s: 0.33
     interval_scale: 0.6515
     interval_scale_by_ttc:
-    - 1.0
-    - 1.0
-    - 1.0
+    - 1.0195
+    - 1.0195
+    - 1.0195
     - 1.0
   color/cv-kalman:
     sigma_px: 1.0
     accel_scale: 3.0
     interval_scale: 2.1429
     interval_scale_by_ttc:
-    - 1.0
-    - 1.0
-    - 1.0
-    - 1.0
+    - 0.1398
+    - 0.1398
+    - 0.1398
+    - 1.0886
   color/inverse-kalman:
     sigma_px: 1.0
     speed_change: 0.11
     jerk: 0.33
     interval_scale: 1.732
     interval_scale_by_ttc:
-    - 1.0
-    - 1.0
-    - 1.0
-    - 1.0
+    - 0.9046
+    - 0.9046
+    - 0.9046
+    - 1.022
   color/imm:
     sigma_px: 0.41
     steady: 0.01
@@ -59,19 +59,19 @@ models:
     regime_s: 2.0
     interval_scale: 1.1874
     interval_scale_by_ttc:
-    - 1.0
-    - 1.0
-    - 1.0
-    - 1.0
+    - 0.7155
+    - 0.7155
+    - 0.7155
+    - 1.1256
   color/arima:
     min_frames: 15
     trend_memory_s: 0.33
     interval_scale: 0.8078
     interval_scale_by_ttc:
-    - 1.0
-    - 1.0
-    - 1.0
-    - 1.0
+    - 0.6457
+    - 0.6457
+    - 0.6457
+    - 1.2412
   color/sysid:
     window: 30
     min_frames: 10
@@ -79,38 +79,38 @@ models:
     snap: 0.1
     interval_scale: 6.7833
     interval_scale_by_ttc:
-    - 1.0
-    - 1.0
-    - 1.0
-    - 1.0
+    - 1.0687
+    - 1.0687
+    - 1.0687
+    - 0.7537
   contour/scalar-kalman:
     sigma_px: 0.9980548646191296
     process_std: 0.011524072650585544
     rate_window_s: 0.48927266950240916
     interval_scale: 2.1741
     interval_scale_by_ttc:
-    - 1.0
-    - 1.0
-    - 1.0
-    - 1.0
+    - 1.1959
+    - 1.1959
+    - 0.9733
+    - 0.5224
   contour/cv-kalman:
     sigma_px: 4.399141941179797
     accel_scale: 22.595488920773935
     interval_scale: 0.2338
     interval_scale_by_ttc:
-    - 1.0
-    - 1.0
-    - 1.0
-    - 1.0
+    - 0.5486
+    - 0.5486
+    - 0.5486
+    - 1.048
   contour/inverse-kalman:
     sigma_px: 4.7113903792982645
     speed_change: 1.0830591149320212
     jerk: 0.9659208692640755
     interval_scale: 0.7545
     interval_scale_by_ttc:
-    - 0.2141
-    - 0.2141
-    - 0.2141
+    - 0.1052
+    - 0.1052
+    - 0.2144
     - 1.3673
   contour/imm:
     sigma_px: 0.41
@@ -121,18 +121,18 @@ models:
     regime_s: 2.0
     interval_scale: 1.617
     interval_scale_by_ttc:
-    - 0.2526
-    - 0.2526
-    - 0.2526
+    - 0.2358
+    - 0.2358
+    - 0.2717
     - 1.1901
   contour/arima:
     min_frames: 15
     trend_memory_s: 0.33
     interval_scale: 1.941
     interval_scale_by_ttc:
-    - 1.3714
-    - 1.3714
-    - 1.3714
+    - 0.2246
+    - 0.2246
+    - 1.9982
     - 0.9697
   contour/sysid:
     window: 56
@@ -141,9 +141,9 @@ models:
     snap: 0.2907123352125531
     interval_scale: 7.5706
     interval_scale_by_ttc:
-    - 1.2562
-    - 1.2562
-    - 1.2562
+    - 0.5576
+    - 0.5576
+    - 1.2936
     - 0.6743
   keypoints/scalar-kalman:
     sigma_px: 1.0
@@ -213,17 +213,17 @@ models:
     rate_window_s: 1.278990378563006
     interval_scale: 3.9449
     interval_scale_by_ttc:
-    - 0.4921
-    - 0.4921
-    - 0.4921
+    - 0.2739
+    - 0.2739
+    - 0.56
     - 1.0843
   expansion/cv-kalman:
     sigma_px: 0.8461472079795261
     accel_scale: 7.134092629519266
     interval_scale: 2.4926
     interval_scale_by_ttc:
-    - 0.8635
-    - 0.8635
+    - 1.1777
+    - 1.1777
     - 0.8635
     - 1.4681
   expansion/inverse-kalman:
@@ -232,9 +232,9 @@ models:
     jerk: 0.367060322432698
     interval_scale: 1.851
     interval_scale_by_ttc:
-    - 0.4882
-    - 0.4882
-    - 0.4882
+    - 1.2516
+    - 1.2516
+    - 0.3116
     - 1.3011
   expansion/imm:
     sigma_px: 0.284429453719748
@@ -245,18 +245,18 @@ models:
     regime_s: 0.9216352076144643
     interval_scale: 1.2792
     interval_scale_by_ttc:
-    - 0.5167
-    - 0.5167
-    - 0.5167
+    - 0.5964
+    - 0.5964
+    - 0.5135
     - 1.1193
   expansion/arima:
     min_frames: 15
     trend_memory_s: 0.33
     interval_scale: 1.0558
     interval_scale_by_ttc:
-    - 0.4878
-    - 0.4878
-    - 0.4878
+    - 0.2395
+    - 0.2395
+    - 0.5678
     - 1.4776
   expansion/sysid:
     window: 12
@@ -265,9 +265,9 @@ models:
     snap: 0.020818442455015535
     interval_scale: 2.8286
     interval_scale_by_ttc:
-    - 0.635
-    - 0.635
-    - 0.635
+    - 0.3193
+    - 0.3193
+    - 0.683
     - 1.1132
   direct/scalar-kalman:
     sigma_px: 0.8310956615638317
@@ -275,9 +275,9 @@ models:
     rate_window_s: 0.589565649858302
     interval_scale: 1.2209
     interval_scale_by_ttc:
-    - 0.9691
-    - 0.9691
-    - 0.9691
+    - 1.1015
+    - 1.1015
+    - 0.9243
     - 1.2701
   direct/cv-kalman:
     sigma_px: 1.9186035976079123
@@ -294,8 +294,8 @@ models:
     jerk: 0.33
     interval_scale: 1.7106
     interval_scale_by_ttc:
-    - 0.8482
-    - 0.8482
+    - 1.076
+    - 1.076
     - 0.8482
     - 1.0166
   direct/imm:
@@ -307,17 +307,17 @@ models:
     regime_s: 4.462185063762018
     interval_scale: 0.8575
     interval_scale_by_ttc:
-    - 2.2706
-    - 2.2706
-    - 2.2706
+    - 4.9729
+    - 4.9729
+    - 1.0935
     - 1.0
   direct/arima:
     min_frames: 15
     trend_memory_s: 0.33
     interval_scale: 0.8933
     interval_scale_by_ttc:
-    - 0.8126
-    - 0.8126
+    - 1.0
+    - 1.0
     - 0.8126
     - 1.1551
   direct/sysid:
@@ -327,7 +327,7 @@ models:
     snap: 0.02534613292553018
     interval_scale: 7.8773
     interval_scale_by_ttc:
-    - 1.0
-    - 1.0
-    - 1.0
-    - 1.0
+    - 0.2152
+    - 0.8202
+    - 1.3098
+    - 0.2447

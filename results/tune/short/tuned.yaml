@@ -98,20 +98,20 @@ models:
     accel_scale: 3.0
     interval_scale: 0.6767
     interval_scale_by_ttc:
-    - 1.0
-    - 1.0
-    - 1.0
-    - 1.0
+    - 0.8667
+    - 0.8667
+    - 1.5335
+    - 17.5811
   contour/inverse-kalman:
     sigma_px: 0.6834467230347655
     speed_change: 0.167086845570411
     jerk: 0.13723799040611415
     interval_scale: 1.2367
     interval_scale_by_ttc:
-    - 1.0
-    - 1.0
-    - 1.0
-    - 1.0
+    - 0.8793
+    - 0.8793
+    - 3.931
+    - 0.4908
   contour/imm:
     sigma_px: 0.35982225499308795
     steady: 0.003600671632783745
@@ -121,10 +121,10 @@ models:
     regime_s: 1.0966305033966044
     interval_scale: 0.7587
     interval_scale_by_ttc:
-    - 1.0
-    - 1.0
-    - 1.0
-    - 1.0
+    - 0.9647
+    - 0.9647
+    - 1.2648
+    - 1.2648
   contour/arima:
     min_frames: 22
     trend_memory_s: 0.16322664866491404
@@ -213,28 +213,28 @@ models:
     rate_window_s: 0.15949964177939266
     interval_scale: 3.2288
     interval_scale_by_ttc:
-    - 1.0
-    - 1.0
-    - 1.0
-    - 1.0
+    - 0.8186
+    - 0.8186
+    - 0.108
+    - 0.7184
   expansion/cv-kalman:
     sigma_px: 0.4377993692303747
     accel_scale: 1.0384405173397988
-    interval_scale: 73.6718
+    interval_scale: 6.3864
     interval_scale_by_ttc:
-    - 1.0
-    - 1.0
-    - 1.0
-    - 1.0
+    - 0.2817
+    - 0.2817
+    - 0.2815
+    - 0.9263
   expansion/inverse-kalman:
     sigma_px: 1.0
     speed_change: 0.11
     jerk: 0.33
     interval_scale: 56.5505
     interval_scale_by_ttc:
-    - 1.0
-    - 1.0
-    - 1.0
+    - 0.0721
+    - 0.0721
+    - 0.0117
     - 1.0
   expansion/imm:
     sigma_px: 1.228526452388179
@@ -245,18 +245,18 @@ models:
     regime_s: 0.6897556658841355
     interval_scale: 5.0714
     interval_scale_by_ttc:
-    - 1.0
-    - 1.0
-    - 1.0
-    - 1.0
+    - 0.7333
+    - 0.7333
+    - 0.1268
+    - 1.1211
   expansion/arima:
     min_frames: 28
     trend_memory_s: 0.12083216373965848
     interval_scale: 3.8046
     interval_scale_by_ttc:
-    - 1.0
-    - 1.0
-    - 1.0
+    - 0.2249
+    - 0.2249
+    - 0.1105
     - 1.0
   expansion/sysid:
     window: 14
@@ -265,29 +265,29 @@ models:
     snap: 0.06533821794305525
     interval_scale: 3.4113
     interval_scale_by_ttc:
-    - 1.0
-    - 1.0
-    - 1.0
-    - 1.0
+    - 0.6553
+    - 0.6553
+    - 0.3764
+    - 2.3213
   direct/scalar-kalman:
     sigma_px: 0.7472202533866773
     process_std: 0.05529128792127001
     rate_window_s: 0.11237134589440431
     interval_scale: 1.4053
     interval_scale_by_ttc:
-    - 1.0
-    - 1.0
-    - 1.0
-    - 1.0
+    - 1.1284
+    - 1.1284
+    - 0.7925
+    - 0.7925
   direct/cv-kalman:
     sigma_px: 1.0
     accel_scale: 3.0
     interval_scale: 1.0724
     interval_scale_by_ttc:
-    - 1.0
-    - 1.0
-    - 1.0
-    - 1.0
+    - 1.0437
+    - 1.0437
+    - 0.999
+    - 1.5805
   direct/inverse-kalman:
     sigma_px: 1.0
     speed_change: 0.11
@@ -316,10 +316,10 @@ models:
     trend_memory_s: 0.14397396352111588
     interval_scale: 0.6106
     interval_scale_by_ttc:
-    - 1.0
-    - 1.0
-    - 1.0
-    - 1.0
+    - 1.6517
+    - 1.6517
+    - 0.9204
+    - 0.9204
   direct/sysid:
     window: 30
     min_frames: 10
@@ -327,7 +327,7 @@ models:
     snap: 0.1
     interval_scale: 12.1601
     interval_scale_by_ttc:
-    - 1.0
-    - 1.0
-    - 1.0
-    - 1.0
+    - 1.3203
+    - 1.3203
+    - 0.292
+    - 0.292

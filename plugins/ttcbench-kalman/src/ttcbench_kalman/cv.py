@@ -26,11 +26,11 @@ class CVKalmanParams(SizeModelParams):
     """Options of ``cv-kalman``."""
 
     interval_scale: float = Field(
-        2.5, gt=0, le=1000, description="calibration of the intervals (SizeModelParams): the "
+        2.4, gt=0, le=1000, description="calibration of the intervals (SizeModelParams): the "
         "split-conformal factor on the sound cells of the shipped suites' dev splits "
         "(ttcbench calibrate, docs/protocol.md)")
     interval_scale_by_ttc: ByTtc = Field(
-        (0.53, 0.53, 0.68, 1.5), description="calibration by forecast time (SizeModelParams): the "
+        (1.6, 0.54, 0.7, 1.44), description="calibration by forecast time (SizeModelParams): the "
         "factors per bin on the same cells (forecasts below 1, 3, 6 s and beyond)")
     sigma_px: float = Field(1.0, gt=0, description="measurement noise std of S', px",
                             json_schema_extra=tunable(0.2, 5.0, log=True))
