@@ -49,7 +49,7 @@ from ttcbench._api.values import Estimate
 from ttcbench.intervals import rate_belief, rate_belief_arrays, rate_interval, z_score
 
 __all__ = ["FORECAST_BINS_S", "N_BINS", "ByTtc", "IntervalScales", "ScaleFactor", "binned_scores",
-           "conformal_scale", "forecast_bins", "min_bin_scores", "mondrian_scales",
+           "conformal_scale", "forecast_bins", "min_bin_scores", "mondrian_of", "mondrian_scales",
            "nonconformity", "scaled", "scored_frames"]
 
 #: upper edges (s) of the forecast-TTC bins of the calibration: [0, 1), [1, 3), [3, 6), the
@@ -109,6 +109,16 @@ def binned_scores(ttc_true: NDArray[np.float64], ttc: NDArray[np.float64],
     return scores, bins
 
 
+def mondrian_of(parts: Iterable[tuple[NDArray[np.float64], NDArray[np.intp]]], level: float
+                ) -> tuple[float, tuple[float, ...]]:
+    """:func:`mondrian_scales` over the (scores, bins) of several sequences."""
+    found = list(parts)
+    if not found:
+        return math.nan, (1.0,) * N_BINS
+    return mondrian_scales(np.concatenate([s for s, _ in found]),
+                           np.concatenate([b for _, b in found]), level)
+
+
 def min_bin_scores(level: float) -> int:
     """Scores a bin needs for its own factor: as many as the quantile needs (9 at 0.9).
 
@@ -129,11 +139,13 @@ def mondrian_scales(scores: NDArray[np.float64], bins: NDArray[np.intp], level: 
     pooled = conformal_scale(scores, level, cap)
     if not math.isfinite(pooled):
         return pooled, (1.0,) * N_BINS
-    groups, run = [], []
+    counts = np.bincount(bins, minlength=N_BINS)
+    groups: list[list[int]] = []
+    run: list[int] = []
     need = min_bin_scores(level)
     for b in range(N_BINS):
         run.append(b)
-        if int(np.isin(bins, run).sum()) >= need:
+        if int(counts[run].sum()) >= need:
             groups.append(run)
             run = []
     if run:  # the far bins left without enough: with the group before (or alone, if none)

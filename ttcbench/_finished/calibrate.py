@@ -37,7 +37,7 @@ from ttcbench.calibration import (
     N_BINS,
     IntervalScales,
     binned_scores,
-    mondrian_scales,
+    mondrian_of,
 )
 from ttcbench.errors import DataError
 
@@ -109,19 +109,13 @@ def calibrate(runs: Sequence[Path], level: float = 0.9
 
 
 def _one(label: str, cells: list[tuple[Cell, IntervalScales]], level: float) -> Calibration:
-    scores, bins, covered = [], [], []
-    for c, ran in cells:
-        s, b = binned_scores(c[TTC_TRUE], c[TTC_PRED], c[TTC_LO], c[TTC_HI], c[INTERVAL_LEVEL],
-                             c.meta.fps, ran)
-        scores.append(s)
-        bins.append(b)
-        covered.append(interval_scores(c).covered)
+    parts = [binned_scores(c[TTC_TRUE], c[TTC_PRED], c[TTC_LO], c[TTC_HI], c[INTERVAL_LEVEL],
+                           c.meta.fps, ran) for c, ran in cells]
+    covered = [interval_scores(c).covered for c, _ in cells]
     cov = np.concatenate(covered) if covered else np.empty(0)
-    all_scores = np.concatenate(scores) if scores else np.empty(0)
-    pooled, rel = mondrian_scales(all_scores, np.concatenate(bins) if bins else
-                                  np.empty(0, np.intp), level)
-    return Calibration(label, len(all_scores), float(cov.mean()) if cov.size else math.nan,
-                       pooled, by_ttc=rel)
+    pooled, rel = mondrian_of(parts, level)
+    return Calibration(label, sum(len(s) for s, _ in parts),
+                       float(cov.mean()) if cov.size else math.nan, pooled, by_ttc=rel)
 
 
 def calibration_yaml(pairs: Sequence[Calibration], runs: Sequence[Path], command: str) -> str:

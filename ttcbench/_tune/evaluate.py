@@ -16,8 +16,6 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import cast
 
-import numpy as np
-
 from ttcbench._api.interfaces import Segmenter, SizeModel, Source
 from ttcbench._cell import INTERVAL_LEVEL, TTC_HI, TTC_LO, TTC_PRED, TTC_TRUE, Cell, CellKey
 from ttcbench._run.jobs import SequenceJob, run_job
@@ -27,7 +25,7 @@ from ttcbench._run.store import code_digest
 from ttcbench._run.tuned import with_params
 from ttcbench._score.metrics import MetricsOptions, aggregate
 from ttcbench._tune.frames import StoredFrames
-from ttcbench.calibration import IntervalScales, binned_scores, mondrian_scales
+from ttcbench.calibration import IntervalScales, binned_scores, mondrian_of
 
 __all__ = ["Evaluator", "with_params"]
 
@@ -87,13 +85,10 @@ class Evaluator:
         ``interval_scale`` and ``interval_scale_by_ttc`` (:func:`mondrian_scales`; a nan scale:
         too few frames).
         """
-        found = [binned_scores(c[TTC_TRUE], c[TTC_PRED], c[TTC_LO], c[TTC_HI],
-                               c[INTERVAL_LEVEL], c.meta.fps, ran)
-                 for k, c in cells.items() if (k.segmenter, k.model) == (segmenter, model)]
-        if not found:
-            return math.nan, ran.by_ttc
-        return mondrian_scales(np.concatenate([s for s, _ in found]),
-                               np.concatenate([b for _, b in found]), level)
+        return mondrian_of((binned_scores(c[TTC_TRUE], c[TTC_PRED], c[TTC_LO], c[TTC_HI],
+                                          c[INTERVAL_LEVEL], c.meta.fps, ran)
+                            for k, c in cells.items()
+                            if (k.segmenter, k.model) == (segmenter, model)), level)
 
     def score(self, cells: dict[CellKey, Cell], segmenter: str, model: str) -> float:
         """The metric of ``segmenter`` x ``model`` over ``cells`` (nan: no frames or failed)."""

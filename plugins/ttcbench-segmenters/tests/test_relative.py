@@ -82,3 +82,25 @@ def test_direct_refuses_a_blank_image():
     seg = DirectSegmenter()
     assert seg.segment(flat) is not None  # the first frame sets the initial box
     assert seg.segment(flat) is None
+
+
+@pytest.mark.parametrize("option, tried", [("never", [False]), ("when-needed", [False, True]),
+                                           ("always", [True])])
+def test_the_rotation_option_decides_which_fits_are_tried(monkeypatch, option, tried):
+    from ttcbench_segmenters import direct
+    from ttcbench_segmenters.photometric import Alignment
+
+    calls = []
+
+    def fake(*args, rotation, **kwargs):  # the scale-and-shift fit fails, the rolled one holds
+        calls.append(rotation)
+        return Alignment(1.05, 0.0, 0.0, 0.9, 1e-4, 0.03) if rotation else None
+
+    monkeypatch.setattr(direct, "align", fake)
+    rng = np.random.default_rng(0)
+    frame = rng.integers(0, 255, (120, 160, 3), dtype=np.uint8)
+    seg = DirectSegmenter(rotation=option)
+    assert seg.segment(frame) is not None  # the first frame sets the box
+    found = seg.segment(frame)
+    assert calls == tried
+    assert (found is not None) == tried[-1]  # measured only where the rolled fit was tried

@@ -19,6 +19,8 @@ __all__ = ["DirectParams", "DirectSegmenter"]
 
 _LEVELS = 5  # pyramids are built this deep; a box uses the levels its size allows
 _CACHED = 3  # key, previous and current frame
+# the alignments tried per ``rotation`` option, in order: with the roll fitted or not
+_ROLLS = {"never": (False,), "when-needed": (False, True), "always": (True,)}
 
 
 class DirectParams(RelativeParams):
@@ -101,8 +103,7 @@ class DirectSegmenter(RelativeScaleSegmenter):
             return None
         (cx, cy), (sx, sy) = box.centre, search.centre
         guess = (search.h / box.h if box.h > 0 else 1.0, sx - cx, sy - cy)
-        rolls = {"never": (False,), "when-needed": (False, True), "always": (True,)}
-        for rotation in rolls[self.params.rotation]:
+        for rotation in _ROLLS[self.params.rotation]:
             found = self._align(prev, cur, inner, guess, rotation)
             if found is not None:
                 return Similarity(found.scale, found.tx, found.ty, (cx, cy))
