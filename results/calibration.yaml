@@ -110,152 +110,152 @@ models:
     - 0.5687
     - 2.462
   contour/sysid:
-    interval_scale: 5.2991
+    interval_scale: 4.9645
     interval_scale_by_ttc:
-    - 1.1525
-    - 1.0065
-    - 0.4004
-    - 1.5445
+    - 0.9678
+    - 1.0526
+    - 0.4273
+    - 1.6486
   keypoints/scalar-kalman:
-    interval_scale: 23.0802
+    interval_scale: 2.3602
     interval_scale_by_ttc:
-    - 0.1012
-    - 0.0669
-    - 0.0506
-    - 1.0
+    - 1.4419
+    - 0.8896
+    - 1.0001
+    - 0.6905
   keypoints/cv-kalman:
-    interval_scale: 145.7303
+    interval_scale: 0.9668
     interval_scale_by_ttc:
-    - 0.0055
-    - 0.0055
-    - 0.0071
-    - 1.0
+    - 4.9606
+    - 0.9362
+    - 1.0634
+    - 0.7926
   keypoints/inverse-kalman:
-    interval_scale: 46.0226
+    interval_scale: 0.4928
     interval_scale_by_ttc:
-    - 0.0535
-    - 0.0206
-    - 0.014
-    - 1.0
+    - 4.9467
+    - 2.1116
+    - 1.2898
+    - 0.6492
   keypoints/inverse-kalman(motion=ca):
-    interval_scale: 12.9412
+    interval_scale: 0.8209
     interval_scale_by_ttc:
-    - 0.0897
-    - 0.0897
-    - 0.0542
-    - 1.1238
+    - 3.3405
+    - 1.4144
+    - 1.1879
+    - 0.2472
   keypoints/inverse-kalman(adaptive=True):
-    interval_scale: 46.0226
+    interval_scale: 0.4167
     interval_scale_by_ttc:
-    - 0.0535
-    - 0.0206
-    - 0.0133
-    - 1.0
+    - 5.8503
+    - 1.7899
+    - 1.439
+    - 0.3693
   keypoints/imm:
-    interval_scale: 66.4104
+    interval_scale: 0.5138
     interval_scale_by_ttc:
-    - 0.0131
-    - 0.0131
-    - 0.0106
-    - 1.0
+    - 10.8416
+    - 1.6692
+    - 1.3181
+    - 0.472
   keypoints/arima:
-    interval_scale: 83.6227
+    interval_scale: 0.7312
     interval_scale_by_ttc:
-    - 0.0189
-    - 0.0087
-    - 0.0084
-    - 1.0
+    - 1.8612
+    - 1.3211
+    - 0.8446
+    - 1.0964
   keypoints/sysid:
-    interval_scale: 99.0409
+    interval_scale: 2.3562
     interval_scale_by_ttc:
-    - 0.0941
-    - 0.0245
-    - 0.021
-    - 1.9988
+    - 3.4576
+    - 0.9069
+    - 0.827
+    - 1.7173
   expansion/scalar-kalman:
-    interval_scale: 30.2825
+    interval_scale: 18.1199
     interval_scale_by_ttc:
-    - 0.0787
-    - 0.094
-    - 0.0654
-    - 1.0
+    - 0.1315
+    - 0.1571
+    - 0.1026
+    - 1.6712
   expansion/cv-kalman:
-    interval_scale: 5.7006
+    interval_scale: 4.7323
     interval_scale_by_ttc:
-    - 0.2042
-    - 0.2942
-    - 0.6747
-    - 1.7067
+    - 0.2442
+    - 0.3544
+    - 0.8128
+    - 1.321
   expansion/inverse-kalman:
-    interval_scale: 63.414
+    interval_scale: 47.936
     interval_scale_by_ttc:
-    - 0.0377
-    - 0.0377
-    - 0.0506
+    - 0.0499
+    - 0.0499
+    - 0.067
     - 1.0
   expansion/inverse-kalman(motion=ca):
     interval_scale: 15.6504
     interval_scale_by_ttc:
-    - 0.147
+    - 0.1182
     - 0.1198
-    - 0.1434
-    - 0.8571
+    - 0.1442
+    - 0.7436
   expansion/inverse-kalman(adaptive=True):
-    interval_scale: 4.0789
+    interval_scale: 3.9753
     interval_scale_by_ttc:
-    - 0.3026
-    - 0.3559
-    - 0.795
-    - 1.3052
+    - 0.3105
+    - 0.3651
+    - 0.8158
+    - 1.3413
   expansion/imm:
-    interval_scale: 4.9168
+    interval_scale: 4.1522
     interval_scale_by_ttc:
-    - 0.5483
-    - 0.5073
-    - 0.5505
-    - 13.5067
+    - 0.6492
+    - 0.6007
+    - 0.657
+    - 7.5099
   expansion/arima:
-    interval_scale: 4.3541
+    interval_scale: 3.7369
     interval_scale_by_ttc:
-    - 0.3784
-    - 0.3784
-    - 0.4279
-    - 7.0454
+    - 0.4409
+    - 0.4409
+    - 0.4986
+    - 5.6067
   expansion/sysid:
-    interval_scale: 139.6214
+    interval_scale: 38.7361
     interval_scale_by_ttc:
-    - 0.0166
-    - 0.1153
-    - 0.0667
+    - 0.0598
+    - 0.4157
+    - 0.2405
     - 1.0
   direct/scalar-kalman:
-    interval_scale: 1.9279
+    interval_scale: 1.9204
     interval_scale_by_ttc:
-    - 6.5421
-    - 1.7977
-    - 0.5379
-    - 0.7947
+    - 6.5676
+    - 1.8049
+    - 0.5477
+    - 0.8433
   direct/cv-kalman:
-    interval_scale: 2.2411
+    interval_scale: 2.2359
     interval_scale_by_ttc:
-    - 0.977
-    - 0.977
-    - 0.8109
-    - 1.1549
+    - 0.9792
+    - 0.9792
+    - 0.803
+    - 1.1587
   direct/inverse-kalman:
     interval_scale: 1.8128
     interval_scale_by_ttc:
     - 4.0178
-    - 1.1701
-    - 0.7256
-    - 1.5276
+    - 1.1631
+    - 0.7286
+    - 1.5038
   direct/inverse-kalman(motion=ca):
-    interval_scale: 1.9088
+    interval_scale: 1.9089
     interval_scale_by_ttc:
-    - 7.1803
-    - 1.3488
-    - 0.5568
-    - 2.5869
+    - 7.18
+    - 1.3487
+    - 0.5533
+    - 4.0463
   direct/inverse-kalman(adaptive=True):
     interval_scale: 1.6528
     interval_scale_by_ttc:
@@ -264,23 +264,23 @@ models:
     - 0.8162
     - 1.2416
   direct/imm:
-    interval_scale: 1.756
+    interval_scale: 1.7367
     interval_scale_by_ttc:
-    - 3.4219
-    - 1.4658
-    - 0.4839
-    - 1.0471
+    - 3.4599
+    - 1.482
+    - 0.491
+    - 1.0587
   direct/arima:
-    interval_scale: 1.0492
+    interval_scale: 1.0463
     interval_scale_by_ttc:
-    - 3.7567
-    - 0.8215
-    - 0.7108
-    - 1.6012
+    - 3.7673
+    - 0.817
+    - 0.7129
+    - 1.6057
   direct/sysid:
-    interval_scale: 5.9494
+    interval_scale: 5.9629
     interval_scale_by_ttc:
-    - 10.0578
-    - 1.624
-    - 0.5742
-    - 0.9654
+    - 10.035
+    - 1.6204
+    - 0.5729
+    - 0.9524

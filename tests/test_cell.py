@@ -160,3 +160,22 @@ def test_a_damaged_parquet_file_is_one_line(tmp_path: Path):
     path.write_bytes(b"PAR1 not really")
     with pytest.raises(DataError, match="not a readable Parquet file"):
         read_predictions_parquet(path)
+
+
+def test_writing_parquet_does_not_import_pandas(tmp_path: Path):
+    # pyarrow.array() imports pandas to look for pandas objects: half a second of every run
+    import subprocess
+    import sys
+
+    out = tmp_path / "p.parquet"
+    code = ("import sys, pathlib, numpy as np\n"
+            "from ttcbench import _cell\n"
+            "from ttcbench._cell.parquet import write_predictions_parquet\n"
+            "cols = {c.name: np.arange(3.0) for c in _cell.COLUMNS}\n"
+            "meta = _cell.CellMeta(fps=30.0, scenario='s')\n"
+            "cell = _cell.Cell(_cell.CellKey('s', 'seg', 'm'), meta, cols)\n"
+            f"write_predictions_parquet(pathlib.Path({str(out)!r}), [cell])\n"
+            "assert 'pandas' not in sys.modules, 'pandas imported'\n")
+    subprocess.run([sys.executable, "-c", code], check=True)
+    back, _ = read_predictions_parquet(out)
+    assert list(back) == [_cell.CellKey("s", "seg", "m")]

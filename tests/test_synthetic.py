@@ -269,3 +269,42 @@ def test_a_camera_beyond_real_rates_or_focal_lengths_is_refused():
                         ({"focal_px": 1e9}, "'focal_px' must be in")):
         with pytest.raises(ValueError, match=message):
             Camera(**{"focal_px": 500.0, "fps": 30.0, **kw})
+
+
+def _corridor(**corridor):
+    return SceneParams(frames=10, fps=5, width=320, height=240, focal_px=200,
+                       camera_height_m=1.2, seed=2, obstacle={"shape": "wall", "distance_m": 5.0},
+                       motion={"speed_mps": 1.0}, corridor=corridor)
+
+
+def test_a_corridor_shows_its_end_wall_between_the_side_walls_and_keeps_the_truth():
+    from ttcbench._sources.synthetic import SyntheticSource
+
+    scene, open_ = _corridor(width_m=2.0, lateral_m=0.4), _corridor().model_copy(
+        update={"corridor": None})
+    walled, plain = Renderer(scene).render(0), Renderer(open_).render(0)
+    # on the row of the horizon only the side walls differ from the open scene: the end
+    # wall's span is f W / D wide, its centre f x lateral / D right of the image centre
+    row = np.abs(walled[119].astype(int) - plain[119]).max(axis=1) == 0
+    cols = np.flatnonzero(row)
+    assert cols.size == pytest.approx(200 * 2.0 / 5.0, abs=2)
+    assert cols.mean() == pytest.approx(159.5 + 200 * 0.4 / 5.0, abs=1.5)
+    # above the end wall, the ceiling (2.6 m up: 1.4 m above the camera) is brighter grey
+    top = 119.5 - 200 * 1.4 / 5.0
+    assert not np.array_equal(walled[: int(top) - 3], plain[: int(top) - 3])
+    gt, gt_open = scene.ground_truth(), open_.ground_truth()
+    assert np.array_equal(gt.ttc_frames, gt_open.ttc_frames)
+    assert np.array_equal(gt.distance_m, gt_open.distance_m)
+    # the target is the end wall, as a user would mark it (a wall in the open has none)
+    x, y, w, h = SyntheticSource(**scene.model_dump()).target.roi
+    assert w == pytest.approx(80, abs=6) and h == pytest.approx(200 * 2.6 / 5.0, abs=6)
+    assert x + w / 2 == pytest.approx(159.5 + 16, abs=3)
+    assert y == pytest.approx(top, abs=4)  # the ceiling's edge at the end wall
+    assert SyntheticSource(**open_.model_dump()).target.roi is None
+
+
+def test_a_corridor_too_narrow_for_the_robot_is_refused():
+    with pytest.raises(ValueError, match="must fit"):
+        _corridor(width_m=0.5, lateral_m=0.1)
+    with pytest.raises(ValueError, match="must fit"):
+        _corridor(height_m=1.0)

@@ -51,15 +51,16 @@ def write_predictions_parquet(path: Path, cells: Iterable[Cell]) -> None:
     def keys(i: int) -> Any:
         values = [c.key[i] for c in cells]
         return pa.DictionaryArray.from_arrays(
-            pa.array(np.repeat(np.arange(len(values)), n), pa.int32()), pa.array(values))
+            _numbers(pa, np.repeat(np.arange(len(values)), n), pa.int32()),
+            _strings(pa, values))
 
     def floats(get: Callable[[Cell], Any]) -> Any:
         parts = [np.asarray(get(c), np.float64) for c in cells]
-        return pa.array(np.concatenate(parts) if parts else np.empty(0), pa.float64())
+        return _numbers(pa, np.concatenate(parts) if parts else np.empty(0), pa.float64())
 
     arrays: dict[str, Any] = {k: keys(i) for i, k in enumerate(_KEY_COLUMNS)}
-    arrays[FRAME.name] = pa.array(np.concatenate([c[FRAME] for c in cells]).astype(np.int64)
-                                  if cells else np.empty(0, np.int64), pa.int64())
+    arrays[FRAME.name] = _numbers(pa, np.concatenate([c[FRAME] for c in cells])
+                                  if cells else np.empty(0), pa.int64())
     arrays["time_s"] = floats(lambda c: c[FRAME] / float(c.meta.fps))
     arrays["fps"] = floats(lambda c: np.full(len(c), float(c.meta.fps)))
     for col in _cell.COLUMNS[1:]:  # read when called: a column declared later is in
@@ -68,6 +69,23 @@ def write_predictions_parquet(path: Path, cells: Iterable[Cell]) -> None:
         arrays[name] = floats(partial(_costs, i))
     table = pa.table(arrays).replace_schema_metadata({"ttcbench.format": FORMAT})
     atomic_write(path, lambda fh: pq.write_table(table, fh, compression="zstd"))
+
+
+# Arrays are built from their buffers: pyarrow.array() imports pandas to check whether its
+# argument is a pandas object, half a second of every run's publication for nothing.
+def _numbers(pa: Any, values: Any, kind: Any) -> Any:
+    """A pyarrow array of ``kind`` (int32, int64 or float64) holding ``values``, no nulls."""
+    data = np.ascontiguousarray(values, kind.to_pandas_dtype())
+    return pa.Array.from_buffers(kind, len(data), [None, pa.py_buffer(data)])
+
+
+def _strings(pa: Any, values: list[str]) -> Any:
+    """A pyarrow string array of ``values`` (UTF-8, int32 offsets)."""
+    encoded = [v.encode() for v in values]
+    offsets = np.zeros(len(encoded) + 1, np.int32)
+    np.cumsum([len(b) for b in encoded], out=offsets[1:])
+    return pa.Array.from_buffers(pa.string(), len(encoded),
+                                 [None, pa.py_buffer(offsets), pa.py_buffer(b"".join(encoded))])
 
 
 def _column(col: Column, cell: Cell) -> Any:

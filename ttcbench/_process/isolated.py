@@ -16,10 +16,11 @@ import multiprocessing
 import os
 import signal
 import sys
-from collections.abc import Callable
+import time
+from collections.abc import Callable, Sequence
 from typing import Any, TypeVar
 
-__all__ = ["IsolatedError", "UnpicklableResultError", "call_isolated"]
+__all__ = ["IsolatedError", "UnpicklableResultError", "call_isolated", "call_isolated_each"]
 
 T = TypeVar("T")
 
@@ -74,40 +75,87 @@ def call_isolated(fn: Callable[[], T], *, timeout_s: float | None, what: str,
     :class:`IsolatedError` message is kept as it is), exits, dies or takes longer; an
     exception of a type in ``passes`` (picklable) is raised again as it is.
     """
-    if not _forks():
-        try:
-            return fn()
-        except (IsolatedError, KeyboardInterrupt, MemoryError):
-            raise
-        except BaseException as exc:
-            if isinstance(exc, passes):
-                raise
-            raise IsolatedError(f"{what} {_describe(exc)}") from None
-    ctx = multiprocessing.get_context("fork")
-    recv, send = ctx.Pipe(duplex=False)
-    sys.stdout.flush()  # what the parent printed is not the child's to print again
-    sys.stderr.flush()
-    proc = ctx.Process(target=_child, args=(fn, send, passes), daemon=True)
-    proc.start()
-    send.close()
-    try:
-        if not recv.poll(timeout_s):
-            raise IsolatedError(f"{what} did not finish within {timeout_s:.0f} s (stopped)")
-        try:
-            kind, payload = recv.recv()
-        except (EOFError, OSError):
-            proc.join(5)
-            raise IsolatedError(f"{what} ended its process (exit code {proc.exitcode})") from None
-    finally:
-        recv.close()
-        if proc.is_alive():
-            proc.kill()
-        proc.join()
-    if kind == "unpicklable":
-        raise UnpicklableResultError(f"{what} returned what does not pickle ({payload})")
-    if kind == "raise":
-        raise payload
-    if kind != "ok":
-        raise IsolatedError(payload if kind == "own" else f"{what} {payload}")
-    result: T = payload
+    result = call_isolated_each([(fn, what)], timeout_s=timeout_s, passes=passes)[0]
+    if isinstance(result, IsolatedError):
+        raise result
     return result
+
+
+def call_isolated_each(calls: Sequence[tuple[Callable[[], T], str]], *,
+                       timeout_s: float | None,
+                       passes: tuple[type[BaseException], ...] = ()
+                       ) -> list[T | IsolatedError]:
+    """Each ``(fn, what)`` of ``calls`` as :func:`call_isolated` does, all at once.
+
+    The children run side by side (the cores a run's tables wait for; a policy decides in a
+    fraction of a second, its process's start is most of its cost), each within
+    ``timeout_s`` of the start. Returns each call's result, or the :class:`IsolatedError` that
+    says how it failed, in the order of ``calls``; an exception of a type in ``passes`` is
+    raised again (the first such call's) once every child has ended.
+    """
+    if not _forks():
+        return [_in_process(fn, what, passes) for fn, what in calls]
+    ctx = multiprocessing.get_context("fork")
+    sys.stdout.flush()  # what the parent printed is not the children's to print again
+    sys.stderr.flush()
+    started = []
+    try:
+        for fn, _ in calls:
+            recv, send = ctx.Pipe(duplex=False)
+            proc = ctx.Process(target=_child, args=(fn, send, passes), daemon=True)
+            proc.start()
+            send.close()
+            started.append((proc, recv))
+        deadline = None if timeout_s is None else time.monotonic() + timeout_s
+        answers = [_answer(proc, recv, deadline, what, timeout_s)
+                   for (proc, recv), (_, what) in zip(started, calls, strict=True)]
+    finally:
+        for proc, recv in started:
+            recv.close()
+            if proc.is_alive():
+                proc.kill()
+            proc.join()
+    for answer in answers:
+        if isinstance(answer, _Raised):
+            raise answer.exc
+    return [a for a in answers if not isinstance(a, _Raised)]
+
+
+class _Raised:
+    """An exception of the caller's own (``passes``) that a child raised."""
+
+    def __init__(self, exc: BaseException) -> None:
+        self.exc = exc
+
+
+def _answer(proc: Any, recv: Any, deadline: float | None, what: str,
+            timeout_s: float | None) -> Any:
+    """A child's result, :class:`IsolatedError` or :class:`_Raised`, by ``deadline``."""
+    left = None if deadline is None else max(deadline - time.monotonic(), 0.0)
+    if not recv.poll(left):
+        return IsolatedError(f"{what} did not finish within {timeout_s:.0f} s (stopped)")
+    try:
+        kind, payload = recv.recv()
+    except (EOFError, OSError):
+        proc.join(5)
+        return IsolatedError(f"{what} ended its process (exit code {proc.exitcode})")
+    if kind == "unpicklable":
+        return UnpicklableResultError(f"{what} returned what does not pickle ({payload})")
+    if kind == "raise":
+        return _Raised(payload)
+    if kind != "ok":
+        return IsolatedError(payload if kind == "own" else f"{what} {payload}")
+    return payload
+
+
+def _in_process(fn: Callable[[], T], what: str,
+                passes: tuple[type[BaseException], ...]) -> T | IsolatedError:
+    """``fn()`` here, where there is no ``fork``: guarded against exceptions only."""
+    try:
+        return fn()
+    except (IsolatedError, KeyboardInterrupt, MemoryError):
+        raise
+    except BaseException as exc:
+        if isinstance(exc, passes):
+            raise
+        return IsolatedError(f"{what} {_describe(exc)}")

@@ -39,7 +39,7 @@ from ttcbench._cell import (
     Column,
     columns_of,
 )
-from ttcbench._process.isolated import IsolatedError, call_isolated
+from ttcbench._process.isolated import IsolatedError, call_isolated_each
 from ttcbench.errors import PluginContractError
 
 __all__ = [
@@ -157,20 +157,21 @@ def policy_warnings(cells: Cells, policies: Sequence[tuple[str, PolicyMaker]]
                     ) -> tuple[dict[str, Warnings], dict[str, str]]:
     """Every policy's warnings on every cell, and the failure of each policy that failed.
 
-    Each policy runs in a child process of its own (:mod:`ttcbench._process.isolated`) with a
-    time limit (:func:`policy_timeout_s`): one that raises, breaks its contract, exits, dies
-    or hangs fails its own rows only, with one line naming it. A failed policy has no
-    warnings; its message is the first failure's.
+    Each policy runs in a child process of its own (:mod:`ttcbench._process.isolated`), side
+    by side with the others, with a time limit (:func:`policy_timeout_s`): one that raises,
+    breaks its contract, exits, dies or hangs fails its own rows only, with one line naming
+    it. A failed policy has no warnings; its message is the first failure's.
     """
     warn: dict[str, Warnings] = {}
     failed: dict[str, str] = {}
-    limit = policy_timeout_s(cells)
-    for label, make in policies:
-        try:
-            warn[label] = call_isolated(partial(_one_policy, label, make, cells),
-                                        timeout_s=limit, what=f"policy '{label}'")
-        except IsolatedError as exc:
-            failed[label] = str(exc)
+    answers = call_isolated_each([(partial(_one_policy, label, make, cells), f"policy '{label}'")
+                                  for label, make in policies],
+                                 timeout_s=policy_timeout_s(cells))
+    for (label, _), answer in zip(policies, answers, strict=True):
+        if isinstance(answer, IsolatedError):
+            failed[label] = str(answer)
+        else:
+            warn[label] = answer
     return warn, failed
 
 

@@ -119,12 +119,15 @@ class Renderer:
         return d
 
     def _background(self, o: NDArray[np.float64], d: NDArray[np.float32]) -> NDArray[np.float32]:
-        """Floor and wall, computed in grey (float32 throughout) and tinted at the end."""
+        """Floor and wall (and a corridor's sides), in grey (float32) and tinted at the end."""
         ox, oy, oz = (np.float32(v) for v in o)  # float32 scalars: no float64 temporaries
         dx, dy, dz = d[:, 0], d[:, 1], d[:, 2]
         with np.errstate(divide="ignore", invalid="ignore"):
             t_floor = np.where(dy < 0, -oy / dy, np.float32(np.inf))
             t_wall = np.where(dz > 0, (np.float32(self._wall_z) - oz) / dz, np.float32(np.inf))
+        sides = None
+        if self.scene.corridor is not None:
+            sides = self._corridor(o, d, np.minimum(t_floor, t_wall))
         floor = t_floor < t_wall
         grey = np.empty(len(d), np.float32)
         tf = t_floor[floor]
@@ -144,7 +147,45 @@ class Renderer:
             grey[wall] *= self._print(np.stack([wx, wy, np.zeros_like(wx)], axis=1))
         out = grey[:, None] * _WALL_TINT
         out[floor] = grey[floor, None] * _FLOOR_TINT
+        if sides is not None:
+            hit, shade = sides
+            out[hit] = shade[:, None] * _WALL_TINT
         return out
+
+    def _corridor(self, o: NDArray[np.float64], d: NDArray[np.float32],
+                  t_near: NDArray[np.float32]) -> tuple[NDArray[np.bool_], NDArray[np.float32]]:
+        """The rays that meet a side wall or the ceiling before ``t_near``, and their grey.
+
+        Painted side walls with the end wall's faint mottle, a dark skirting board along the
+        floor, the wall away from the light darker; a ceiling with a lamp panel every 3 m
+        (bright, saturating after the exposure gain, as real ones do).
+        """
+        c = self.scene.corridor
+        assert c is not None
+        ox, oy, oz = (np.float32(v) for v in o)
+        dx, dy, dz = d[:, 0], d[:, 1], d[:, 2]
+        left, right = np.float32(c.lateral_m - c.width_m / 2), np.float32(c.lateral_m
+                                                                          + c.width_m / 2)
+        inf = np.float32(np.inf)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            t_side = np.where(dx > 0, (right - ox) / dx, np.where(dx < 0, (left - ox) / dx, inf))
+            t_ceil = np.where(dy > 0, (np.float32(c.height_m) - oy) / dy, inf)
+        wall = (t_side < t_near) & (t_side <= t_ceil)
+        ceil = (t_ceil < t_near) & ~wall
+        hit = wall | ceil
+        t = np.where(wall, t_side, t_ceil)[hit]
+        x, y, z = ox + t * dx[hit], oy + t * dy[hit], oz + t * dz[hit]
+        on_wall = wall[hit]
+        grey = np.empty(len(t), np.float32)
+        mottle = np.float32(8.0) * np.sin(z * np.float32(7.0)) * np.cos(y * np.float32(11.0))
+        lit = np.where(dx[hit] > 0, np.float32(0.92), np.float32(0.8))  # light from the left
+        grey[:] = np.where(y < np.float32(0.1), np.float32(70.0),
+                           (_WALL_GREY + mottle) * lit)
+        panel = ((np.mod(z, np.float32(3.0)) < np.float32(0.6))
+                 & (np.abs(x - np.float32(c.lateral_m)) < np.float32(0.3)))
+        ceiling = np.where(panel, np.float32(300.0), np.float32(0.95) * _WALL_GREY)
+        grey = np.where(on_wall, grey, ceiling)
+        return hit, grey
 
     def region(self, shape: Shape, o: NDArray[np.float64], pitch: float,
                yaw: float = 0.0, roll: float = 0.0) -> tuple[int, int, int, int] | None:

@@ -17,6 +17,12 @@ Shapes: ``cylinder``, ``sphere``, ``box``; ``car``, a grey box body (``width_m``
 the background wall itself at ``distance_m`` is the obstacle (a looming surface with no
 outline). ``texture: print`` covers the obstacle (or the wall) with a seeded printed pattern
 of dark blobs, a few centimetres across, fixed to its surface.
+
+``corridor`` encloses the path between two painted side walls and a ceiling (``width_m``
+apart, ``height_m`` high, centred ``lateral_m`` off the path) that end at the background wall,
+the end of a corridor: what a robot or a drone indoors sees around a wall or a door ahead
+(converging skirting boards and ceiling lights, surfaces at every depth beside the one it
+will hit). The ground truth is unchanged: the side walls run beside the path, never across it.
 """
 
 from __future__ import annotations
@@ -28,7 +34,7 @@ from typing import Literal
 
 import numpy as np
 from numpy.typing import NDArray
-from pydantic import Field
+from pydantic import Field, model_validator
 
 from ttcbench._api.params import Params
 from ttcbench._api.values import MAX_FOCAL_PX, MAX_FPS, GroundTruth
@@ -36,8 +42,8 @@ from ttcbench._sources.motion import Motion, Phase, ProfileMotion
 from ttcbench._sources.shapes import Box, Cylinder, Shape, Sphere
 from ttcbench.errors import DataError
 
-__all__ = ["COLORS_BGR", "DistractorParams", "MotionParams", "NoiseParams", "ObstacleParams",
-           "OccluderParams", "SceneParams"]
+__all__ = ["COLORS_BGR", "CorridorParams", "DistractorParams", "MotionParams", "NoiseParams",
+           "ObstacleParams", "OccluderParams", "SceneParams"]
 
 # Bounds of a scene a camera can see (the renderer works in float32: beyond them its
 # arithmetic overflows and the frames are noise): 10 km, objects and heights up to 1 km,
@@ -130,6 +136,15 @@ class OccluderParams(Params):
     color: Literal["red", "green", "blue", "yellow", "grey"] | None = Field(
         None, description="its colour instead of grey (a distractor of the obstacle's colour "
         "passing in front of it)")
+
+
+class CorridorParams(Params):
+    """Side walls and a ceiling along the path, from the camera's start to the end wall."""
+
+    width_m: float = Field(2.0, ge=0.1, le=MAX_SIZE_M, description="between the side walls")
+    height_m: float = Field(2.6, ge=0.1, le=MAX_SIZE_M, description="floor to ceiling")
+    lateral_m: float = Field(0.0, ge=-MAX_M, le=MAX_M, description="offset of the "
+                             "corridor's centre line from the path (m)")
 
 
 class PhaseParams(Params):
@@ -241,7 +256,20 @@ class SceneParams(Params):
     noise: NoiseParams = Field(default_factory=NoiseParams)
     distractor: DistractorParams | None = None
     occluder: OccluderParams | None = None
+    corridor: CorridorParams | None = None
     seed: int = Field(0, ge=0)
+
+    @model_validator(mode="after")
+    def _robot_fits(self) -> SceneParams:
+        """A corridor holds the camera and the robot's width (else it drives in a wall)."""
+        c = self.corridor
+        if c is not None and not (abs(c.lateral_m) + self.robot_half_width_m < c.width_m / 2
+                                  and self.camera_height_m < c.height_m):
+            raise ValueError(f"corridor: the robot (half width {self.robot_half_width_m} m, "
+                             f"camera {self.camera_height_m} m up) must fit in it (width "
+                             f"{c.width_m} m, height {c.height_m} m, {c.lateral_m} m off "
+                             "the path)")
+        return self
 
     def on_path(self) -> bool:
         """Whether the obstacle lies in the robot's swept path."""

@@ -13,6 +13,7 @@ from ttcbench._api.interfaces import Source
 from ttcbench._api.values import Camera, GroundTruth, Target
 from ttcbench._sources.render import Renderer
 from ttcbench._sources.scene import SceneParams, read_speed_profile
+from ttcbench._sources.shapes import Box
 
 __all__ = ["SyntheticSource"]
 
@@ -55,7 +56,8 @@ class SyntheticSource(Source):
         """The obstacle's colour and where it is at the start.
 
         The ROI is the obstacle's projected box in frame 0, as a user would mark the obstacle
-        in the first frame (none for a wall). A car's colour is its lamps' (red).
+        in the first frame (none for a wall, but the end of a corridor for a wall ending
+        one). A car's colour is its lamps' (red).
         """
         ob = self.params.obstacle
         color = "red" if ob.shape == "car" else ob.color
@@ -65,7 +67,11 @@ class SyntheticSource(Source):
         p = self.params
         renderer = Renderer(p)
         o = np.array([0.0, p.camera_height_m, 0.0])
-        found = [renderer.region(shape, o, 0.0) for shape, _ in p.obstacle.parts()]
+        shapes = [shape for shape, _ in p.obstacle.parts()]
+        c = p.corridor
+        if c is not None and p.obstacle.shape == "wall":
+            shapes = [Box(c.lateral_m, p.obstacle.distance_m, c.width_m, c.height_m, 0.1)]
+        found = [renderer.region(shape, o, 0.0) for shape in shapes]
         boxes = [b for b in found if b is not None]
         if not boxes:
             return None

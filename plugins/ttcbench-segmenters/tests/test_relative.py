@@ -104,3 +104,27 @@ def test_the_rotation_option_decides_which_fits_are_tried(monkeypatch, option, t
     found = seg.segment(frame)
     assert calls == tried
     assert (found is not None) == tried[-1]  # measured only where the rolled fit was tried
+
+
+# (expansion is not among them: its flow from a textured key frame to a blank one is zero,
+# and it reports that as a measured scale of 1 instead of a gap)
+@pytest.mark.parametrize("cls", [DirectSegmenter, KeypointsSegmenter])
+def test_a_chain_restarted_after_a_gap_keeps_the_growth_it_could_not_see(cls):
+    # six blank frames (the camera blinded) end the chain (max_coast 5); the obstacle kept
+    # growing meanwhile: the new chain starts from the size carried over the gap, so size x
+    # distance stays what it was (from the stale size it dropped by the gap's growth, 12 %)
+    src = SyntheticSource(frames=50, motion={"speed_mps": 1.2}, noise=NOISE, **SCENES["car"])
+    frames = [f for f in src.frames() if f is not None]
+    blank = np.full_like(frames[0], 128)
+    seg = cls(src.target)
+    sizes = np.array([np.nan if (d := seg.segment(blank if 20 <= k < 26 else f)) is None
+                      else d.size for k, f in enumerate(frames)])
+    dist = src.ground_truth().distance_m
+    assert np.isnan(sizes[20:27]).all()  # the gap, and the restart frame: no measurement
+    ratio = sizes * dist / np.nanmedian((sizes * dist)[:20])
+    after = ratio[27:]
+    assert np.isfinite(after).mean() >= 0.9
+    # within 4 %: at a constant speed log S' = -log d grows ever faster, which a constant rate
+    # carries over the gap a little short
+    assert np.nanmax(np.abs(after - 1)) <= 0.04, np.round(after, 3)
+

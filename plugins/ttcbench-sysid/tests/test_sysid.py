@@ -86,3 +86,15 @@ def test_it_forecasts_from_the_third_usable_measurement_with_an_interval(fps):
         lo, hi = est.ttc_interval
         assert lo <= est.ttc_frames <= hi, k
         assert est.ttc_frames == pytest.approx(z * fps, rel=0.5), k
+
+
+def test_three_measurements_far_apart_still_give_a_forecast():
+    # seen on frames 0, 33 and 39 only (a segmenter that rarely measures): the first is more
+    # than a window (30 frames) old when the third comes, and the startup line still has it
+    m = SysIdModel(Camera(focal_px=500.0, fps=10.0))
+    est = None
+    for k in range(40):
+        z = 6.0 - 0.1 * k
+        est = m.update(Measurement(size=500.0 * 0.5 / z) if k in (0, 33, 39) else None)
+    assert est is not None and math.isfinite(est.ttc_frames)
+    assert est.ttc_frames == pytest.approx((6.0 - 3.9) / 0.1, rel=0.1)

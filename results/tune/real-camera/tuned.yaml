@@ -135,30 +135,24 @@ models:
     - 1.9982
     - 0.9697
   contour/sysid:
-    window: 56
-    min_frames: 16
-    sv_factor: 4.352635699273428
-    snap: 0.2907123352125531
-    interval_scale: 7.5706
+    window: 24
+    min_frames: 29
+    sv_factor: 2.8827761002775705
+    snap: 0.15304017009949664
+    interval_scale: 4.125
     interval_scale_by_ttc:
-    - 0.5576
-    - 0.5576
-    - 1.2936
-    - 0.6743
+    - 0.7752
+    - 0.7752
+    - 1.3206
+    - 0.4429
   keypoints/scalar-kalman:
     sigma_px: 1.0
     process_std: 0.02
     rate_window_s: 0.33
-    interval_scale: 12.4946
-    interval_scale_by_ttc:
-    - 1.0
-    - 1.0
-    - 1.0
-    - 1.0
   keypoints/cv-kalman:
     sigma_px: 1.0
     accel_scale: 3.0
-    interval_scale: 53.4884
+    interval_scale: 0.4483
     interval_scale_by_ttc:
     - 1.0
     - 1.0
@@ -168,7 +162,7 @@ models:
     sigma_px: 1.0
     speed_change: 0.11
     jerk: 0.33
-    interval_scale: 13.4658
+    interval_scale: 0.4468
     interval_scale_by_ttc:
     - 1.0
     - 1.0
@@ -181,7 +175,7 @@ models:
     jerk: 0.5
     hold_s: 5.0
     regime_s: 2.0
-    interval_scale: 66.4104
+    interval_scale: 0.2506
     interval_scale_by_ttc:
     - 1.0
     - 1.0
@@ -190,23 +184,11 @@ models:
   keypoints/arima:
     min_frames: 15
     trend_memory_s: 0.33
-    interval_scale: 27.0166
-    interval_scale_by_ttc:
-    - 1.0
-    - 1.0
-    - 1.0
-    - 1.0
   keypoints/sysid:
     window: 30
     min_frames: 10
     sv_factor: 5.0
     snap: 0.1
-    interval_scale: 197.9647
-    interval_scale_by_ttc:
-    - 1.0
-    - 1.0
-    - 1.0
-    - 1.0
   expansion/scalar-kalman:
     sigma_px: 2.0521480624059927
     process_std: 0.10555637282367117
@@ -259,16 +241,16 @@ models:
     - 0.5678
     - 1.4776
   expansion/sysid:
-    window: 12
-    min_frames: 29
-    sv_factor: 2.904885184835888
-    snap: 0.020818442455015535
-    interval_scale: 2.8286
+    window: 14
+    min_frames: 9
+    sv_factor: 9.274022900499398
+    snap: 0.06533821794305525
+    interval_scale: 3.8679
     interval_scale_by_ttc:
-    - 0.3193
-    - 0.3193
-    - 0.683
-    - 1.1132
+    - 0.7708
+    - 0.7708
+    - 1.1121
+    - 0.9982
   direct/scalar-kalman:
     sigma_px: 0.8310956615638317
     process_std: 0.020956344022000233

@@ -8,14 +8,14 @@ segmenters:
     open_px: 3
     close_px: 3
   contour:
-    block_frac: 0.17337794540855653
-    offset: 10.07862271228388
+    block_frac: 0.3
+    offset: 25.0
   keypoints:
     rekey_scale: 0.2
     ratio: 0.75
   expansion:
-    rekey_scale: 0.02134198832067715
-    min_gradient: 4.7089857340105175
+    rekey_scale: 0.02299111975585965
+    min_gradient: 3.3945947974832804
   direct:
     rekey_scale: 0.11972349162466982
     min_ncc: 0.3044930488337775
@@ -84,81 +84,75 @@ models:
     - 1.0
     - 1.0
   contour/scalar-kalman:
-    sigma_px: 0.2490224497443222
-    process_std: 0.02805106528933168
-    rate_window_s: 0.20394456030007851
-    interval_scale: 1.4335
+    sigma_px: 1.0
+    process_std: 0.02
+    rate_window_s: 0.33
+    interval_scale: 0.946
     interval_scale_by_ttc:
-    - 1.0
-    - 1.0
-    - 1.0
-    - 1.0
+    - 0.9558
+    - 0.9558
+    - 0.7287
+    - 0.7287
   contour/cv-kalman:
     sigma_px: 1.0
     accel_scale: 3.0
-    interval_scale: 0.6767
+    interval_scale: 2.265
     interval_scale_by_ttc:
-    - 0.8667
-    - 0.8667
-    - 1.5335
-    - 17.5811
+    - 0.2134
+    - 0.2134
+    - 0.7494
+    - 1.0123
   contour/inverse-kalman:
-    sigma_px: 0.6834467230347655
-    speed_change: 0.167086845570411
-    jerk: 0.13723799040611415
-    interval_scale: 1.2367
+    sigma_px: 1.0
+    speed_change: 0.11
+    jerk: 0.33
+    interval_scale: 1.7965
     interval_scale_by_ttc:
-    - 0.8793
-    - 0.8793
-    - 3.931
-    - 0.4908
+    - 0.6242
+    - 0.6242
+    - 0.7446
+    - 4.5898
   contour/imm:
-    sigma_px: 0.35982225499308795
-    steady: 0.003600671632783745
-    agile: 0.09402003473865829
-    jerk: 2.460109408594578
-    hold_s: 7.347606521034649
-    regime_s: 1.0966305033966044
-    interval_scale: 0.7587
+    sigma_px: 0.41
+    steady: 0.01
+    agile: 0.3
+    jerk: 0.5
+    hold_s: 5.0
+    regime_s: 2.0
+    interval_scale: 0.8767
     interval_scale_by_ttc:
-    - 0.9647
-    - 0.9647
-    - 1.2648
-    - 1.2648
+    - 1.0
+    - 1.0
+    - 1.3387
+    - 1.3387
   contour/arima:
-    min_frames: 22
-    trend_memory_s: 0.16322664866491404
-    interval_scale: 1.8142
+    min_frames: 15
+    trend_memory_s: 0.33
+    interval_scale: 0.509
     interval_scale_by_ttc:
     - 1.0
     - 1.0
     - 1.0
     - 1.0
   contour/sysid:
-    window: 13
-    min_frames: 18
-    sv_factor: 2.4882505081248247
-    snap: 0.22004554865573983
-    interval_scale: 1.8506
+    window: 30
+    min_frames: 10
+    sv_factor: 5.0
+    snap: 0.1
+    interval_scale: 8.3603
     interval_scale_by_ttc:
-    - 1.0
-    - 1.0
-    - 1.0
-    - 1.0
+    - 1.0869
+    - 1.0869
+    - 0.0337
+    - 0.0337
   keypoints/scalar-kalman:
     sigma_px: 1.0
     process_std: 0.02
     rate_window_s: 0.33
-    interval_scale: 17.3102
-    interval_scale_by_ttc:
-    - 1.0
-    - 1.0
-    - 1.0
-    - 1.0
   keypoints/cv-kalman:
     sigma_px: 1.0
     accel_scale: 3.0
-    interval_scale: 145.7303
+    interval_scale: 0.5599
     interval_scale_by_ttc:
     - 1.0
     - 1.0
@@ -168,7 +162,7 @@ models:
     sigma_px: 1.0
     speed_change: 0.11
     jerk: 0.33
-    interval_scale: 21.9352
+    interval_scale: 0.5519
     interval_scale_by_ttc:
     - 1.0
     - 1.0
@@ -181,7 +175,7 @@ models:
     jerk: 0.5
     hold_s: 5.0
     regime_s: 2.0
-    interval_scale: 26.7231
+    interval_scale: 0.4242
     interval_scale_by_ttc:
     - 1.0
     - 1.0
@@ -190,104 +184,92 @@ models:
   keypoints/arima:
     min_frames: 15
     trend_memory_s: 0.33
-    interval_scale: 83.6227
-    interval_scale_by_ttc:
-    - 1.0
-    - 1.0
-    - 1.0
-    - 1.0
   keypoints/sysid:
     window: 30
     min_frames: 10
     sv_factor: 5.0
     snap: 0.1
-    interval_scale: 83.6227
-    interval_scale_by_ttc:
-    - 1.0
-    - 1.0
-    - 1.0
-    - 1.0
   expansion/scalar-kalman:
-    sigma_px: 1.6672086752405861
-    process_std: 0.12340363325955078
-    rate_window_s: 0.15949964177939266
-    interval_scale: 3.2288
+    sigma_px: 0.4600107725907124
+    process_std: 0.05225877187499173
+    rate_window_s: 0.15250142368921407
+    interval_scale: 3.816
     interval_scale_by_ttc:
-    - 0.8186
-    - 0.8186
-    - 0.108
-    - 0.7184
+    - 0.6923
+    - 0.6923
+    - 0.172
+    - 1.1345
   expansion/cv-kalman:
-    sigma_px: 0.4377993692303747
-    accel_scale: 1.0384405173397988
-    interval_scale: 6.3864
+    sigma_px: 1.0
+    accel_scale: 3.0
+    interval_scale: 6.4605
     interval_scale_by_ttc:
-    - 0.2817
-    - 0.2817
-    - 0.2815
-    - 0.9263
+    - 0.2741
+    - 0.2741
+    - 0.2164
+    - 1.0476
   expansion/inverse-kalman:
     sigma_px: 1.0
     speed_change: 0.11
     jerk: 0.33
-    interval_scale: 56.5505
+    interval_scale: 9.1094
     interval_scale_by_ttc:
-    - 0.0721
-    - 0.0721
-    - 0.0117
-    - 1.0
+    - 0.3887
+    - 0.3887
+    - 0.0916
+    - 1.2183
   expansion/imm:
-    sigma_px: 1.228526452388179
-    steady: 0.002675955053965958
-    agile: 0.06970708422195765
-    jerk: 0.9286282190731362
-    hold_s: 2.4832271785610525
-    regime_s: 0.6897556658841355
-    interval_scale: 5.0714
+    sigma_px: 1.065305700762157
+    steady: 0.011771921991309053
+    agile: 0.7475641384124312
+    jerk: 1.3648416871124986
+    hold_s: 11.984216098088682
+    regime_s: 4.180914725389655
+    interval_scale: 2.7066
     interval_scale_by_ttc:
-    - 0.7333
-    - 0.7333
-    - 0.1268
-    - 1.1211
+    - 0.3772
+    - 0.3772
+    - 0.1752
+    - 1.5919
   expansion/arima:
-    min_frames: 28
-    trend_memory_s: 0.12083216373965848
-    interval_scale: 3.8046
+    min_frames: 10
+    trend_memory_s: 0.1362744362392789
+    interval_scale: 4.9229
     interval_scale_by_ttc:
-    - 0.2249
-    - 0.2249
-    - 0.1105
-    - 1.0
+    - 0.1823
+    - 0.1823
+    - 0.1085
+    - 1.3289
   expansion/sysid:
     window: 14
     min_frames: 9
     sv_factor: 9.274022900499398
     snap: 0.06533821794305525
-    interval_scale: 3.4113
+    interval_scale: 4.7521
     interval_scale_by_ttc:
-    - 0.6553
-    - 0.6553
-    - 0.3764
-    - 2.3213
+    - 0.4573
+    - 0.4573
+    - 0.2611
+    - 1.3416
   direct/scalar-kalman:
     sigma_px: 0.7472202533866773
     process_std: 0.05529128792127001
     rate_window_s: 0.11237134589440431
-    interval_scale: 1.4053
+    interval_scale: 1.4976
     interval_scale_by_ttc:
-    - 1.1284
-    - 1.1284
-    - 0.7925
-    - 0.7925
+    - 1.1002
+    - 1.1002
+    - 0.9273
+    - 0.9273
   direct/cv-kalman:
-    sigma_px: 1.0
-    accel_scale: 3.0
-    interval_scale: 1.0724
+    sigma_px: 3.3800302438391627
+    accel_scale: 18.187981007086677
+    interval_scale: 0.2937
     interval_scale_by_ttc:
-    - 1.0437
-    - 1.0437
-    - 0.999
-    - 1.5805
+    - 0.9631
+    - 0.9631
+    - 0.9463
+    - 1.8198
   direct/inverse-kalman:
     sigma_px: 1.0
     speed_change: 0.11
@@ -296,8 +278,8 @@ models:
     interval_scale_by_ttc:
     - 1.2227
     - 1.2227
-    - 0.8252
-    - 0.8252
+    - 0.8383
+    - 1.4369
   direct/imm:
     sigma_px: 1.01632122137892
     steady: 0.030460659301173015
@@ -305,12 +287,12 @@ models:
     jerk: 0.23681984571421721
     hold_s: 1.463014108367191
     regime_s: 2.5207068485665176
-    interval_scale: 1.5591
+    interval_scale: 1.3623
     interval_scale_by_ttc:
-    - 1.3504
-    - 1.3504
-    - 0.829
-    - 0.829
+    - 1.5454
+    - 1.5454
+    - 0.6417
+    - 1.0
   direct/arima:
     min_frames: 18
     trend_memory_s: 0.14397396352111588
@@ -321,13 +303,13 @@ models:
     - 0.9204
     - 0.9204
   direct/sysid:
-    window: 30
-    min_frames: 10
-    sv_factor: 5.0
-    snap: 0.1
-    interval_scale: 12.1601
+    window: 42
+    min_frames: 19
+    sv_factor: 6.223989106661634
+    snap: 0.16088574038834005
+    interval_scale: 10.1141
     interval_scale_by_ttc:
-    - 1.3203
-    - 1.3203
-    - 0.292
-    - 0.292
+    - 1.3303
+    - 1.3303
+    - 0.2446
+    - 0.2446

@@ -1,4 +1,4 @@
-"""Segmenters that measure the *change* of scale between frames, not an outline.
+r"""Segmenters that measure the *change* of scale between frames, not an outline.
 
 For a textured obstacle (a car's rear, a printed box, a door) or a looming wall there is no
 outline to threshold, but consecutive frames are related by a similarity: the obstacle's image
@@ -14,12 +14,24 @@ The absolute scale is arbitrary, which every size model tolerates, since TTC =
 S' / (dS'/dt) does not depend on it; it is therefore a *relative* size (a constant factor
 from the true one). A frame whose scale cannot be measured is a missing measurement and the
 box coasts; after ``max_coast`` such frames the scale chain restarts from the last box.
+
+Across a restart the scale is not observed: nothing relates the new key frame to the old
+chain. The obstacle kept growing meanwhile, and a chain that went on from the last measured
+size would tell the models that it had stood still for the whole gap (a plateau, then growth
+again: a TTC far too long, or none, for as long as their rate estimates remember it). The new
+chain therefore starts from the last size carried over the gap at the growth rate of the
+last measured frames, :math:`S'_{restart} = S'_{last} \exp(r\,g)` (``r`` the robust slope
+of :math:`\log S'` over the last ``_TRAIL`` measured frames, per frame, not below 0; ``g`` the
+frames since the last measured one, or since the last restart: a chain that fails again
+carries the size over each gap in turn), the coasting a size model does itself; the restart
+frame is not a measurement (it reports nothing), the frames after it are measured against it.
 """
 
 from __future__ import annotations
 
 import abc
 import math
+from collections import deque
 from typing import Any
 
 import cv2
@@ -33,6 +45,8 @@ from .regions import Dimension
 from .tracker import Box
 
 __all__ = ["RelativeParams", "RelativeScaleSegmenter", "Similarity"]
+
+_TRAIL = 8  # measured frames whose growth rate carries the size across a chain restart
 
 
 class RelativeParams(Params):
@@ -88,6 +102,9 @@ class RelativeScaleSegmenter(Segmenter, abc.ABC):
         self.key: tuple[NDArray[np.uint8], Box, float] | None = None  # image, box, size
         self.prev: tuple[NDArray[np.uint8], Box, float] | None = None
         self.misses = 0
+        self._frames = 0  # frames seen
+        self._trail: deque[tuple[int, float]] = deque(maxlen=_TRAIL)  # (frame, log size)
+        self._sized = 0  # the frame self.size is of (measured, or carried to at a restart)
 
     def _initial_box(self, shape: tuple[int, ...]) -> Box:
         if self.target.roi is not None:
@@ -121,16 +138,12 @@ class RelativeScaleSegmenter(Segmenter, abc.ABC):
 
     def segment(self, frame: NDArray[np.uint8]) -> Detection | None:
         """Move the box by the similarity to the key frame; the relative size."""
+        self._frames += 1
         if frame.ndim != 3 or frame.shape[2] != 3 or min(frame.shape[:2]) < 8:
             return None
         cur = _grey(frame)
         if self.key is None or self.key[0].shape != cur.shape or self.box is None:
-            box = self.box if self.box is not None else self._initial_box(cur.shape)
-            self.box, self.size = box, (self._measure(box) if math.isnan(self.size)
-                                        else self.size)
-            self.key = self.prev = (cur, box, self.size)
-            self.misses = 0
-            return self._detection(frame.shape)
+            return self._start(cur, frame.shape)
         found = self._advance(self.key, cur)
         if found is None and self.prev is not None and self.prev is not self.key:
             self.key = self.prev  # the key is too far: compare with the previous frame
@@ -142,12 +155,54 @@ class RelativeScaleSegmenter(Segmenter, abc.ABC):
             return None
         self.box, self.size, since_key = found
         self.prev, self.misses = (cur, self.box, self.size), 0
+        self._trail.append((self._frames, math.log(self.size)))
+        self._sized = self._frames
         if since_key > self.params.rekey_scale:
             self.key = self.prev
         if self.box.w < 4 or self.box.h < 4:
             self.key = None
             return None
         return self._detection(frame.shape)
+
+    def _start(self, cur: NDArray[np.uint8], shape: tuple[int, ...]) -> Detection | None:
+        """Start a chain on ``cur``: the initial box, or the last one carried over the gap.
+
+        The first start measures the initial box (a detection); a restart has no
+        measurement of its own (None), its size is the last one grown as it was growing.
+        """
+        first = self.box is None or math.isnan(self.size)
+        if first:
+            self.box = self.box if self.box is not None else self._initial_box(cur.shape)
+            self.size = self._measure(self.box)
+            self._trail.append((self._frames, math.log(self.size)))
+        else:  # a restart: the size carried from the frame it was last sized at, and the
+            # box grown with it (it holds the part of the obstacle it held before the gap)
+            assert self.box is not None
+            growth = self._growth()
+            self.box = Similarity(growth, 0.0, 0.0, self.box.centre).apply(self.box)
+            self.size *= growth
+        self._sized = self._frames
+        self.key = self.prev = (cur, self.box, self.size)
+        self.misses = 0
+        return self._detection(shape) if first else None
+
+    def _growth(self) -> float:
+        """exp(r g): the size's growth over the frames since it was last sized.
+
+        ``r`` is the Theil-Sen slope of the trail's log sizes (the median of the pairwise
+        slopes: the frames just before a chain fails are often the ones that made it fail,
+        an occluder or a blur that pulled the scale), at least 0 (a chain restarts in an
+        approach; a shrink carried over the gap is more often that bias than a receding
+        obstacle) and at most ``max_scale_step`` a frame.
+        """
+        if len(self._trail) < 2:
+            return 1.0
+        t = np.array([f for f, _ in self._trail], float)
+        y = np.array([v for _, v in self._trail])
+        i, j = np.triu_indices(len(t), 1)
+        rate = float(np.median((y[j] - y[i]) / (t[j] - t[i])))  # log size per frame
+        step = self.params.max_scale_step  # the most a frame's scale may change
+        return math.exp(min(max(rate, 0.0), step) * (self._frames - self._sized))
 
     def _detection(self, shape: tuple[int, ...]) -> Detection | None:
         b = self.box

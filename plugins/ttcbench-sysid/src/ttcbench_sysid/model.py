@@ -21,6 +21,8 @@ __all__ = ["SysIdModel", "SysIdParams"]
 
 #: how far ahead the model looks for the contact it reports (the runner caps it at its horizon)
 _CONTACT_STEPS = 1024
+#: the startup line's memory, in windows (before the first model)
+_EARLY_WINDOWS = 4
 
 
 class SysIdParams(SizeModelParams):
@@ -87,6 +89,10 @@ class SysIdModel(SizeModel):
         import control  # noqa: F401 - warms the import
 
         self._window: deque[float] = deque(maxlen=self.params.window)
+        # the frames before the first model, for the startup line: the window alone would
+        # drop a first measurement that is more than a window old when the third comes (an
+        # obstacle seen three times in 40 frames)
+        self._early: deque[float] = deque(maxlen=_EARLY_WINDOWS * self.params.window)
         self._model: StabilisedModel | None = None
         self._innovations = InnovationWindow()
         self._last = Estimate.unknown()
@@ -126,7 +132,8 @@ class SysIdModel(SizeModel):
             self._last = self._estimate(self._model)
         else:  # before the first model: the line through the first sizes, from the third
             f = self.camera.focal_px
-            self._last = startup_estimate(f / np.asarray(self._window, float), f,
+            self._early.append(y)
+            self._last = startup_estimate(f / np.asarray(self._early, float), f,
                                           self.params.interval_level, fps=self.camera.fps)
         return self._last
 
