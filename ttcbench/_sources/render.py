@@ -1,15 +1,16 @@
 """Ray-casting renderer of the synthetic scenes.
 
 Each pixel centre casts a ray from the camera; the nearest of floor (a grey checkerboard),
-background wall, obstacle and optional distractor is shaded. An optional occluder (a near
-object passing by) is drawn in front of everything. The obstacle is intersected exactly (see
-:mod:`ttcbench._sources.shapes`) inside its projected bounding box only, and shaded by a
-Lambertian model with one light from the upper left. Disturbances, all drawn from one seeded
-generator per frame so that any frame can be rendered alone: camera height, pitch, yaw and roll
-jitter (an uneven floor, a hand-held or flying camera), a global light gain (flicker and
-drift) and an auto-exposure that steps now and then, a motion streak of camera shake,
-Gaussian sensor noise, JPEG compression (in that order, as in a camera: optics and exposure,
-then the sensor, then the encoder).
+background wall, a corridor's side walls and ceiling (planes x = lateral -+ width / 2 and
+y = height, in front of the background wall), obstacle and optional distractor is shaded. An
+optional occluder (a near object passing by) is drawn in front of everything. The obstacle
+is intersected exactly (see :mod:`ttcbench._sources.shapes`) inside its projected bounding
+box only, and shaded by a Lambertian model with one light from the upper left.
+Disturbances, all drawn from one seeded generator per frame so that any frame can be
+rendered alone: camera height, pitch, yaw and roll jitter (an uneven floor, a hand-held or
+flying camera), a global light gain (flicker and drift) and an auto-exposure that steps now
+and then, a motion streak of camera shake, Gaussian sensor noise, JPEG compression (in that
+order, as in a camera: optics and exposure, then the sensor, then the encoder).
 """
 
 from __future__ import annotations
@@ -176,11 +177,10 @@ class Renderer:
         t = np.where(wall, t_side, t_ceil)[hit]
         x, y, z = ox + t * dx[hit], oy + t * dy[hit], oz + t * dz[hit]
         on_wall = wall[hit]
-        grey = np.empty(len(t), np.float32)
         mottle = np.float32(8.0) * np.sin(z * np.float32(7.0)) * np.cos(y * np.float32(11.0))
         lit = np.where(dx[hit] > 0, np.float32(0.92), np.float32(0.8))  # light from the left
-        grey[:] = np.where(y < np.float32(0.1), np.float32(70.0),
-                           (_WALL_GREY + mottle) * lit)
+        grey = np.where(y < np.float32(0.1), np.float32(70.0),  # the skirting board
+                        (_WALL_GREY + mottle) * lit).astype(np.float32)
         panel = ((np.mod(z, np.float32(3.0)) < np.float32(0.6))
                  & (np.abs(x - np.float32(c.lateral_m)) < np.float32(0.3)))
         ceiling = np.where(panel, np.float32(300.0), np.float32(0.95) * _WALL_GREY)
